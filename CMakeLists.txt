@@ -1,0 +1,68 @@
+cmake_minimum_required(VERSION 3.16)
+project(e2coop VERSION 0.1.0 LANGUAGES CXX)
+
+# ---------------------------------------------------------------------------
+# Options
+# ---------------------------------------------------------------------------
+option(E2COOP_BUILD_TESTS "Build the GoogleTest suite" ON)
+option(E2COOP_BUILD_BENCHMARKS "Build the Google Benchmark micro-benchmarks" ON)
+option(E2COOP_WARNINGS_AS_ERRORS "Treat compiler warnings as errors" ON)
+option(E2COOP_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+include(GNUInstallDirs)
+set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)
+set(CMAKE_LIBRARY_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/lib)
+set(CMAKE_ARCHIVE_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/lib)
+
+# Common compile flags for the project's own targets (not for consumers).
+add_library(e2coop_warnings INTERFACE)
+target_compile_options(e2coop_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow -Wconversion
+                       -Wno-sign-conversion)
+if(E2COOP_WARNINGS_AS_ERRORS)
+  target_compile_options(e2coop_warnings INTERFACE -Werror)
+endif()
+if(E2COOP_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=all)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
+# ---------------------------------------------------------------------------
+# Dependencies
+# ---------------------------------------------------------------------------
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+find_package(fcl REQUIRED)
+find_package(yaml-cpp REQUIRED)
+find_package(Threads REQUIRED)
+find_package(ompl REQUIRED)
+
+# OMPL's CMake config defines no imported target: wrap it in one of our own.
+add_library(e2coop_ompl INTERFACE)
+target_include_directories(e2coop_ompl SYSTEM INTERFACE ${OMPL_INCLUDE_DIRS})
+target_link_libraries(e2coop_ompl INTERFACE ${OMPL_LIBRARIES})
+# OMPL_VERSION is empty in Debian's build of config.h; the version the logs report comes from here.
+set(E2COOP_OMPL_VERSION "${OMPL_VERSION}")
+
+# ---------------------------------------------------------------------------
+# Project
+# ---------------------------------------------------------------------------
+add_subdirectory(framework)
+add_subdirectory(planners)
+add_subdirectory(plugins)
+add_subdirectory(framework/app)
+
+if(E2COOP_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+if(E2COOP_BUILD_BENCHMARKS)
+  add_subdirectory(benchmarks)
+endif()

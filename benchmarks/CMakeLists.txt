@@ -1,0 +1,5 @@
+# Micro-benchmarks (Google Benchmark); not run as tests.
+find_package(benchmark REQUIRED)
+add_executable(e2coop_microbench microbench.cpp)
+target_link_libraries(e2coop_microbench PRIVATE e2coop_core_e2coop benchmark::benchmark
+                      e2coop_warnings)

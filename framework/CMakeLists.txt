@@ -1,0 +1,26 @@
+# The host library: scenario, world (FCL), field, energy, simulator, metrics, planner interface and
+# registry. Installed as e2coop::framework.
+add_library(e2coop_framework
+  src/arc.cpp
+  src/energy.cpp
+  src/errors.cpp
+  src/field.cpp
+  src/metrics.cpp
+  src/params.cpp
+  src/planner_config.cpp
+  src/registry.cpp
+  src/rng.cpp
+  src/scenario.cpp
+  src/simulator.cpp
+  src/types.cpp
+  src/world.cpp
+  src/yaml_paths.cpp
+)
+add_library(e2coop::framework ALIAS e2coop_framework)
+set_target_properties(e2coop_framework PROPERTIES OUTPUT_NAME e2coop_framework)
+target_include_directories(e2coop_framework
+  PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:include>
+  PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
+target_link_libraries(e2coop_framework
+  PUBLIC Eigen3::Eigen
+  PRIVATE fcl yaml-cpp e2coop_warnings)

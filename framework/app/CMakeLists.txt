@@ -1,0 +1,8 @@
+# The `e2coop` command.
+add_executable(e2coop main.cpp cli.cpp output.cpp)
+target_link_libraries(e2coop PRIVATE e2coop_framework e2coop_builtin_planners e2coop_warnings)
+target_compile_definitions(e2coop PRIVATE E2COOP_VERSION="${PROJECT_VERSION}")
+
+# The default planner configuration sits where the command finds it: <prefix>/share/e2coop/.
+configure_file(${PROJECT_SOURCE_DIR}/benchmarks/planners.yaml
+               ${PROJECT_BINARY_DIR}/share/e2coop/planners.yaml COPYONLY)

@@ -1,0 +1,201 @@
+#include "cli.hpp"
+
+#include <unistd.h>
+
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <iostream>
+#include <optional>
+#include <stdexcept>
+
+#include "builtin.hpp"
+#include "e2coop/energy.hpp"
+#include "e2coop/errors.hpp"
+#include "e2coop/planner_config.hpp"
+#include "e2coop/registry.hpp"
+#include "e2coop/scenario.hpp"
+#include "e2coop/simulator.hpp"
+#include "output.hpp"
+
+namespace e2coop::cli {
+namespace {
+
+constexpr int kOk = 0, kFailure = 1, kBadInput = 2, kPluginError = 3;
+
+const char* kUsage =
+    "usage: e2coop run SCENARIO.yaml --planner NAME [--config PLANNERS.yaml] [--seed N]\n"
+    "                  [--out DIR] [--json] [--set KEY=VALUE]...\n"
+    "       e2coop planners [--config PLANNERS.yaml]\n";
+
+/// Command-line mistakes are bad input too: "e2coop run: --seed: expected ...".
+[[noreturn]] void badArgument(const std::string& command, const std::string& option,
+                              const std::string& expected) {
+  throw InputError("e2coop " + command, option, expected);
+}
+
+std::string executableDir() {
+  std::error_code ec;
+  const auto exe = std::filesystem::read_symlink("/proc/self/exe", ec);
+  return ec ? std::string(".") : exe.parent_path().string();
+}
+
+struct RunOptions {
+  std::string scenario, planner, config, out;
+  std::uint64_t seed = 1;
+  bool json = false;
+  std::vector<std::string> scenario_overrides;
+  std::vector<std::pair<std::string, double>> planner_overrides;
+};
+
+RunOptions parseRun(const std::vector<std::string>& args) {
+  RunOptions o;
+  auto value = [&](std::size_t& i) -> const std::string& {
+    if (i + 1 >= args.size()) badArgument("run", args[i], "a value after it");
+    return args[++i];
+  };
+  for (std::size_t i = 0; i < args.size(); ++i) {
+    const std::string& a = args[i];
+    if (a == "--planner") {
+      o.planner = value(i);
+    } else if (a == "--config") {
+      o.config = value(i);
+    } else if (a == "--out") {
+      o.out = value(i);
+    } else if (a == "--json") {
+      o.json = true;
+    } else if (a == "--seed") {
+      const std::string& v = value(i);
+      try {
+        std::size_t used = 0;
+        if (v.empty() || v[0] == '-') throw std::invalid_argument(v);
+        o.seed = std::stoull(v, &used);
+        if (used != v.size()) throw std::invalid_argument(v);
+      } catch (const std::exception&) {
+        badArgument("run", "--seed", "a non-negative integer, got '" + v + "'");
+      }
+    } else if (a == "--set") {
+      const std::string& kv = value(i);
+      const auto eq = kv.find('=');
+      if (eq == std::string::npos || eq == 0)
+        badArgument("run", "--set", "KEY=VALUE, got '" + kv + "'");
+      const std::string key = kv.substr(0, eq), val = kv.substr(eq + 1);
+      if (key.rfind("planner.", 0) == 0) {
+        try {
+          std::size_t used = 0;
+          const double d = std::stod(val, &used);
+          if (used != val.size() || !std::isfinite(d)) throw std::invalid_argument(val);
+          o.planner_overrides.emplace_back(key.substr(8), d);
+        } catch (const std::exception&) {
+          throw InputError("--set", key, "a finite number, got '" + val + "'");
+        }
+      } else {
+        o.scenario_overrides.push_back(kv);
+      }
+    } else if (!a.empty() && a[0] == '-') {
+      badArgument("run", a, "one of --planner --config --seed --out --json --set");
+    } else if (o.scenario.empty()) {
+      o.scenario = a;
+    } else {
+      badArgument("run", a, "a single scenario file (already have '" + o.scenario + "')");
+    }
+  }
+  if (o.scenario.empty()) badArgument("run", "SCENARIO", "a scenario file");
+  if (o.planner.empty()) badArgument("run", "--planner", "a planner name from the configuration");
+  if (o.config.empty()) o.config = defaultPlannerConfig();
+  return o;
+}
+
+void registerPlanners() { plugins::registerBuiltinPlanners(PlannerRegistry::global()); }
+
+}  // namespace
+
+std::string defaultPlannerConfig() {
+  const std::filesystem::path prefix = std::filesystem::path(executableDir()).parent_path();
+  return (prefix / "share" / "e2coop" / "planners.yaml").string();
+}
+
+int run(const std::vector<std::string>& args) {
+  const RunOptions o = parseRun(args);
+  const Scenario scenario = loadScenario(o.scenario, o.scenario_overrides);
+  const PlannerConfig config = loadPlannerConfig(o.config);
+  registerPlanners();
+  const auto& entry = config.find(o.planner);
+  auto planner = instantiate(config, o.planner, PlannerRegistry::global(), o.planner_overrides);
+
+  Simulator simulator(scenario, *planner, o.seed);
+  const Flight flight = simulator.run(o.planner, entry.type);
+  if (!o.out.empty()) writeFlight(o.out, flight);
+  if (o.json) {
+    std::cout << toJson(flight.metrics) << std::endl;
+  } else {
+    std::cout << summary(flight, scenario);
+    if (!o.out.empty()) std::cout << "  outputs:  " << o.out << "/{metrics.json,trajectory.csv,obstacles.csv}\n";
+  }
+  return kOk;
+}
+
+int planners(const std::vector<std::string>& args) {
+  std::string config_path;
+  for (std::size_t i = 0; i < args.size(); ++i) {
+    if (args[i] == "--config" && i + 1 < args.size()) {
+      config_path = args[++i];
+    } else {
+      badArgument("planners", args[i], "--config PLANNERS.yaml");
+    }
+  }
+  if (config_path.empty()) config_path = defaultPlannerConfig();
+  registerPlanners();
+  const auto& registry = PlannerRegistry::global();
+  std::cout << "Planner types:\n";
+  for (const auto& [name, type] : registry.types()) {
+    std::cout << "  " << name << "  [module " << type.module << "]  " << type.description << "\n";
+    const auto planner = type.create();
+    for (const auto& spec : planner->paramSpecs()) {
+      std::cout << "      " << spec.name << " = " << spec.format(spec.default_value) << "  ["
+                << spec.format(spec.min) << ", " << spec.format(spec.max) << "]  " << spec.meaning
+                << "\n";
+    }
+  }
+  const PlannerConfig config = loadPlannerConfig(config_path);
+  std::cout << "Configured planners (" << config.file << "):\n";
+  for (const auto& p : config.planners) {
+    instantiate(config, p.name, registry);  // checks the type and every parameter
+    std::cout << "  " << p.name << "  -> " << p.type;
+    for (const auto& [k, v] : p.params) std::cout << "  " << k << "=" << v;
+    std::cout << "\n";
+  }
+  return kOk;
+}
+
+int main(int argc, char** argv) {
+  std::vector<std::string> args(argv + 1, argv + argc);
+  if (args.empty() || args[0] == "--help" || args[0] == "-h" || args[0] == "help") {
+    std::cout << kUsage;
+    return args.empty() ? kBadInput : kOk;
+  }
+  const std::string command = args[0];
+  args.erase(args.begin());
+  try {
+    if (command == "run") return run(args);
+    if (command == "planners") return planners(args);
+    if (command == "--version") {
+      std::cout << "e2coop " << E2COOP_VERSION << "\n";
+      return kOk;
+    }
+    std::cerr << "e2coop: unknown command '" << command << "' (expected run or planners)\n"
+              << kUsage;
+    return kBadInput;
+  } catch (const InputError& e) {
+    std::cerr << "e2coop: " << e.what() << "\n";
+    return kBadInput;
+  } catch (const PluginError& e) {
+    std::cerr << "e2coop: " << e.what() << "\n";
+    return kPluginError;
+  } catch (const std::exception& e) {
+    std::cerr << "e2coop: error: " << e.what() << "\n";
+    return kFailure;
+  }
+}
+
+}  // namespace e2coop::cli

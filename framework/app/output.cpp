@@ -1,0 +1,104 @@
+#include "output.hpp"
+
+#include <unistd.h>
+
+#include <cerrno>
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <stdexcept>
+
+namespace e2coop::cli {
+namespace {
+
+std::string fixed(double v, int digits) {
+  if (!std::isfinite(v)) return "-";
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "%.*f", digits, v);
+  return buf;
+}
+
+std::string real(double v) {
+  char buf[40];
+  std::snprintf(buf, sizeof buf, "%.10g", v);
+  return buf;
+}
+
+}  // namespace
+
+void writeFileAtomically(const std::string& path, const std::string& content) {
+  const std::string tmp = path + ".tmp." + std::to_string(::getpid());
+  {
+    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
+    if (!out) throw std::runtime_error("cannot write " + tmp + ": " + std::strerror(errno));
+    out << content;
+    out.flush();
+    if (!out) {
+      std::remove(tmp.c_str());
+      throw std::runtime_error("cannot write " + tmp + ": " + std::strerror(errno));
+    }
+  }
+  if (std::rename(tmp.c_str(), path.c_str()) != 0) {
+    const std::string why = std::strerror(errno);
+    std::remove(tmp.c_str());
+    throw std::runtime_error("cannot rename " + tmp + " to " + path + ": " + why);
+  }
+}
+
+std::string trajectoryCsv(const Flight& flight) {
+  std::ostringstream os;
+  os << "t,uav,x,y,heading,speed,mode\n";
+  for (const auto& s : flight.trajectory) {
+    os << real(s.t) << ',' << s.uav << ',' << real(s.state.position.x()) << ','
+       << real(s.state.position.y()) << ',' << real(s.state.heading) << ',' << real(s.state.speed)
+       << ',' << toString(s.mode) << '\n';
+  }
+  return os.str();
+}
+
+std::string obstaclesCsv(const Flight& flight) {
+  std::ostringstream os;
+  os << "t,obstacle,x,y\n";
+  for (const auto& s : flight.obstacles) {
+    os << real(s.t) << ',' << s.obstacle << ',' << real(s.position.x()) << ','
+       << real(s.position.y()) << '\n';
+  }
+  return os.str();
+}
+
+void writeFlight(const std::string& dir, const Flight& flight) {
+  std::error_code ec;
+  std::filesystem::create_directories(dir, ec);
+  if (ec) throw std::runtime_error("cannot create directory " + dir + ": " + ec.message());
+  writeFileAtomically(dir + "/trajectory.csv", trajectoryCsv(flight));
+  writeFileAtomically(dir + "/obstacles.csv", obstaclesCsv(flight));
+  // metrics.json last: its presence says the flight's outputs are complete.
+  writeFileAtomically(dir + "/metrics.json", toJson(flight.metrics) + "\n");
+}
+
+std::string summary(const Flight& flight, const Scenario& scenario) {
+  const FlightMetrics& m = flight.metrics;
+  std::ostringstream os;
+  os << m.planner << " on " << m.scenario << " (seed " << m.seed << ", " << m.uavs.size()
+     << " UAVs): " << (m.reached_goal ? "reached the destination" : "did NOT reach the destination")
+     << " after " << fixed(m.flight_time, 1) << " s (" << m.steps << " steps)\n";
+  os << "  safety:   " << m.collisions << " collisions, " << m.obstacle_violations
+     << " obstacle violations (longest " << m.longestEpisode("obstacle") << " steps), "
+     << m.uav_violations << " member violations\n";
+  os << "  distance: closest to an obstacle " << fixed(m.min_obstacle_distance, 2)
+     << " m (d_obs " << fixed(scenario.safety.d_obs, 1) << "), between members "
+     << fixed(m.min_uav_distance, 2) << " m (d_v2v " << fixed(scenario.safety.d_v2v, 1) << ")\n";
+  os << "  energy:   turning " << fixed(m.turning_energy, 1) << " J, flight "
+     << fixed(m.flight_energy / 1000.0, 2) << " kJ; total turning " << fixed(m.total_turning, 3)
+     << " rad; path " << fixed(m.path_length, 1) << " m\n";
+  os << "  planning: " << fixed(m.plan_time_mean_us, 1) << " us per member and step (p99 "
+     << fixed(m.plan_time_p99_us, 1) << " us); wall time " << fixed(m.wall_time_s, 3) << " s";
+  if (m.rejected_arcs > 0) os << "; " << m.rejected_arcs << " arcs rejected";
+  os << "\n";
+  return os.str();
+}
+
+}  // namespace e2coop::cli

@@ -1,0 +1,68 @@
+#pragma once
+// Energy of a flight (E2COOP-SPEC section 6; paper eqs. 23, 3, 13, 12, 15-1).
+//
+// Two figures per step:
+//  - turning energy (the paper's metric E_n): e_v * |turning| / v, with
+//    e_v = m v^2 (v sin(alpha) + v_i) sin(beta). The paper integrates over arc length; dividing by
+//    the speed integrates over time instead, which makes the figure joules and differs from the paper
+//    by the constant factor 1/v at constant speed. A heading jump at a junction counts with
+//    sin(beta) = 1.
+//  - flight energy: P = T (v sin(alpha) + v_i) / eta integrated over the step's duration, with T the
+//    thrust balancing weight, drag and the centripetal force; a heading jump is flown as a turn at the
+//    vehicle's maximum bank angle (so kinks are never free).
+
+#include <string>
+#include <vector>
+
+namespace e2coop {
+
+struct VehicleParams {
+  std::string name;
+  double mass = 1.4;              ///< kg, take-off mass including battery and payload
+  double rotor_disk_area = 0.2;   ///< m^2, total disk area of all rotors (A_rotor)
+  double drag_coefficient = 1.0;  ///< C_D, dimensionless
+  double frontal_area = 0.03;     ///< m^2, projected area perpendicular to the velocity (A)
+  double efficiency = 0.7;        ///< eta, electrical-to-aerodynamic power efficiency, (0, 1]
+  double max_bank_deg = 35.0;     ///< deg, maximum bank angle (used to fly heading jumps)
+  double air_density = 1.225;     ///< rho, kg/m^3
+  std::string source;             ///< where the numbers come from
+};
+
+/// Built-in presets: at least "quad_consumer" (about 1.4 kg) and "quad_industrial" (about 6-9 kg).
+const std::vector<VehicleParams>& vehiclePresets();
+/// Throws std::invalid_argument naming the valid presets when `name` is unknown.
+const VehicleParams& vehiclePreset(const std::string& name);
+
+struct StepEnergy {
+  double turning = 0.0;  ///< J, the paper's turning energy E_n for the step
+  double flight = 0.0;   ///< J, electrical energy for the step
+};
+
+class EnergyModel {
+ public:
+  static constexpr double kGravity = 9.81;
+
+  explicit EnergyModel(VehicleParams vehicle);
+  const VehicleParams& vehicle() const { return vehicle_; }
+
+  /// Pitch angle alpha (rad) of steady level flight at `speed`: tan(alpha) = drag / weight.
+  double pitch(double speed) const;
+  /// Bank angle beta (rad) of a coordinated turn: tan(beta) = v^2 |kappa| / g.
+  double bank(double speed, double curvature) const;
+  /// Induced velocity v_i (m/s) from momentum theory, solving
+  /// T = 2 rho A_rotor v_i sqrt((v cos(alpha))^2 + (v sin(alpha) + v_i)^2) by Newton iterations.
+  double inducedVelocity(double thrust, double speed, double alpha) const;
+  /// Thrust magnitude (N) balancing weight, drag and centripetal force m v^2 |kappa|.
+  double thrust(double speed, double curvature) const;
+  /// Electrical power (W) for steady flight at `speed` on curvature `curvature`.
+  double power(double speed, double curvature) const;
+
+  /// Energy of one planning step: an arc of `length` m at `curvature` flown at `speed`, entered with
+  /// a heading jump of `heading_jump` rad at its start.
+  StepEnergy step(double speed, double curvature, double length, double heading_jump) const;
+
+ private:
+  VehicleParams vehicle_;
+};
+
+}  // namespace e2coop

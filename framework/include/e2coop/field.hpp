@@ -1,0 +1,62 @@
+#pragma once
+// The environment field (paper eqs. 1, 9, 28, obstacle field, 7; E2COOP-SPEC section 2), in closed
+// form: value and analytic gradient, no grid. Planners evaluate it thousands of times per step.
+
+#include <vector>
+
+#include "e2coop/types.hpp"
+
+namespace e2coop {
+
+/// One radially symmetric source: Phi(q) = strength / max(|q - c|, inner)^2 within |q - c| <= outer,
+/// 0 beyond. A source moves at constant velocity, so the field can be evaluated at a time t after
+/// the snapshot (c(t) = c + v t): a contour of the moving field is then followed by a member that
+/// matches its sources' motion, and straight flight with the swarm keeps the swarm field's level. The swarm field (inner = plateau radius, the paper's formula is singular at the
+/// virtual leader) and every obstacle field (inner = D_s, the forbidden area) have this form.
+struct FieldSource {
+  Vec2 center{0, 0};      ///< m, position at t = 0 (the snapshot)
+  Vec2 velocity{0, 0};    ///< m/s: the source moves with its obstacle or with the virtual leader
+  double strength = 0.0;  ///< m/s (a speed, as in the paper)
+  double inner = 1.0;     ///< m, > 0: the field is flat inside this radius
+  double outer = 50.0;    ///< m, >= inner: influence range
+};
+
+/// How the field is built from a swarm snapshot.
+struct FieldParams {
+  double d_obs = 16.0;              ///< D_s, m: forbidden radius around an obstacle (> 0)
+  double obstacle_range = 50.0;     ///< R_o, m: influence range of an obstacle's field
+  double leader_plateau = 1.0;      ///< m: the swarm field is clamped below this distance to p*
+  double swarm_range_factor = 1.5;  ///< R_s = factor * max_i |p_i p*| (>= 1, the paper's bound)
+  double min_leader_advance = 5.0;  ///< m: S_adv is at least this (a lone UAV is not its own leader)
+};
+
+class EnvironmentField {
+ public:
+  EnvironmentField() = default;
+
+  /// Builds Phi = Phi_s + sum_j Phi_j from the members (virtual leader p* = pbar + u_pd * S_adv,
+  /// S_adv = max_i |pbar p_i|, v_s = mean speed) and the obstacles (strength max(|v_j|, v_s)).
+  static EnvironmentField fromSwarm(const std::vector<UavState>& members, const Vec2& destination,
+                                    const std::vector<ObstacleState>& obstacles,
+                                    const FieldParams& params);
+
+  void addSource(const FieldSource& source);
+
+  /// Phi and grad Phi at q, at time t (s) after the snapshot (t = 0: the snapshot itself).
+  double value(const Vec2& q, double t = 0.0) const;
+  Vec2 gradient(const Vec2& q, double t = 0.0) const;
+  /// Value and gradient in one pass (the planners' hot path).
+  double valueAndGradient(const Vec2& q, Vec2& gradient, double t = 0.0) const;
+
+  const std::vector<FieldSource>& sources() const { return sources_; }
+  /// Virtual leader p* (meaningful after fromSwarm).
+  const Vec2& leader() const { return leader_; }
+  /// Number of sources that belong to obstacles (they follow the swarm source).
+  std::size_t obstacleCount() const { return sources_.empty() ? 0 : sources_.size() - 1; }
+
+ private:
+  std::vector<FieldSource> sources_;
+  Vec2 leader_{0, 0};
+};
+
+}  // namespace e2coop

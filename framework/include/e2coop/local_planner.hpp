@@ -1,0 +1,64 @@
+#pragma once
+// The interface every local planner implements (E2Coop, the baselines, OMPL's planners replanning),
+// and the adapter that turns a pure algorithm core into one.
+
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "e2coop/params.hpp"
+#include "e2coop/swarm_view.hpp"
+
+namespace e2coop {
+
+class LocalPlanner {
+ public:
+  virtual ~LocalPlanner() = default;
+
+  /// Every parameter the planner declares (name, default, range, meaning).
+  virtual const std::vector<ParamSpec>& paramSpecs() const = 0;
+  /// Throws std::invalid_argument (unknown name) or std::out_of_range (bad value).
+  virtual void setParam(const std::string& name, double value) = 0;
+  virtual double getParam(const std::string& name) const = 0;
+
+  /// Starts a flight: the planner forgets everything of the previous one and reseeds.
+  virtual void reset(const PlanningContext& context, std::uint64_t seed) = 0;
+  /// Plans the next arc of every member whose mode is Avoiding, writing arcs[i] (arcs has one entry
+  /// per member, pre-filled with the nominal arcs). Arcs start at the member's position and have
+  /// length speed * time_step. Throws PlannerFailure when it cannot plan.
+  virtual void plan(const SwarmView& view, std::vector<Arc>& arcs) = 0;
+  /// How many members one plan() call planned (the timing metric divides by this).
+  virtual int plannedMembers(const SwarmView& view) const;
+};
+
+/// Wraps a core with `using Params`, `static const ParamTable<Params>& parameters()`,
+/// `void configure(const Params&)`, `void reset(const PlanningContext&, std::uint64_t)` and
+/// `void plan(const SwarmView&, std::vector<Arc>&)`.
+template <class Core>
+class CorePlanner final : public LocalPlanner {
+ public:
+  using Params = typename Core::Params;
+  CorePlanner() : params_(Core::parameters().defaults()) {}
+
+  const std::vector<ParamSpec>& paramSpecs() const override { return Core::parameters().specs(); }
+  void setParam(const std::string& name, double value) override {
+    Core::parameters().set(params_, name, value);
+  }
+  double getParam(const std::string& name) const override {
+    return Core::parameters().get(params_, name);
+  }
+  void reset(const PlanningContext& context, std::uint64_t seed) override {
+    core_.configure(params_);
+    core_.reset(context, seed);
+  }
+  void plan(const SwarmView& view, std::vector<Arc>& arcs) override { core_.plan(view, arcs); }
+
+  Core& core() { return core_; }
+
+ private:
+  Params params_;
+  Core core_;
+};
+
+}  // namespace e2coop

@@ -1,0 +1,43 @@
+#pragma once
+// Planner types by name ("e2coop/E2Coop", "baselines/FFPSO", ...). Modules register into it; the
+// command and the benchmark create planners from it.
+
+#include <functional>
+#include <map>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "e2coop/local_planner.hpp"
+
+namespace e2coop {
+
+struct PlannerType {
+  std::string name;         ///< "module/Planner"
+  std::string description;  ///< one line
+  std::string module;       ///< the module that registered it
+  std::function<std::unique_ptr<LocalPlanner>()> create;
+};
+
+class PlannerRegistry {
+ public:
+  /// Throws std::invalid_argument when `type.name` is already taken.
+  void add(PlannerType type);
+  template <class Planner>
+  void add(const std::string& name, const std::string& description, const std::string& module) {
+    add({name, description, module, [] { return std::make_unique<Planner>(); }});
+  }
+  bool has(const std::string& name) const { return types_.count(name) != 0; }
+  /// Throws std::invalid_argument naming the known types when `name` is unknown.
+  const PlannerType& get(const std::string& name) const;
+  std::vector<std::string> names() const;
+  const std::map<std::string, PlannerType>& types() const { return types_; }
+
+  /// The process-wide registry that modules register into.
+  static PlannerRegistry& global();
+
+ private:
+  std::map<std::string, PlannerType> types_;
+};
+
+}  // namespace e2coop

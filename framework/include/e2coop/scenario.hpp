@@ -1,0 +1,91 @@
+#pragma once
+// The scenario file (INTERFACES.md, "Scenario file"): loaded, overridden by path, validated in full
+// before anything runs. Every invalid input raises InputError naming the file, the key and what was
+// expected.
+
+#include <Eigen/Core>
+#include <string>
+#include <vector>
+
+#include "e2coop/types.hpp"
+
+namespace e2coop {
+
+/// A point-like dynamic obstacle at t = 0. Its velocity is kept as speed plus direction so that
+/// `--set obstacles[0].speed=V` changes the speed and keeps the direction.
+struct ObstacleSpec {
+  Vec2 position{0, 0};   ///< m
+  double speed = 0.0;    ///< m/s, >= 0
+  double heading = 0.0;  ///< rad, direction of motion (meaningful even when speed is 0)
+  double radius = 0.5;   ///< m, body radius for collision checking, > 0
+  Vec2 velocity() const;
+};
+
+/// A large static obstacle (building) for the FCL world. 2-D footprint plus a height.
+struct StaticObstacleSpec {
+  enum class Shape { Box, Cylinder, Sphere };
+  Shape shape = Shape::Box;
+  Vec2 center{0, 0};                 ///< m
+  Eigen::Vector3d size{1, 1, 1};     ///< m, box edge lengths (x, y, z); boxes only
+  double yaw = 0.0;                  ///< rad, boxes only
+  double radius = 1.0;               ///< m, cylinders and spheres
+  double height = 10.0;              ///< m, cylinders
+};
+
+struct SwarmSpec {
+  int count = 5;                       ///< N, >= 1
+  std::string formation = "circle";    ///< "circle" or "members" (explicit positions)
+  double radius = 20.0;                ///< tau, m, > 0 for circle with count > 1
+  Vec2 center{0, 0};                   ///< m
+  double heading = 0.0;                ///< rad, initial heading of every member
+  double speed = 10.0;                 ///< v_s, m/s, > 0
+  Vec2 destination{400, 0};            ///< m, destination of the swarm centre
+  double uav_radius = 0.3;             ///< m, > 0, body radius for collision checking
+  std::string vehicle = "quad_industrial";  ///< energy-model preset name
+  std::vector<Vec2> members;           ///< explicit initial positions (formation: members)
+};
+
+struct SensingSpec {
+  double detection_range = 50.0;  ///< R_d, m: an obstacle is seen when any member is this close
+  double avoid_distance = 30.0;   ///< D_a, m: the swarm starts avoiding when any member is this close
+};
+
+struct SafetySpec {
+  double d_obs = 16.0;  ///< D_obs, m: safeguard distance to obstacles (violation threshold)
+  double d_v2v = 0.5;   ///< D_v2v, m: safeguard distance between members (violation threshold)
+};
+
+/// The shared NOMINAL guidance every planner uses outside avoidance.
+struct GuidanceSpec {
+  double lookahead = 20.0;        ///< m, distance ahead of the slot the member steers to
+  double goal_tolerance = 5.0;    ///< m, the flight ends when the swarm centre is this close to d
+  double speed_gain = 0.1;        ///< 1/s, along-track slot error to speed correction
+  double max_speed_ratio = 0.2;   ///< the nominal speed stays within v_s * (1 +/- this)
+  double max_turn_rate_deg = 30;  ///< deg/s, nominal turning limit (bounded curvature)
+};
+
+struct Scenario {
+  std::string name;
+  std::string file;          ///< where it was loaded from ("<string>" when parsed from text)
+  double time_step = 0.2;    ///< s, > 0
+  double max_time = 120.0;   ///< s, > time_step
+  SwarmSpec swarm;
+  std::vector<ObstacleSpec> obstacles;
+  std::vector<StaticObstacleSpec> static_obstacles;
+  SensingSpec sensing;
+  SafetySpec safety;
+  GuidanceSpec guidance;
+
+  /// Initial member positions (circle formation or explicit members).
+  std::vector<Vec2> initialPositions() const;
+};
+
+/// Loads `path`, applies `overrides` ("key.path=value", e.g. "swarm.count=8",
+/// "obstacles[0].speed=3") and validates. Throws InputError.
+Scenario loadScenario(const std::string& path, const std::vector<std::string>& overrides = {});
+
+/// Same from YAML text; `file` is the name used in error messages.
+Scenario parseScenario(const std::string& yaml, const std::string& file,
+                       const std::vector<std::string>& overrides = {});
+
+}  // namespace e2coop

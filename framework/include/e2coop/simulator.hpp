@@ -1,0 +1,88 @@
+#pragma once
+// The closed loop: sensing triggers (R_d, D_a), NOMINAL/AVOIDING modes with one shared nominal
+// guidance, a two-phase step (everyone plans from the same snapshot, then everyone moves), the time
+// limit and the goal criterion. The local planner under test decides the avoiding members' arcs.
+
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "e2coop/energy.hpp"
+#include "e2coop/local_planner.hpp"
+#include "e2coop/metrics.hpp"
+#include "e2coop/scenario.hpp"
+#include "e2coop/swarm_view.hpp"
+#include "e2coop/world.hpp"
+
+namespace e2coop {
+
+/// One row of trajectory.csv per member per step, and of obstacles.csv per obstacle per step.
+struct TrajectorySample {
+  double t;
+  int uav;
+  UavState state;
+  Mode mode;
+};
+struct ObstacleSample {
+  double t;
+  int obstacle;
+  Vec2 position;
+};
+
+struct Flight {
+  FlightMetrics metrics;
+  std::vector<TrajectorySample> trajectory;
+  std::vector<ObstacleSample> obstacles;
+};
+
+/// The shared NOMINAL guidance: steer toward the formation slot ahead of the swarm centre with
+/// bounded turn rate, adapting speed to close the along-track slot error. Exposed for tests.
+Arc nominalArc(const UavState& member, const Vec2& slot_target, double along_track_error,
+               const Scenario& scenario);
+
+class Simulator {
+ public:
+  /// `planner` must outlive the simulator. The planner is reset with the context and `seed`.
+  Simulator(const Scenario& scenario, LocalPlanner& planner, std::uint64_t seed);
+  ~Simulator();
+
+  /// Advances one planning step; false once the flight has ended (goal reached or time is up).
+  bool step();
+  bool finished() const { return finished_; }
+  /// Runs to the end and returns the flight (metrics named after `planner_name`/`planner_type`).
+  Flight run(const std::string& planner_name = "", const std::string& planner_type = "");
+
+  const std::vector<UavState>& members() const { return members_; }
+  const std::vector<ObstacleState>& obstacles() const { return obstacles_; }
+  const std::vector<Mode>& modes() const { return modes_; }
+  double time() const { return time_; }
+  /// The snapshot the planner saw in the last step.
+  const SwarmView& lastView() const { return view_; }
+
+ private:
+  class Recorder;
+  void perceive();
+  void updateThreats();
+  void record();
+
+  const Scenario& scenario_;
+  LocalPlanner& planner_;
+  std::uint64_t seed_;
+  EnergyModel energy_;
+  World world_;
+  PlanningContext context_;
+  std::vector<UavState> members_;
+  std::vector<Arc> previous_arcs_;
+  std::vector<ObstacleState> obstacles_;  ///< ground truth
+  std::vector<bool> detected_, active_;
+  std::vector<Mode> modes_;
+  SwarmView view_;
+  double time_ = 0.0;
+  int steps_ = 0;
+  bool finished_ = false;
+  bool reached_goal_ = false;
+  std::unique_ptr<Recorder> recorder_;
+};
+
+}  // namespace e2coop

@@ -1,0 +1,47 @@
+#pragma once
+// What a local planner sees: the constant context of a flight and the read-only snapshot of one
+// step. Plain data, so planner cores depend on nothing else of the framework.
+
+#include <cstdint>
+#include <vector>
+
+#include "e2coop/types.hpp"
+
+namespace e2coop {
+
+class World;
+
+/// Constant over one flight.
+struct PlanningContext {
+  double time_step = 0.2;       ///< s, the planning period dt
+  double cruise_speed = 10.0;   ///< v_s, m/s
+  Vec2 destination{0, 0};       ///< m, destination of the swarm centre
+  std::vector<Vec2> formation_offsets;  ///< slot of each member relative to the swarm centre
+  double detection_range = 50;  ///< R_d, m
+  double avoid_distance = 30;   ///< D_a, m
+  double d_obs = 16;            ///< D_obs, m
+  double d_v2v = 0.5;           ///< D_v2v, m
+  double uav_radius = 0.3;      ///< m
+  double max_turn_rate = 0.5;   ///< rad/s, the shared guidance's turning limit
+  /// The FCL world (static obstacles) for planners that check against it; may be null.
+  const World* world = nullptr;
+};
+
+/// One step's snapshot. Every member plans from the same snapshot (two-phase step).
+struct SwarmView {
+  double time = 0.0;
+  int step = 0;
+  std::vector<UavState> members;
+  /// The arc each member flew in the previous step (for the junction of the fitness' curve C).
+  std::vector<Arc> previous_arcs;
+  /// The obstacles the swarm perceives (detected within R_d of some member), shared by all.
+  std::vector<ObstacleState> obstacles;
+  /// Indices into `obstacles` of those the swarm is avoiding (triggered at D_a, not yet passed).
+  std::vector<int> threats;
+  /// Per member: Avoiding hands the step to the planner; Nominal members follow `nominal`.
+  std::vector<Mode> modes;
+  /// The shared guidance's arc for every member (a reference the planner may use).
+  std::vector<Arc> nominal;
+};
+
+}  // namespace e2coop

@@ -1,0 +1,44 @@
+#pragma once
+// Plain value types shared by the framework and every planner core. No framework machinery here:
+// algorithm cores include this header and Eigen, nothing else of the host.
+
+#include <Eigen/Core>
+#include <vector>
+
+namespace e2coop {
+
+using Vec2 = Eigen::Vector2d;
+
+/// What a member is doing in a step: following the shared guidance, or handing the step to the
+/// local planner under test.
+enum class Mode { Nominal, Avoiding };
+
+const char* toString(Mode mode);
+
+/// Kinematic state of one swarm member (2-D, the paper's setting).
+struct UavState {
+  int id = 0;              ///< index in the swarm, 0..N-1; also the tie-break id of the adjustment
+  Vec2 position{0, 0};     ///< m
+  double heading = 0.0;    ///< rad, counter-clockwise from +x
+  double speed = 0.0;      ///< m/s
+};
+
+/// A point-like dynamic obstacle as the planners see it (tracked position and velocity).
+struct ObstacleState {
+  int id = 0;
+  Vec2 position{0, 0};  ///< m
+  Vec2 velocity{0, 0};  ///< m/s
+  double radius = 0.0;  ///< m, body radius used for collision checking only
+};
+
+/// A circular arc of fixed length: the unit of motion of one planning step.
+/// heading is the tangent direction at the start (the paper's omega), curvature is signed
+/// (positive turns left), length is the arc length.
+struct Arc {
+  Vec2 start{0, 0};
+  double heading = 0.0;
+  double curvature = 0.0;
+  double length = 0.0;
+};
+
+}  // namespace e2coop

@@ -1,0 +1,269 @@
+// Energy model of a quadcopter flight and the built-in vehicle presets (E2COOP-SPEC section 6;
+// paper eqs. 23, 3, 13, 12, 15-1). This file is "the preset file": every preset number below
+// carries its source, and numbers that are estimates say so.
+//
+// Model (all angles in radians, SI units throughout, g = EnergyModel::kGravity):
+//  - drag (eq. 13):    D = 0.5 rho v^2 C_D A   (A = frontal_area; still air, so v_a = v)
+//  - pitch:            tan(alpha) = D / (m g)  (thrust tilts forward to balance drag)
+//  - bank of a turn:   tan(beta) = v^2 |kappa| / g  (coordinated turn, F_n = m v^2 |kappa|)
+//  - thrust (eq. 3):   T = sqrt((m g)^2 + D^2 + (m v^2 |kappa|)^2)
+//  - induced velocity: T = 2 rho A_rotor v_i sqrt((v cos(alpha))^2 + (v sin(alpha) + v_i)^2),
+//                      momentum theory in forward flight, solved for v_i >= 0 by Newton steps
+//  - power (eq. 23):   P = T (v sin(alpha) + v_i) / eta  (eta turns the aerodynamic minimum
+//                      into electrical power)
+//  - turning energy (eq. 12, E_n): e_v |turning| / v, e_v = m v^2 (v sin(alpha) + v_i) sin(beta);
+//                      the 1/v turns the paper's arc-length integral into a time integral (J)
+//  - flight energy:    P * duration; a heading jump is flown as a turn at the maximum bank
+//                      angle and adds only the power above straight flight over its duration
+//
+// Only the standard library and energy.hpp are used, so the model can be tested in isolation.
+
+#include "e2coop/energy.hpp"
+
+#include <cmath>
+#include <stdexcept>
+#include <string>
+#include <utility>
+#include <vector>
+
+namespace e2coop {
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+
+/// Total disk area (m^2) of `rotors` rotors of diameter `diameter_m`: n * pi * r^2.
+double diskArea(int rotors, double diameter_m) {
+  const double r = 0.5 * diameter_m;
+  return static_cast<double>(rotors) * kPi * r * r;
+}
+
+double degToRad(double deg) {
+  return deg * kPi / 180.0;
+}
+
+std::vector<VehicleParams> makePresets() {
+  std::vector<VehicleParams> presets;
+
+  // --- Consumer quadcopter, DJI Phantom 4 Pro class ---------------------------------------------
+  {
+    VehicleParams p;
+    p.name = "quad_consumer";
+    // 1.388 kg take-off weight (battery and propellers included): DJI Phantom 4 Pro spec sheet.
+    p.mass = 1.388;
+    // 4 rotors, 9.4 in (0.239 m) propellers (DJI 9450S, spec sheet): 4 * pi * 0.1194^2 = 0.179 m^2.
+    p.rotor_disk_area = diskArea(4, 9.4 * 0.0254);
+    // C_D = 1.0: ESTIMATE. Bluff multirotor bodies are reported around 1.0-1.5 in the literature
+    // (e.g. Stolaroff et al., Nature Communications 9:409, 2018, use C_D of order 1 for the body);
+    // the paper (eq. 13) only says C_D is determined empirically.
+    p.drag_coefficient = 1.0;
+    // 0.03 m^2: ESTIMATE of the projected frontal area of a Phantom-class body (shell about
+    // 0.25 m wide by 0.12 m high, plus arms, gimbal and landing gear; 350 mm diagonal).
+    p.frontal_area = 0.03;
+    // eta = 0.7: ESTIMATE, the middle of the 0.6-0.8 overall propulsion efficiency commonly assumed
+    // for small electric multirotors (motor, ESC and propeller losses over ideal momentum theory).
+    // Cross-check: this gives about 108 W at hover, while the spec sheet's 89.2 Wh battery and
+    // ~30 min endurance imply roughly 150-180 W drawn, so eta = 0.7 is optimistic (an eta near
+    // 0.45-0.5 would match the endurance); it only scales the flight energy, not its ranking.
+    p.efficiency = 0.7;
+    // 35 deg: DJI Phantom 4 Pro spec sheet, max tilt angle in A-mode (P-mode 25, S-mode 42 deg).
+    p.max_bank_deg = 35.0;
+    // 1.225 kg/m^3: ICAO standard atmosphere at sea level, 15 degC.
+    p.air_density = 1.225;
+    p.source =
+        "mass 1.388 kg, 4 x 9.4 in rotors, 35 deg max tilt: DJI Phantom 4 Pro spec sheet; "
+        "C_D 1.0, frontal area 0.03 m^2, efficiency 0.7: estimates from typical multirotor "
+        "literature values (e.g. Stolaroff et al. 2018); air density: ISA sea level";
+    presets.push_back(std::move(p));
+  }
+
+  // --- Industrial quadcopter, DJI Matrice 300 RTK class -----------------------------------------
+  {
+    VehicleParams p;
+    p.name = "quad_industrial";
+    // 7.1 kg: DJI Matrice 300 RTK spec sheet take-off weight 6.3 kg (with two TB60 batteries) plus
+    // a Zenmuse H20T-class payload (about 0.83 kg, Zenmuse H20 series spec sheet); below the spec
+    // sheet's 9 kg maximum take-off weight.
+    p.mass = 7.1;
+    // 4 rotors, 21 in (0.533 m) propellers (DJI 2110 propellers, spec sheet):
+    // 4 * pi * 0.2667^2 = 0.894 m^2.
+    p.rotor_disk_area = diskArea(4, 21.0 * 0.0254);
+    // C_D = 1.0: ESTIMATE, same literature range as above (1.0-1.5 for bluff multirotor bodies).
+    p.drag_coefficient = 1.0;
+    // 0.1 m^2: ESTIMATE of the projected frontal area (body about 0.35 m x 0.2 m, plus arms,
+    // landing gear, payload and the 430 mm spec-sheet height of the unfolded airframe).
+    p.frontal_area = 0.1;
+    // eta = 0.7: ESTIMATE, as for the consumer preset. Cross-check: about 560 W at hover here,
+    // against roughly 600 W implied by the spec sheet (2 x 274 Wh TB60, ~55 min without payload
+    // at 6.3 kg), so again slightly optimistic.
+    p.efficiency = 0.7;
+    // 30 deg: DJI Matrice 300 RTK spec sheet, max tilt angle in P-mode (25 deg with vision on).
+    p.max_bank_deg = 30.0;
+    // 1.225 kg/m^3: ICAO standard atmosphere at sea level, 15 degC.
+    p.air_density = 1.225;
+    p.source =
+        "mass 6.3 kg take-off (9 kg max) + ~0.83 kg payload, 4 x 21 in rotors, 30 deg max tilt: "
+        "DJI Matrice 300 RTK spec sheet; C_D 1.0, frontal area 0.1 m^2, efficiency 0.7: estimates "
+        "from typical multirotor literature values (e.g. Stolaroff et al. 2018); air density: ISA "
+        "sea level";
+    presets.push_back(std::move(p));
+  }
+
+  return presets;
+}
+
+/// Throws std::invalid_argument naming `field` unless `ok`.
+void require(bool ok, const std::string& vehicle, const char* field, const char* expected) {
+  if (!ok) {
+    throw std::invalid_argument("vehicle '" + vehicle + "': " + field + " must be " + expected);
+  }
+}
+
+}  // namespace
+
+const std::vector<VehicleParams>& vehiclePresets() {
+  static const std::vector<VehicleParams> presets = makePresets();
+  return presets;
+}
+
+const VehicleParams& vehiclePreset(const std::string& name) {
+  const auto& presets = vehiclePresets();
+  for (const auto& p : presets) {
+    if (p.name == name) return p;
+  }
+  std::string valid;
+  for (const auto& p : presets) {
+    if (!valid.empty()) valid += ", ";
+    valid += p.name;
+  }
+  throw std::invalid_argument("unknown vehicle preset '" + name + "'; valid presets: " + valid);
+}
+
+EnergyModel::EnergyModel(VehicleParams vehicle) : vehicle_(std::move(vehicle)) {
+  const VehicleParams& v = vehicle_;
+  // Each check is phrased as "value is in range", which is false for NaN, so NaN is rejected too.
+  require(v.mass > 0.0 && std::isfinite(v.mass), v.name, "mass", "> 0 (kg)");
+  require(v.rotor_disk_area > 0.0 && std::isfinite(v.rotor_disk_area), v.name, "rotor_disk_area",
+          "> 0 (m^2)");
+  require(v.drag_coefficient >= 0.0 && std::isfinite(v.drag_coefficient), v.name,
+          "drag_coefficient", ">= 0");
+  require(v.frontal_area > 0.0 && std::isfinite(v.frontal_area), v.name, "frontal_area",
+          "> 0 (m^2)");
+  require(v.efficiency > 0.0 && v.efficiency <= 1.0, v.name, "efficiency", "in (0, 1]");
+  require(v.max_bank_deg > 0.0 && v.max_bank_deg < 90.0, v.name, "max_bank_deg",
+          "in (0, 90) degrees");
+  require(v.air_density > 0.0 && std::isfinite(v.air_density), v.name, "air_density",
+          "> 0 (kg/m^3)");
+}
+
+namespace {
+/// Drag force (N) at `speed` in still air, eq. 13.
+double dragForce(const VehicleParams& p, double speed) {
+  return 0.5 * p.air_density * speed * speed * p.drag_coefficient * p.frontal_area;
+}
+}  // namespace
+
+double EnergyModel::pitch(double speed) const {
+  // The thrust tilts forward until its horizontal part balances drag: tan(alpha) = D / (m g).
+  return std::atan2(dragForce(vehicle_, speed), vehicle_.mass * kGravity);
+}
+
+double EnergyModel::bank(double speed, double curvature) const {
+  // Coordinated level turn: horizontal thrust m v^2 |kappa| against vertical m g.
+  return std::atan(speed * speed * std::fabs(curvature) / kGravity);
+}
+
+double EnergyModel::thrust(double speed, double curvature) const {
+  const double weight = vehicle_.mass * kGravity;
+  const double drag = dragForce(vehicle_, speed);
+  const double centripetal = vehicle_.mass * speed * speed * std::fabs(curvature);
+  return std::sqrt(weight * weight + drag * drag + centripetal * centripetal);
+}
+
+double EnergyModel::inducedVelocity(double thrust_n, double speed, double alpha) const {
+  if (!(thrust_n > 0.0)) return 0.0;  // no thrust, no induced flow
+  const double k = 2.0 * vehicle_.air_density * vehicle_.rotor_disk_area;
+  const double vc = speed * std::cos(alpha);  // flow component parallel to the rotor disk
+  const double vs = speed * std::sin(alpha);  // flow component through the rotor disk
+
+  // f(x) = k x sqrt(vc^2 + (vs + x)^2) - T. For vs >= 0, f is increasing and convex on x >= 0, and
+  // the hover value sqrt(T / k) satisfies f >= 0, so Newton's method from there descends
+  // monotonically onto the root without overshooting. The positivity safeguard and the iteration
+  // bound only matter for unusual inputs (e.g. a negative alpha passed by a caller).
+  double x = std::sqrt(thrust_n / k);
+  constexpr int kMaxIterations = 50;
+  for (int i = 0; i < kMaxIterations; ++i) {
+    const double u = vs + x;
+    const double root = std::sqrt(vc * vc + u * u);
+    const double f = k * x * root - thrust_n;
+    const double df = k * (root + (root > 0.0 ? x * u / root : 0.0));
+    if (!(df > 0.0)) break;
+    double next = x - f / df;
+    if (!(next > 0.0)) next = 0.5 * x;  // stay strictly positive (v_i > 0 whenever T > 0)
+    const double change = std::fabs(next - x);
+    x = next;
+    if (change <= 1e-14 * x) break;  // converged to near machine precision
+  }
+  return x;
+}
+
+double EnergyModel::power(double speed, double curvature) const {
+  const double alpha = pitch(speed);
+  const double t = thrust(speed, curvature);
+  const double vi = inducedVelocity(t, speed, alpha);
+  return t * (speed * std::sin(alpha) + vi) / vehicle_.efficiency;
+}
+
+StepEnergy EnergyModel::step(double speed, double curvature, double length,
+                             double heading_jump) const {
+  if (!(speed >= 0.0) || !std::isfinite(speed)) {
+    throw std::invalid_argument("EnergyModel::step: speed must be finite and >= 0 (m/s)");
+  }
+  if (!(length >= 0.0) || !std::isfinite(length)) {
+    throw std::invalid_argument("EnergyModel::step: length must be finite and >= 0 (m)");
+  }
+  if (!std::isfinite(curvature) || !std::isfinite(heading_jump)) {
+    throw std::invalid_argument("EnergyModel::step: curvature and heading_jump must be finite");
+  }
+
+  StepEnergy e;
+  if (speed <= 0.0) {
+    // Hovering: a vehicle at rest cannot cover distance; yawing in place takes no centripetal force
+    // (and the jump term below vanishes as v -> 0), so a zero-length step costs nothing here.
+    if (length > 0.0) {
+      throw std::invalid_argument("EnergyModel::step: a step of positive length needs speed > 0");
+    }
+    return e;
+  }
+
+  const double m = vehicle_.mass;
+  const double alpha = pitch(speed);
+  const double through = speed * std::sin(alpha);  // v sin(alpha), flow through the disk
+  const double abs_kappa = std::fabs(curvature);
+  const double abs_jump = std::fabs(heading_jump);
+  const double duration = length / speed;
+
+  // Turning energy E_n: e_v * heading change / v, e_v = m v^2 (v sin(alpha) + v_i) sin(beta).
+  // The arc uses v_i at the arc's own thrust and sin(beta) of its bank; the heading jump is the
+  // infinite-curvature limit, sin(beta) = 1, with v_i at the straight-flight thrust.
+  {
+    const double vi_arc = inducedVelocity(thrust(speed, curvature), speed, alpha);
+    const double ev_arc = m * speed * speed * (through + vi_arc) * std::sin(bank(speed, curvature));
+    const double vi_straight = inducedVelocity(thrust(speed, 0.0), speed, alpha);
+    const double ev_jump = m * speed * speed * (through + vi_straight);  // sin(90 deg) = 1
+    e.turning = ev_arc * abs_kappa * length / speed + ev_jump * abs_jump / speed;
+  }
+
+  // Flight energy: steady power over the arc's duration, plus the kink flown as a turn at the
+  // maximum bank angle, kappa_b = g tan(max_bank) / v^2, lasting t_j = |jump| / (kappa_b v). Only
+  // the power above straight flight is added, since the planner's arc lengths already account for
+  // the time spent moving forward.
+  e.flight = power(speed, curvature) * duration;
+  if (abs_jump > 0.0) {
+    const double kappa_b = kGravity * std::tan(degToRad(vehicle_.max_bank_deg)) / (speed * speed);
+    const double t_jump = abs_jump / (kappa_b * speed);
+    e.flight += (power(speed, kappa_b) - power(speed, 0.0)) * t_jump;
+  }
+  return e;
+}
+
+}  // namespace e2coop

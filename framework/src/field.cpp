@@ -1,0 +1,86 @@
+#include "e2coop/field.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace e2coop {
+
+EnvironmentField EnvironmentField::fromSwarm(const std::vector<UavState>& members,
+                                             const Vec2& destination,
+                                             const std::vector<ObstacleState>& obstacles,
+                                             const FieldParams& params) {
+  EnvironmentField field;
+  if (members.empty()) return field;
+
+  Vec2 centroid = Vec2::Zero();
+  double mean_speed = 0.0;
+  for (const auto& m : members) {
+    centroid += m.position;
+    mean_speed += m.speed;
+  }
+  centroid /= static_cast<double>(members.size());
+  mean_speed /= static_cast<double>(members.size());
+
+  double advance = 0.0;
+  for (const auto& m : members) advance = std::max(advance, (m.position - centroid).norm());
+  advance = std::max(advance, params.min_leader_advance);
+
+  const Vec2 to_goal = destination - centroid;
+  const double to_goal_norm = to_goal.norm();
+  // At the destination the direction is undefined; the leader then coincides with the centroid.
+  const Vec2 direction = to_goal_norm > 1e-9 ? Vec2(to_goal / to_goal_norm) : Vec2(Vec2::Zero());
+  field.leader_ = centroid + direction * std::min(advance, to_goal_norm);
+
+  double reach = 0.0;
+  for (const auto& m : members) reach = std::max(reach, (m.position - field.leader_).norm());
+  const double swarm_range = std::max(params.swarm_range_factor * reach, params.leader_plateau);
+  field.sources_.push_back(
+      {field.leader_, direction * mean_speed, mean_speed, params.leader_plateau, swarm_range});
+
+  for (const auto& o : obstacles) {
+    const double strength = std::max(o.velocity.norm(), mean_speed);
+    const double outer = std::max(params.obstacle_range, params.d_obs);
+    field.sources_.push_back({o.position, o.velocity, strength, params.d_obs, outer});
+  }
+  return field;
+}
+
+void EnvironmentField::addSource(const FieldSource& source) { sources_.push_back(source); }
+
+double EnvironmentField::valueAndGradient(const Vec2& q, Vec2& gradient, double t) const {
+  double phi = 0.0;
+  gradient.setZero();
+  for (const auto& s : sources_) {
+    const Vec2 d = q - (s.center + s.velocity * t);
+    const double r2 = d.squaredNorm();
+    if (r2 > s.outer * s.outer) continue;
+    if (r2 <= s.inner * s.inner) {
+      phi += s.strength / (s.inner * s.inner);  // plateau: flat, no gradient
+      continue;
+    }
+    // Phi = k / r^2, grad Phi = -2 k / r^4 * (q - c)
+    const double inv_r2 = 1.0 / r2;
+    const double term = s.strength * inv_r2;
+    phi += term;
+    gradient -= (2.0 * term * inv_r2) * d;
+  }
+  return phi;
+}
+
+double EnvironmentField::value(const Vec2& q, double t) const {
+  double phi = 0.0;
+  for (const auto& s : sources_) {
+    const double r2 = (q - (s.center + s.velocity * t)).squaredNorm();
+    if (r2 > s.outer * s.outer) continue;
+    phi += s.strength / std::max(r2, s.inner * s.inner);
+  }
+  return phi;
+}
+
+Vec2 EnvironmentField::gradient(const Vec2& q, double t) const {
+  Vec2 g;
+  valueAndGradient(q, g, t);
+  return g;
+}
+
+}  // namespace e2coop

@@ -1,0 +1,139 @@
+#include "e2coop/planner_config.hpp"
+
+#include <yaml-cpp/yaml.h>
+
+#include <cmath>
+#include <fstream>
+#include <sstream>
+
+#include "e2coop/errors.hpp"
+
+namespace e2coop {
+namespace {
+
+std::string joined(const std::vector<std::string>& names) {
+  std::string out;
+  for (const auto& n : names) out += (out.empty() ? "" : ", ") + n;
+  return out;
+}
+
+std::string withHint(const std::string& what, const std::string& name,
+                     const std::vector<std::string>& valid) {
+  const std::string hint = nearestName(name, valid);
+  return what + (hint.empty() ? "" : " (did you mean '" + hint + "'?)");
+}
+
+double numberAt(const YAML::Node& node, const std::string& file, const std::string& key) {
+  if (!node.IsScalar()) throw InputError(file, key, "expected a number");
+  const std::string text = node.Scalar();
+  if (text == "true") return 1.0;
+  if (text == "false") return 0.0;
+  try {
+    std::size_t used = 0;
+    const double v = std::stod(text, &used);
+    if (used != text.size() || !std::isfinite(v)) throw std::invalid_argument(text);
+    return v;
+  } catch (const std::exception&) {
+    throw InputError(file, key, "expected a finite number, got '" + text + "'");
+  }
+}
+
+}  // namespace
+
+const PlannerConfigEntry& PlannerConfig::find(const std::string& name) const {
+  std::vector<std::string> names;
+  for (const auto& p : planners) {
+    if (p.name == name) return p;
+    names.push_back(p.name);
+  }
+  throw InputError(file, "planner_configs",
+                   withHint("unknown planner '" + name + "'", name, names) +
+                       "; configured: " + joined(names));
+}
+
+PlannerConfig parsePlannerConfig(const std::string& yaml, const std::string& file) {
+  YAML::Node root;
+  try {
+    root = YAML::Load(yaml);
+  } catch (const YAML::Exception& e) {
+    throw InputError(file, "(yaml)",
+                     "valid YAML (line " + std::to_string(e.mark.line + 1) + ", column " +
+                         std::to_string(e.mark.column + 1) + ": " + e.msg + ")");
+  }
+  if (!root.IsMap()) throw InputError(file, "(root)", "expected a mapping with planner_configs");
+  PlannerConfig config;
+  config.file = file;
+  static const std::vector<std::string> top_keys = {"plugins", "planner_configs"};
+  for (const auto& kv : root) {
+    const std::string key = kv.first.as<std::string>();
+    if (key != "plugins" && key != "planner_configs")
+      throw InputError(file, key, withHint("unknown key", key, top_keys));
+  }
+  if (const YAML::Node plugins = root["plugins"]) {
+    if (!plugins.IsSequence()) throw InputError(file, "plugins", "expected a list of module names");
+    for (std::size_t i = 0; i < plugins.size(); ++i) {
+      const std::string key = "plugins[" + std::to_string(i) + "]";
+      if (!plugins[i].IsScalar() || plugins[i].Scalar().empty())
+        throw InputError(file, key, "expected a module name");
+      config.plugins.push_back(plugins[i].Scalar());
+    }
+  }
+  const YAML::Node configs = root["planner_configs"];
+  if (!configs || !configs.IsMap())
+    throw InputError(file, "planner_configs", "expected a mapping of configuration names");
+  for (const auto& kv : configs) {
+    PlannerConfigEntry entry;
+    entry.name = kv.first.as<std::string>();
+    const std::string base = "planner_configs." + entry.name;
+    if (!kv.second.IsMap()) throw InputError(file, base, "expected a mapping with 'type'");
+    for (const auto& p : kv.second) {
+      const std::string key = p.first.as<std::string>();
+      if (key == "type") {
+        if (!p.second.IsScalar() || p.second.Scalar().empty())
+          throw InputError(file, base + ".type", "expected a planner type such as e2coop/E2Coop");
+        entry.type = p.second.Scalar();
+      } else {
+        entry.params.emplace_back(key, numberAt(p.second, file, base + "." + key));
+      }
+    }
+    if (entry.type.empty()) throw InputError(file, base + ".type", "missing planner type");
+    config.planners.push_back(std::move(entry));
+  }
+  return config;
+}
+
+PlannerConfig loadPlannerConfig(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) throw InputError(path, "(file)", "a readable planner configuration file");
+  std::stringstream text;
+  text << in.rdbuf();
+  return parsePlannerConfig(text.str(), path);
+}
+
+std::unique_ptr<LocalPlanner> instantiate(
+    const PlannerConfig& config, const std::string& name, const PlannerRegistry& registry,
+    const std::vector<std::pair<std::string, double>>& overrides) {
+  const PlannerConfigEntry& entry = config.find(name);
+  const std::string base = "planner_configs." + name;
+  if (!registry.has(entry.type)) {
+    try {
+      registry.get(entry.type);
+    } catch (const std::invalid_argument& e) {
+      throw InputError(config.file, base + ".type", e.what());
+    }
+  }
+  auto planner = registry.get(entry.type).create();
+  auto apply = [&](const std::string& file, const std::string& key_prefix, const std::string& key,
+                   double value) {
+    try {
+      planner->setParam(key, value);
+    } catch (const std::exception& e) {
+      throw InputError(file, key_prefix + key, e.what());
+    }
+  };
+  for (const auto& [key, value] : entry.params) apply(config.file, base + ".", key, value);
+  for (const auto& [key, value] : overrides) apply("--set", "planner.", key, value);
+  return planner;
+}
+
+}  // namespace e2coop

@@ -1,0 +1,404 @@
+#include "e2coop/simulator.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <map>
+#include <stdexcept>
+#include <tuple>
+
+#include "e2coop/arc.hpp"
+#include "e2coop/errors.hpp"
+
+namespace e2coop {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+Vec2 centroidOf(const std::vector<UavState>& members) {
+  Vec2 c = Vec2::Zero();
+  for (const auto& m : members) c += m.position;
+  return c / static_cast<double>(members.size());
+}
+
+Vec2 unitOr(const Vec2& v, const Vec2& fallback) {
+  const double n = v.norm();
+  return n > 1e-9 ? Vec2(v / n) : fallback;
+}
+
+/// An arc the simulator can fly: finite, starting at the member, no longer than the guidance's
+/// fastest step (with a little slack for rounding).
+bool feasible(const Arc& arc, const UavState& member, const Scenario& s) {
+  const double max_length = s.swarm.speed * (1.0 + s.guidance.max_speed_ratio) * s.time_step;
+  return std::isfinite(arc.heading) && std::isfinite(arc.curvature) && std::isfinite(arc.length) &&
+         arc.start.allFinite() && (arc.start - member.position).norm() < 1e-6 &&
+         arc.length >= 0.0 && arc.length <= max_length * (1.0 + 1e-9);
+}
+
+double percentile(std::vector<double> v, double q) {
+  if (v.empty()) return 0.0;
+  std::sort(v.begin(), v.end());
+  const auto k = static_cast<std::size_t>(std::ceil(q * double(v.size()))) - 1;
+  return v[std::min(k, v.size() - 1)];
+}
+
+}  // namespace
+
+Arc nominalArc(const UavState& member, const Vec2& slot_target, double along_track_error,
+               const Scenario& scenario) {
+  const GuidanceSpec& g = scenario.guidance;
+  const double dt = scenario.time_step;
+  const double vs = scenario.swarm.speed;
+  const double correction =
+      std::clamp(g.speed_gain * along_track_error / vs, -g.max_speed_ratio, g.max_speed_ratio);
+  const double speed = vs * (1.0 + correction);
+  const double length = speed * dt;
+
+  const Vec2 to_target = slot_target - member.position;
+  double turn = 0.0;
+  if (to_target.norm() > 1e-9) {
+    const double desired = std::atan2(to_target.y(), to_target.x());
+    const double max_turn = g.max_turn_rate_deg * M_PI / 180.0 * dt;
+    turn = std::clamp(wrapAngle(desired - member.heading), -max_turn, max_turn);
+  }
+  // A smooth arc (no heading jump) whose end heading is turned by `turn`.
+  return {member.position, member.heading, length > 0 ? turn / length : 0.0, length};
+}
+
+// ---------------------------------------------------------------------------------------------
+// Recorder: samples, energies, distances, safety episodes -> Flight
+// ---------------------------------------------------------------------------------------------
+class Simulator::Recorder {
+ public:
+  Recorder(const Scenario& s, std::size_t n) : scenario_(s), uavs_(n) {
+    for (std::size_t i = 0; i < n; ++i) uavs_[i].id = int(i);
+  }
+
+  void samples(double t, const std::vector<UavState>& members, const std::vector<Mode>& modes,
+               const std::vector<ObstacleState>& obstacles) {
+    for (std::size_t i = 0; i < members.size(); ++i)
+      flight_.trajectory.push_back({t, int(i), members[i], modes[i]});
+    for (std::size_t j = 0; j < obstacles.size(); ++j)
+      flight_.obstacles.push_back({t, int(j), obstacles[j].position});
+  }
+
+  void motion(std::size_t i, const Arc& arc, double jump, const StepEnergy& e, bool avoiding,
+              bool rejected) {
+    UavMetrics& u = uavs_[i];
+    u.turning_energy += e.turning;
+    u.flight_energy += e.flight;
+    u.total_turning += std::abs(jump) + std::abs(arc.curvature) * arc.length;
+    u.path_length += arc.length;
+    u.avoiding_steps += avoiding ? 1 : 0;
+    u.rejected_arcs += rejected ? 1 : 0;
+  }
+
+  void planTime(double seconds_per_member) { plan_times_us_.push_back(seconds_per_member * 1e6); }
+
+  /// Safety figures of the state reached at time t.
+  void safety(double t, const std::vector<UavState>& members,
+              const std::vector<ObstacleState>& obstacles, const std::vector<Contact>& contacts,
+              const World& world) {
+    const double d_obs = scenario_.safety.d_obs, d_v2v = scenario_.safety.d_v2v;
+    const std::size_t n = members.size();
+    std::vector<bool> obs_violation(n, false), uav_violation(n, false), collided(n, false);
+    for (std::size_t i = 0; i < n; ++i) {
+      UavMetrics& u = uavs_[i];
+      for (std::size_t j = 0; j < obstacles.size(); ++j) {
+        const double d = (members[i].position - obstacles[j].position).norm();
+        u.min_obstacle_distance = std::min(u.min_obstacle_distance, d);
+        if (d < d_obs) {
+          obs_violation[i] = true;
+          ++flight_.metrics.obstacle_violations;
+          episode("obstacle", int(i), int(j), t, d);
+        }
+      }
+      for (std::size_t k = 0; k < n; ++k) {
+        if (k == i) continue;
+        const double d = (members[i].position - members[k].position).norm();
+        u.min_uav_distance = std::min(u.min_uav_distance, d);
+        if (d < d_v2v) {
+          uav_violation[i] = true;
+          if (i < k) {
+            ++flight_.metrics.uav_violations;
+            episode("uav", int(i), int(k), t, d);
+          }
+        }
+      }
+      if (world.hasStaticObstacles()) {
+        u.min_static_distance = std::min(
+            u.min_static_distance, world.staticClearance(members[i].position));
+      }
+    }
+    for (const Contact& c : contacts) {
+      ++flight_.metrics.collisions;
+      const bool a_member = c.kind_a == Contact::Kind::Member;
+      const int uav = a_member ? c.index_a : c.index_b;
+      const int other = a_member ? c.index_b : c.index_a;
+      const Contact::Kind other_kind = a_member ? c.kind_b : c.kind_a;
+      collided[std::size_t(uav)] = true;
+      if (other_kind == Contact::Kind::Member) collided[std::size_t(other)] = true;
+      const std::string kind = other_kind == Contact::Kind::Member     ? "collision_uav"
+                               : other_kind == Contact::Kind::Obstacle ? "collision_obstacle"
+                                                                       : "collision_static";
+      episode(kind, uav, other, t, 0.0);
+    }
+    for (std::size_t i = 0; i < n; ++i) {
+      uavs_[i].obstacle_violations += obs_violation[i] ? 1 : 0;
+      uavs_[i].uav_violations += uav_violation[i] ? 1 : 0;
+      uavs_[i].collisions += collided[i] ? 1 : 0;
+    }
+    closeEpisodes(t);
+  }
+
+  Flight finish(int steps, double time, bool reached_goal) {
+    FlightMetrics& m = flight_.metrics;
+    m.reached_goal = reached_goal;
+    m.steps = steps;
+    m.flight_time = time;
+    for (const auto& u : uavs_) {
+      m.min_obstacle_distance = std::min(m.min_obstacle_distance, u.min_obstacle_distance);
+      m.min_uav_distance = std::min(m.min_uav_distance, u.min_uav_distance);
+      m.min_static_distance = std::min(m.min_static_distance, u.min_static_distance);
+      m.turning_energy += u.turning_energy;
+      m.flight_energy += u.flight_energy;
+      m.total_turning += u.total_turning;
+      m.path_length += u.path_length;
+      m.rejected_arcs += u.rejected_arcs;
+    }
+    m.uavs = uavs_;
+    double sum = 0.0;
+    for (double v : plan_times_us_) sum += v;
+    m.plan_time_mean_us = plan_times_us_.empty() ? 0.0 : sum / double(plan_times_us_.size());
+    m.plan_time_p99_us = percentile(plan_times_us_, 0.99);
+    for (auto& [key, e] : open_) m.episodes.push_back(e);
+    open_.clear();
+    std::sort(m.episodes.begin(), m.episodes.end(), [](const auto& a, const auto& b) {
+      return std::tie(a.start, a.kind, a.uav, a.other) < std::tie(b.start, b.kind, b.uav, b.other);
+    });
+    return std::move(flight_);
+  }
+
+ private:
+  using Key = std::tuple<std::string, int, int>;
+
+  void episode(const std::string& kind, int uav, int other, double t, double d) {
+    const Key key{kind, uav, other};
+    touched_.push_back(key);
+    auto it = open_.find(key);
+    if (it == open_.end()) {
+      it = open_.emplace(key, SafetyEpisode{kind, uav, other, t, 0, kInfinity}).first;
+    }
+    ++it->second.steps;
+    it->second.min_distance = std::min(it->second.min_distance, d);
+  }
+
+  /// Episodes not continued in this step are over.
+  void closeEpisodes(double) {
+    for (auto it = open_.begin(); it != open_.end();) {
+      if (std::find(touched_.begin(), touched_.end(), it->first) == touched_.end()) {
+        flight_.metrics.episodes.push_back(it->second);
+        it = open_.erase(it);
+      } else {
+        ++it;
+      }
+    }
+    touched_.clear();
+  }
+
+  const Scenario& scenario_;
+  std::vector<UavMetrics> uavs_;
+  std::vector<double> plan_times_us_;
+  std::map<Key, SafetyEpisode> open_;
+  std::vector<Key> touched_;
+  Flight flight_;
+};
+
+// ---------------------------------------------------------------------------------------------
+// Simulator
+// ---------------------------------------------------------------------------------------------
+Simulator::Simulator(const Scenario& scenario, LocalPlanner& planner, std::uint64_t seed)
+    : scenario_(scenario),
+      planner_(planner),
+      seed_(seed),
+      energy_(vehiclePreset(scenario.swarm.vehicle)),
+      world_(scenario) {
+  const auto positions = scenario.initialPositions();
+  const std::size_t n = positions.size();
+  const double dt = scenario.time_step;
+  for (std::size_t i = 0; i < n; ++i) {
+    UavState m;
+    m.id = int(i);
+    m.position = positions[i];
+    m.heading = scenario.swarm.heading;
+    m.speed = scenario.swarm.speed;
+    members_.push_back(m);
+    // The flight starts in steady straight flight: the previous arc led straight to the start.
+    const Vec2 back(std::cos(m.heading), std::sin(m.heading));
+    previous_arcs_.push_back({m.position - back * m.speed * dt, m.heading, 0.0, m.speed * dt});
+  }
+  for (std::size_t j = 0; j < scenario.obstacles.size(); ++j) {
+    const auto& o = scenario.obstacles[j];
+    obstacles_.push_back({int(j), o.position, o.velocity(), o.radius});
+  }
+  detected_.assign(obstacles_.size(), false);
+  active_.assign(obstacles_.size(), false);
+  modes_.assign(n, Mode::Nominal);
+
+  const Vec2 centre = centroidOf(members_);
+  context_.time_step = dt;
+  context_.cruise_speed = scenario.swarm.speed;
+  context_.destination = scenario.swarm.destination;
+  for (const auto& p : positions) context_.formation_offsets.push_back(p - centre);
+  context_.detection_range = scenario.sensing.detection_range;
+  context_.avoid_distance = scenario.sensing.avoid_distance;
+  context_.d_obs = scenario.safety.d_obs;
+  context_.d_v2v = scenario.safety.d_v2v;
+  context_.uav_radius = scenario.swarm.uav_radius;
+  context_.max_turn_rate = scenario.guidance.max_turn_rate_deg * M_PI / 180.0;
+  context_.world = &world_;
+  planner_.reset(context_, seed_);
+
+  recorder_ = std::make_unique<Recorder>(scenario, n);
+  perceive();
+  updateThreats();
+  record();
+}
+
+Simulator::~Simulator() = default;
+
+void Simulator::perceive() {
+  // Perfect, shared sensing (the paper's assumption): an obstacle is in the swarm's view while any
+  // member is within R_d. The perception layer with noise and message loss replaces this function.
+  view_.obstacles.clear();
+  std::vector<int> view_index(obstacles_.size(), -1);
+  for (std::size_t j = 0; j < obstacles_.size(); ++j) {
+    double nearest = kInfinity;
+    for (const auto& m : members_)
+      nearest = std::min(nearest, (m.position - obstacles_[j].position).norm());
+    detected_[j] = nearest <= scenario_.sensing.detection_range;
+    if (detected_[j]) {
+      view_index[j] = int(view_.obstacles.size());
+      view_.obstacles.push_back(obstacles_[j]);
+    }
+  }
+  view_.threats.clear();
+  for (std::size_t j = 0; j < obstacles_.size(); ++j)
+    if (view_index[j] >= 0 && active_[j]) view_.threats.push_back(view_index[j]);
+}
+
+void Simulator::updateThreats() {
+  // The swarm starts avoiding an obstacle when any member is within D_a of it. A member stops
+  // avoiding it once the obstacle is behind the member (relative to the swarm's direction of
+  // travel) and outside D_a; the obstacle stops being a threat when every member has passed it.
+  const Vec2 travel = unitOr(scenario_.swarm.destination - centroidOf(members_),
+                             Vec2(std::cos(scenario_.swarm.heading), std::sin(scenario_.swarm.heading)));
+  const double da = scenario_.sensing.avoid_distance;
+  std::fill(modes_.begin(), modes_.end(), Mode::Nominal);
+  for (std::size_t j = 0; j < obstacles_.size(); ++j) {
+    bool triggered = false, anyone_before = false;
+    std::vector<bool> passed(members_.size());
+    for (std::size_t i = 0; i < members_.size(); ++i) {
+      const Vec2 rel = obstacles_[j].position - members_[i].position;
+      const double d = rel.norm();
+      triggered = triggered || d < da;
+      passed[i] = rel.dot(travel) < 0.0 && d > da;
+      anyone_before = anyone_before || !passed[i];
+    }
+    active_[j] = detected_[j] && (triggered || (active_[j] && anyone_before));
+    if (!active_[j]) continue;
+    for (std::size_t i = 0; i < members_.size(); ++i)
+      if (!passed[i]) modes_[i] = Mode::Avoiding;
+  }
+}
+
+void Simulator::record() {
+  world_.update(members_, obstacles_);
+  recorder_->samples(time_, members_, modes_, obstacles_);
+  if (steps_ > 0) recorder_->safety(time_, members_, obstacles_, world_.contacts(), world_);
+}
+
+bool Simulator::step() {
+  if (finished_) return false;
+  const std::size_t n = members_.size();
+  const double dt = scenario_.time_step;
+
+  // Phase 1: everyone plans from the same snapshot.
+  perceive();
+  const Vec2 centre = centroidOf(members_);
+  const Vec2 to_goal = scenario_.swarm.destination - centre;
+  const Vec2 travel = unitOr(to_goal, Vec2(std::cos(scenario_.swarm.heading),
+                                           std::sin(scenario_.swarm.heading)));
+  const double ahead = std::min(scenario_.guidance.lookahead, to_goal.norm());
+  view_.time = time_;
+  view_.step = steps_;
+  view_.members = members_;
+  view_.previous_arcs = previous_arcs_;
+  view_.modes = modes_;
+  view_.nominal.resize(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    const Vec2 slot = centre + context_.formation_offsets[i];
+    const double along = (slot - members_[i].position).dot(travel);
+    view_.nominal[i] = nominalArc(members_[i], slot + travel * ahead, along, scenario_);
+  }
+  std::vector<Arc> arcs = view_.nominal;
+  const int avoiding = int(std::count(modes_.begin(), modes_.end(), Mode::Avoiding));
+  if (avoiding > 0) {
+    const auto t0 = Clock::now();
+    planner_.plan(view_, arcs);
+    const double seconds = std::chrono::duration<double>(Clock::now() - t0).count();
+    recorder_->planTime(seconds / std::max(1, planner_.plannedMembers(view_)));
+  }
+
+  // Phase 2: everyone moves.
+  for (std::size_t i = 0; i < n; ++i) {
+    UavState& m = members_[i];
+    const bool is_avoiding = modes_[i] == Mode::Avoiding;
+    bool rejected = false;
+    Arc arc = arcs[i];
+    if (is_avoiding && !feasible(arc, m, scenario_)) {
+      // An impossible arc is refused: the member holds its course for the step.
+      rejected = true;
+      arc = {m.position, m.heading, 0.0, m.speed * dt};
+    }
+    const double jump = wrapAngle(arc.heading - m.heading);
+    const double speed = arc.length / dt;
+    recorder_->motion(i, arc, jump, energy_.step(speed, arc.curvature, arc.length, jump),
+                      is_avoiding, rejected);
+    m.position = arcEnd(arc);
+    m.heading = arcEndHeading(arc);
+    m.speed = speed;
+    previous_arcs_[i] = arc;
+  }
+  for (auto& o : obstacles_) o.position += o.velocity * dt;
+  time_ = double(++steps_) * dt;
+
+  perceive();
+  updateThreats();
+  record();
+
+  const bool at_goal = (centroidOf(members_) - scenario_.swarm.destination).norm() <=
+                       scenario_.guidance.goal_tolerance;
+  reached_goal_ = at_goal;
+  finished_ = at_goal || time_ >= scenario_.max_time - 1e-9;
+  return !finished_;
+}
+
+Flight Simulator::run(const std::string& planner_name, const std::string& planner_type) {
+  const auto t0 = Clock::now();
+  while (step()) {
+  }
+  Flight flight = recorder_->finish(steps_, time_, reached_goal_);
+  flight.metrics.scenario = scenario_.name;
+  flight.metrics.planner = planner_name;
+  flight.metrics.planner_type = planner_type;
+  flight.metrics.seed = seed_;
+  flight.metrics.wall_time_s = std::chrono::duration<double>(Clock::now() - t0).count();
+  return flight;
+}
+
+int LocalPlanner::plannedMembers(const SwarmView& view) const {
+  return int(std::count(view.modes.begin(), view.modes.end(), Mode::Avoiding));
+}
+
+}  // namespace e2coop

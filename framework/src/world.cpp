@@ -1,0 +1,166 @@
+#include "e2coop/world.hpp"
+
+#include <fcl/broadphase/broadphase_dynamic_AABB_tree.h>
+#include <fcl/geometry/shape/box.h>
+#include <fcl/geometry/shape/cylinder.h>
+#include <fcl/geometry/shape/sphere.h>
+#include <fcl/narrowphase/collision.h>
+#include <fcl/narrowphase/distance.h>
+
+#include <algorithm>
+#include <limits>
+#include <stdexcept>
+
+namespace e2coop {
+namespace {
+
+using Object = fcl::CollisionObjectd;
+using Manager = fcl::DynamicAABBTreeCollisionManagerd;
+
+/// What a body is; stored as FCL user data so broadphase callbacks can classify contacts.
+struct BodyTag {
+  Contact::Kind kind;
+  int index;
+};
+
+fcl::Transform3d placement(const Vec2& p, double yaw = 0.0) {
+  fcl::Transform3d tf = fcl::Transform3d::Identity();
+  tf.translation() = fcl::Vector3d(p.x(), p.y(), 0.0);
+  tf.linear() = fcl::AngleAxisd(yaw, fcl::Vector3d::UnitZ()).toRotationMatrix();
+  return tf;
+}
+
+std::shared_ptr<fcl::CollisionGeometryd> staticGeometry(const StaticObstacleSpec& s) {
+  switch (s.shape) {
+    case StaticObstacleSpec::Shape::Box:
+      return std::make_shared<fcl::Boxd>(s.size.x(), s.size.y(), s.size.z());
+    case StaticObstacleSpec::Shape::Cylinder:
+      return std::make_shared<fcl::Cylinderd>(s.radius, s.height);
+    case StaticObstacleSpec::Shape::Sphere:
+      return std::make_shared<fcl::Sphered>(s.radius);
+  }
+  throw std::logic_error("World: unsupported static obstacle shape");
+}
+
+struct ContactCollector {
+  std::vector<Contact>* out;
+};
+
+bool collectContact(Object* a, Object* b, void* data) {
+  const auto* ta = static_cast<const BodyTag*>(a->getUserData());
+  const auto* tb = static_cast<const BodyTag*>(b->getUserData());
+  // Obstacles pass through each other and through buildings: only contacts with members count.
+  if (ta->kind != Contact::Kind::Member && tb->kind != Contact::Kind::Member) return false;
+  fcl::CollisionRequestd request;
+  fcl::CollisionResultd result;
+  fcl::collide(a, b, request, result);
+  if (result.isCollision()) {
+    static_cast<ContactCollector*>(data)->out->push_back(
+        {ta->kind, tb->kind, ta->index, tb->index});
+  }
+  return false;  // keep going: we want every contact
+}
+
+struct DistanceSearch {
+  double best = std::numeric_limits<double>::infinity();
+};
+
+bool nearestDistance(Object* a, Object* b, void* data, double& dist) {
+  auto* search = static_cast<DistanceSearch*>(data);
+  fcl::DistanceRequestd request;
+  fcl::DistanceResultd result;
+  fcl::distance(a, b, request, result);
+  search->best = std::min(search->best, result.min_distance);
+  dist = search->best;
+  return search->best <= 0.0;  // touching: nothing can be nearer
+}
+
+}  // namespace
+
+struct World::Impl {
+  std::vector<std::unique_ptr<Object>> members, obstacles, statics;
+  std::vector<std::unique_ptr<BodyTag>> tags;
+  Manager dynamic_manager, static_manager;
+
+  Object* make(std::vector<std::unique_ptr<Object>>& bucket,
+               std::shared_ptr<fcl::CollisionGeometryd> geometry, Contact::Kind kind, int index,
+               const fcl::Transform3d& tf) {
+    bucket.push_back(std::make_unique<Object>(std::move(geometry), tf));
+    tags.push_back(std::make_unique<BodyTag>(BodyTag{kind, index}));
+    bucket.back()->setUserData(tags.back().get());
+    bucket.back()->computeAABB();
+    return bucket.back().get();
+  }
+};
+
+World::World(const Scenario& scenario) : impl_(std::make_unique<Impl>()) {
+  const auto positions = scenario.initialPositions();
+  for (std::size_t i = 0; i < positions.size(); ++i) {
+    auto* o = impl_->make(impl_->members, std::make_shared<fcl::Sphered>(scenario.swarm.uav_radius),
+                          Contact::Kind::Member, int(i), placement(positions[i]));
+    impl_->dynamic_manager.registerObject(o);
+  }
+  for (std::size_t j = 0; j < scenario.obstacles.size(); ++j) {
+    const auto& spec = scenario.obstacles[j];
+    auto* o = impl_->make(impl_->obstacles, std::make_shared<fcl::Sphered>(spec.radius),
+                          Contact::Kind::Obstacle, int(j), placement(spec.position));
+    impl_->dynamic_manager.registerObject(o);
+  }
+  for (std::size_t k = 0; k < scenario.static_obstacles.size(); ++k) {
+    const auto& s = scenario.static_obstacles[k];
+    auto* o = impl_->make(impl_->statics, staticGeometry(s), Contact::Kind::Static, int(k),
+                          placement(s.center, s.yaw));
+    impl_->static_manager.registerObject(o);
+  }
+  impl_->dynamic_manager.setup();
+  impl_->static_manager.setup();
+}
+
+World::~World() = default;
+World::World(World&&) noexcept = default;
+World& World::operator=(World&&) noexcept = default;
+
+void World::update(const std::vector<UavState>& members,
+                   const std::vector<ObstacleState>& obstacles) {
+  if (members.size() != impl_->members.size() || obstacles.size() != impl_->obstacles.size()) {
+    throw std::invalid_argument("World::update: body count differs from the scenario's");
+  }
+  for (std::size_t i = 0; i < members.size(); ++i) {
+    impl_->members[i]->setTransform(placement(members[i].position));
+    impl_->members[i]->computeAABB();
+  }
+  for (std::size_t j = 0; j < obstacles.size(); ++j) {
+    impl_->obstacles[j]->setTransform(placement(obstacles[j].position));
+    impl_->obstacles[j]->computeAABB();
+  }
+  impl_->dynamic_manager.update();
+}
+
+std::vector<Contact> World::contacts() const {
+  std::vector<Contact> out;
+  ContactCollector collector{&out};
+  impl_->dynamic_manager.collide(&collector, collectContact);
+  if (!impl_->statics.empty()) {
+    impl_->dynamic_manager.collide(&impl_->static_manager, &collector, collectContact);
+  }
+  return out;
+}
+
+double World::staticClearance(const Vec2& point, double radius) const {
+  if (impl_->statics.empty()) return std::numeric_limits<double>::infinity();
+  // FCL needs a body; a tiny sphere stands for a point.
+  constexpr double kPointRadius = 1e-6;
+  const double probe_radius = std::max(radius, kPointRadius);
+  Object probe(std::make_shared<fcl::Sphered>(probe_radius), placement(point));
+  probe.computeAABB();
+  DistanceSearch search;
+  impl_->static_manager.distance(&probe, &search, nearestDistance);
+  const double clearance = search.best + (probe_radius - radius);
+  return std::max(clearance, 0.0);
+}
+
+bool World::hasStaticObstacles() const { return !impl_->statics.empty(); }
+std::size_t World::memberCount() const { return impl_->members.size(); }
+std::size_t World::obstacleCount() const { return impl_->obstacles.size(); }
+
+}  // namespace e2coop

@@ -1,0 +1,14 @@
+# Pure algorithm cores: Eigen, the standard library and the framework's plain types only.
+add_library(e2coop_planner_common INTERFACE)
+target_include_directories(e2coop_planner_common INTERFACE
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/common/include> $<INSTALL_INTERFACE:include>)
+
+add_library(e2coop_core_e2coop
+  e2coop/src/e2coop.cpp
+  e2coop/src/e2coop_adjustment.cpp
+  e2coop/src/e2coop_fitness.cpp
+)
+target_include_directories(e2coop_core_e2coop PUBLIC
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/e2coop/include> $<INSTALL_INTERFACE:include>)
+target_link_libraries(e2coop_core_e2coop PUBLIC e2coop_framework e2coop_planner_common
+  PRIVATE e2coop_warnings)

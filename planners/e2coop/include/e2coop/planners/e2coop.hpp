@@ -1,0 +1,67 @@
+#pragma once
+// E2Coop (Huang, Zhang, Huang, ICAPS 2021) as a pure algorithm core: each step, every avoiding
+// member builds the environment field from the swarm's virtual leader and the detected obstacles,
+// shifts its binarisation level by the trajectory adjustment, and picks its next arc [omega, kappa]
+// by PSO of the fitness in e2coop_fitness.hpp in its own 2-D sub-space. The adjustment is repeated
+// on the planned end points until every pair is D_v2v apart or the iterations run out.
+
+#include <cstdint>
+#include <vector>
+
+#include "e2coop/field.hpp"
+#include "e2coop/params.hpp"
+#include "e2coop/rng.hpp"
+#include "e2coop/swarm_view.hpp"
+
+namespace e2coop {
+
+struct E2CoopParams {
+  double lambda1;
+  int particles;
+  int iterations;
+  double inertia;
+  double acceleration;
+  int arc_samples;
+  double edge_width;
+  double max_curvature;
+  double max_heading_jump_deg;
+  int adjust_iterations;
+  int adjust_scaled;
+  double adjust_gain;
+  double obstacle_range;
+  double leader_plateau;
+  double swarm_range_factor;
+};
+
+class E2Coop {
+ public:
+  using Params = E2CoopParams;
+  static const ParamTable<Params>& parameters();
+
+  E2Coop();
+  void configure(const Params& params) { params_ = params; }
+  const Params& params() const { return params_; }
+  void reset(const PlanningContext& context, std::uint64_t seed);
+  void plan(const SwarmView& view, std::vector<Arc>& arcs);
+
+  /// Plans one member's arc at binarisation level `level` (exposed for tests and benchmarks).
+  Arc planMember(const EnvironmentField& field, const UavState& member, const Arc& previous,
+                 double level, Rng& rng) const;
+  /// The member's own level Phi(p) or, inside a forbidden area, the level just outside its edge
+  /// (so that a member that entered one is drawn back to the boundary, paper Fig. 9).
+  double ownLevel(const EnvironmentField& field, const UavState& member,
+                  const std::vector<ObstacleState>& obstacles) const;
+  FieldParams fieldParams() const;
+
+  /// Levels used in the last plan() (NaN for members not planned), for plots and tests.
+  const std::vector<double>& lastLevels() const { return levels_; }
+  const std::vector<double>& lastAdjustments() const { return adjustments_; }
+
+ private:
+  Params params_;
+  PlanningContext context_;
+  std::vector<Rng> rngs_;  ///< one stream per member: results do not depend on planning order
+  std::vector<double> levels_, adjustments_;
+};
+
+}  // namespace e2coop

@@ -1,0 +1,162 @@
+#include "e2coop/planners/e2coop.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+#include "e2coop/arc.hpp"
+#include "e2coop/planners/e2coop_adjustment.hpp"
+#include "e2coop/planners/e2coop_fitness.hpp"
+#include "e2coop/planners/pso.hpp"
+
+namespace e2coop {
+
+const ParamTable<E2CoopParams>& E2Coop::parameters() {
+  using P = E2CoopParams;
+  static const ParamTable<P> table =
+      ParamTable<P>()
+          .add("lambda1", &P::lambda1, 0.5, 0.0, 1.0,
+               "weight of the energy term; the safety term gets 1 - lambda1")
+          .add("particles", &P::particles, 24, 1, 1000, "PSO particles per member and step")
+          .add("iterations", &P::iterations, 12, 0, 1000, "PSO iterations per member and step")
+          .add("inertia", &P::inertia, 0.5, 0.0, 1.5, "PSO inertia weight mu0")
+          .add("acceleration", &P::acceleration, 1.0, 0.0, 4.0,
+               "mu1, mu2 ~ U[0, acceleration] (the paper: 1)")
+          .add("arc_samples", &P::arc_samples, 10, 1, 200, "K, field samples per candidate arc")
+          .add("edge_width", &P::edge_width, 0.5, 0.01, 100.0,
+               "sigma, m: width of the smoothed edge of the binary field")
+          .add("max_curvature", &P::max_curvature, 0.1, 0.0, 10.0,
+               "kappa_max, 1/m: largest arc curvature (vehicle's turn limit)")
+          .add("max_heading_jump_deg", &P::max_heading_jump_deg, 10.0, 0.0, 90.0,
+               "dOmega_max, deg: largest heading change at the junction of two arcs")
+          .add("adjust_iterations", &P::adjust_iterations, 5, 0, 100,
+               "rounds of trajectory adjustment on the planned end points")
+          .add("adjust_scaled", &P::adjust_scaled, 1, 0, 1,
+               "1: level shift scaled by |grad Phi| (see e2coop_adjustment.hpp); 0: literal eq. 20")
+          .add("adjust_gain", &P::adjust_gain, 1.0, 0.0, 100.0,
+               "multiplier of the scaled level shift")
+          .add("obstacle_range", &P::obstacle_range, 50.0, 1.0, 10000.0,
+               "R_o, m: influence range of an obstacle's field")
+          .add("leader_plateau", &P::leader_plateau, 1.0, 0.01, 1000.0,
+               "m: the swarm field is clamped below this distance to the virtual leader")
+          .add("swarm_range_factor", &P::swarm_range_factor, 1.5, 1.0, 100.0,
+               "R_s as a multiple of the farthest member's distance to the leader");
+  return table;
+}
+
+E2Coop::E2Coop() : params_(parameters().defaults()) {}
+
+void E2Coop::reset(const PlanningContext& context, std::uint64_t seed) {
+  context_ = context;
+  rngs_.clear();
+  for (std::size_t i = 0; i < context.formation_offsets.size(); ++i)
+    rngs_.emplace_back(Rng::derive(seed, i));
+}
+
+FieldParams E2Coop::fieldParams() const {
+  FieldParams f;
+  f.d_obs = std::max(context_.d_obs, 1e-3);
+  f.obstacle_range = params_.obstacle_range;
+  f.leader_plateau = params_.leader_plateau;
+  f.swarm_range_factor = params_.swarm_range_factor;
+  return f;
+}
+
+double E2Coop::ownLevel(const EnvironmentField& field, const UavState& member,
+                        const std::vector<ObstacleState>& obstacles) const {
+  const double d_s = fieldParams().d_obs;
+  double level = field.value(member.position);
+  for (const auto& o : obstacles) {
+    const Vec2 rel = member.position - o.position;
+    const double d = rel.norm();
+    if (d >= d_s) continue;
+    const Vec2 out = d > 1e-9 ? Vec2(rel / d) : Vec2(std::cos(member.heading + M_PI),
+                                                     std::sin(member.heading + M_PI));
+    // Just outside the edge, where the field starts to fall off.
+    level = std::min(level, field.value(o.position + out * d_s * 1.001));
+  }
+  return level;
+}
+
+Arc E2Coop::planMember(const EnvironmentField& field, const UavState& member, const Arc& previous,
+                       double level, Rng& rng) const {
+  const double dt = context_.time_step;
+  const double length = member.speed * dt;
+  const double jump_max = params_.max_heading_jump_deg * M_PI / 180.0;
+  const double heading = arcEndHeading(previous);
+
+  FitnessOptions options;
+  options.lambda1 = params_.lambda1;
+  options.edge_width = params_.edge_width;
+  options.samples = params_.arc_samples;
+  options.turn_scale = jump_max + params_.max_curvature * length;
+  const ArcFitness fitness(field, member.position, heading, level, length, dt, options);
+
+  using V = Eigen::Vector2d;
+  const V lo(heading - jump_max, -params_.max_curvature);
+  const V hi(heading + jump_max, params_.max_curvature);
+  // Seeds: the straight continuation and the continuation of the previous arc's curvature.
+  const std::vector<V> seeds = {V(heading, 0.0), V(heading, previous.curvature)};
+  pso::Options o;
+  o.particles = params_.particles;
+  o.iterations = params_.iterations;
+  o.inertia = params_.inertia;
+  o.acceleration = params_.acceleration;
+  const auto best = pso::minimise<2>(
+      [&](const V& xi) { return fitness(xi[0], xi[1]); }, lo, hi, seeds, o, rng);
+  return {member.position, wrapAngle(best.best[0]), best.best[1], length};
+}
+
+void E2Coop::plan(const SwarmView& view, std::vector<Arc>& arcs) {
+  const std::size_t n = view.members.size();
+  const EnvironmentField field = EnvironmentField::fromSwarm(view.members, context_.destination,
+                                                             view.obstacles, fieldParams());
+  std::vector<ObstacleState> threats;
+  for (int j : view.threats) threats.push_back(view.obstacles[std::size_t(j)]);
+  const auto& avoided = threats.empty() ? view.obstacles : threats;
+
+  std::vector<AdjustmentInput> inputs(n);
+  std::vector<double> base(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    const UavState& m = view.members[i];
+    Vec2 g;
+    inputs[i].id = m.id;
+    inputs[i].position = m.position;
+    inputs[i].speed = m.speed;
+    inputs[i].level = field.valueAndGradient(m.position, g);
+    inputs[i].gradient_norm = g.norm();
+    double nearest = std::numeric_limits<double>::infinity();
+    for (const auto& o : avoided) nearest = std::min(nearest, (m.position - o.position).norm());
+    inputs[i].obstacle_distance = nearest;
+    base[i] = ownLevel(field, m, view.obstacles);
+  }
+
+  levels_.assign(n, std::numeric_limits<double>::quiet_NaN());
+  adjustments_.assign(n, 0.0);
+  const bool scaled = params_.adjust_scaled != 0;
+  // Round 0: the paper's adjustment from the current positions.
+  std::vector<double> delta =
+      levelAdjustments(inputs, context_.d_v2v, scaled, params_.adjust_gain);
+  std::vector<bool> replan(n, true);
+  for (int round = 0;; ++round) {
+    for (std::size_t i = 0; i < n; ++i) {
+      if (view.modes[i] != Mode::Avoiding || !replan[i]) continue;
+      adjustments_[i] += delta[i];
+      levels_[i] = base[i] + adjustments_[i];
+      arcs[i] = planMember(field, view.members[i], view.previous_arcs[i], levels_[i], rngs_[i]);
+    }
+    if (round >= params_.adjust_iterations) break;
+    // Further rounds: adjust again where the planned end points are still too close.
+    std::vector<AdjustmentInput> predicted = inputs;
+    for (std::size_t i = 0; i < n; ++i) predicted[i].position = arcEnd(arcs[i]);
+    delta = levelAdjustments(predicted, context_.d_v2v, scaled, params_.adjust_gain);
+    bool any = false;
+    for (std::size_t i = 0; i < n; ++i) {
+      replan[i] = view.modes[i] == Mode::Avoiding && delta[i] != 0.0;
+      any = any || replan[i];
+    }
+    if (!any) break;
+  }
+}
+
+}  // namespace e2coop

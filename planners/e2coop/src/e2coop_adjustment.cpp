@@ -1,0 +1,34 @@
+#include "e2coop/planners/e2coop_adjustment.hpp"
+
+#include <cmath>
+
+namespace e2coop {
+
+bool movesAway(const AdjustmentInput& a, const AdjustmentInput& b) {
+  constexpr double kDistanceTie = 1e-6, kSpeedTie = 1e-9;
+  if (std::abs(a.obstacle_distance - b.obstacle_distance) > kDistanceTie)
+    return a.obstacle_distance > b.obstacle_distance;
+  if (std::abs(a.speed - b.speed) > kSpeedTie) return a.speed > b.speed;
+  return a.id > b.id;
+}
+
+std::vector<double> levelAdjustments(const std::vector<AdjustmentInput>& members, double d_v2v,
+                                     bool scaled, double gain) {
+  std::vector<double> delta(members.size(), 0.0);
+  for (std::size_t i = 0; i < members.size(); ++i) {
+    const AdjustmentInput& a = members[i];
+    if (!(a.level > 0.0)) continue;  // outside every field: no contour to move to
+    for (std::size_t j = 0; j < members.size(); ++j) {
+      if (j == i) continue;
+      const AdjustmentInput& b = members[j];
+      const double missing = d_v2v - (a.position - b.position).norm();
+      if (missing <= 0.0) continue;
+      double magnitude = missing / a.level;
+      if (scaled) magnitude *= gain * a.gradient_norm * 0.5 * (a.level + b.level);
+      delta[i] += movesAway(a, b) ? -magnitude : magnitude;
+    }
+  }
+  return delta;
+}
+
+}  // namespace e2coop

@@ -1,0 +1,62 @@
+#include "e2coop/planners/e2coop_fitness.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include "e2coop/arc.hpp"
+
+namespace e2coop {
+
+ArcFitness::ArcFitness(const EnvironmentField& field, const Vec2& start, double previous_heading,
+                       double level, double length, double duration, const FitnessOptions& options)
+    : field_(field),
+      start_(start),
+      previous_heading_(previous_heading),
+      level_(level),
+      length_(length),
+      duration_(duration),
+      options_(options),
+      inv_two_sigma2_(1.0 / (2.0 * options.edge_width * options.edge_width)) {}
+
+double ArcFitness::energyTerm(double omega, double kappa) const {
+  const double turning = std::abs(wrapAngle(omega - previous_heading_)) + std::abs(kappa) * length_;
+  return turning / std::max(options_.turn_scale, 1e-12);
+}
+
+double ArcFitness::edgeResponse(const Vec2& q, double t) const {
+  Vec2 g;
+  const double diff = field_.valueAndGradient(q, g, t) - level_;
+  if (diff == 0.0) return 1.0;  // on the level set, also where the field is flat
+  const double g2 = g.squaredNorm();
+  if (g2 <= 0.0) return 0.0;  // flat field off the level: no edge here
+  const double s2 = diff * diff / g2;
+  return std::exp(-s2 * inv_two_sigma2_);
+}
+
+double ArcFitness::safetyTerm(double omega, double kappa) const {
+  // Walks the arc by exact chord increments: the step between consecutive samples is a chord of
+  // length ds * sinc(kappa ds / 2) that turns by kappa ds each time (two trig calls per arc).
+  const int k_max = std::max(1, options_.samples);
+  const double ds = length_ / k_max;
+  const double dt = duration_ / k_max;
+  const double half = 0.5 * kappa * ds;
+  const double chord = std::abs(half) < 1e-4 ? ds * (1.0 - half * half / 6.0)
+                                             : ds * std::sin(half) / half;
+  Vec2 step = chord * Vec2(std::cos(omega + half), std::sin(omega + half));
+  const double c = std::cos(kappa * ds), s = std::sin(kappa * ds);
+  Vec2 q = start_;
+  double sum = 0.0;
+  for (int k = 1; k <= k_max; ++k) {
+    q += step;
+    sum += edgeResponse(q, k * dt);
+    step = Vec2(c * step.x() - s * step.y(), s * step.x() + c * step.y());
+  }
+  return -sum / k_max;
+}
+
+double ArcFitness::operator()(double omega, double kappa) const {
+  return options_.lambda1 * energyTerm(omega, kappa) +
+         (1.0 - options_.lambda1) * safetyTerm(omega, kappa);
+}
+
+}  // namespace e2coop

@@ -1,0 +1,23 @@
+find_package(GTest REQUIRED)
+include(GoogleTest)
+
+# One executable per component; ctest discovers each TEST.
+function(e2coop_test name)
+  add_executable(${name} ${name}.cpp ${ARGN})
+  target_link_libraries(${name} PRIVATE e2coop_framework e2coop_core_e2coop e2coop_builtin_planners
+                        GTest::gtest GTest::gtest_main yaml-cpp e2coop_warnings)
+  target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR}/framework/src)
+  target_compile_definitions(${name} PRIVATE
+    E2COOP_SOURCE_DIR="${PROJECT_SOURCE_DIR}" E2COOP_BINARY_DIR="${PROJECT_BINARY_DIR}")
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+endfunction()
+
+e2coop_test(test_arc)
+e2coop_test(test_field)
+e2coop_test(test_energy)
+e2coop_test(test_scenario)
+e2coop_test(test_world)
+e2coop_test(test_pso)
+e2coop_test(test_e2coop)
+e2coop_test(test_closed_loop)
+e2coop_test(test_cli)

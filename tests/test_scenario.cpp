@@ -1,0 +1,465 @@
+// The scenario file: the documented example, defaults, every validation rule, `--set` overrides and
+// the derived quantities (initial positions, obstacle velocity).
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <string>
+#include <vector>
+
+#include "e2coop/errors.hpp"
+#include "e2coop/scenario.hpp"
+#include "yaml_paths.hpp"
+
+namespace e2coop {
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+
+// The example of INTERFACES.md, verbatim.
+const char* const kExample = R"(name: obstacle_in_front
+time_step: 0.2          # s, the planning period
+max_time: 120           # s, the flight is cut off (reached_goal false) after this
+swarm:
+  count: 5              # N
+  formation: circle     # members equally spaced on a circle (or `members:` with explicit positions)
+  radius: 20            # tau, m
+  center: [0, 0]
+  heading_deg: 0
+  speed: 10             # v_s, m/s
+  destination: [400, 0]
+  uav_radius: 0.3       # m, for collision checking
+  vehicle: quad_industrial   # energy-model preset
+obstacles:              # point-like dynamic obstacles
+  - position: [200, 0]
+    velocity: [-5, 0]   # or `speed:` plus `heading_deg:`
+    radius: 0.5
+static_obstacles: []    # boxes / cylinders / spheres for FCL (buildings), optional
+sensing:
+  detection_range: 50   # R_d
+  avoid_distance: 30    # D_a
+safety:
+  d_obs: 16             # D_obs, safeguard distance to obstacles (also the violation threshold)
+  d_v2v: 0.5            # D_v2v, safeguard distance between members
+)";
+
+// Runs `parse` expecting an InputError and returns its message.
+template <typename F>
+std::string errorOf(F parse) {
+  try {
+    parse();
+  } catch (const InputError& e) {
+    return e.what();
+  }
+  ADD_FAILURE() << "no InputError thrown";
+  return "";
+}
+
+std::string parseError(const std::string& yaml, const std::vector<std::string>& overrides = {}) {
+  return errorOf([&] { parseScenario(yaml, "test.yaml", overrides); });
+}
+
+TEST(ScenarioParse, InterfacesExample) {
+  const Scenario s = parseScenario(kExample, "scenarios/front.yaml");
+  EXPECT_EQ(s.name, "obstacle_in_front");
+  EXPECT_EQ(s.file, "scenarios/front.yaml");
+  EXPECT_DOUBLE_EQ(s.time_step, 0.2);
+  EXPECT_DOUBLE_EQ(s.max_time, 120.0);
+  EXPECT_EQ(s.swarm.count, 5);
+  EXPECT_EQ(s.swarm.formation, "circle");
+  EXPECT_DOUBLE_EQ(s.swarm.radius, 20.0);
+  EXPECT_EQ(s.swarm.center, Vec2(0, 0));
+  EXPECT_DOUBLE_EQ(s.swarm.heading, 0.0);
+  EXPECT_DOUBLE_EQ(s.swarm.speed, 10.0);
+  EXPECT_EQ(s.swarm.destination, Vec2(400, 0));
+  EXPECT_DOUBLE_EQ(s.swarm.uav_radius, 0.3);
+  EXPECT_EQ(s.swarm.vehicle, "quad_industrial");
+  ASSERT_EQ(s.obstacles.size(), 1u);
+  EXPECT_EQ(s.obstacles[0].position, Vec2(200, 0));
+  EXPECT_DOUBLE_EQ(s.obstacles[0].speed, 5.0);
+  EXPECT_NEAR(s.obstacles[0].heading, kPi, 1e-12);
+  EXPECT_NEAR((s.obstacles[0].velocity() - Vec2(-5, 0)).norm(), 0.0, 1e-12);
+  EXPECT_DOUBLE_EQ(s.obstacles[0].radius, 0.5);
+  EXPECT_TRUE(s.static_obstacles.empty());
+  EXPECT_DOUBLE_EQ(s.sensing.detection_range, 50.0);
+  EXPECT_DOUBLE_EQ(s.sensing.avoid_distance, 30.0);
+  EXPECT_DOUBLE_EQ(s.safety.d_obs, 16.0);
+  EXPECT_DOUBLE_EQ(s.safety.d_v2v, 0.5);
+}
+
+TEST(ScenarioParse, DefaultsForEmptyDocument) {
+  const Scenario defaults;
+  for (const char* text : {"", "{}", "swarm:\nobstacles:\n"}) {
+    SCOPED_TRACE(text);
+    const Scenario s = parseScenario(text, "dir/my_case.yaml");
+    EXPECT_EQ(s.name, "my_case");  // the file's stem
+    EXPECT_DOUBLE_EQ(s.time_step, defaults.time_step);
+    EXPECT_DOUBLE_EQ(s.max_time, defaults.max_time);
+    EXPECT_EQ(s.swarm.count, defaults.swarm.count);
+    EXPECT_EQ(s.swarm.formation, "circle");
+    EXPECT_DOUBLE_EQ(s.swarm.radius, defaults.swarm.radius);
+    EXPECT_EQ(s.swarm.destination, defaults.swarm.destination);
+    EXPECT_EQ(s.swarm.vehicle, defaults.swarm.vehicle);
+    EXPECT_TRUE(s.obstacles.empty());
+    EXPECT_TRUE(s.static_obstacles.empty());
+    EXPECT_DOUBLE_EQ(s.sensing.detection_range, defaults.sensing.detection_range);
+    EXPECT_DOUBLE_EQ(s.safety.d_obs, defaults.safety.d_obs);
+    EXPECT_DOUBLE_EQ(s.guidance.lookahead, defaults.guidance.lookahead);
+    EXPECT_DOUBLE_EQ(s.guidance.max_turn_rate_deg, defaults.guidance.max_turn_rate_deg);
+  }
+}
+
+TEST(ScenarioParse, GuidanceAndAnglesInDegrees) {
+  const Scenario s = parseScenario(R"(
+swarm: {heading_deg: 90, destination: [0, 400]}
+guidance: {lookahead: 15, goal_tolerance: 2, speed_gain: 0.3, max_speed_ratio: 0.5,
+           max_turn_rate_deg: 45}
+)",
+                                   "t.yaml");
+  EXPECT_NEAR(s.swarm.heading, kPi / 2, 1e-12);
+  EXPECT_DOUBLE_EQ(s.guidance.lookahead, 15);
+  EXPECT_DOUBLE_EQ(s.guidance.goal_tolerance, 2);
+  EXPECT_DOUBLE_EQ(s.guidance.speed_gain, 0.3);
+  EXPECT_DOUBLE_EQ(s.guidance.max_speed_ratio, 0.5);
+  EXPECT_DOUBLE_EQ(s.guidance.max_turn_rate_deg, 45);  // stays in degrees, as its name says
+}
+
+TEST(ScenarioParse, StaticObstacles) {
+  const Scenario s = parseScenario(R"(
+static_obstacles:
+  - {type: box, center: [10, 20], size: [4, 5, 30], yaw_deg: 90}
+  - {type: cylinder, center: [-5, 0], radius: 3, height: 12}
+  - {type: sphere, center: [1, 1], radius: 2}
+)",
+                                   "t.yaml");
+  ASSERT_EQ(s.static_obstacles.size(), 3u);
+  const auto& box = s.static_obstacles[0];
+  EXPECT_EQ(box.shape, StaticObstacleSpec::Shape::Box);
+  EXPECT_EQ(box.center, Vec2(10, 20));
+  EXPECT_EQ(box.size, Eigen::Vector3d(4, 5, 30));
+  EXPECT_NEAR(box.yaw, kPi / 2, 1e-12);
+  const auto& cylinder = s.static_obstacles[1];
+  EXPECT_EQ(cylinder.shape, StaticObstacleSpec::Shape::Cylinder);
+  EXPECT_DOUBLE_EQ(cylinder.radius, 3);
+  EXPECT_DOUBLE_EQ(cylinder.height, 12);
+  EXPECT_EQ(s.static_obstacles[2].shape, StaticObstacleSpec::Shape::Sphere);
+  EXPECT_DOUBLE_EQ(s.static_obstacles[2].radius, 2);
+}
+
+TEST(ScenarioParse, VelocityAndSpeedHeadingAreEquivalent) {
+  const Scenario a = parseScenario("obstacles: [{position: [1, 2], velocity: [3, 4]}]", "t.yaml");
+  const double deg = std::atan2(4.0, 3.0) * 180.0 / kPi;
+  const Scenario b = parseScenario(
+      "obstacles: [{position: [1, 2], speed: 5, heading_deg: " + std::to_string(deg) + "}]",
+      "t.yaml");
+  EXPECT_NEAR(a.obstacles[0].speed, 5.0, 1e-12);
+  EXPECT_NEAR(a.obstacles[0].heading, b.obstacles[0].heading, 1e-6);
+  EXPECT_NEAR((a.obstacles[0].velocity() - b.obstacles[0].velocity()).norm(), 0.0, 1e-5);
+  EXPECT_NEAR((a.obstacles[0].velocity() - Vec2(3, 4)).norm(), 0.0, 1e-12);
+
+  // A standing obstacle keeps its stated direction.
+  const Scenario c = parseScenario("obstacles: [{speed: 0, heading_deg: 180}]", "t.yaml");
+  EXPECT_NEAR(c.obstacles[0].heading, kPi, 1e-12);
+  EXPECT_EQ(c.obstacles[0].velocity().norm(), 0.0);
+}
+
+TEST(ScenarioPositions, CircleFormation) {
+  const Scenario s = parseScenario(
+      "swarm: {count: 4, radius: 10, center: [1, 2], heading_deg: 90, destination: [1, 400]}",
+      "t.yaml");
+  const std::vector<Vec2> p = s.initialPositions();
+  ASSERT_EQ(p.size(), 4u);
+  // Member 0 straight ahead of the centre (heading +y), the rest counter-clockwise.
+  const std::vector<Vec2> expected = {{1, 12}, {-9, 2}, {1, -8}, {11, 2}};
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    EXPECT_NEAR((p[i] - expected[i]).norm(), 0.0, 1e-9) << "member " << i;
+  }
+}
+
+TEST(ScenarioPositions, SingleMemberIsAtTheCentre) {
+  const Scenario s = parseScenario("swarm: {count: 1, radius: 0, center: [3, 4]}", "t.yaml");
+  ASSERT_EQ(s.initialPositions().size(), 1u);
+  EXPECT_EQ(s.initialPositions()[0], Vec2(3, 4));
+}
+
+TEST(ScenarioPositions, ExplicitMembers) {
+  const Scenario s = parseScenario(
+      "swarm: {formation: members, members: [[0, 0], [2, 0], [1, 3]], destination: [100, 0]}",
+      "t.yaml");
+  EXPECT_EQ(s.swarm.count, 3);
+  EXPECT_NEAR((s.swarm.center - Vec2(1, 1)).norm(), 0.0, 1e-12);  // the centroid
+  const std::vector<Vec2> p = s.initialPositions();
+  ASSERT_EQ(p.size(), 3u);
+  EXPECT_EQ(p[2], Vec2(1, 3));
+  // count may be given when it agrees.
+  EXPECT_EQ(
+      parseScenario("swarm: {formation: members, count: 2, members: [[0, 0], [2, 0]]}", "t.yaml")
+          .swarm.count,
+      2);
+}
+
+TEST(ScenarioLoad, FromFileUsesStemAsDefaultName) {
+  const std::string path = testing::TempDir() + "e2coop_stem_case.yaml";
+  {
+    std::ofstream out(path);
+    out << "swarm:\n  count: 3\n";
+  }
+  const Scenario s = loadScenario(path, {"swarm.count=4"});
+  EXPECT_EQ(s.name, "e2coop_stem_case");
+  EXPECT_EQ(s.file, path);
+  EXPECT_EQ(s.swarm.count, 4);
+
+  {
+    std::ofstream out(path);
+    out << kExample;
+  }
+  EXPECT_EQ(loadScenario(path).name, "obstacle_in_front");
+  std::remove(path.c_str());
+}
+
+TEST(ScenarioLoad, UnreadableFile) {
+  EXPECT_EQ(errorOf([] { loadScenario("no/such.yaml"); }),
+            "no/such.yaml: (file): cannot be read (No such file or directory)");
+  const std::string dir = testing::TempDir();
+  const std::string msg = errorOf([&] { loadScenario(dir); });
+  EXPECT_NE(msg.find(dir + ": (file): cannot be read"), std::string::npos) << msg;
+}
+
+TEST(ScenarioLoad, YamlSyntaxErrorNamesLineAndColumn) {
+  const std::string msg = parseError("swarm:\n  count: [1, 2\n");
+  EXPECT_EQ(msg.rfind("test.yaml: (yaml): invalid YAML at line ", 0), 0u) << msg;
+  EXPECT_NE(msg.find("column"), std::string::npos) << msg;
+  EXPECT_EQ(msg.find('\n'), std::string::npos);
+}
+
+// Every invalid input names the file and the key path, on one line.
+TEST(ScenarioValidation, EachInvalidInputNamesFileAndKey) {
+  struct Case {
+    const char* yaml;
+    const char* key;
+  };
+  const std::vector<Case> cases = {
+      {"[1, 2]", "(file)"},
+      {"name: ''", "name"},
+      {"name: [a]", "name"},
+      {"time_step: 0", "time_step"},
+      {"time_step: -0.1", "time_step"},
+      {"time_step: .nan", "time_step"},
+      {"max_time: .inf", "max_time"},
+      {"max_time: 0.1", "max_time"},
+      {"max_time: 0.2", "max_time"},
+      {"swarm: 5", "swarm"},
+      {"swarm: {count: abc}", "swarm.count"},
+      {"swarm: {count: 0}", "swarm.count"},
+      {"swarm: {count: 2.5}", "swarm.count"},
+      {"swarm: {formation: line}", "swarm.formation"},
+      {"swarm: {speed: 0}", "swarm.speed"},
+      {"swarm: {speed: -3}", "swarm.speed"},
+      {"swarm: {uav_radius: 0}", "swarm.uav_radius"},
+      {"swarm: {radius: -1}", "swarm.radius"},
+      {"swarm: {radius: 0}", "swarm.radius"},
+      {"swarm: {count: 5, radius: 0.4, uav_radius: 0.3}", "swarm.radius"},  // members overlap
+      {"swarm: {center: [1]}", "swarm.center"},
+      {"swarm: {center: [1, 2, 3]}", "swarm.center"},
+      {"swarm: {center: 5}", "swarm.center"},
+      {"swarm: {center: [1, x]}", "swarm.center[1]"},
+      {"swarm: {destination: [0, .nan]}", "swarm.destination[1]"},
+      {"swarm: {destination: [3, 0]}", "swarm.destination"},  // within goal_tolerance of the centre
+      {"swarm: {destination: [0, 0]}", "swarm.destination"},
+      {"swarm: {vehicle: ''}", "swarm.vehicle"},
+      {"swarm: {formation: members}", "swarm.members"},
+      {"swarm: {formation: members, members: []}", "swarm.members"},
+      {"swarm: {formation: members, members: [[0, 0], [0.5, 0]]}", "swarm.members[1]"},
+      {"swarm: {formation: members, members: [[0, 0], [5]]}", "swarm.members[1]"},
+      {"swarm: {formation: members, count: 3, members: [[0, 0], [5, 0]]}", "swarm.count"},
+      {"swarm: {formation: members, center: [0, 0], members: [[0, 0]]}", "swarm.center"},
+      {"swarm: {members: [[0, 0]]}", "swarm.members"},  // members without formation: members
+      {"obstacles: 3", "obstacles"},
+      {"obstacles: [5]", "obstacles[0]"},
+      {"obstacles: [{position: [0, 0]}]", "obstacles[0]"},                            // no motion
+      {"obstacles: [{velocity: [1, 0], speed: 1, heading_deg: 0}]", "obstacles[0]"},  // both
+      {"obstacles: [{velocity: [1, 0], heading_deg: 0}]", "obstacles[0]"},
+      {"obstacles: [{heading_deg: 30}]", "obstacles[0].speed"},
+      {"obstacles: [{speed: 2}]", "obstacles[0].heading_deg"},
+      {"obstacles: [{speed: -1, heading_deg: 0}]", "obstacles[0].speed"},
+      {"obstacles: [{velocity: [1, 0]}, {velocity: [1, 0, 0]}]", "obstacles[1].velocity"},
+      {"obstacles: [{velocity: [1, 0], radius: 0}]", "obstacles[0].radius"},
+      {"obstacles: [{velocity: [1, 0], position: [.inf, 0]}]", "obstacles[0].position[0]"},
+      {"static_obstacles: [{center: [0, 0]}]", "static_obstacles[0].type"},
+      {"static_obstacles: [{type: cone}]", "static_obstacles[0].type"},
+      {"static_obstacles: [{type: box, size: [1, 0, 1]}]", "static_obstacles[0].size[1]"},
+      {"static_obstacles: [{type: box, radius: 1}]", "static_obstacles[0].radius"},
+      {"static_obstacles: [{type: cylinder, radius: -1}]", "static_obstacles[0].radius"},
+      {"static_obstacles: [{type: cylinder, height: 0}]", "static_obstacles[0].height"},
+      {"static_obstacles: [{type: sphere, radius: 0}]", "static_obstacles[0].radius"},
+      {"sensing: {detection_range: 0}", "sensing.detection_range"},
+      {"sensing: {avoid_distance: 0}", "sensing.avoid_distance"},
+      {"sensing: {detection_range: 20, avoid_distance: 30}", "sensing.avoid_distance"},
+      {"safety: {d_obs: -1}", "safety.d_obs"},
+      {"safety: {d_v2v: -0.1}", "safety.d_v2v"},
+      {"guidance: {lookahead: 0}", "guidance.lookahead"},
+      {"guidance: {goal_tolerance: 0}", "guidance.goal_tolerance"},
+      {"guidance: {max_speed_ratio: 1}", "guidance.max_speed_ratio"},
+      {"guidance: {max_turn_rate_deg: 0}", "guidance.max_turn_rate_deg"},
+      {"safety: {d_obs: 1, d_obs: 2}", "safety.d_obs"},  // duplicate key
+  };
+  for (const Case& c : cases) {
+    SCOPED_TRACE(c.yaml);
+    const std::string msg = parseError(c.yaml);
+    EXPECT_EQ(msg.rfind(std::string("test.yaml: ") + c.key + ": ", 0), 0u) << msg;
+    EXPECT_EQ(msg.find('\n'), std::string::npos) << msg;
+  }
+}
+
+TEST(ScenarioValidation, MessagesSayWhatWasExpected) {
+  EXPECT_EQ(parseError("swarm: {count: abc}"),
+            "test.yaml: swarm.count: expected an integer >= 1, got 'abc'");
+  EXPECT_EQ(parseError("swarm: {speed: .nan}"),
+            "test.yaml: swarm.speed: expected a finite number > 0, got '.nan'");
+  EXPECT_EQ(parseError("swarm: {center: [1, 2, 3]}"),
+            "test.yaml: swarm.center: expected [x, y] (2 numbers), got a list of 3");
+}
+
+TEST(ScenarioValidation, UnknownKeySuggestsNearest) {
+  EXPECT_EQ(parseError("swarm:\n  cuont: 3\n"),
+            "test.yaml: swarm.cuont: unknown key (did you mean 'count'?)");
+  EXPECT_EQ(parseError("obstacles: [{velocity: [1, 0], radus: 1}]"),
+            "test.yaml: obstacles[0].radus: unknown key (did you mean 'radius'?)");
+  EXPECT_EQ(parseError("sensing: {detection_rnge: 3}"),
+            "test.yaml: sensing.detection_rnge: unknown key (did you mean 'detection_range'?)");
+  EXPECT_EQ(parseError("safety: {zzz: 3}"),
+            "test.yaml: safety.zzz: unknown key (valid keys: d_obs, d_v2v)");
+  EXPECT_EQ(parseError("swarmm: {}"), "test.yaml: swarmm: unknown key (did you mean 'swarm'?)");
+}
+
+TEST(ScenarioOverride, ScalarNestedAndSequenceValues) {
+  const Scenario s = parseScenario(kExample, "t.yaml",
+                                   {"swarm.count=8", "safety.d_obs=12", "swarm.center=[1, 2]",
+                                    " time_step = 0.1", "name=renamed", "obstacles[0].radius=2"});
+  EXPECT_EQ(s.swarm.count, 8);
+  EXPECT_DOUBLE_EQ(s.safety.d_obs, 12);
+  EXPECT_EQ(s.swarm.center, Vec2(1, 2));
+  EXPECT_DOUBLE_EQ(s.time_step, 0.1);
+  EXPECT_EQ(s.name, "renamed");
+  EXPECT_DOUBLE_EQ(s.obstacles[0].radius, 2);
+}
+
+TEST(ScenarioOverride, CreatesAbsentSections) {
+  const Scenario s = parseScenario("", "t.yaml", {"guidance.lookahead=7", "swarm.speed=4"});
+  EXPECT_DOUBLE_EQ(s.guidance.lookahead, 7);
+  EXPECT_DOUBLE_EQ(s.swarm.speed, 4);
+}
+
+TEST(ScenarioOverride, MemberAndElementIndices) {
+  const Scenario s = parseScenario("swarm: {formation: members, members: [[0, 0], [2, 0]]}",
+                                   "t.yaml", {"swarm.members[1]=[0, 5]", "swarm.members[0][0]=1"});
+  EXPECT_EQ(s.swarm.members[0], Vec2(1, 0));
+  EXPECT_EQ(s.swarm.members[1], Vec2(0, 5));
+}
+
+TEST(ScenarioOverride, SpeedKeepsTheDirectionOfAVelocity) {
+  const Scenario s = parseScenario(kExample, "t.yaml", {"obstacles[0].speed=3"});
+  EXPECT_DOUBLE_EQ(s.obstacles[0].speed, 3);
+  EXPECT_NEAR((s.obstacles[0].velocity() - Vec2(-3, 0)).norm(), 0.0, 1e-9);
+
+  const Scenario diagonal =
+      parseScenario("obstacles: [{velocity: [3, 4]}]", "t.yaml", {"obstacles[0].speed=10"});
+  EXPECT_NEAR((diagonal.obstacles[0].velocity() - Vec2(6, 8)).norm(), 0.0, 1e-9);
+
+  // Changing the direction keeps the speed.
+  const Scenario turned =
+      parseScenario("obstacles: [{velocity: [3, 4]}]", "t.yaml", {"obstacles[0].heading_deg=90"});
+  EXPECT_NEAR((turned.obstacles[0].velocity() - Vec2(0, 5)).norm(), 0.0, 1e-9);
+
+  // And on the speed form it is a plain assignment.
+  const Scenario plain =
+      parseScenario("obstacles: [{speed: 1, heading_deg: 90}]", "t.yaml", {"obstacles[0].speed=2"});
+  EXPECT_NEAR((plain.obstacles[0].velocity() - Vec2(0, 2)).norm(), 0.0, 1e-9);
+}
+
+TEST(ScenarioOverride, SpeedOnAZeroVelocityUsesDirectionZero) {
+  const Scenario s =
+      parseScenario("obstacles: [{velocity: [0, 0]}]", "t.yaml", {"obstacles[0].speed=2"});
+  EXPECT_NEAR((s.obstacles[0].velocity() - Vec2(2, 0)).norm(), 0.0, 1e-12);
+}
+
+TEST(ScenarioOverride, VelocityReplacesSpeedAndHeading) {
+  const Scenario s = parseScenario("obstacles: [{speed: 1, heading_deg: 90}]", "t.yaml",
+                                   {"obstacles[0].velocity=[0, -2]"});
+  EXPECT_NEAR((s.obstacles[0].velocity() - Vec2(0, -2)).norm(), 0.0, 1e-12);
+}
+
+TEST(ScenarioOverride, Errors) {
+  EXPECT_EQ(parseError(kExample, {"obstacles[3].speed=1"}),
+            "--set: obstacles[3].speed: no such entry (obstacles has 1)");
+  EXPECT_EQ(parseError("", {"obstacles[0].speed=1"}),
+            "--set: obstacles[0].speed: no such entry (obstacles has 0)");
+  EXPECT_EQ(parseError(kExample, {"swarm.cuont=3"}),
+            "--set: swarm.cuont: unknown key (did you mean 'count'?)");
+  EXPECT_EQ(parseError(kExample, {"obstacles[0].sped=3"}),
+            "--set: obstacles[0].sped: unknown key (did you mean 'speed'?)");
+  EXPECT_EQ(parseError(kExample, {"swarm.count"}),
+            "--set: swarm.count: expected KEY=VALUE (e.g. swarm.count=8)");
+  EXPECT_EQ(parseError(kExample, {"swarm.count.x=1"}),
+            "--set: swarm.count.x: unknown key (swarm.count is a value, not a map)");
+  EXPECT_EQ(parseError(kExample, {"swarm..count=1"}),
+            "--set: swarm..count: expected a key path like swarm.count or obstacles[0].speed");
+  EXPECT_EQ(parseError(kExample, {"obstacles[x].speed=1"}).rfind("--set: obstacles[x].speed: ", 0),
+            0u);
+  EXPECT_EQ(parseError(kExample, {"swarm.center=[1, 2"})
+                .rfind("--set: swarm.center: expected a YAML value", 0),
+            0u);
+  // A bad value from --set is reported against --set, by the rules of the file.
+  EXPECT_EQ(parseError(kExample, {"swarm.count=abc"}),
+            "--set: swarm.count: expected an integer >= 1, got 'abc'");
+  EXPECT_EQ(parseError(kExample, {"obstacles[0].speed=-1"}),
+            "--set: obstacles[0].speed: expected a finite number >= 0, got '-1'");
+  EXPECT_EQ(parseError(kExample, {"swarm.center=[1]"}),
+            "--set: swarm.center: expected [x, y] (2 numbers), got a list of 1");
+}
+
+TEST(InputErrorFormat, OneLineFileKeyExpected) {
+  const InputError e("a\nb.yaml", "swarm.count", "expected\nsomething");
+  EXPECT_STREQ(e.what(), "a b.yaml: swarm.count: expected something");
+  EXPECT_EQ(e.file(), "a b.yaml");
+  EXPECT_EQ(e.key(), "swarm.count");
+  EXPECT_STREQ(InputError("f.yaml", "", "cannot be read").what(), "f.yaml: (file): cannot be read");
+}
+
+TEST(YamlPaths, NearestKey) {
+  const std::vector<std::string> keys = {"count", "formation", "radius", "center"};
+  EXPECT_EQ(detail::nearestKey("cuont", keys), "count");
+  EXPECT_EQ(detail::nearestKey("Radius", keys), "radius");
+  EXPECT_EQ(detail::nearestKey("centre", keys), "center");
+  EXPECT_EQ(detail::nearestKey("velocity", keys), "");
+}
+
+TEST(YamlPaths, ApplyOverrideWithoutSchema) {
+  YAML::Node root = YAML::Load("a: {b: [1, {c: 2}]}");
+  detail::applyOverride(root, "a.b[1].c=5", "--set");
+  detail::applyOverride(root, "x.y=[1, 2]", "--set");  // no schema: new keys are created
+  EXPECT_EQ(root["a"]["b"][1]["c"].as<int>(), 5);
+  EXPECT_EQ(root["x"]["y"][1].as<int>(), 2);
+  EXPECT_THROW(detail::applyOverride(root, "a.b[2]=1", "--set"), InputError);
+  EXPECT_THROW(detail::applyOverride(root, "a.b.c=1", "--set"), InputError);  // b is a list
+}
+
+TEST(YamlPaths, PathSyntax) {
+  const auto steps = detail::parsePath("obstacles[12].speed", "--set");
+  ASSERT_EQ(steps.size(), 3u);
+  EXPECT_EQ(steps[0].key, "obstacles");
+  EXPECT_TRUE(steps[1].isIndex());
+  EXPECT_EQ(steps[1].index, 12u);
+  EXPECT_EQ(steps[2].key, "speed");
+  for (const char* bad : {"", ".a", "a.", "a..b", "[0]", "a[]", "a[-1]", "a]b", "a[0]b"}) {
+    EXPECT_THROW(detail::parsePath(bad, "--set"), InputError) << bad;
+  }
+  EXPECT_TRUE(detail::isUnder("obstacles[0].speed", "obstacles[0]"));
+  EXPECT_TRUE(detail::isUnder("obstacles[0]", "obstacles[0]"));
+  EXPECT_FALSE(detail::isUnder("obstacles[0]", "obstacle"));
+}
+
+}  // namespace
+}  // namespace e2coop
