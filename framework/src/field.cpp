@@ -23,7 +23,7 @@ EnvironmentField EnvironmentField::fromSwarm(const std::vector<UavState>& member
 
   double advance = 0.0;
   for (const auto& m : members) advance = std::max(advance, (m.position - centroid).norm());
-  advance = std::max(advance, params.min_leader_advance);
+  advance = std::max(params.leader_advance_factor * advance, params.min_leader_advance);
 
   const Vec2 to_goal = destination - centroid;
   const double to_goal_norm = to_goal.norm();
@@ -35,27 +35,31 @@ EnvironmentField EnvironmentField::fromSwarm(const std::vector<UavState>& member
   for (const auto& m : members) reach = std::max(reach, (m.position - field.leader_).norm());
   const double swarm_range = std::max(params.swarm_range_factor * reach, params.leader_plateau);
   field.sources_.push_back(
-      {field.leader_, direction * mean_speed, mean_speed, params.leader_plateau, swarm_range});
+      {field.leader_, params.moving_leader ? Vec2(direction * mean_speed) : Vec2(Vec2::Zero()), mean_speed, params.leader_plateau, swarm_range});
 
   for (const auto& o : obstacles) {
     const double strength = std::max(o.velocity.norm(), mean_speed);
     const double outer = std::max(params.obstacle_range, params.d_obs);
-    field.sources_.push_back({o.position, o.velocity, strength, params.d_obs, outer});
+    const Vec2 velocity = params.moving_obstacles ? o.velocity : Vec2(Vec2::Zero());
+    field.sources_.push_back({o.position, velocity, strength, params.d_obs, outer, true});
   }
   return field;
 }
 
 void EnvironmentField::addSource(const FieldSource& source) { sources_.push_back(source); }
 
-double EnvironmentField::valueAndGradient(const Vec2& q, Vec2& gradient, double t) const {
+double EnvironmentField::valueAndGradient(const Vec2& q, Vec2& gradient, double t,
+                                          bool* in_forbidden) const {
   double phi = 0.0;
   gradient.setZero();
+  bool forbidden = false;
   for (const auto& s : sources_) {
     const Vec2 d = q - (s.center + s.velocity * t);
     const double r2 = d.squaredNorm();
     if (r2 > s.outer * s.outer) continue;
     if (r2 <= s.inner * s.inner) {
       phi += s.strength / (s.inner * s.inner);  // plateau: flat, no gradient
+      forbidden = forbidden || s.forbidden;
       continue;
     }
     // Phi = k / r^2, grad Phi = -2 k / r^4 * (q - c)
@@ -64,6 +68,7 @@ double EnvironmentField::valueAndGradient(const Vec2& q, Vec2& gradient, double 
     phi += term;
     gradient -= (2.0 * term * inv_r2) * d;
   }
+  if (in_forbidden) *in_forbidden = forbidden;
   return phi;
 }
 

@@ -290,7 +290,9 @@ void Simulator::perceive() {
 void Simulator::updateThreats() {
   // The swarm starts avoiding an obstacle when any member is within D_a of it. A member stops
   // avoiding it once the obstacle is behind the member (relative to the swarm's direction of
-  // travel) and outside D_a; the obstacle stops being a threat when every member has passed it.
+  // travel) and either outside D_a or receding from it (a member that followed a contour round a
+  // standing obstacle would otherwise orbit it, inside D_a, for ever); the obstacle stops being a
+  // threat when every member has passed it.
   const Vec2 travel = unitOr(scenario_.swarm.destination - centroidOf(members_),
                              Vec2(std::cos(scenario_.swarm.heading), std::sin(scenario_.swarm.heading)));
   const double da = scenario_.sensing.avoid_distance;
@@ -302,7 +304,11 @@ void Simulator::updateThreats() {
       const Vec2 rel = obstacles_[j].position - members_[i].position;
       const double d = rel.norm();
       triggered = triggered || d < da;
-      passed[i] = rel.dot(travel) < 0.0 && d > da;
+      const Vec2 closing = obstacles_[j].velocity -
+                           members_[i].speed * Vec2(std::cos(members_[i].heading),
+                                                    std::sin(members_[i].heading));
+      const bool receding = rel.dot(closing) > 0.0;  // d/dt |rel| > 0
+      passed[i] = rel.dot(travel) < 0.0 && (d > da || receding);
       anyone_before = anyone_before || !passed[i];
     }
     active_[j] = detected_[j] && (triggered || (active_[j] && anyone_before));

@@ -19,6 +19,8 @@ struct FieldSource {
   double strength = 0.0;  ///< m/s (a speed, as in the paper)
   double inner = 1.0;     ///< m, > 0: the field is flat inside this radius
   double outer = 50.0;    ///< m, >= inner: influence range
+  /// The flat inner disc is a forbidden area (obstacles: radius D_s); the swarm's is not.
+  bool forbidden = false;
 };
 
 /// How the field is built from a swarm snapshot.
@@ -28,6 +30,11 @@ struct FieldParams {
   double leader_plateau = 1.0;      ///< m: the swarm field is clamped below this distance to p*
   double swarm_range_factor = 1.5;  ///< R_s = factor * max_i |p_i p*| (>= 1, the paper's bound)
   double min_leader_advance = 5.0;  ///< m: S_adv is at least this (a lone UAV is not its own leader)
+  /// S_adv = factor * max_i |pbar p_i|. The paper suggests 1, which puts the leader, and its
+  /// singular peak, on a member that happens to fly at the front; 2 keeps it ahead of everyone.
+  double leader_advance_factor = 2.0;
+  bool moving_leader = true;        ///< the swarm source moves with the swarm (v_s toward d)
+  bool moving_obstacles = false;    ///< obstacle sources move with their obstacles' velocity
 };
 
 class EnvironmentField {
@@ -45,8 +52,10 @@ class EnvironmentField {
   /// Phi and grad Phi at q, at time t (s) after the snapshot (t = 0: the snapshot itself).
   double value(const Vec2& q, double t = 0.0) const;
   Vec2 gradient(const Vec2& q, double t = 0.0) const;
-  /// Value and gradient in one pass (the planners' hot path).
-  double valueAndGradient(const Vec2& q, Vec2& gradient, double t = 0.0) const;
+  /// Value and gradient in one pass (the planners' hot path). When `in_forbidden` is given it is
+  /// set to whether q lies in some source's forbidden area at time t.
+  double valueAndGradient(const Vec2& q, Vec2& gradient, double t = 0.0,
+                          bool* in_forbidden = nullptr) const;
 
   const std::vector<FieldSource>& sources() const { return sources_; }
   /// Virtual leader p* (meaningful after fromSwarm).

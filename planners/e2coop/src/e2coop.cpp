@@ -22,13 +22,17 @@ const ParamTable<E2CoopParams>& E2Coop::parameters() {
           .add("inertia", &P::inertia, 0.5, 0.0, 1.5, "PSO inertia weight mu0")
           .add("acceleration", &P::acceleration, 1.0, 0.0, 4.0,
                "mu1, mu2 ~ U[0, acceleration] (the paper: 1)")
-          .add("arc_samples", &P::arc_samples, 10, 1, 200, "K, field samples per candidate arc")
-          .add("edge_width", &P::edge_width, 0.5, 0.01, 100.0,
+          .add("arc_samples", &P::arc_samples, 4, 1, 200, "K, field samples per candidate arc")
+          .add("horizon_steps", &P::horizon_steps, 5, 1, 100,
+               "steps over which a candidate arc is continued to score its safety (1: the paper's C)")
+          .add("edge_width", &P::edge_width, 1.0, 0.01, 100.0,
                "sigma, m: width of the smoothed edge of the binary field")
           .add("max_curvature", &P::max_curvature, 0.1, 0.0, 10.0,
                "kappa_max, 1/m: largest arc curvature (vehicle's turn limit)")
-          .add("max_heading_jump_deg", &P::max_heading_jump_deg, 10.0, 0.0, 90.0,
+          .add("max_heading_jump_deg", &P::max_heading_jump_deg, 15.0, 0.0, 90.0,
                "dOmega_max, deg: largest heading change at the junction of two arcs")
+          .add("turn_reference_deg", &P::turn_reference_deg, 90.0, 1.0, 360.0,
+               "deg: the turning whose energy term equals a whole arc off the contour")
           .add("adjust_iterations", &P::adjust_iterations, 5, 0, 100,
                "rounds of trajectory adjustment on the planned end points")
           .add("adjust_scaled", &P::adjust_scaled, 1, 0, 1,
@@ -39,8 +43,16 @@ const ParamTable<E2CoopParams>& E2Coop::parameters() {
                "R_o, m: influence range of an obstacle's field")
           .add("leader_plateau", &P::leader_plateau, 1.0, 0.01, 1000.0,
                "m: the swarm field is clamped below this distance to the virtual leader")
+          .add("leader_advance_factor", &P::leader_advance_factor, 2.0, 0.0, 100.0,
+               "S_adv as a multiple of the farthest member's distance to the swarm centre")
           .add("swarm_range_factor", &P::swarm_range_factor, 1.5, 1.0, 100.0,
-               "R_s as a multiple of the farthest member's distance to the leader");
+               "R_s as a multiple of the farthest member's distance to the leader")
+          .add("moving_leader", &P::moving_leader, 1, 0, 1,
+               "1: candidate arcs see the swarm field move with the swarm (straight flight keeps "
+               "its level); 0: the snapshot")
+          .add("moving_obstacles", &P::moving_obstacles, 0, 0, 1,
+               "1: candidate arcs see obstacle fields move with their obstacles; 0: the snapshot "
+               "(the paper)");
   return table;
 }
 
@@ -58,7 +70,10 @@ FieldParams E2Coop::fieldParams() const {
   f.d_obs = std::max(context_.d_obs, 1e-3);
   f.obstacle_range = params_.obstacle_range;
   f.leader_plateau = params_.leader_plateau;
+  f.leader_advance_factor = params_.leader_advance_factor;
   f.swarm_range_factor = params_.swarm_range_factor;
+  f.moving_leader = params_.moving_leader != 0;
+  f.moving_obstacles = params_.moving_obstacles != 0;
   return f;
 }
 
@@ -89,7 +104,8 @@ Arc E2Coop::planMember(const EnvironmentField& field, const UavState& member, co
   options.lambda1 = params_.lambda1;
   options.edge_width = params_.edge_width;
   options.samples = params_.arc_samples;
-  options.turn_scale = jump_max + params_.max_curvature * length;
+  options.horizon = params_.horizon_steps;
+  options.turn_reference = params_.turn_reference_deg * M_PI / 180.0;
   const ArcFitness fitness(field, member.position, heading, level, length, dt, options);
 
   using V = Eigen::Vector2d;

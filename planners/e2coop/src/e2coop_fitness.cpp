@@ -20,12 +20,16 @@ ArcFitness::ArcFitness(const EnvironmentField& field, const Vec2& start, double 
 
 double ArcFitness::energyTerm(double omega, double kappa) const {
   const double turning = std::abs(wrapAngle(omega - previous_heading_)) + std::abs(kappa) * length_;
-  return turning / std::max(options_.turn_scale, 1e-12);
+  return turning / std::max(options_.turn_reference, 1e-12);
 }
 
 double ArcFitness::edgeResponse(const Vec2& q, double t) const {
   Vec2 g;
-  const double diff = field_.valueAndGradient(q, g, t) - level_;
+  bool forbidden = false;
+  const double diff = field_.valueAndGradient(q, g, t, &forbidden) - level_;
+  // The binary field is 1 throughout a forbidden area (its plateau is the field's maximum): no edge
+  // inside, whatever the other sources' gradients say (paper: "there is no edge within D_obs").
+  if (forbidden) return 0.0;
   if (diff == 0.0) return 1.0;  // on the level set, also where the field is flat
   const double g2 = g.squaredNorm();
   if (g2 <= 0.0) return 0.0;  // flat field off the level: no edge here
@@ -36,9 +40,10 @@ double ArcFitness::edgeResponse(const Vec2& q, double t) const {
 double ArcFitness::safetyTerm(double omega, double kappa) const {
   // Walks the arc by exact chord increments: the step between consecutive samples is a chord of
   // length ds * sinc(kappa ds / 2) that turns by kappa ds each time (two trig calls per arc).
-  const int k_max = std::max(1, options_.samples);
-  const double ds = length_ / k_max;
-  const double dt = duration_ / k_max;
+  const int horizon = std::max(1, options_.horizon);
+  const int k_max = std::max(1, options_.samples) * horizon;
+  const double ds = length_ * horizon / k_max;
+  const double dt = duration_ * horizon / k_max;
   const double half = 0.5 * kappa * ds;
   const double chord = std::abs(half) < 1e-4 ? ds * (1.0 - half * half / 6.0)
                                              : ds * std::sin(half) / half;

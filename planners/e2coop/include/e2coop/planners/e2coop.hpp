@@ -22,15 +22,20 @@ struct E2CoopParams {
   double inertia;
   double acceleration;
   int arc_samples;
+  int horizon_steps;
   double edge_width;
   double max_curvature;
   double max_heading_jump_deg;
+  double turn_reference_deg;
   int adjust_iterations;
   int adjust_scaled;
   double adjust_gain;
   double obstacle_range;
   double leader_plateau;
+  double leader_advance_factor;
   double swarm_range_factor;
+  int moving_leader;
+  int moving_obstacles;
 };
 
 class E2Coop {

@@ -5,18 +5,21 @@
 //
 // Energy term, exact for arcs parametrised by arc length: the total absolute turning of C that the
 // candidate decides, |heading jump at the junction| + |kappa| * L, divided by the largest turning
-// one step allows (max heading jump + max curvature * L), so f_e is in [0, 1].
+// reference turn (a right angle by default: the turn that costs as much as leaving the contour
+// altogether), so lambda1 trades radians of turning against the fraction of the arc on the edge.
 //
 // Safety term: f_s = -integral over C of |grad Phi_b|, Phi_b the field binarised at the member's
 // level z. The gradient of the step is an impulse on the level set; it is made computable as the
 // Gaussian-smoothed edge response |grad Phi_b|(q) ~ exp(-s(q)^2 / (2 sigma^2)) (the spec's form
 // divided by its peak 2 / (sigma sqrt(2 pi)), so that it is 1 on the contour), where
 // s(q) = (Phi(q, t) - z) / |grad Phi(q, t)| is the first-order signed distance from q to the level
-// set. The integral over the candidate is the mean over K samples, so f_s is in [-1, 0]; the
+// set. The integral over the candidate (continued over `horizon` steps) is the mean over K samples
+// per step, so f_s is in [-1, 0]; the
 // previous arc's part is the same for every candidate and is left out. Samples are taken at the time
 // the member reaches them (t = s / v), in the field whose sources move with their obstacles and with
 // the virtual leader: the arc that runs along the member's own contour scores best.
 
+#include <cmath>
 #include <vector>
 
 #include "e2coop/field.hpp"
@@ -28,7 +31,10 @@ struct FitnessOptions {
   double lambda1 = 0.5;      ///< weight of the energy term; lambda2 = 1 - lambda1
   double edge_width = 1.0;   ///< sigma, m: width of the smoothed edge
   int samples = 12;          ///< K, samples per arc
-  double turn_scale = 1.0;   ///< rad: the turning that makes f_e = 1 (largest turn per step)
+  double turn_reference = M_PI / 2;  ///< rad: the turning that costs f_e = 1
+  /// The safety term is evaluated along the candidate continued for this many steps at the same
+  /// curvature (1: the step alone, the paper's C). Only the first step is flown.
+  int horizon = 1;
 };
 
 class ArcFitness {
