@@ -31,7 +31,7 @@ const char* kUsage =
 /// Command-line mistakes are bad input too: "e2coop run: --seed: expected ...".
 [[noreturn]] void badArgument(const std::string& command, const std::string& option,
                               const std::string& expected) {
-  throw InputError("e2coop " + command, option, expected);
+  throw InputError(command, option, "expected " + expected);
 }
 
 std::string executableDir() {
@@ -147,6 +147,8 @@ int planners(const std::vector<std::string>& args) {
   if (config_path.empty()) config_path = defaultPlannerConfig();
   registerPlanners();
   const auto& registry = PlannerRegistry::global();
+  const PlannerConfig config = loadPlannerConfig(config_path);
+  for (const auto& p : config.planners) instantiate(config, p.name, registry);  // type, parameters
   std::cout << "Planner types:\n";
   for (const auto& [name, type] : registry.types()) {
     std::cout << "  " << name << "  [module " << type.module << "]  " << type.description << "\n";
@@ -157,10 +159,8 @@ int planners(const std::vector<std::string>& args) {
                 << "\n";
     }
   }
-  const PlannerConfig config = loadPlannerConfig(config_path);
   std::cout << "Configured planners (" << config.file << "):\n";
   for (const auto& p : config.planners) {
-    instantiate(config, p.name, registry);  // checks the type and every parameter
     std::cout << "  " << p.name << "  -> " << p.type;
     for (const auto& [k, v] : p.params) std::cout << "  " << k << "=" << v;
     std::cout << "\n";
@@ -170,9 +170,13 @@ int planners(const std::vector<std::string>& args) {
 
 int main(int argc, char** argv) {
   std::vector<std::string> args(argv + 1, argv + argc);
-  if (args.empty() || args[0] == "--help" || args[0] == "-h" || args[0] == "help") {
+  if (args.empty()) {
+    std::cerr << "e2coop: expected a command (run or planners); see e2coop --help\n";
+    return kBadInput;
+  }
+  if (args[0] == "--help" || args[0] == "-h" || args[0] == "help") {
     std::cout << kUsage;
-    return args.empty() ? kBadInput : kOk;
+    return kOk;
   }
   const std::string command = args[0];
   args.erase(args.begin());
@@ -183,8 +187,8 @@ int main(int argc, char** argv) {
       std::cout << "e2coop " << E2COOP_VERSION << "\n";
       return kOk;
     }
-    std::cerr << "e2coop: unknown command '" << command << "' (expected run or planners)\n"
-              << kUsage;
+    std::cerr << "e2coop: " << command << ": unknown command (expected run or planners; see "
+              << "e2coop --help)\n";
     return kBadInput;
   } catch (const InputError& e) {
     std::cerr << "e2coop: " << e.what() << "\n";

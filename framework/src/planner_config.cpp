@@ -2,7 +2,9 @@
 
 #include <yaml-cpp/yaml.h>
 
+#include <cerrno>
 #include <cmath>
+#include <cstring>
 #include <fstream>
 #include <sstream>
 
@@ -104,7 +106,10 @@ PlannerConfig parsePlannerConfig(const std::string& yaml, const std::string& fil
 
 PlannerConfig loadPlannerConfig(const std::string& path) {
   std::ifstream in(path);
-  if (!in) throw InputError(path, "(file)", "a readable planner configuration file");
+  if (!in) {
+    throw InputError(path, "(file)",
+                     std::string("cannot be read (") + std::strerror(errno) + ")");
+  }
   std::stringstream text;
   text << in.rdbuf();
   return parsePlannerConfig(text.str(), path);

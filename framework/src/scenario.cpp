@@ -4,6 +4,8 @@
 
 #include "e2coop/scenario.hpp"
 
+#include "e2coop/energy.hpp"
+
 #include <yaml-cpp/yaml.h>
 
 #include <algorithm>
@@ -307,6 +309,11 @@ void readSwarm(const MapReader& r, const GuidanceSpec& guidance, SwarmSpec& s) {
   r.read("destination", s.destination);
   r.read("uav_radius", s.uav_radius, Bound::Positive);
   r.read("vehicle", s.vehicle);
+  try {
+    vehiclePreset(s.vehicle);
+  } catch (const std::invalid_argument& e) {
+    r.fail("vehicle", e.what());
+  }
 
   const double minGap = 2.0 * s.uav_radius;  // closer than this, two members' bodies overlap
   if (s.formation == "members") {

@@ -1,0 +1,89 @@
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "e2coop/arc.hpp"
+#include "e2coop/rng.hpp"
+
+namespace e2coop {
+namespace {
+
+TEST(Arc, StraightLineLimit) {
+  const Arc arc{{1, 2}, M_PI / 6, 0.0, 10.0};
+  const Vec2 end = arcEnd(arc);
+  EXPECT_NEAR(end.x(), 1 + 10 * std::cos(M_PI / 6), 1e-12);
+  EXPECT_NEAR(end.y(), 2 + 10 * std::sin(M_PI / 6), 1e-12);
+  EXPECT_NEAR(arcEndHeading(arc), M_PI / 6, 1e-15);
+}
+
+TEST(Arc, QuarterCircleEndPointAndHeading) {
+  // Radius 5 to the left, starting east at the origin: centre (0, 5), ends at (5, 5) heading north.
+  const double r = 5.0;
+  const Arc arc{{0, 0}, 0.0, 1.0 / r, M_PI / 2 * r};
+  const Vec2 end = arcEnd(arc);
+  EXPECT_NEAR(end.x(), 5.0, 1e-12);
+  EXPECT_NEAR(end.y(), 5.0, 1e-12);
+  EXPECT_NEAR(arcEndHeading(arc), M_PI / 2, 1e-12);
+  // Every point is on the circle.
+  for (double s = 0; s <= arc.length; s += 0.3) {
+    EXPECT_NEAR((arcPoint(arc, s) - Vec2(0, 5)).norm(), r, 1e-12);
+  }
+}
+
+TEST(Arc, MatchesThePapersClosedFormAwayFromZeroCurvature) {
+  // Spec: p(s) = p0 + [(sin(w + k s) - sin w) / k, (cos w - cos(w + k s)) / k].
+  Rng rng(3);
+  for (int i = 0; i < 1000; ++i) {
+    const double w = rng.uniform(-M_PI, M_PI), k = rng.uniform(-1, 1), s = rng.uniform(0, 5);
+    if (std::abs(k) < 1e-3) continue;
+    const Arc arc{{0.5, -0.25}, w, k, 5};
+    const Vec2 p = arcPoint(arc, s);
+    EXPECT_NEAR(p.x(), 0.5 + (std::sin(w + k * s) - std::sin(w)) / k, 1e-9);
+    EXPECT_NEAR(p.y(), -0.25 + (std::cos(w) - std::cos(w + k * s)) / k, 1e-9);
+  }
+}
+
+TEST(Arc, ContinuousThroughZeroCurvature) {
+  const Arc tiny{{0, 0}, 0.3, 1e-9, 2.0}, zero{{0, 0}, 0.3, 0.0, 2.0};
+  // The ends differ by the sagitta kappa L^2 / 2 = 2e-9 m, nothing more.
+  EXPECT_NEAR((arcEnd(tiny) - arcEnd(zero)).norm(), 1e-9 * 2.0 * 2.0 / 2.0, 1e-12);
+}
+
+TEST(Arc, SamplesAreUniformInArcLengthAndEndAtTheEnd) {
+  const Arc arc{{0, 0}, 0.0, 0.2, 3.0};
+  std::vector<Vec2> pts;
+  sampleArc(arc, 6, pts);
+  ASSERT_EQ(pts.size(), 6u);
+  EXPECT_NEAR((pts.back() - arcEnd(arc)).norm(), 0.0, 1e-12);
+  // Equal chords between consecutive samples (constant curvature, equal arc lengths).
+  const double chord = (pts[1] - pts[0]).norm();
+  for (std::size_t i = 2; i < pts.size(); ++i) EXPECT_NEAR((pts[i] - pts[i - 1]).norm(), chord, 1e-12);
+  EXPECT_NEAR((pts[0] - arc.start).norm(), chord, 1e-12);
+}
+
+TEST(Arc, WrapAngle) {
+  EXPECT_NEAR(wrapAngle(3 * M_PI), M_PI, 1e-12);
+  EXPECT_NEAR(wrapAngle(-3 * M_PI), M_PI, 1e-12);
+  EXPECT_NEAR(wrapAngle(0.5 + 4 * M_PI), 0.5, 1e-12);
+  EXPECT_NEAR(wrapAngle(-0.5), -0.5, 1e-15);
+}
+
+TEST(Rng, SameSeedSameStreamDifferentSeedDifferentStream) {
+  Rng a(42), b(42), c(43);
+  for (int i = 0; i < 100; ++i) {
+    const auto x = a.next();
+    EXPECT_EQ(x, b.next());
+    EXPECT_NE(x, c.next());
+  }
+  Rng u(7);
+  for (int i = 0; i < 10000; ++i) {
+    const double v = u.uniform();
+    ASSERT_GE(v, 0.0);
+    ASSERT_LT(v, 1.0);
+  }
+  EXPECT_NE(Rng::derive(1, 0), Rng::derive(1, 1));
+  EXPECT_EQ(Rng::derive(1, 5), Rng::derive(1, 5));
+}
+
+}  // namespace
+}  // namespace e2coop

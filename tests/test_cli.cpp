@@ -1,0 +1,364 @@
+// The command `e2coop` as users run it (INTERFACES.md, "The command"): the real binary, its exit
+// status, standard output and standard error kept apart, and the files it writes with --out.
+
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <initializer_list>
+#include <regex>
+#include <sstream>
+#include <string>
+#include <vector>
+
+namespace {
+
+namespace fs = std::filesystem;
+
+const std::string kSource = E2COOP_SOURCE_DIR;
+const std::string kBinary = std::string(E2COOP_BINARY_DIR) + "/bin/e2coop";
+const std::string kDemo = kSource + "/benchmarks/scenarios/demo_single.yaml";
+const std::string kFront = kSource + "/benchmarks/scenarios/obstacle_in_front.yaml";
+
+// Every metric key INTERFACES.md promises.
+const std::vector<std::string> kMetricKeys = {
+    "scenario",         "planner",          "planner_type",         "seed",
+    "reached_goal",     "collisions",       "obstacle_violations",  "uav_violations",
+    "min_obstacle_distance", "min_uav_distance", "turning_energy", "flight_energy",
+    "total_turning",    "path_length",      "flight_time",          "steps",
+    "plan_time_mean_us", "plan_time_p99_us", "wall_time_s",         "uavs"};
+
+std::string quote(const std::string& s) {
+  std::string out = "'";
+  for (char c : s) {
+    if (c == '\'')
+      out += "'\\''";
+    else
+      out += c;
+  }
+  return out + "'";
+}
+
+// A fresh path under the test temporary directory (nothing is created).
+std::string tempPath(const std::string& stem) {
+  static int counter = 0;
+  return testing::TempDir() + "e2coop_cli_" + std::to_string(::getpid()) + "_" +
+         std::to_string(counter++) + "_" + stem;
+}
+
+std::string readFile(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::ostringstream os;
+  os << in.rdbuf();
+  return os.str();
+}
+
+std::string writeTemp(const std::string& stem, const std::string& content) {
+  const std::string path = tempPath(stem);
+  std::ofstream(path, std::ios::binary) << content;
+  return path;
+}
+
+struct Result {
+  int status = -1;
+  std::string out, err;
+};
+
+// Runs the binary from the source directory with `args`, stdout and stderr to separate files.
+Result runCli(const std::vector<std::string>& args) {
+  const std::string out = tempPath("stdout"), err = tempPath("stderr");
+  std::string command = "cd " + quote(kSource) + " && " + quote(kBinary);
+  for (const auto& a : args) command += " " + quote(a);
+  command += " >" + quote(out) + " 2>" + quote(err) + " </dev/null";
+  const int raw = std::system(command.c_str());
+  Result r;
+  r.status = (raw != -1 && WIFEXITED(raw)) ? WEXITSTATUS(raw) : -1;
+  r.out = readFile(out);
+  r.err = readFile(err);
+  fs::remove(out);
+  fs::remove(err);
+  return r;
+}
+
+std::size_t lineCount(const std::string& text) {
+  return static_cast<std::size_t>(std::count(text.begin(), text.end(), '\n'));
+}
+
+std::vector<std::string> lines(const std::string& text) {
+  std::vector<std::string> out;
+  std::istringstream in(text);
+  for (std::string line; std::getline(in, line);) out.push_back(line);
+  return out;
+}
+
+// Replaces the values of the timing fields, which differ from run to run, by a placeholder.
+std::string withoutTiming(const std::string& json) {
+  static const std::regex timing(
+      R"re("(plan_time_mean_us|plan_time_p99_us|wall_time_s)": *(-?[0-9][0-9.eE+-]*|null))re");
+  return std::regex_replace(json, timing, "\"$1\": T");
+}
+
+long long intField(const std::string& json, const std::string& key) {
+  std::smatch m;
+  if (!std::regex_search(json, m, std::regex("\"" + key + "\": *(-?[0-9]+)"))) return -1;
+  return std::stoll(m[1]);
+}
+
+bool hasTempLeftovers(const std::string& dir) {
+  for (const auto& e : fs::directory_iterator(dir)) {
+    if (e.path().filename().string().find(".tmp.") != std::string::npos) return true;
+  }
+  return false;
+}
+
+// --- successful runs --------------------------------------------------------------------------
+
+TEST(CliRun, JsonIsExactlyOneObjectWithEveryMetric) {
+  const Result r = runCli({"run", kDemo, "--planner", "E2Coop", "--json"});
+  ASSERT_EQ(r.status, 0) << r.err;
+  ASSERT_GE(r.out.size(), 3u);
+  EXPECT_EQ(r.out.front(), '{');
+  EXPECT_EQ(r.out.substr(r.out.size() - 2), "}\n");
+  EXPECT_EQ(lineCount(r.out), 1u) << r.out;
+  for (const auto& key : kMetricKeys) {
+    EXPECT_NE(r.out.find("\"" + key + "\": "), std::string::npos) << key << " missing in " << r.out;
+  }
+  EXPECT_NE(r.out.find("\"planner\": \"E2Coop\""), std::string::npos);
+  EXPECT_NE(r.out.find("\"planner_type\": \"e2coop/E2Coop\""), std::string::npos);
+  EXPECT_NE(r.out.find("\"scenario\": \"demo_single\""), std::string::npos);
+  EXPECT_EQ(intField(r.out, "seed"), 1);  // the default seed
+  EXPECT_NE(r.out.find("\"uavs\": ["), std::string::npos);
+}
+
+TEST(CliRun, OutWritesEveryFileAtomically) {
+  const std::string dir = tempPath("out") + "/nested";  // created, parents too
+  const Result r = runCli({"run", kDemo, "--planner", "E2Coop", "--out", dir, "--json"});
+  ASSERT_EQ(r.status, 0) << r.err;
+  ASSERT_TRUE(fs::is_regular_file(dir + "/metrics.json"));
+  ASSERT_TRUE(fs::is_regular_file(dir + "/trajectory.csv"));
+  ASSERT_TRUE(fs::is_regular_file(dir + "/obstacles.csv"));
+  EXPECT_FALSE(hasTempLeftovers(dir));
+
+  const std::string metrics = readFile(dir + "/metrics.json");
+  ASSERT_FALSE(metrics.empty());
+  EXPECT_EQ(metrics.front(), '{');
+  EXPECT_EQ(metrics.substr(metrics.size() - 2), "}\n");
+  for (const auto& key : kMetricKeys) {
+    EXPECT_NE(metrics.find("\"" + key + "\": "), std::string::npos) << key;
+  }
+  // The same flight as --json printed.
+  EXPECT_EQ(withoutTiming(metrics), withoutTiming(r.out));
+
+  const long long steps = intField(metrics, "steps");
+  ASSERT_GT(steps, 0);
+  const auto trajectory = lines(readFile(dir + "/trajectory.csv"));
+  ASSERT_FALSE(trajectory.empty());
+  EXPECT_EQ(trajectory[0], "t,uav,x,y,heading,speed,mode");
+  const std::size_t members = 5;  // demo_single
+  EXPECT_EQ(trajectory.size() - 1, members * static_cast<std::size_t>(steps + 1));
+  for (std::size_t i = 1; i < trajectory.size(); ++i) {
+    ASSERT_EQ(std::count(trajectory[i].begin(), trajectory[i].end(), ','), 6) << trajectory[i];
+  }
+
+  const auto obstacles = lines(readFile(dir + "/obstacles.csv"));
+  ASSERT_GE(obstacles.size(), 2u);
+  EXPECT_EQ(obstacles[0], "t,obstacle,x,y");
+  for (std::size_t i = 1; i < obstacles.size(); ++i) {
+    ASSERT_EQ(std::count(obstacles[i].begin(), obstacles[i].end(), ','), 3) << obstacles[i];
+  }
+  fs::remove_all(fs::path(dir).parent_path());
+}
+
+TEST(CliRun, SameSeedSameMetrics) {
+  const std::string a = tempPath("seed_a"), b = tempPath("seed_b");
+  const Result ra = runCli({"run", kDemo, "--planner", "E2Coop", "--seed", "7", "--out", a});
+  const Result rb = runCli({"run", kDemo, "--planner", "E2Coop", "--seed", "7", "--out", b});
+  ASSERT_EQ(ra.status, 0) << ra.err;
+  ASSERT_EQ(rb.status, 0) << rb.err;
+  const std::string ma = readFile(a + "/metrics.json"), mb = readFile(b + "/metrics.json");
+  ASSERT_FALSE(ma.empty());
+  EXPECT_EQ(intField(ma, "seed"), 7);
+  EXPECT_EQ(withoutTiming(ma), withoutTiming(mb));
+  EXPECT_EQ(readFile(a + "/trajectory.csv"), readFile(b + "/trajectory.csv"));
+  EXPECT_EQ(readFile(a + "/obstacles.csv"), readFile(b + "/obstacles.csv"));
+  fs::remove_all(a);
+  fs::remove_all(b);
+}
+
+TEST(CliRun, DifferentSeedsDifferentFlights) {
+  const std::string a = tempPath("seed_1"), b = tempPath("seed_2");
+  const Result ra = runCli({"run", kFront, "--planner", "E2Coop", "--set", "obstacles[0].speed=5",
+                            "--seed", "1", "--out", a});
+  const Result rb = runCli({"run", kFront, "--planner", "E2Coop", "--set", "obstacles[0].speed=5",
+                            "--seed", "2", "--out", b});
+  ASSERT_EQ(ra.status, 0) << ra.err;
+  ASSERT_EQ(rb.status, 0) << rb.err;
+  const std::string ta = readFile(a + "/trajectory.csv"), tb = readFile(b + "/trajectory.csv");
+  ASSERT_FALSE(ta.empty());
+  EXPECT_NE(ta, tb);
+  // The planner really planned (the flight avoided at some point).
+  EXPECT_NE(ta.find(",avoiding"), std::string::npos);
+  fs::remove_all(a);
+  fs::remove_all(b);
+}
+
+TEST(CliPlanners, ListsE2CoopWithLambda1AndItsRange) {
+  const Result r = runCli({"planners"});
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_NE(r.out.find("e2coop/E2Coop"), std::string::npos) << r.out;
+  bool found = false;
+  for (const auto& line : lines(r.out)) {
+    if (line.find("lambda1") != std::string::npos &&
+        std::regex_search(line, std::regex(R"(\[0(\.0*)?, 1(\.0*)?\])"))) {
+      found = true;
+    }
+  }
+  EXPECT_TRUE(found) << "no lambda1 line with its range [0, 1] in:\n" << r.out;
+  EXPECT_NE(r.out.find("planners.yaml"), std::string::npos);  // the configuration it read
+}
+
+// --- bad input: exit status 2, one line on stderr naming the file and the key, no outputs -----
+
+// Runs `args` plus --out to a fresh path and checks status 2, a single-line message containing
+// every one of `expected`, nothing on stdout and no output directory.
+void expectBadInput(std::vector<std::string> args, std::initializer_list<std::string> expected) {
+  const std::string out = tempPath("bad_out");
+  args.push_back("--out");
+  args.push_back(out);
+  const Result r = runCli(args);
+  EXPECT_EQ(r.status, 2) << "stderr: " << r.err << "stdout: " << r.out;
+  EXPECT_EQ(lineCount(r.err), 1u) << r.err;
+  EXPECT_TRUE(!r.err.empty() && r.err.back() == '\n') << r.err;
+  for (const auto& e : expected) {
+    EXPECT_NE(r.err.find(e), std::string::npos) << "'" << e << "' not in: " << r.err;
+  }
+  EXPECT_TRUE(r.out.empty()) << r.out;
+  EXPECT_FALSE(fs::exists(out)) << out << " was created";
+  EXPECT_FALSE(fs::exists(out + "/metrics.json"));
+}
+
+std::vector<std::string> runDemo(std::initializer_list<std::string> extra) {
+  std::vector<std::string> args = {"run", kDemo, "--planner", "E2Coop"};
+  args.insert(args.end(), extra.begin(), extra.end());
+  return args;
+}
+
+TEST(CliBadInput, MissingScenarioFile) {
+  const std::string missing = tempPath("no_such_scenario.yaml");
+  expectBadInput({"run", missing, "--planner", "E2Coop"}, {missing});
+}
+
+TEST(CliBadInput, YamlSyntaxError) {
+  const std::string file = writeTemp("syntax.yaml", "name: broken\nswarm: {count: 5, speed: [1,\n");
+  expectBadInput({"run", file, "--planner", "E2Coop"}, {file});
+  fs::remove(file);
+}
+
+TEST(CliBadInput, UnknownKeySuggestsNearest) {
+  const std::string file = writeTemp("cuont.yaml", "swarm:\n  cuont: 5\n");
+  expectBadInput({"run", file, "--planner", "E2Coop"},
+                 {file, "swarm.cuont", "did you mean 'count'"});
+  fs::remove(file);
+}
+
+TEST(CliBadInput, WrongType) {
+  const std::string file = writeTemp("type.yaml", "swarm:\n  count: abc\n");
+  expectBadInput({"run", file, "--planner", "E2Coop"}, {file, "swarm.count"});
+  fs::remove(file);
+}
+
+TEST(CliBadInput, NegativeUavRadiusBySet) {
+  expectBadInput(runDemo({"--set", "swarm.uav_radius=-1"}), {"swarm.uav_radius"});
+}
+
+TEST(CliBadInput, NanSpeedBySet) {
+  expectBadInput(runDemo({"--set", "swarm.speed=nan"}), {"swarm.speed"});
+}
+
+TEST(CliBadInput, ZeroTimeStep) {
+  expectBadInput(runDemo({"--set", "time_step=0"}), {"time_step"});
+}
+
+TEST(CliBadInput, ZeroCount) {
+  expectBadInput(runDemo({"--set", "swarm.count=0"}), {"swarm.count"});
+}
+
+TEST(CliBadInput, DestinationAtStart) {
+  const std::string file =
+      writeTemp("dest.yaml", "swarm:\n  center: [10, 20]\n  destination: [10, 20]\n");
+  expectBadInput({"run", file, "--planner", "E2Coop"}, {file, "swarm.destination"});
+  fs::remove(file);
+  expectBadInput(runDemo({"--set", "swarm.destination=[0, 0]"}), {"swarm.destination"});
+}
+
+TEST(CliBadInput, OverlappingMembers) {
+  expectBadInput(runDemo({"--set", "swarm.radius=0.1"}), {"swarm.radius"});
+}
+
+TEST(CliBadInput, UnknownPlannerNamesTheConfigFile) {
+  expectBadInput({"run", kDemo, "--planner", "Nope"}, {"Nope", "planners.yaml"});
+}
+
+TEST(CliBadInput, MisspeltPlannerParameterBySet) {
+  expectBadInput(runDemo({"--set", "planner.lamda1=0.3"}),
+                 {"lamda1", "did you mean 'lambda1'"});
+}
+
+TEST(CliBadInput, OutOfRangePlannerParameterBySet) {
+  expectBadInput(runDemo({"--set", "planner.lambda1=2"}), {"lambda1"});
+}
+
+TEST(CliBadInput, PlannerConfigWithUnknownParameter) {
+  const std::string config = writeTemp(
+      "planners_particlez.yaml", "planner_configs: {X: {type: e2coop/E2Coop, particlez: 3}}\n");
+  expectBadInput({"run", kDemo, "--planner", "X", "--config", config}, {config, "particlez"});
+  fs::remove(config);
+}
+
+TEST(CliBadInput, PlannerConfigWithUnknownType) {
+  const std::string config =
+      writeTemp("planners_nope.yaml", "planner_configs: {X: {type: e2coop/Nope}}\n");
+  expectBadInput({"run", kDemo, "--planner", "X", "--config", config}, {config, "e2coop/Nope"});
+  fs::remove(config);
+}
+
+TEST(CliBadInput, BadSeed) {
+  expectBadInput(runDemo({"--seed", "abc"}), {"--seed", "abc"});
+  expectBadInput(runDemo({"--seed", "-3"}), {"--seed"});
+}
+
+TEST(CliBadInput, UnknownOption) {
+  expectBadInput(runDemo({"--frobnicate"}), {"--frobnicate"});
+}
+
+TEST(CliBadInput, MissingPlanner) {
+  expectBadInput({"run", kDemo}, {"--planner"});
+}
+
+TEST(CliBadInput, UnreadablePlannerConfig) {
+  const std::string config = tempPath("no_such_planners.yaml");
+  expectBadInput(runDemo({"--config", config}), {config});
+}
+
+TEST(CliBadInput, PlannersCommandChecksTheConfig) {
+  const std::string config =
+      writeTemp("planners_list_nope.yaml", "planner_configs: {X: {type: e2coop/Nope}}\n");
+  const Result r = runCli({"planners", "--config", config});
+  EXPECT_EQ(r.status, 2) << r.err;
+  EXPECT_EQ(lineCount(r.err), 1u) << r.err;
+  EXPECT_NE(r.err.find(config), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("e2coop/Nope"), std::string::npos) << r.err;
+  fs::remove(config);
+}
+
+TEST(CliBadInput, UnknownCommand) {
+  const Result r = runCli({"fly"});
+  EXPECT_EQ(r.status, 2);
+  EXPECT_NE(r.err.find("fly"), std::string::npos) << r.err;
+}
+
+}  // namespace

@@ -1,0 +1,200 @@
+// The closed loop end to end: scenario files in, flights out, metrics checked against the issue's
+// acceptance criteria, plus the simulator's own rules with small fake planners.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <limits>
+
+#include "builtin.hpp"
+#include "e2coop/planner_config.hpp"
+#include "e2coop/scenario.hpp"
+#include "e2coop/simulator.hpp"
+
+namespace e2coop {
+namespace {
+
+std::string scenarioPath(const std::string& name) {
+  return std::string(E2COOP_SOURCE_DIR) + "/benchmarks/scenarios/" + name + ".yaml";
+}
+
+Flight fly(const std::string& scenario, const std::vector<std::string>& overrides = {},
+           std::uint64_t seed = 1) {
+  static PlannerRegistry registry = [] {
+    PlannerRegistry r;
+    plugins::registerBuiltinPlanners(r);
+    return r;
+  }();
+  const Scenario s = loadScenario(scenarioPath(scenario), overrides);
+  const auto config = loadPlannerConfig(std::string(E2COOP_SOURCE_DIR) + "/benchmarks/planners.yaml");
+  auto planner = instantiate(config, "E2Coop", registry);
+  Simulator sim(s, *planner, seed);
+  return sim.run("E2Coop", "e2coop/E2Coop");
+}
+
+class DemoFlight : public ::testing::TestWithParam<std::string> {};
+
+TEST_P(DemoFlight, ReachesTheDestinationKeepingMembersApartAndOutOfTheForbiddenArea) {
+  const Flight f = fly(GetParam());
+  const FlightMetrics& m = f.metrics;
+  EXPECT_TRUE(m.reached_goal);
+  EXPECT_EQ(m.collisions, 0);
+  EXPECT_EQ(m.uav_violations, 0) << "closest members " << m.min_uav_distance << " m";
+  EXPECT_LE(m.longestEpisode("obstacle"), 1) << "closest approach " << m.min_obstacle_distance;
+  EXPECT_EQ(m.rejected_arcs, 0);
+  // It did avoid: some member left the nominal guidance.
+  int avoiding = 0;
+  for (const auto& u : m.uavs) avoiding += u.avoiding_steps;
+  EXPECT_GT(avoiding, 0);
+}
+
+INSTANTIATE_TEST_SUITE_P(PaperDemonstration, DemoFlight,
+                         ::testing::Values("demo_single", "demo_double"));
+
+class PaperScenario : public ::testing::TestWithParam<std::tuple<std::string, int>> {};
+
+TEST_P(PaperScenario, ReachesTheDestinationWithoutCollision) {
+  const auto& [name, speed] = GetParam();
+  const Flight f = fly(name, {"obstacles[0].speed=" + std::to_string(speed)});
+  EXPECT_TRUE(f.metrics.reached_goal);
+  EXPECT_EQ(f.metrics.collisions, 0) << "closest approach " << f.metrics.min_obstacle_distance;
+  EXPECT_EQ(f.metrics.rejected_arcs, 0);
+}
+
+INSTANTIATE_TEST_SUITE_P(FrontAndSide, PaperScenario,
+                         ::testing::Combine(::testing::Values("obstacle_in_front",
+                                                              "obstacle_on_side"),
+                                            ::testing::Values(0, 5, 10)));
+
+TEST(ClosedLoop, SameSeedSameFlightDifferentSeedDifferentFlight) {
+  const auto a = fly("obstacle_in_front", {}, 4), b = fly("obstacle_in_front", {}, 4),
+             c = fly("obstacle_in_front", {}, 5);
+  EXPECT_EQ(toJson(a.metrics, false), toJson(b.metrics, false));
+  ASSERT_EQ(a.trajectory.size(), b.trajectory.size());
+  bool differs = a.trajectory.size() != c.trajectory.size();
+  for (std::size_t i = 0; i < a.trajectory.size(); ++i) {
+    ASSERT_EQ(a.trajectory[i].state.position, b.trajectory[i].state.position);
+    if (!differs && a.trajectory[i].state.position != c.trajectory[i].state.position) differs = true;
+  }
+  EXPECT_TRUE(differs);
+}
+
+// ----- the simulator's rules, with fake planners ---------------------------------------------
+
+/// Records what it was asked and answers with a configurable arc.
+class FakePlanner : public LocalPlanner {
+ public:
+  enum class Answer { Nominal, NaN, TooLong } answer = Answer::Nominal;
+  int calls = 0;
+  std::vector<SwarmView> views;
+
+  const std::vector<ParamSpec>& paramSpecs() const override { return specs_; }
+  void setParam(const std::string&, double) override {}
+  double getParam(const std::string&) const override { return 0; }
+  void reset(const PlanningContext&, std::uint64_t) override { calls = 0; }
+  void plan(const SwarmView& view, std::vector<Arc>& arcs) override {
+    ++calls;
+    if (views.size() < 3) views.push_back(view);
+    for (std::size_t i = 0; i < arcs.size(); ++i) {
+      if (view.modes[i] != Mode::Avoiding) continue;
+      if (answer == Answer::NaN) arcs[i].curvature = std::numeric_limits<double>::quiet_NaN();
+      if (answer == Answer::TooLong) arcs[i].length *= 10;
+    }
+  }
+
+ private:
+  std::vector<ParamSpec> specs_;
+};
+
+const char* kBase = R"(
+name: rules
+time_step: 0.2
+max_time: 60
+swarm: {count: 3, radius: 10, speed: 10, destination: [300, 0]}
+sensing: {detection_range: 50, avoid_distance: 30}
+safety: {d_obs: 5, d_v2v: 0.5}
+)";
+
+TEST(Simulator, WithoutObstaclesTheNominalGuidanceFliesStraightToTheDestination) {
+  const Scenario s = parseScenario(kBase, "rules.yaml");
+  FakePlanner planner;
+  Simulator sim(s, planner, 1);
+  const Flight f = sim.run();
+  EXPECT_TRUE(f.metrics.reached_goal);
+  EXPECT_EQ(planner.calls, 0);
+  EXPECT_NEAR(f.metrics.turning_energy, 0.0, 1e-9);
+  EXPECT_NEAR(f.metrics.flight_time, (300.0 - 5.0) / 10.0, 0.3);
+  EXPECT_EQ(f.trajectory.size(), 3u * std::size_t(f.metrics.steps + 1));
+}
+
+TEST(Simulator, AnObstacleBeyondDetectionRangeIsNeverAvoided) {
+  const Scenario s = parseScenario(std::string(kBase) + R"(
+obstacles: [{position: [150, 80], speed: 0, heading_deg: 0}]
+)", "rules.yaml");
+  FakePlanner planner;
+  Simulator sim(s, planner, 1);
+  const Flight f = sim.run();
+  EXPECT_EQ(planner.calls, 0);
+  EXPECT_GT(f.metrics.min_obstacle_distance, 50.0);
+}
+
+TEST(Simulator, AvoidanceStartsWithinTheAvoidDistanceAndEveryoneShareOneSnapshot) {
+  const Scenario s = parseScenario(std::string(kBase) + R"(
+obstacles: [{position: [150, 0], speed: 0, heading_deg: 180}]
+)", "rules.yaml");
+  FakePlanner planner;
+  Simulator sim(s, planner, 1);
+  double first_avoid = -1;
+  while (sim.step()) {
+    if (first_avoid < 0 && planner.calls > 0) first_avoid = sim.time();
+  }
+  ASSERT_FALSE(planner.views.empty());
+  const SwarmView& v = planner.views.front();
+  // When the swarm started avoiding, some member was within D_a and none had been before.
+  double nearest = 1e9;
+  for (const auto& m : v.members) nearest = std::min(nearest, (m.position - Vec2(150, 0)).norm());
+  EXPECT_LT(nearest, 30.0);
+  EXPECT_GT(nearest, 30.0 - 2 * 10 * 0.2);
+  ASSERT_EQ(v.threats.size(), 1u);
+  EXPECT_EQ(v.members.size(), 3u);
+  EXPECT_EQ(v.previous_arcs.size(), 3u);
+  EXPECT_EQ(v.nominal.size(), 3u);
+}
+
+class RejectedArcs : public ::testing::TestWithParam<FakePlanner::Answer> {};
+
+TEST_P(RejectedArcs, ImpossibleArcsAreRefusedAndTheMemberHoldsItsCourse) {
+  const Scenario s = parseScenario(std::string(kBase) + R"(
+obstacles: [{position: [150, 15], speed: 0, heading_deg: 180}]
+)", "rules.yaml");
+  FakePlanner planner;
+  planner.answer = GetParam();
+  Simulator sim(s, planner, 1);
+  const Flight f = sim.run();
+  EXPECT_GT(f.metrics.rejected_arcs, 0);
+  for (const auto& t : f.trajectory) {
+    ASSERT_TRUE(t.state.position.allFinite());
+    ASSERT_LE(t.state.speed, 10.0 * 1.2 + 1e-9);
+  }
+  EXPECT_TRUE(std::isfinite(f.metrics.turning_energy));
+}
+
+INSTANTIATE_TEST_SUITE_P(Faults, RejectedArcs,
+                         ::testing::Values(FakePlanner::Answer::NaN, FakePlanner::Answer::TooLong));
+
+TEST(Simulator, CollisionsAndViolationsAreCountedApart) {
+  // Nominal flight straight through a standing obstacle on member 0's path; the fake planner keeps
+  // the nominal arcs, so the member hits it.
+  const Scenario s = parseScenario(std::string(kBase) + R"(
+obstacles: [{position: [150, 0], speed: 0, heading_deg: 0, radius: 0.5}]
+)", "rules.yaml", {"swarm.count=1"});
+  FakePlanner planner;
+  Simulator sim(s, planner, 1);
+  const Flight f = sim.run();
+  EXPECT_GE(f.metrics.collisions, 1);
+  EXPECT_GT(f.metrics.obstacle_violations, f.metrics.collisions);  // d_obs 5 >> bodies' 0.8
+  EXPECT_LT(f.metrics.min_obstacle_distance, 0.8);
+  EXPECT_GE(f.metrics.longestEpisode("obstacle"), 4);  // 10 m inside d_obs at 2 m per step
+}
+
+}  // namespace
+}  // namespace e2coop

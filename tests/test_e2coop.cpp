@@ -1,0 +1,273 @@
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "e2coop/arc.hpp"
+#include "e2coop/planners/e2coop.hpp"
+#include "e2coop/planners/e2coop_adjustment.hpp"
+#include "e2coop/planners/e2coop_fitness.hpp"
+
+namespace e2coop {
+namespace {
+
+/// One standing obstacle at the origin with D_s = 5, influence 100 m.
+EnvironmentField singleObstacle() {
+  EnvironmentField f;
+  f.addSource({{0, 0}, {0, 0}, 10.0, 5.0, 100.0, true});
+  return f;
+}
+
+TEST(E2CoopFitness, EnergyTermIsTheJunctionJumpPlusArcTurning) {
+  const auto field = singleObstacle();
+  FitnessOptions o;
+  o.turn_reference = 1.0;
+  const ArcFitness f(field, {30, 0}, 0.2, field.value({30, 0}), 2.0, 0.2, o);
+  EXPECT_NEAR(f.energyTerm(0.2, 0.0), 0.0, 1e-15);
+  EXPECT_NEAR(f.energyTerm(0.5, 0.0), 0.3, 1e-12);
+  EXPECT_NEAR(f.energyTerm(0.2, -0.1), 0.2, 1e-12);
+  EXPECT_NEAR(f.energyTerm(0.0, 0.1), 0.2 + 0.2, 1e-12);
+  // The junction's jump is wrapped: -pi + 0.1 vs pi - 0.1 is a 0.2 rad jump.
+  const ArcFitness g(field, {30, 0}, M_PI - 0.1, 0.0, 2.0, 0.2, o);
+  EXPECT_NEAR(g.energyTerm(-M_PI + 0.1, 0.0), 0.2, 1e-12);
+}
+
+TEST(E2CoopFitness, EdgeResponseIsOneOnTheContourAndZeroInTheForbiddenArea) {
+  const auto field = singleObstacle();
+  FitnessOptions o;
+  o.edge_width = 1.0;
+  const ArcFitness f(field, {30, 0}, M_PI / 2, field.value({30, 0}), 2.0, 0.2, o);
+  EXPECT_NEAR(f.edgeResponse({0, 30}, 0), 1.0, 1e-12);   // same level, elsewhere on the circle
+  // 1 m off the level: the first-order distance s = (Phi(q) - z) / |grad Phi(q)|.
+  const double s = (10.0 / 900 - 10.0 / 961) / (20.0 / (31.0 * 31.0 * 31.0));
+  EXPECT_NEAR(f.edgeResponse({31, 0}, 0), std::exp(-s * s / 2.0), 1e-12);
+  EXPECT_LT(f.edgeResponse({33, 0}, 0), f.edgeResponse({31, 0}, 0));
+  EXPECT_EQ(f.edgeResponse({2, 0}, 0), 0.0);  // inside D_s: the binary field has no edge there
+}
+
+TEST(E2CoopFitness, TheArcAlongTheOwnContourScoresBestInSafety) {
+  const auto field = singleObstacle();
+  FitnessOptions o;
+  o.edge_width = 0.5;
+  o.samples = 10;
+  const double r = 30.0;
+  // Heading north at (30, 0): the contour is the circle of radius 30, turning left at 1/30.
+  const ArcFitness f(field, {r, 0}, M_PI / 2, field.value({r, 0}), 2.0, 0.2, o);
+  const double on_contour = f.safetyTerm(M_PI / 2, 1.0 / r);
+  EXPECT_LT(on_contour, -0.999);
+  for (double w = M_PI / 2 - 0.5; w <= M_PI / 2 + 0.5; w += 0.05) {
+    for (double k = -0.1; k <= 0.1; k += 0.01) {
+      if (std::abs(w - M_PI / 2) < 1e-9 && std::abs(k - 1.0 / r) < 1e-9) continue;
+      EXPECT_LE(on_contour, f.safetyTerm(w, k) + 1e-9) << w << " " << k;
+    }
+  }
+  // Straight on, the arc leaves the contour; heading at the obstacle it leaves it fastest.
+  EXPECT_LT(f.safetyTerm(M_PI / 2, 1.0 / r), f.safetyTerm(M_PI / 2, 0.0));
+  EXPECT_LT(f.safetyTerm(M_PI / 2, 0.0), f.safetyTerm(M_PI, 0.0));
+}
+
+TEST(E2CoopAdjustment, SignRulesAndTieBreaks) {
+  AdjustmentInput near, far;
+  near.id = 0;
+  near.obstacle_distance = 20;
+  near.speed = 10;
+  far.id = 1;
+  far.obstacle_distance = 25;
+  far.speed = 10;
+  EXPECT_TRUE(movesAway(far, near));  // the farther member moves away
+  EXPECT_FALSE(movesAway(near, far));
+  AdjustmentInput slow = near, fast = near;
+  slow.id = 5;
+  fast.id = 2;
+  fast.speed = 11;
+  EXPECT_TRUE(movesAway(fast, slow));  // equal distance: the faster moves away
+  EXPECT_FALSE(movesAway(slow, fast));
+  AdjustmentInput a = near, b = near;
+  a.id = 3;
+  b.id = 4;
+  EXPECT_TRUE(movesAway(b, a));  // equal distance and speed: the larger id moves away
+  EXPECT_FALSE(movesAway(a, b));
+  b.obstacle_distance = a.obstacle_distance + 1e-9;  // within the distance tie tolerance
+  EXPECT_TRUE(movesAway(b, a));
+}
+
+TEST(E2CoopAdjustment, LiteralAndScaledMagnitudesSumOverPairs) {
+  std::vector<AdjustmentInput> m(3);
+  for (int i = 0; i < 3; ++i) {
+    m[i].id = i;
+    m[i].speed = 10;
+    m[i].level = 0.02 + 0.01 * i;
+    m[i].gradient_norm = 0.001 * (i + 1);
+  }
+  m[0].position = {0, 0};
+  m[0].obstacle_distance = 30;
+  m[1].position = {0.3, 0};
+  m[1].obstacle_distance = 29;
+  m[2].position = {100, 0};  // far from both: no adjustment
+  m[2].obstacle_distance = 10;
+  const double d = 0.5;
+  const auto literal = levelAdjustments(m, d, false, 1.0);
+  EXPECT_NEAR(literal[0], -(d - 0.3) / m[0].level, 1e-12);  // farther from the obstacle: away
+  EXPECT_NEAR(literal[1], +(d - 0.3) / m[1].level, 1e-12);
+  EXPECT_EQ(literal[2], 0.0);
+  const auto scaled = levelAdjustments(m, d, true, 2.0);
+  const double mean = 0.5 * (m[0].level + m[1].level);
+  EXPECT_NEAR(scaled[0], -2.0 * (d - 0.3) * m[0].gradient_norm * mean / m[0].level, 1e-15);
+  EXPECT_NEAR(scaled[1], +2.0 * (d - 0.3) * m[1].gradient_norm * mean / m[1].level, 1e-15);
+  // The nearer member is asked for less than the farther (paper: discourages approaching).
+  EXPECT_LT(std::abs(literal[1]), std::abs(literal[0]));
+  // A member in two close pairs gets the sum (member 0 is the farthest from the obstacle in both).
+  m[2].position = {-0.2, 0};
+  const auto both = levelAdjustments(m, d, false, 1.0);
+  EXPECT_NEAR(both[0], -(d - 0.3) / m[0].level - (d - 0.2) / m[0].level, 1e-12);
+}
+
+PlanningContext context(int members) {
+  PlanningContext c;
+  c.time_step = 0.2;
+  c.cruise_speed = 10;
+  c.destination = {400, 0};
+  c.formation_offsets.assign(std::size_t(members), Vec2(0, 0));
+  c.d_obs = 5;
+  c.d_v2v = 0.5;
+  return c;
+}
+
+TEST(E2CoopPlanner, FollowsItsOwnContourRoundAStandingObstacle) {
+  // One member, one standing obstacle, no other members: the member starts tangent to its contour
+  // at 30 m and the chosen arcs keep it on that contour.
+  E2Coop planner;
+  E2CoopParams p = E2Coop::parameters().defaults();
+  planner.configure(p);
+  planner.reset(context(1), 1);
+  const auto field = singleObstacle();
+  UavState m;
+  m.position = {30, 0};
+  m.heading = M_PI / 2;
+  m.speed = 10;
+  Arc previous{m.position - Vec2(0, 2), M_PI / 2, 0.0, 2.0};
+  Rng rng(7);
+  for (int step = 0; step < 40; ++step) {
+    const double level = planner.ownLevel(field, m, {});
+    const Arc arc = planner.planMember(field, m, previous, level, rng);
+    EXPECT_NEAR((arc.start - m.position).norm(), 0.0, 1e-12);
+    EXPECT_NEAR(arc.length, 2.0, 1e-12);
+    m.position = arcEnd(arc);
+    m.heading = arcEndHeading(arc);
+    previous = arc;
+    EXPECT_NEAR(m.position.norm(), 30.0, 1.0) << "step " << step;
+  }
+  // 40 steps of 2 m on a 30 m circle: about 2.7 rad of the way round, counter-clockwise.
+  EXPECT_GT(std::atan2(m.position.y(), m.position.x()), 2.0);
+}
+
+TEST(E2CoopPlanner, ArcsRespectTheDeclaredBounds) {
+  E2Coop planner;
+  E2CoopParams p = E2Coop::parameters().defaults();
+  p.max_heading_jump_deg = 5;
+  p.max_curvature = 0.05;
+  planner.configure(p);
+  planner.reset(context(1), 3);
+  const auto field = singleObstacle();
+  UavState m;
+  m.position = {12, 1};
+  m.heading = M_PI;  // heading straight at the obstacle
+  m.speed = 10;
+  const Arc previous{m.position + Vec2(2, 0), M_PI, 0.0, 2.0};
+  Rng rng(1);
+  const Arc arc = planner.planMember(field, m, previous, planner.ownLevel(field, m, {}), rng);
+  EXPECT_LE(std::abs(wrapAngle(arc.heading - M_PI)), 5 * M_PI / 180 + 1e-12);
+  EXPECT_LE(std::abs(arc.curvature), 0.05 + 1e-12);
+}
+
+TEST(E2CoopPlanner, MemberInsideAForbiddenAreaTakesTheLevelOfItsEdge) {
+  E2Coop planner;
+  planner.configure(E2Coop::parameters().defaults());
+  planner.reset(context(1), 1);
+  EnvironmentField field;
+  field.addSource({{0, 0}, {0, 0}, 10.0, 5.0, 100.0, true});
+  ObstacleState o;
+  o.position = {0, 0};
+  UavState m;
+  m.position = {3, 0};
+  const double level = planner.ownLevel(field, m, {o});
+  EXPECT_LT(level, field.value({3, 0}));
+  EXPECT_NEAR(level, 10.0 / std::pow(5.0 * 1.001, 2), 1e-9);
+}
+
+TEST(E2CoopPlanner, AdjustmentSendsTheFartherMemberOutward) {
+  // Two members 0.3 m apart (D_v2v 0.5) beside an obstacle: the farther one's level is lowered
+  // (its edge expands away from the obstacle), the nearer one's raised.
+  E2Coop planner;
+  planner.configure(E2Coop::parameters().defaults());
+  PlanningContext c = context(2);
+  planner.reset(c, 1);
+  SwarmView view;
+  view.members.resize(2);
+  for (int i = 0; i < 2; ++i) {
+    view.members[i].id = i;
+    view.members[i].heading = 0;
+    view.members[i].speed = 10;
+  }
+  view.members[0].position = {0, 20.0};
+  view.members[1].position = {0, 20.3};
+  ObstacleState o;
+  o.position = {20, 0};
+  view.obstacles = {o};
+  view.threats = {0};
+  view.modes = {Mode::Avoiding, Mode::Avoiding};
+  for (const auto& m : view.members)
+    view.previous_arcs.push_back({m.position - Vec2(2, 0), 0.0, 0.0, 2.0});
+  std::vector<Arc> arcs(2);
+  planner.plan(view, arcs);
+  EXPECT_GT(planner.lastAdjustments()[0], 0.0);  // nearer to the obstacle: toward it
+  EXPECT_LT(planner.lastAdjustments()[1], 0.0);  // farther: away
+}
+
+TEST(E2CoopPlanner, SameSeedSameArcs) {
+  auto run = [](std::uint64_t seed, double obstacle_y) {
+    E2Coop planner;
+    planner.configure(E2Coop::parameters().defaults());
+    planner.reset(context(1), seed);
+    SwarmView view;
+    view.members.resize(1);
+    view.members[0].position = {0, 0};
+    view.members[0].speed = 10;
+    ObstacleState o;
+    o.position = {18, obstacle_y};
+    view.obstacles = {o};
+    view.threats = {0};
+    view.modes = {Mode::Avoiding};
+    view.previous_arcs = {{{-2, 0}, 0.0, 0.0, 2.0}};
+    std::vector<Arc> arcs(1);
+    planner.plan(view, arcs);
+    return arcs[0];
+  };
+  int differing = 0;
+  for (double y = -4; y <= 4; y += 1) {
+    const Arc a = run(5, y), b = run(5, y), c = run(6, y);
+    EXPECT_EQ(a.heading, b.heading);
+    EXPECT_EQ(a.curvature, b.curvature);
+    differing += (a.heading != c.heading || a.curvature != c.curvature) ? 1 : 0;
+  }
+  EXPECT_GT(differing, 0);  // the PSO's random particles depend on the seed
+}
+
+TEST(E2CoopPlanner, EveryParameterIsDeclaredOnceWithARangeHoldingItsDefault) {
+  const auto& specs = E2Coop::parameters().specs();
+  EXPECT_GE(specs.size(), 15u);
+  for (std::size_t i = 0; i < specs.size(); ++i) {
+    EXPECT_FALSE(specs[i].meaning.empty()) << specs[i].name;
+    EXPECT_LE(specs[i].min, specs[i].default_value) << specs[i].name;
+    EXPECT_GE(specs[i].max, specs[i].default_value) << specs[i].name;
+    for (std::size_t j = i + 1; j < specs.size(); ++j) EXPECT_NE(specs[i].name, specs[j].name);
+  }
+  E2CoopParams p = E2Coop::parameters().defaults();
+  EXPECT_THROW(E2Coop::parameters().set(p, "lambda1", 1.5), std::out_of_range);
+  EXPECT_THROW(E2Coop::parameters().set(p, "particles", 2.5), std::out_of_range);
+  EXPECT_THROW(E2Coop::parameters().set(p, "lamda1", 0.5), std::invalid_argument);
+  E2Coop::parameters().set(p, "lambda1", 0.3);
+  EXPECT_EQ(p.lambda1, 0.3);
+}
+
+}  // namespace
+}  // namespace e2coop

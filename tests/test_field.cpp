@@ -1,0 +1,113 @@
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "e2coop/field.hpp"
+#include "e2coop/rng.hpp"
+
+namespace e2coop {
+namespace {
+
+std::vector<UavState> circle(int n, double radius, Vec2 centre, double speed) {
+  std::vector<UavState> m;
+  for (int i = 0; i < n; ++i) {
+    UavState u;
+    u.id = i;
+    u.position = centre + radius * Vec2(std::cos(2 * M_PI * i / n), std::sin(2 * M_PI * i / n));
+    u.speed = speed;
+    m.push_back(u);
+  }
+  return m;
+}
+
+TEST(Field, SingleSourceValues) {
+  EnvironmentField f;
+  f.addSource({{0, 0}, {0, 0}, 10.0, 2.0, 20.0, true});
+  EXPECT_DOUBLE_EQ(f.value({1, 0}), 10.0 / 4.0);   // plateau: strength / inner^2
+  EXPECT_DOUBLE_EQ(f.value({5, 0}), 10.0 / 25.0);  // strength / r^2
+  EXPECT_DOUBLE_EQ(f.value({21, 0}), 0.0);         // beyond the influence range
+  EXPECT_EQ(f.gradient({1, 0}), Vec2(0, 0));       // flat plateau
+  Vec2 g;
+  bool forbidden = false;
+  f.valueAndGradient({1, 0}, g, 0.0, &forbidden);
+  EXPECT_TRUE(forbidden);
+  f.valueAndGradient({5, 0}, g, 0.0, &forbidden);
+  EXPECT_FALSE(forbidden);
+}
+
+TEST(Field, AnalyticGradientMatchesFiniteDifferences) {
+  const auto members = circle(5, 20, {0, 0}, 10);
+  std::vector<ObstacleState> obstacles(2);
+  obstacles[0].position = {60, 5};
+  obstacles[0].velocity = {-5, 0};
+  obstacles[1].position = {30, -40};
+  obstacles[1].velocity = {0, 12};
+  FieldParams params;
+  params.d_obs = 8;
+  params.moving_obstacles = true;
+  const auto field = EnvironmentField::fromSwarm(members, {400, 0}, obstacles, params);
+  Rng rng(11);
+  int checked = 0;
+  for (int i = 0; i < 2000; ++i) {
+    const Vec2 q(rng.uniform(-40, 100), rng.uniform(-80, 60));
+    const double t = rng.uniform(0, 1);
+    // Skip points within a step of a discontinuity (plateau and range edges).
+    bool near_edge = false;
+    for (const auto& s : field.sources()) {
+      const double r = (q - (s.center + s.velocity * t)).norm();
+      near_edge = near_edge || std::abs(r - s.inner) < 1e-3 || std::abs(r - s.outer) < 1e-3;
+    }
+    if (near_edge) continue;
+    const double h = 1e-6;
+    const Vec2 fd((field.value(q + Vec2(h, 0), t) - field.value(q - Vec2(h, 0), t)) / (2 * h),
+                  (field.value(q + Vec2(0, h), t) - field.value(q - Vec2(0, h), t)) / (2 * h));
+    const Vec2 g = field.gradient(q, t);
+    ASSERT_NEAR((g - fd).norm(), 0.0, 1e-6 * (1 + g.norm())) << q.transpose();
+    ++checked;
+  }
+  EXPECT_GT(checked, 1900);
+}
+
+TEST(Field, VirtualLeaderAndStrengths) {
+  const auto members = circle(4, 10, {0, 0}, 8);
+  std::vector<ObstacleState> obstacles(2);
+  obstacles[0].position = {30, 0};
+  obstacles[0].velocity = {-3, 0};  // slower than the swarm: strength v_s
+  obstacles[1].position = {30, 20};
+  obstacles[1].velocity = {0, -12};  // faster: its own speed
+  FieldParams params;
+  params.leader_advance_factor = 1.0;  // the paper's S_adv = max |pbar p_i|
+  const auto field = EnvironmentField::fromSwarm(members, {100, 0}, obstacles, params);
+  EXPECT_NEAR((field.leader() - Vec2(10, 0)).norm(), 0.0, 1e-12);
+  ASSERT_EQ(field.sources().size(), 3u);
+  EXPECT_DOUBLE_EQ(field.sources()[0].strength, 8.0);  // v_s = mean member speed
+  EXPECT_DOUBLE_EQ(field.sources()[1].strength, 8.0);
+  EXPECT_DOUBLE_EQ(field.sources()[2].strength, 12.0);
+  // R_s covers every member.
+  for (const auto& m : members)
+    EXPECT_LE((m.position - field.leader()).norm(), field.sources()[0].outer);
+  // The leader moves with the swarm toward the destination.
+  EXPECT_NEAR((field.sources()[0].velocity - Vec2(8, 0)).norm(), 0.0, 1e-12);
+}
+
+TEST(Field, MovingSourcesAreEvaluatedWhereTheyWillBe) {
+  EnvironmentField f;
+  f.addSource({{0, 0}, {2, 0}, 1.0, 0.5, 100.0, true});
+  EXPECT_DOUBLE_EQ(f.value({5, 0}, 1.5), f.value({2, 0}, 0.0));
+}
+
+TEST(Field, SuperpositionOfSources) {
+  EnvironmentField a, b, ab;
+  const FieldSource s1{{0, 0}, {0, 0}, 3.0, 1.0, 50.0, true};
+  const FieldSource s2{{10, 3}, {0, 0}, 5.0, 2.0, 50.0, true};
+  a.addSource(s1);
+  b.addSource(s2);
+  ab.addSource(s1);
+  ab.addSource(s2);
+  const Vec2 q(4, -2);
+  EXPECT_DOUBLE_EQ(ab.value(q), a.value(q) + b.value(q));
+  EXPECT_NEAR((ab.gradient(q) - a.gradient(q) - b.gradient(q)).norm(), 0.0, 1e-15);
+}
+
+}  // namespace
+}  // namespace e2coop
