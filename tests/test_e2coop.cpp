@@ -134,9 +134,10 @@ PlanningContext context(int members) {
 
 TEST(E2CoopPlanner, FollowsItsOwnContourRoundAStandingObstacle) {
   // One member, one standing obstacle, no other members: the member starts tangent to its contour
-  // at 30 m and the chosen arcs keep it on that contour.
+  // at 30 m and the chosen arcs keep it on that contour (to within the edge's width, 1 m here).
   E2Coop planner;
   E2CoopParams p = E2Coop::parameters().defaults();
+  p.edge_width = 1.0;
   planner.configure(p);
   planner.reset(context(1), 1);
   const auto field = singleObstacle();
@@ -224,30 +225,39 @@ TEST(E2CoopPlanner, AdjustmentSendsTheFartherMemberOutward) {
 }
 
 TEST(E2CoopPlanner, SameSeedSameArcs) {
+  // Five members on a 20 m circle, an obstacle 20 m ahead of the front member.
   auto run = [](std::uint64_t seed, double obstacle_y) {
     E2Coop planner;
     planner.configure(E2Coop::parameters().defaults());
-    planner.reset(context(1), seed);
+    PlanningContext c = context(5);
+    c.d_obs = 16;
+    planner.reset(c, seed);
     SwarmView view;
-    view.members.resize(1);
-    view.members[0].position = {0, 0};
-    view.members[0].speed = 10;
+    for (int i = 0; i < 5; ++i) {
+      UavState m;
+      m.id = i;
+      m.position = 20.0 * Vec2(std::cos(2 * M_PI * i / 5), std::sin(2 * M_PI * i / 5));
+      m.speed = 10;
+      view.members.push_back(m);
+      view.previous_arcs.push_back({m.position - Vec2(2, 0), 0.0, 0.0, 2.0});
+      view.modes.push_back(Mode::Avoiding);
+    }
     ObstacleState o;
-    o.position = {18, obstacle_y};
+    o.position = {40, obstacle_y};
     view.obstacles = {o};
     view.threats = {0};
-    view.modes = {Mode::Avoiding};
-    view.previous_arcs = {{{-2, 0}, 0.0, 0.0, 2.0}};
-    std::vector<Arc> arcs(1);
+    std::vector<Arc> arcs(5);
     planner.plan(view, arcs);
-    return arcs[0];
+    return arcs;
   };
   int differing = 0;
-  for (double y = -4; y <= 4; y += 1) {
-    const Arc a = run(5, y), b = run(5, y), c = run(6, y);
-    EXPECT_EQ(a.heading, b.heading);
-    EXPECT_EQ(a.curvature, b.curvature);
-    differing += (a.heading != c.heading || a.curvature != c.curvature) ? 1 : 0;
+  for (double y = -4; y <= 4; y += 2) {
+    const auto a = run(5, y), b = run(5, y), c = run(6, y);
+    for (std::size_t i = 0; i < a.size(); ++i) {
+      EXPECT_EQ(a[i].heading, b[i].heading);
+      EXPECT_EQ(a[i].curvature, b[i].curvature);
+      differing += (a[i].heading != c[i].heading || a[i].curvature != c[i].curvature) ? 1 : 0;
+    }
   }
   EXPECT_GT(differing, 0);  // the PSO's random particles depend on the seed
 }

@@ -15,23 +15,23 @@ const ParamTable<E2CoopParams>& E2Coop::parameters() {
   using P = E2CoopParams;
   static const ParamTable<P> table =
       ParamTable<P>()
-          .add("lambda1", &P::lambda1, 0.5, 0.0, 1.0,
+          .add("lambda1", &P::lambda1, 0.3, 0.0, 1.0,
                "weight of the energy term; the safety term gets 1 - lambda1")
           .add("particles", &P::particles, 24, 1, 1000, "PSO particles per member and step")
-          .add("iterations", &P::iterations, 12, 0, 1000, "PSO iterations per member and step")
+          .add("iterations", &P::iterations, 6, 0, 1000, "PSO iterations per member and step")
           .add("inertia", &P::inertia, 0.5, 0.0, 1.5, "PSO inertia weight mu0")
           .add("acceleration", &P::acceleration, 1.0, 0.0, 4.0,
                "mu1, mu2 ~ U[0, acceleration] (the paper: 1)")
-          .add("arc_samples", &P::arc_samples, 4, 1, 200, "K, field samples per candidate arc")
-          .add("horizon_steps", &P::horizon_steps, 5, 1, 100,
+          .add("arc_samples", &P::arc_samples, 2, 1, 200, "K, field samples per candidate arc")
+          .add("horizon_steps", &P::horizon_steps, 4, 1, 100,
                "steps over which a candidate arc is continued to score its safety (1: the paper's C)")
-          .add("edge_width", &P::edge_width, 1.0, 0.01, 100.0,
+          .add("edge_width", &P::edge_width, 3.0, 0.01, 100.0,
                "sigma, m: width of the smoothed edge of the binary field")
           .add("max_curvature", &P::max_curvature, 0.1, 0.0, 10.0,
                "kappa_max, 1/m: largest arc curvature (vehicle's turn limit)")
           .add("max_heading_jump_deg", &P::max_heading_jump_deg, 15.0, 0.0, 90.0,
                "dOmega_max, deg: largest heading change at the junction of two arcs")
-          .add("turn_reference_deg", &P::turn_reference_deg, 90.0, 1.0, 360.0,
+          .add("turn_reference_deg", &P::turn_reference_deg, 240.0, 1.0, 360.0,
                "deg: the turning whose energy term equals a whole arc off the contour")
           .add("adjust_iterations", &P::adjust_iterations, 5, 0, 100,
                "rounds of trajectory adjustment on the planned end points")
@@ -43,14 +43,14 @@ const ParamTable<E2CoopParams>& E2Coop::parameters() {
                "R_o, m: influence range of an obstacle's field")
           .add("leader_plateau", &P::leader_plateau, 1.0, 0.01, 1000.0,
                "m: the swarm field is clamped below this distance to the virtual leader")
-          .add("leader_advance_factor", &P::leader_advance_factor, 2.0, 0.0, 100.0,
+          .add("leader_advance_factor", &P::leader_advance_factor, 1.0, 0.0, 100.0,
                "S_adv as a multiple of the farthest member's distance to the swarm centre")
           .add("swarm_range_factor", &P::swarm_range_factor, 1.5, 1.0, 100.0,
                "R_s as a multiple of the farthest member's distance to the leader")
           .add("moving_leader", &P::moving_leader, 1, 0, 1,
                "1: candidate arcs see the swarm field move with the swarm (straight flight keeps "
                "its level); 0: the snapshot")
-          .add("moving_obstacles", &P::moving_obstacles, 0, 0, 1,
+          .add("moving_obstacles", &P::moving_obstacles, 1, 0, 1,
                "1: candidate arcs see obstacle fields move with their obstacles; 0: the snapshot "
                "(the paper)");
   return table;
