@@ -138,6 +138,7 @@ TEST(E2CoopPlanner, FollowsItsOwnContourRoundAStandingObstacle) {
   E2Coop planner;
   E2CoopParams p = E2Coop::parameters().defaults();
   p.edge_width = 1.0;
+  p.max_course_deviation_deg = 180;  // all the way round: no course limit toward the destination
   planner.configure(p);
   planner.reset(context(1), 1);
   const auto field = singleObstacle();

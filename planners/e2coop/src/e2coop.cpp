@@ -33,6 +33,8 @@ const ParamTable<E2CoopParams>& E2Coop::parameters() {
                "dOmega_max, deg: largest heading change at the junction of two arcs")
           .add("turn_reference_deg", &P::turn_reference_deg, 240.0, 1.0, 360.0,
                "deg: the turning whose energy term equals a whole arc off the contour")
+          .add("max_course_deviation_deg", &P::max_course_deviation_deg, 75.0, 0.0, 180.0,
+               "deg: arcs point within this of the direction to the destination (180: no limit)")
           .add("adjust_iterations", &P::adjust_iterations, 5, 0, 100,
                "rounds of trajectory adjustment on the planned end points")
           .add("adjust_scaled", &P::adjust_scaled, 1, 0, 1,
@@ -108,11 +110,25 @@ Arc E2Coop::planMember(const EnvironmentField& field, const UavState& member, co
   options.turn_reference = params_.turn_reference_deg * M_PI / 180.0;
   const ArcFitness fitness(field, member.position, heading, level, length, dt, options);
 
+  // omega's interval: within the junction's jump of the current heading and, where possible, within
+  // the course limit of the direction to the destination (a member never plans to fly backwards
+  // when the limit is below 90 deg); a member already beyond the limit turns back at the jump rate.
+  const Vec2 to_goal = context_.destination - member.position;
+  const double course = std::atan2(to_goal.y(), to_goal.x());
+  const double limit = params_.max_course_deviation_deg * M_PI / 180.0;
+  const double offset = wrapAngle(heading - course);
+  double w_lo = offset - jump_max, w_hi = offset + jump_max;
+  if (limit < M_PI) {
+    w_lo = std::max(w_lo, -limit);
+    w_hi = std::min(w_hi, limit);
+    if (w_lo > w_hi) w_lo = w_hi = offset > 0 ? offset - jump_max : offset + jump_max;
+  }
   using V = Eigen::Vector2d;
-  const V lo(heading - jump_max, -params_.max_curvature);
-  const V hi(heading + jump_max, params_.max_curvature);
+  const V lo(course + w_lo, -params_.max_curvature);
+  const V hi(course + w_hi, params_.max_curvature);
   // Seeds: the straight continuation and the continuation of the previous arc's curvature.
-  const std::vector<V> seeds = {V(heading, 0.0), V(heading, previous.curvature)};
+  const double straight = course + std::clamp(offset, w_lo, w_hi);
+  const std::vector<V> seeds = {V(straight, 0.0), V(straight, previous.curvature)};
   pso::Options o;
   o.particles = params_.particles;
   o.iterations = params_.iterations;

@@ -27,6 +27,7 @@ struct E2CoopParams {
   double max_curvature;
   double max_heading_jump_deg;
   double turn_reference_deg;
+  double max_course_deviation_deg;
   int adjust_iterations;
   int adjust_scaled;
   double adjust_gain;
