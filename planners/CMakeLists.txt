@@ -12,3 +12,10 @@ target_include_directories(e2coop_core_e2coop PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/e2coop/include> $<INSTALL_INTERFACE:include>)
 target_link_libraries(e2coop_core_e2coop PUBLIC e2coop_framework e2coop_planner_common
   PRIVATE e2coop_warnings)
+
+# Baseline and replanning cores, each in its own folder with its own CMakeLists.txt.
+foreach(core ffpso ppso replanning)
+  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${core}/CMakeLists.txt)
+    add_subdirectory(${core})
+  endif()
+endforeach()
