@@ -41,7 +41,9 @@ TEST(E2CoopFitness, EdgeResponseIsOneOnTheContourAndZeroInTheForbiddenArea) {
   const double s = (10.0 / 900 - 10.0 / 961) / (20.0 / (31.0 * 31.0 * 31.0));
   EXPECT_NEAR(f.edgeResponse({31, 0}, 0), std::exp(-s * s / 2.0), 1e-12);
   EXPECT_LT(f.edgeResponse({33, 0}, 0), f.edgeResponse({31, 0}, 0));
-  EXPECT_EQ(f.edgeResponse({2, 0}, 0), 0.0);  // inside D_s: the binary field has no edge there
+  // Inside D_s the binary field has no edge: below every point outside, the deeper the lower.
+  EXPECT_DOUBLE_EQ(f.edgeResponse({2, 0}, 0), -0.6);
+  EXPECT_LT(f.edgeResponse({1, 0}, 0), f.edgeResponse({2, 0}, 0));
 }
 
 TEST(E2CoopFitness, TheArcAlongTheOwnContourScoresBestInSafety) {

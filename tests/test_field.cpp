@@ -28,11 +28,11 @@ TEST(Field, SingleSourceValues) {
   EXPECT_DOUBLE_EQ(f.value({21, 0}), 0.0);         // beyond the influence range
   EXPECT_EQ(f.gradient({1, 0}), Vec2(0, 0));       // flat plateau
   Vec2 g;
-  bool forbidden = false;
-  f.valueAndGradient({1, 0}, g, 0.0, &forbidden);
-  EXPECT_TRUE(forbidden);
-  f.valueAndGradient({5, 0}, g, 0.0, &forbidden);
-  EXPECT_FALSE(forbidden);
+  double depth = -1.0;
+  f.valueAndGradient({1, 0}, g, 0.0, &depth);
+  EXPECT_DOUBLE_EQ(depth, 0.5);  // 1 m into a 2 m forbidden disc
+  f.valueAndGradient({5, 0}, g, 0.0, &depth);
+  EXPECT_EQ(depth, 0.0);
 }
 
 TEST(Field, AnalyticGradientMatchesFiniteDifferences) {

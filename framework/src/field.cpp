@@ -21,9 +21,10 @@ EnvironmentField EnvironmentField::fromSwarm(const std::vector<UavState>& member
   centroid /= static_cast<double>(members.size());
   mean_speed /= static_cast<double>(members.size());
 
-  double advance = 0.0;
-  for (const auto& m : members) advance = std::max(advance, (m.position - centroid).norm());
-  advance = std::max(params.leader_advance_factor * advance, params.min_leader_advance);
+  double spread = 0.0;
+  for (const auto& m : members) spread = std::max(spread, (m.position - centroid).norm());
+  const double advance = std::max(params.leader_advance_factor * spread, params.min_leader_advance);
+  const double plateau = std::max(params.leader_plateau, params.leader_plateau_ratio * spread);
 
   const Vec2 to_goal = destination - centroid;
   const double to_goal_norm = to_goal.norm();
@@ -33,9 +34,9 @@ EnvironmentField EnvironmentField::fromSwarm(const std::vector<UavState>& member
 
   double reach = 0.0;
   for (const auto& m : members) reach = std::max(reach, (m.position - field.leader_).norm());
-  const double swarm_range = std::max(params.swarm_range_factor * reach, params.leader_plateau);
+  const double swarm_range = std::max(params.swarm_range_factor * reach, plateau);
   field.sources_.push_back(
-      {field.leader_, params.moving_leader ? Vec2(direction * mean_speed) : Vec2(Vec2::Zero()), mean_speed, params.leader_plateau, swarm_range});
+      {field.leader_, params.moving_leader ? Vec2(direction * mean_speed) : Vec2(Vec2::Zero()), mean_speed, plateau, swarm_range});
 
   for (const auto& o : obstacles) {
     const double strength = std::max(o.velocity.norm(), mean_speed);
@@ -49,17 +50,17 @@ EnvironmentField EnvironmentField::fromSwarm(const std::vector<UavState>& member
 void EnvironmentField::addSource(const FieldSource& source) { sources_.push_back(source); }
 
 double EnvironmentField::valueAndGradient(const Vec2& q, Vec2& gradient, double t,
-                                          bool* in_forbidden) const {
+                                          double* forbidden_depth) const {
   double phi = 0.0;
   gradient.setZero();
-  bool forbidden = false;
+  double depth = 0.0;
   for (const auto& s : sources_) {
     const Vec2 d = q - (s.center + s.velocity * t);
     const double r2 = d.squaredNorm();
     if (r2 > s.outer * s.outer) continue;
     if (r2 <= s.inner * s.inner) {
       phi += s.strength / (s.inner * s.inner);  // plateau: flat, no gradient
-      forbidden = forbidden || s.forbidden;
+      if (s.forbidden) depth = std::max(depth, 1.0 - std::sqrt(r2) / s.inner);
       continue;
     }
     // Phi = k / r^2, grad Phi = -2 k / r^4 * (q - c)
@@ -68,7 +69,7 @@ double EnvironmentField::valueAndGradient(const Vec2& q, Vec2& gradient, double 
     phi += term;
     gradient -= (2.0 * term * inv_r2) * d;
   }
-  if (in_forbidden) *in_forbidden = forbidden;
+  if (forbidden_depth) *forbidden_depth = depth;
   return phi;
 }
 

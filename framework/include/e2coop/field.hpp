@@ -27,7 +27,12 @@ struct FieldSource {
 struct FieldParams {
   double d_obs = 16.0;              ///< D_s, m: forbidden radius around an obstacle (> 0)
   double obstacle_range = 50.0;     ///< R_o, m: influence range of an obstacle's field
-  double leader_plateau = 1.0;      ///< m: the swarm field is clamped below this distance to p*
+  double leader_plateau = 1.0;      ///< m: the swarm field is clamped below this distance to p*...
+  /// ...or below this fraction of max_i |pbar p_i|, whichever is larger. The paper's formula is
+  /// singular at p*, and with S_adv = max_i |pbar p_i| the front member flies right there: a small
+  /// plateau's steep rim would lock it to the leader's straight path (any sideways step looks far
+  /// off its contour), so it could not avoid an obstacle on that path.
+  double leader_plateau_ratio = 0.5;
   double swarm_range_factor = 1.5;  ///< R_s = factor * max_i |p_i p*| (>= 1, the paper's bound)
   double min_leader_advance = 5.0;  ///< m: S_adv is at least this (a lone UAV is not its own leader)
   /// S_adv = factor * max_i |pbar p_i|. The paper suggests 1, which puts the leader, and its
@@ -52,10 +57,11 @@ class EnvironmentField {
   /// Phi and grad Phi at q, at time t (s) after the snapshot (t = 0: the snapshot itself).
   double value(const Vec2& q, double t = 0.0) const;
   Vec2 gradient(const Vec2& q, double t = 0.0) const;
-  /// Value and gradient in one pass (the planners' hot path). When `in_forbidden` is given it is
-  /// set to whether q lies in some source's forbidden area at time t.
+  /// Value and gradient in one pass (the planners' hot path). When `forbidden_depth` is given it
+  /// is set to how deep q lies in a forbidden area at time t, as a fraction of its radius: 0
+  /// outside every forbidden area, up to 1 at an obstacle's centre (the deepest one counts).
   double valueAndGradient(const Vec2& q, Vec2& gradient, double t = 0.0,
-                          bool* in_forbidden = nullptr) const;
+                          double* forbidden_depth = nullptr) const;
 
   const std::vector<FieldSource>& sources() const { return sources_; }
   /// Virtual leader p* (meaningful after fromSwarm).

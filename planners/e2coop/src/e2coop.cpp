@@ -45,6 +45,8 @@ const ParamTable<E2CoopParams>& E2Coop::parameters() {
                "R_o, m: influence range of an obstacle's field")
           .add("leader_plateau", &P::leader_plateau, 1.0, 0.01, 1000.0,
                "m: the swarm field is clamped below this distance to the virtual leader")
+          .add("leader_plateau_ratio", &P::leader_plateau_ratio, 0.5, 0.0, 10.0,
+               "the swarm field is also clamped below this fraction of the swarm's radius")
           .add("leader_advance_factor", &P::leader_advance_factor, 1.0, 0.0, 100.0,
                "S_adv as a multiple of the farthest member's distance to the swarm centre")
           .add("swarm_range_factor", &P::swarm_range_factor, 1.5, 1.0, 100.0,
@@ -72,6 +74,7 @@ FieldParams E2Coop::fieldParams() const {
   f.d_obs = std::max(context_.d_obs, 1e-3);
   f.obstacle_range = params_.obstacle_range;
   f.leader_plateau = params_.leader_plateau;
+  f.leader_plateau_ratio = params_.leader_plateau_ratio;
   f.leader_advance_factor = params_.leader_advance_factor;
   f.swarm_range_factor = params_.swarm_range_factor;
   f.moving_leader = params_.moving_leader != 0;

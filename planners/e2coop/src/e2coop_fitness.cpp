@@ -25,11 +25,13 @@ double ArcFitness::energyTerm(double omega, double kappa) const {
 
 double ArcFitness::edgeResponse(const Vec2& q, double t) const {
   Vec2 g;
-  bool forbidden = false;
-  const double diff = field_.valueAndGradient(q, g, t, &forbidden) - level_;
+  double depth = 0.0;
+  const double diff = field_.valueAndGradient(q, g, t, &depth) - level_;
   // The binary field is 1 throughout a forbidden area (its plateau is the field's maximum): no edge
   // inside, whatever the other sources' gradients say (paper: "there is no edge within D_obs").
-  if (forbidden) return 0.0;
+  // Scored below any point outside, and the deeper the worse, so that a member that can no longer
+  // stay out still takes the way that leaves soonest rather than the straightest.
+  if (depth > 0.0) return -depth;
   if (diff == 0.0) return 1.0;  // on the level set, also where the field is flat
   const double g2 = g.squaredNorm();
   if (g2 <= 0.0) return 0.0;  // flat field off the level: no edge here

@@ -33,6 +33,7 @@ struct E2CoopParams {
   double adjust_gain;
   double obstacle_range;
   double leader_plateau;
+  double leader_plateau_ratio;
   double leader_advance_factor;
   double swarm_range_factor;
   int moving_leader;

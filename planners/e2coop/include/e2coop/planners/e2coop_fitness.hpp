@@ -13,8 +13,9 @@
 // Gaussian-smoothed edge response |grad Phi_b|(q) ~ exp(-s(q)^2 / (2 sigma^2)) (the spec's form
 // divided by its peak 2 / (sigma sqrt(2 pi)), so that it is 1 on the contour), where
 // s(q) = (Phi(q, t) - z) / |grad Phi(q, t)| is the first-order signed distance from q to the level
-// set. The integral over the candidate (continued over `horizon` steps) is the mean over K samples
-// per step, so f_s is in [-1, 0]; the
+// set; inside a forbidden area, where the binary field has no edge, minus the depth of q as a
+// fraction of D_s. The integral over the candidate (continued over `horizon` steps) is the mean over
+// K samples per step, so f_s is in [-1, 1]; the
 // previous arc's part is the same for every candidate and is left out. Samples are taken at the time
 // the member reaches them (t = s / v), in the field whose sources move with their obstacles and with
 // the virtual leader: the arc that runs along the member's own contour scores best.
@@ -48,7 +49,8 @@ class ArcFitness {
   double safetyTerm(double omega, double kappa) const;
   double operator()(double omega, double kappa) const;
 
-  /// The smoothed edge response at q and time t, in [0, 1].
+  /// The smoothed edge response at q and time t, in [0, 1]; inside a forbidden area minus the
+  /// depth (fraction of D_s), in [-1, 0).
   double edgeResponse(const Vec2& q, double t) const;
 
  private:
