@@ -22,6 +22,8 @@ include(GNUInstallDirs)
 set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)
 set(CMAKE_LIBRARY_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/lib)
 set(CMAKE_ARCHIVE_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/lib)
+# Planner modules land where the loader finds them from the executables: <prefix>/lib/e2coop/plugins.
+set(E2COOP_PLUGIN_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/lib/e2coop/plugins)
 
 # Common compile flags for the project's own targets (not for consumers).
 add_library(e2coop_warnings INTERFACE)
@@ -42,6 +44,7 @@ find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(fcl REQUIRED)
 find_package(yaml-cpp REQUIRED)
 find_package(Threads REQUIRED)
+find_package(Boost 1.74 REQUIRED)  # headers only: Boost.DLL
 find_package(ompl REQUIRED)
 
 # OMPL's CMake config defines no imported target: wrap it in one of our own.

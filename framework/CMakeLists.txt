@@ -1,6 +1,6 @@
 # The host library: scenario, world (FCL), field, energy, simulator, metrics, planner interface and
 # registry. Installed as e2coop::framework.
-add_library(e2coop_framework
+add_library(e2coop_framework SHARED
   src/arc.cpp
   src/energy.cpp
   src/errors.cpp
@@ -8,6 +8,7 @@ add_library(e2coop_framework
   src/metrics.cpp
   src/params.cpp
   src/planner_config.cpp
+  src/plugin_loader.cpp
   src/registry.cpp
   src/rng.cpp
   src/scenario.cpp
@@ -23,4 +24,5 @@ target_include_directories(e2coop_framework
   PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_link_libraries(e2coop_framework
   PUBLIC Eigen3::Eigen
-  PRIVATE fcl yaml-cpp e2coop_warnings)
+  PRIVATE fcl yaml-cpp Boost::headers ${CMAKE_DL_LIBS} e2coop_warnings)
+set_target_properties(e2coop_framework PROPERTIES VERSION ${PROJECT_VERSION} SOVERSION 0)

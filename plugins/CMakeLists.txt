@@ -1,8 +1,21 @@
-# Thin modules that register planner cores by name. Linked statically into the command for now;
-# each module's entry point has the signature a loadable module will export.
-add_library(e2coop_planners_module STATIC e2coop_planners/e2coop_planners.cpp)
-target_link_libraries(e2coop_planners_module PUBLIC e2coop_core_e2coop PRIVATE e2coop_warnings)
+# Planner modules: thin shared libraries that register planner cores by name when loaded.
+#
+# e2coop_add_module(NAME SOURCES... LIBRARIES...) builds lib<NAME>.so into the plugin directory,
+# linking the cores statically and the framework dynamically (one registry, one copy of its code).
+function(e2coop_add_module name)
+  cmake_parse_arguments(M "" "" "SOURCES;LIBRARIES" ${ARGN})
+  add_library(${name} MODULE ${M_SOURCES})
+  target_link_libraries(${name} PRIVATE e2coop_framework ${M_LIBRARIES} e2coop_warnings)
+  set_target_properties(${name} PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${E2COOP_PLUGIN_OUTPUT_DIRECTORY})
+  set_property(GLOBAL APPEND PROPERTY E2COOP_MODULES ${name})
+endfunction()
 
-add_library(e2coop_builtin_planners STATIC builtin.cpp)
-target_include_directories(e2coop_builtin_planners PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(e2coop_builtin_planners PUBLIC e2coop_planners_module PRIVATE e2coop_warnings)
+e2coop_add_module(e2coop_planners
+  SOURCES e2coop_planners/module.cpp e2coop_planners/register.cpp
+  LIBRARIES e2coop_core_e2coop)
+
+foreach(module e2coop_baselines e2coop_ompl)
+  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${module}/CMakeLists.txt)
+    add_subdirectory(${module})
+  endif()
+endforeach()

@@ -4,8 +4,10 @@ include(GoogleTest)
 # One executable per component; ctest discovers each TEST.
 function(e2coop_test name)
   add_executable(${name} ${name}.cpp ${ARGN})
-  target_link_libraries(${name} PRIVATE e2coop_framework e2coop_core_e2coop e2coop_builtin_planners
+  target_link_libraries(${name} PRIVATE e2coop_framework e2coop_core_e2coop
                         GTest::gtest GTest::gtest_main yaml-cpp e2coop_warnings)
+  get_property(modules GLOBAL PROPERTY E2COOP_MODULES)
+  add_dependencies(${name} e2coop ${modules})  # tests load the real modules and run the command
   target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR}/framework/src)
   target_compile_definitions(${name} PRIVATE
     E2COOP_SOURCE_DIR="${PROJECT_SOURCE_DIR}" E2COOP_BINARY_DIR="${PROJECT_BINARY_DIR}")

@@ -5,8 +5,8 @@
 #include <cmath>
 #include <limits>
 
-#include "builtin.hpp"
 #include "e2coop/planner_config.hpp"
+#include "e2coop/plugin_loader.hpp"
 #include "e2coop/scenario.hpp"
 #include "e2coop/simulator.hpp"
 
@@ -19,11 +19,9 @@ std::string scenarioPath(const std::string& name) {
 
 Flight fly(const std::string& scenario, const std::vector<std::string>& overrides = {},
            std::uint64_t seed = 1) {
-  static PlannerRegistry registry = [] {
-    PlannerRegistry r;
-    plugins::registerBuiltinPlanners(r);
-    return r;
-  }();
+  static PlannerRegistry registry;
+  static PluginLoader loader;
+  loader.load("e2coop_planners", registry);  // the module built next to this test
   const Scenario s = loadScenario(scenarioPath(scenario), overrides);
   const auto config = loadPlannerConfig(std::string(E2COOP_SOURCE_DIR) + "/benchmarks/planners.yaml");
   auto planner = instantiate(config, "E2Coop", registry);

@@ -9,10 +9,10 @@
 #include <optional>
 #include <stdexcept>
 
-#include "builtin.hpp"
 #include "e2coop/energy.hpp"
 #include "e2coop/errors.hpp"
 #include "e2coop/planner_config.hpp"
+#include "e2coop/plugin_loader.hpp"
 #include "e2coop/registry.hpp"
 #include "e2coop/scenario.hpp"
 #include "e2coop/simulator.hpp"
@@ -106,7 +106,12 @@ RunOptions parseRun(const std::vector<std::string>& args) {
   return o;
 }
 
-void registerPlanners() { plugins::registerBuiltinPlanners(PlannerRegistry::global()); }
+/// Loads the modules the configuration names (all found when it names none) into the registry.
+PluginLoader& loadPlugins(const PlannerConfig& config) {
+  static PluginLoader loader;
+  loader.loadAll(config.plugins, PlannerRegistry::global());
+  return loader;
+}
 
 }  // namespace
 
@@ -119,7 +124,7 @@ int run(const std::vector<std::string>& args) {
   const RunOptions o = parseRun(args);
   const Scenario scenario = loadScenario(o.scenario, o.scenario_overrides);
   const PlannerConfig config = loadPlannerConfig(o.config);
-  registerPlanners();
+  loadPlugins(config);
   const auto& entry = config.find(o.planner);
   auto planner = instantiate(config, o.planner, PlannerRegistry::global(), o.planner_overrides);
 
@@ -145,10 +150,14 @@ int planners(const std::vector<std::string>& args) {
     }
   }
   if (config_path.empty()) config_path = defaultPlannerConfig();
-  registerPlanners();
-  const auto& registry = PlannerRegistry::global();
   const PlannerConfig config = loadPlannerConfig(config_path);
+  const PluginLoader& loader = loadPlugins(config);
+  const auto& registry = PlannerRegistry::global();
   for (const auto& p : config.planners) instantiate(config, p.name, registry);  // type, parameters
+  std::cout << "Modules:\n";
+  for (const auto& m : loader.loaded()) {
+    std::cout << "  " << m.name << "  " << m.path << "  (" << m.types.size() << " planner types)\n";
+  }
   std::cout << "Planner types:\n";
   for (const auto& [name, type] : registry.types()) {
     std::cout << "  " << name << "  [module " << type.module << "]  " << type.description << "\n";

@@ -1,4 +1,4 @@
-// Module "e2coop_planners": registers E2Coop.
+// Registration of the "e2coop_planners" module (its entry point is in module.cpp).
 #include "e2coop/planners/e2coop.hpp"
 #include "e2coop/registry.hpp"
 
