@@ -36,3 +36,17 @@ endif()
 if(TARGET e2coop_core_replanning AND TARGET test_replanning)
   target_link_libraries(test_replanning PRIVATE e2coop_core_replanning)
 endif()
+
+# Broken modules for the loader tests, kept out of the real plugin directory.
+foreach(variant CLASH THROWS OLD_API NO_ENTRY)
+  string(TOLOWER ${variant} lower)
+  add_library(fixture_${lower} MODULE plugins/fixtures.cpp)
+  target_compile_definitions(fixture_${lower} PRIVATE FIXTURE_${variant})
+  target_link_libraries(fixture_${lower} PRIVATE e2coop_framework e2coop_core_e2coop)
+  set_target_properties(fixture_${lower} PROPERTIES
+    LIBRARY_OUTPUT_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/plugins)
+  list(APPEND fixture_modules fixture_${lower})
+endforeach()
+e2coop_test(test_plugins)
+add_dependencies(test_plugins ${fixture_modules})
+add_dependencies(test_cli ${fixture_modules})

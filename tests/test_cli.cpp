@@ -362,3 +362,35 @@ TEST(CliBadInput, UnknownCommand) {
 }
 
 }  // namespace
+
+namespace e2coop {
+namespace {
+
+Result runWithPlugins(const std::string& plugins_yaml) {
+  const std::string config = writeTemp(
+      "planners_plugins.yaml",
+      "plugins: " + plugins_yaml + "\nplanner_configs: {E2Coop: {type: e2coop/E2Coop}}\n");
+  Result r = runCli({"run", kDemo, "--planner", "E2Coop", "--config", config});
+  fs::remove(config);
+  return r;
+}
+
+TEST(CliPlugins, AModuleThatCannotBeLoadedExitsWithStatus3NamingTheFile) {
+  const Result r = runWithPlugins("[no_such_module]");
+  EXPECT_EQ(r.status, 3) << r.err;
+  EXPECT_NE(r.err.find("no_such_module: module not found"), std::string::npos) << r.err;
+  EXPECT_EQ(lineCount(r.err), 1u) << r.err;
+  const std::string fixture = std::string(E2COOP_BINARY_DIR) + "/tests/plugins/libfixture_old_api.so";
+  const Result old = runWithPlugins("[" + fixture + "]");
+  EXPECT_EQ(old.status, 3) << old.err;
+  EXPECT_NE(old.err.find(fixture), std::string::npos) << old.err;
+  EXPECT_NE(old.err.find("API version"), std::string::npos) << old.err;
+}
+
+TEST(CliPlugins, NamedModulesAreLoaded) {
+  const Result r = runWithPlugins("[e2coop_planners]");
+  EXPECT_EQ(r.status, 0) << r.err;
+}
+
+}  // namespace
+}  // namespace e2coop

@@ -1,0 +1,34 @@
+// Deliberately broken modules for the loader tests. One source, one macro per variant.
+#include "e2coop/local_planner.hpp"
+#include "e2coop/plugin.hpp"
+#include "e2coop/planners/e2coop.hpp"
+
+namespace {
+
+[[maybe_unused]] void registerClash(e2coop::PlannerRegistry& r) {
+  // A fresh type first, then one the real e2coop_planners module owns: nothing may be registered.
+  r.add<e2coop::CorePlanner<e2coop::E2Coop>>("fixture/Fresh", "fixture", "fixture_clash");
+  r.add<e2coop::CorePlanner<e2coop::E2Coop>>("e2coop/E2Coop", "fixture", "fixture_clash");
+}
+
+[[maybe_unused]] void registerThrows(e2coop::PlannerRegistry&) {
+  throw std::runtime_error("fixture refuses to register");
+}
+
+[[maybe_unused]] void registerNothing(e2coop::PlannerRegistry&) {}
+
+}  // namespace
+
+#if defined(FIXTURE_CLASH)
+E2COOP_PLUGIN("fixture_clash", registerClash)
+#elif defined(FIXTURE_THROWS)
+E2COOP_PLUGIN("fixture_throws", registerThrows)
+#elif defined(FIXTURE_OLD_API)
+extern "C" __attribute__((visibility("default"))) const e2coop::PluginInfo* e2coop_plugin() {
+  static const e2coop::PluginInfo info{e2coop::kPluginApiVersion + 41, "fixture_old_api",
+                                       registerNothing};
+  return &info;
+}
+#elif defined(FIXTURE_NO_ENTRY)
+extern "C" __attribute__((visibility("default"))) int not_the_entry_point() { return 0; }
+#endif
