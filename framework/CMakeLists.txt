@@ -6,6 +6,8 @@ add_library(e2coop_framework SHARED
   src/errors.cpp
   src/field.cpp
   src/metrics.cpp
+  src/ompl/swarm_planner.cpp
+  src/ompl/swarm_space.cpp
   src/params.cpp
   src/planner_config.cpp
   src/plugin_loader.cpp
@@ -23,6 +25,6 @@ target_include_directories(e2coop_framework
   PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:include>
   PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_link_libraries(e2coop_framework
-  PUBLIC Eigen3::Eigen
+  PUBLIC Eigen3::Eigen e2coop_ompl
   PRIVATE fcl yaml-cpp Boost::headers ${CMAKE_DL_LIBS} e2coop_warnings)
 set_target_properties(e2coop_framework PROPERTIES VERSION ${PROJECT_VERSION} SOVERSION 0)

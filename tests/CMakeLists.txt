@@ -23,6 +23,7 @@ e2coop_test(test_pso)
 e2coop_test(test_e2coop)
 e2coop_test(test_closed_loop)
 e2coop_test(test_cli)
+e2coop_test(test_conformance)
 
 # Tests of the baseline and replanning cores (their folders' CMakeLists.txt define the libraries).
 foreach(t test_baselines test_replanning)

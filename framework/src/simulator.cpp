@@ -95,6 +95,12 @@ class Simulator::Recorder {
 
   void planTime(double seconds_per_member) { plan_times_us_.push_back(seconds_per_member * 1e6); }
 
+  double turningEnergy() const {
+    double sum = 0.0;
+    for (const auto& u : uavs_) sum += u.turning_energy;
+    return sum;
+  }
+
   /// Safety figures of the state reached at time t.
   void safety(double t, const std::vector<UavState>& members,
               const std::vector<ObstacleState>& obstacles, const std::vector<Contact>& contacts,
@@ -394,14 +400,26 @@ Flight Simulator::run(const std::string& planner_name, const std::string& planne
   const auto t0 = Clock::now();
   while (step()) {
   }
+  Flight flight = finish(planner_name, planner_type);
+  flight.metrics.wall_time_s = std::chrono::duration<double>(Clock::now() - t0).count();
+  return flight;
+}
+
+Flight Simulator::finish(const std::string& planner_name, const std::string& planner_type) {
+  finished_ = true;
   Flight flight = recorder_->finish(steps_, time_, reached_goal_);
   flight.metrics.scenario = scenario_.name;
   flight.metrics.planner = planner_name;
   flight.metrics.planner_type = planner_type;
   flight.metrics.seed = seed_;
-  flight.metrics.wall_time_s = std::chrono::duration<double>(Clock::now() - t0).count();
   return flight;
 }
+
+double Simulator::distanceToGoal() const {
+  return (centroidOf(members_) - scenario_.swarm.destination).norm();
+}
+
+double Simulator::turningEnergy() const { return recorder_->turningEnergy(); }
 
 int LocalPlanner::plannedMembers(const SwarmView& view) const {
   return int(std::count(view.modes.begin(), view.modes.end(), Mode::Avoiding));

@@ -10,6 +10,11 @@
 
 #include "e2coop/local_planner.hpp"
 
+namespace ompl::base {
+class Planner;
+class SpaceInformation;
+}  // namespace ompl::base
+
 namespace e2coop {
 
 struct PlannerType {
@@ -17,6 +22,11 @@ struct PlannerType {
   std::string description;  ///< one line
   std::string module;       ///< the module that registered it
   std::function<std::unique_ptr<LocalPlanner>()> create;
+  /// Optional: the OMPL planner for this type, named `name`. Empty means the framework's
+  /// SwarmPlanner around create() (omplx::plannerAllocator).
+  std::function<std::shared_ptr<ompl::base::Planner>(
+      const std::shared_ptr<ompl::base::SpaceInformation>&, const std::string& name)>
+      ompl;
 };
 
 class PlannerRegistry {
@@ -25,7 +35,7 @@ class PlannerRegistry {
   void add(PlannerType type);
   template <class Planner>
   void add(const std::string& name, const std::string& description, const std::string& module) {
-    add({name, description, module, [] { return std::make_unique<Planner>(); }});
+    add({name, description, module, [] { return std::make_unique<Planner>(); }, {}});
   }
   bool has(const std::string& name) const { return types_.count(name) != 0; }
   /// Throws std::invalid_argument naming the known types when `name` is unknown.

@@ -52,6 +52,13 @@ class Simulator {
   bool finished() const { return finished_; }
   /// Runs to the end and returns the flight (metrics named after `planner_name`/`planner_type`).
   Flight run(const std::string& planner_name = "", const std::string& planner_type = "");
+  /// The flight so far (for a flight stopped early, e.g. by a termination condition); the
+  /// simulator cannot be stepped afterwards.
+  Flight finish(const std::string& planner_name = "", const std::string& planner_type = "");
+  /// Distance of the swarm centre to the destination, m.
+  double distanceToGoal() const;
+  /// Total turning energy so far, J.
+  double turningEnergy() const;
 
   const std::vector<UavState>& members() const { return members_; }
   const std::vector<ObstacleState>& obstacles() const { return obstacles_; }

@@ -1,0 +1,53 @@
+#pragma once
+// A local planner as an ompl::base::Planner. solve(ptc) flies the scenario of the
+// SwarmSpaceInformation closed loop (the Simulator), honouring the termination condition, and
+// returns the swarm's flight as an og::PathGeometric over the SwarmStateSpace (one state per
+// planning step). The flight's metrics are planner-data properties ("turning_energy REAL", ...),
+// live progress is reported as "turning energy REAL" and "distance to destination REAL", and every
+// parameter the local planner declares is an OMPL parameter (params()), plus "seed".
+
+#include <ompl/base/Planner.h>
+
+#include <atomic>
+#include <memory>
+#include <optional>
+#include <string>
+
+#include "e2coop/local_planner.hpp"
+#include "e2coop/metrics.hpp"
+#include "e2coop/registry.hpp"
+
+namespace e2coop::omplx {
+
+class SwarmPlanner : public ompl::base::Planner {
+ public:
+  SwarmPlanner(const ompl::base::SpaceInformationPtr& si, std::unique_ptr<LocalPlanner> local,
+               const std::string& name, const std::string& type);
+
+  ompl::base::PlannerStatus solve(const ompl::base::PlannerTerminationCondition& ptc) override;
+  void clear() override;
+  void getPlannerData(ompl::base::PlannerData& data) const override;
+
+  LocalPlanner& localPlanner() { return *local_; }
+  /// The last flight's metrics (empty before the first solve and after clear()).
+  const std::optional<FlightMetrics>& lastMetrics() const { return metrics_; }
+  unsigned long seed() const { return seed_; }
+  void setSeed(unsigned long seed) { seed_ = seed; }
+
+ protected:
+  /// Problems that are not a swarm scenario. The base class cannot plan them (returns
+  /// UNRECOGNIZED_GOAL_TYPE after an error message); E2Coop overrides it with its single-robot mode.
+  virtual ompl::base::PlannerStatus solveOrdinary(const ompl::base::PlannerTerminationCondition& ptc);
+
+ private:
+  std::unique_ptr<LocalPlanner> local_;
+  std::string type_;
+  unsigned long seed_ = 1;
+  std::optional<FlightMetrics> metrics_;
+  std::atomic<double> progress_energy_{0.0}, progress_distance_{0.0};  ///< read by OMPL's progress thread
+};
+
+/// An OMPL allocator for a registered planner type: PlannerPtr(const SpaceInformationPtr&).
+ompl::base::PlannerAllocator plannerAllocator(const PlannerType& type, const std::string& name);
+
+}  // namespace e2coop::omplx

@@ -1,0 +1,194 @@
+// One conformance suite that every registered planner type passes (OMPL's own test habit), through
+// its OMPL face: solve, clear and solve again; every declared parameter set and read back through
+// params(); out-of-range values rejected; a 1 ms termination condition honoured; a member starting
+// in collision gives INVALID_START; same seed, same path.
+#include <gtest/gtest.h>
+
+#include <ompl/base/PlannerData.h>
+#include <ompl/geometric/PathGeometric.h>
+#include <ompl/util/Console.h>
+
+#include <chrono>
+#include <cmath>
+#include <sstream>
+
+#include "e2coop/ompl/swarm_planner.hpp"
+#include "e2coop/ompl/swarm_space.hpp"
+#include "e2coop/plugin_loader.hpp"
+#include "e2coop/scenario.hpp"
+
+namespace e2coop {
+namespace {
+namespace ob = ompl::base;
+namespace og = ompl::geometric;
+
+PlannerRegistry& registry() {
+  static PlannerRegistry r;
+  static bool loaded = [] {
+    PluginLoader loader;
+    loader.loadAll({}, r);  // every module built next to the tests
+    return true;
+  }();
+  (void)loaded;
+  return r;
+}
+
+std::vector<std::string> allTypes() { return registry().names(); }
+
+/// Small and quick: three members, a standing obstacle on the way, 120 m to go.
+const char* kConformance = R"(
+name: conformance
+time_step: 0.2
+max_time: 40
+swarm: {count: 3, radius: 8, speed: 10, destination: [120, 0]}
+obstacles: [{position: [60, 1], speed: 0, heading_deg: 180}]
+sensing: {detection_range: 50, avoid_distance: 30}
+safety: {d_obs: 5, d_v2v: 0.5}
+)";
+
+class Conformance : public ::testing::TestWithParam<std::string> {
+ protected:
+  void SetUp() override {
+    ompl::msg::setLogLevel(ompl::msg::LOG_NONE);
+    scenario_ = parseScenario(kConformance, "conformance.yaml");
+    setup_ = omplx::makeSwarmSetup(scenario_);
+    planner_ = omplx::plannerAllocator(registry().get(GetParam()), GetParam())(
+        setup_->getSpaceInformation());
+    setup_->setPlanner(planner_);
+    setup_->setup();
+  }
+  std::vector<double> pathCoordinates() {
+    std::vector<double> out;
+    auto& path = setup_->getSolutionPath();
+    for (const auto* s : path.getStates()) {
+      std::vector<double> reals;
+      setup_->getStateSpace()->copyToReals(reals, s);
+      out.insert(out.end(), reals.begin(), reals.end());
+    }
+    return out;
+  }
+  Scenario scenario_;
+  std::shared_ptr<og::SimpleSetup> setup_;
+  ob::PlannerPtr planner_;
+};
+
+TEST_P(Conformance, SolvesClearsAndSolvesAgain) {
+  ASSERT_EQ(setup_->solve(60.0), ob::PlannerStatus::EXACT_SOLUTION);
+  const auto first = setup_->getSolutionPath().getStateCount();
+  EXPECT_GT(first, 10u);
+  ob::PlannerData data(setup_->getSpaceInformation());
+  planner_->getPlannerData(data);
+  EXPECT_EQ(data.properties.at("reached_goal BOOLEAN"), "1");
+  EXPECT_EQ(data.properties.at("collisions INTEGER"), "0");
+  EXPECT_FALSE(data.properties.at("turning_energy REAL").empty());
+  setup_->clear();
+  EXPECT_FALSE(setup_->haveSolutionPath());
+  ASSERT_EQ(setup_->solve(60.0), ob::PlannerStatus::EXACT_SOLUTION);
+  EXPECT_GT(setup_->getSolutionPath().getStateCount(), 10u);
+}
+
+TEST_P(Conformance, EveryDeclaredParameterIsSetAndReadBackThroughParams) {
+  const auto planner = registry().get(GetParam()).create();
+  auto& params = planner_->params();
+  for (const ParamSpec& spec : planner->paramSpecs()) {
+    ASSERT_TRUE(params.hasParam(spec.name)) << spec.name;
+    EXPECT_EQ(params[spec.name].getRangeSuggestion(), spec.rangeString());
+    // A value inside the range, other than the default where the range allows.
+    double v = spec.default_value;
+    if (spec.max > spec.min) v = spec.integer ? (v < spec.max ? v + 1 : v - 1) : 0.5 * (spec.min + spec.max);
+    std::ostringstream text;
+    text.precision(17);
+    text << (spec.integer ? double(std::lround(v)) : v);
+    ASSERT_TRUE(params.setParam(spec.name, spec.integer ? std::to_string(std::lround(v)) : text.str()))
+        << spec.name;
+    std::string back;
+    ASSERT_TRUE(params.getParam(spec.name, back));
+    EXPECT_NEAR(std::stod(back), v, 1e-9 * (1 + std::abs(v))) << spec.name;
+  }
+  EXPECT_TRUE(params.hasParam("seed"));
+}
+
+TEST_P(Conformance, OutOfRangeValuesAreRejected) {
+  const auto planner = registry().get(GetParam()).create();
+  auto& params = planner_->params();
+  for (const ParamSpec& spec : planner->paramSpecs()) {
+    std::string before;
+    params.getParam(spec.name, before);
+    const double above = spec.max + (spec.integer ? 1.0 : std::max(1.0, std::abs(spec.max)));
+    EXPECT_FALSE(params.setParam(spec.name, spec.integer ? std::to_string(std::lround(above))
+                                                          : std::to_string(above)))
+        << spec.name;
+    std::string after;
+    params.getParam(spec.name, after);
+    EXPECT_EQ(before, after) << spec.name;
+  }
+}
+
+TEST_P(Conformance, AOneMillisecondTerminationConditionReturnsPromptly) {
+  const auto t0 = std::chrono::steady_clock::now();
+  const auto status = setup_->solve(0.001);
+  const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  EXPECT_LT(elapsed, 0.5);  // one planning step at most after the deadline
+  EXPECT_TRUE(status == ob::PlannerStatus::TIMEOUT ||
+              status == ob::PlannerStatus::APPROXIMATE_SOLUTION)
+      << status.asString();
+}
+
+TEST_P(Conformance, AMemberStartingInCollisionIsAnInvalidStart) {
+  ob::ScopedState<> start(setup_->getSpaceInformation());
+  std::dynamic_pointer_cast<omplx::SwarmSpaceInformation>(setup_->getSpaceInformation())
+      ->initialState(start.get());
+  // Member 1 on top of member 0.
+  const UavState m0 = omplx::SwarmStateSpace::member(start.get(), 0);
+  omplx::SwarmStateSpace::setMember(start.get(), 1, m0.position + Vec2(0.1, 0), 0.0);
+  setup_->setStartState(start);
+  setup_->setup();
+  EXPECT_EQ(setup_->solve(5.0), ob::PlannerStatus::INVALID_START);
+}
+
+TEST_P(Conformance, SameSeedSamePath) {
+  planner_->params().setParam("seed", "7");
+  ASSERT_TRUE(setup_->solve(60.0));
+  const auto a = pathCoordinates();
+  setup_->clear();
+  ASSERT_TRUE(setup_->solve(60.0));
+  const auto b = pathCoordinates();
+  EXPECT_EQ(a, b);
+}
+
+INSTANTIATE_TEST_SUITE_P(EveryRegisteredType, Conformance, ::testing::ValuesIn(allTypes()),
+                         [](const auto& test) {
+                           std::string n = test.param;
+                           for (auto& c : n)
+                             if (!std::isalnum(static_cast<unsigned char>(c))) c = '_';
+                           return n;
+                         });
+
+TEST(SwarmPlanner, RefusesAProblemThatIsNotASwarmScenario) {
+  // The framework's adapter around a core that has no single-robot mode.
+  auto space = std::make_shared<ob::SE2StateSpace>();
+  ob::RealVectorBounds b(2);
+  b.setLow(0);
+  b.setHigh(1);
+  space->setBounds(b);
+  auto si = std::make_shared<ob::SpaceInformation>(space);
+  si->setStateValidityChecker([](const ob::State*) { return true; });
+  si->setup();
+  PlannerType type = registry().get(registry().names().front());
+  type.ompl = nullptr;  // force the generic adapter
+  auto planner = omplx::plannerAllocator(type, "generic")(si);
+  auto pdef = std::make_shared<ob::ProblemDefinition>(si);
+  ob::ScopedState<> s(si), g(si);
+  s[0] = 0.1;
+  s[1] = 0.1;
+  g[0] = 0.9;
+  g[1] = 0.9;
+  pdef->setStartAndGoalStates(s, g);
+  planner->setProblemDefinition(pdef);
+  planner->setup();
+  ompl::msg::setLogLevel(ompl::msg::LOG_NONE);
+  EXPECT_EQ(planner->solve(1.0), ob::PlannerStatus::UNRECOGNIZED_GOAL_TYPE);
+}
+
+}  // namespace
+}  // namespace e2coop
