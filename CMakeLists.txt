@@ -62,6 +62,8 @@ add_subdirectory(planners)
 add_subdirectory(plugins)
 add_subdirectory(framework/app)
 
+include(cmake/install.cmake)
+
 if(E2COOP_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)

@@ -51,3 +51,10 @@ endforeach()
 e2coop_test(test_plugins)
 add_dependencies(test_plugins ${fixture_modules})
 add_dependencies(test_cli ${fixture_modules})
+
+# The installed package as a user meets it: install to a temporary prefix, build both examples
+# against it and run them.
+add_test(NAME install_and_examples
+         COMMAND bash ${PROJECT_SOURCE_DIR}/scripts/check_install.sh ${PROJECT_BINARY_DIR})
+set_tests_properties(install_and_examples PROPERTIES TIMEOUT 900
+                     ENVIRONMENT "E2COOP_CHECK_POINT_ROBOT=0")

@@ -6,6 +6,7 @@
 #include <atomic>
 #include <cstdio>
 
+#include "e2coop/errors.hpp"
 #include "e2coop/ompl/swarm_space.hpp"
 #include "e2coop/simulator.hpp"
 
@@ -139,6 +140,35 @@ ob::PlannerAllocator plannerAllocator(const PlannerType& type, const std::string
   return [create = type.create, type_name = type.name, name](const ob::SpaceInformationPtr& si) {
     return std::make_shared<SwarmPlanner>(si, create(), name, type_name);
   };
+}
+
+ob::PlannerPtr instantiateOmpl(const PlannerConfig& config, const std::string& name,
+                               const PlannerRegistry& registry, const ob::SpaceInformationPtr& si) {
+  const PlannerConfigEntry& entry = config.find(name);
+  const std::string base = "planner_configs." + name;
+  if (!registry.has(entry.type)) {
+    try {
+      registry.get(entry.type);
+    } catch (const std::invalid_argument& e) {
+      throw InputError(config.file, base + ".type", e.what());
+    }
+  }
+  ob::PlannerPtr planner = plannerAllocator(registry.get(entry.type), name)(si);
+  for (const auto& [key, value] : entry.params) {
+    if (!planner->params().hasParam(key)) {
+      std::vector<std::string> names;
+      planner->params().getParamNames(names);
+      const std::string hint = nearestName(key, names);
+      throw InputError(config.file, base + "." + key,
+                       "unknown parameter" + (hint.empty() ? "" : " (did you mean '" + hint + "'?)"));
+    }
+    if (!planner->params().setParam(key, number(value))) {
+      throw InputError(config.file, base + "." + key,
+                       "value " + number(value) + " rejected (range " +
+                           planner->params()[key].getRangeSuggestion() + ")");
+    }
+  }
+  return planner;
 }
 
 }  // namespace e2coop::omplx

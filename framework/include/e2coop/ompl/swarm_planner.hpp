@@ -15,6 +15,7 @@
 
 #include "e2coop/local_planner.hpp"
 #include "e2coop/metrics.hpp"
+#include "e2coop/planner_config.hpp"
 #include "e2coop/registry.hpp"
 
 namespace e2coop::omplx {
@@ -49,5 +50,12 @@ class SwarmPlanner : public ompl::base::Planner {
 
 /// An OMPL allocator for a registered planner type: PlannerPtr(const SpaceInformationPtr&).
 ompl::base::PlannerAllocator plannerAllocator(const PlannerType& type, const std::string& name);
+
+/// The configuration `name` of `config` as an OMPL planner on `si`, named after it, with the
+/// configuration's parameters set through the planner's params(). Throws InputError naming the
+/// configuration file and key for an unknown type, an unknown parameter or a rejected value.
+ompl::base::PlannerPtr instantiateOmpl(const PlannerConfig& config, const std::string& name,
+                                       const PlannerRegistry& registry,
+                                       const ompl::base::SpaceInformationPtr& si);
 
 }  // namespace e2coop::omplx

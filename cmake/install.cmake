@@ -1,0 +1,38 @@
+# Installation: libraries, headers, planner modules, the command, data files and the CMake package
+# (find_package(e2coop) -> e2coop::framework).
+include(CMakePackageConfigHelpers)
+
+set(E2COOP_INSTALL_PLUGIN_DIR ${CMAKE_INSTALL_LIBDIR}/e2coop/plugins)
+set(E2COOP_INSTALL_BINDIR ${CMAKE_INSTALL_BINDIR})
+set(E2COOP_INSTALL_CMAKEDIR ${CMAKE_INSTALL_LIBDIR}/cmake/e2coop)
+
+# Installed binaries find the framework library relative to themselves.
+set_target_properties(e2coop PROPERTIES INSTALL_RPATH "$ORIGIN/../${CMAKE_INSTALL_LIBDIR}")
+get_property(e2coop_modules GLOBAL PROPERTY E2COOP_MODULES)
+set_target_properties(${e2coop_modules} PROPERTIES INSTALL_RPATH "$ORIGIN/../..")
+
+set_target_properties(e2coop_ompl PROPERTIES EXPORT_NAME ompl)
+set_target_properties(e2coop_framework PROPERTIES EXPORT_NAME framework)
+install(TARGETS e2coop_framework e2coop_ompl e2coop_planner_common
+        EXPORT e2coopTargets
+        LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
+        ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
+        INCLUDES DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+set_target_properties(e2coop_planner_common PROPERTIES EXPORT_NAME planner_common)
+install(TARGETS e2coop RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+install(TARGETS ${e2coop_modules} LIBRARY DESTINATION ${E2COOP_INSTALL_PLUGIN_DIR})
+
+install(DIRECTORY framework/include/ planners/common/include/ planners/e2coop/include/
+        DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+install(FILES benchmarks/planners.yaml DESTINATION ${CMAKE_INSTALL_DATADIR}/e2coop)
+install(DIRECTORY benchmarks/scenarios DESTINATION ${CMAKE_INSTALL_DATADIR}/e2coop)
+
+install(EXPORT e2coopTargets NAMESPACE e2coop:: DESTINATION ${E2COOP_INSTALL_CMAKEDIR})
+configure_package_config_file(cmake/e2coopConfig.cmake.in
+  ${PROJECT_BINARY_DIR}/e2coopConfig.cmake
+  INSTALL_DESTINATION ${E2COOP_INSTALL_CMAKEDIR}
+  PATH_VARS E2COOP_INSTALL_PLUGIN_DIR E2COOP_INSTALL_BINDIR)
+write_basic_package_version_file(${PROJECT_BINARY_DIR}/e2coopConfigVersion.cmake
+  COMPATIBILITY SameMinorVersion)
+install(FILES ${PROJECT_BINARY_DIR}/e2coopConfig.cmake ${PROJECT_BINARY_DIR}/e2coopConfigVersion.cmake
+        DESTINATION ${E2COOP_INSTALL_CMAKEDIR})
