@@ -2,10 +2,12 @@
 # registry. Installed as e2coop::framework.
 add_library(e2coop_framework SHARED
   src/arc.cpp
+  src/bench.cpp
   src/energy.cpp
   src/errors.cpp
   src/field.cpp
   src/metrics.cpp
+  src/ompl/benchmark.cpp
   src/ompl/swarm_planner.cpp
   src/ompl/swarm_space.cpp
   src/params.cpp
@@ -27,4 +29,5 @@ target_include_directories(e2coop_framework
 target_link_libraries(e2coop_framework
   PUBLIC Eigen3::Eigen e2coop_ompl
   PRIVATE fcl yaml-cpp Boost::headers ${CMAKE_DL_LIBS} e2coop_warnings)
+target_compile_definitions(e2coop_framework PRIVATE E2COOP_OMPL_VERSION="${E2COOP_OMPL_VERSION}")
 set_target_properties(e2coop_framework PROPERTIES VERSION ${PROJECT_VERSION} SOVERSION 0)

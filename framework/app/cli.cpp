@@ -1,5 +1,7 @@
 #include "cli.hpp"
 
+#include <ompl/util/Console.h>
+
 #include <unistd.h>
 
 #include <cmath>
@@ -26,6 +28,7 @@ constexpr int kOk = 0, kFailure = 1, kBadInput = 2, kPluginError = 3;
 const char* kUsage =
     "usage: e2coop run SCENARIO.yaml --planner NAME [--config PLANNERS.yaml] [--seed N]\n"
     "                  [--out DIR] [--json] [--set KEY=VALUE]...\n"
+    "       e2coop bench BENCH.yaml [--out DIR] [--jobs N] [--shard K/N] [--runs R] [--plot]\n"
     "       e2coop planners [--config PLANNERS.yaml]\n";
 
 /// Command-line mistakes are bad input too: "e2coop run: --seed: expected ...".
@@ -180,7 +183,7 @@ int planners(const std::vector<std::string>& args) {
 int main(int argc, char** argv) {
   std::vector<std::string> args(argv + 1, argv + argc);
   if (args.empty()) {
-    std::cerr << "e2coop: expected a command (run or planners); see e2coop --help\n";
+    std::cerr << "e2coop: expected a command (run, bench or planners); see e2coop --help\n";
     return kBadInput;
   }
   if (args[0] == "--help" || args[0] == "-h" || args[0] == "help") {
@@ -189,14 +192,17 @@ int main(int argc, char** argv) {
   }
   const std::string command = args[0];
   args.erase(args.begin());
+  // OMPL's informational messages would drown the command's own output.
+  ompl::msg::setLogLevel(ompl::msg::LOG_WARN);
   try {
     if (command == "run") return run(args);
     if (command == "planners") return planners(args);
+    if (command == "bench") return bench(args);
     if (command == "--version") {
       std::cout << "e2coop " << E2COOP_VERSION << "\n";
       return kOk;
     }
-    std::cerr << "e2coop: " << command << ": unknown command (expected run or planners; see "
+    std::cerr << "e2coop: " << command << ": unknown command (expected run, bench or planners; see "
               << "e2coop --help)\n";
     return kBadInput;
   } catch (const InputError& e) {

@@ -66,7 +66,7 @@ SwarmPlanner::SwarmPlanner(const ob::SpaceInformationPtr& si, std::unique_ptr<Lo
   }
   params().declareParam<unsigned long>(
       "seed", [this](unsigned long s) { seed_ = s; }, [this] { return seed_; });
-  addPlannerProgressProperty("turning energy REAL", [this] { return number(progress_energy_); });
+  addPlannerProgressProperty("turning energy so far REAL", [this] { return number(progress_energy_); });
   addPlannerProgressProperty("distance to destination REAL",
                              [this] { return number(progress_distance_); });
 }

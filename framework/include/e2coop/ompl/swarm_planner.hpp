@@ -3,7 +3,8 @@
 // SwarmSpaceInformation closed loop (the Simulator), honouring the termination condition, and
 // returns the swarm's flight as an og::PathGeometric over the SwarmStateSpace (one state per
 // planning step). The flight's metrics are planner-data properties ("turning_energy REAL", ...),
-// live progress is reported as "turning energy REAL" and "distance to destination REAL", and every
+// live progress is reported as "turning energy so far REAL" and "distance to destination REAL"
+// (not "turning energy": ompl_benchmark_statistics would make it the column turning_energy), and every
 // parameter the local planner declares is an OMPL parameter (params()), plus "seed".
 
 #include <ompl/base/Planner.h>

@@ -1,0 +1,187 @@
+#include "e2coop/bench.hpp"
+
+#include <yaml-cpp/yaml.h>
+
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include "e2coop/errors.hpp"
+#include "e2coop/params.hpp"
+
+namespace e2coop {
+namespace fs = std::filesystem;
+
+namespace {
+
+const std::vector<std::string> kKeys = {"name",   "scenario", "config", "planners", "runs",
+                                        "seed",   "time_limit", "set",  "sweep"};
+
+std::string scalar(const YAML::Node& n, const std::string& file, const std::string& key,
+                   const std::string& expected) {
+  if (!n.IsScalar() || n.Scalar().empty()) throw InputError(file, key, "expected " + expected);
+  return n.Scalar();
+}
+
+long long integer(const YAML::Node& n, const std::string& file, const std::string& key,
+                  long long min, long long max) {
+  const std::string text = scalar(n, file, key, "an integer");
+  try {
+    std::size_t used = 0;
+    const long long v = std::stoll(text, &used);
+    if (used == text.size() && v >= min && v <= max) return v;
+  } catch (const std::exception&) {
+  }
+  throw InputError(file, key,
+                   "expected an integer in [" + std::to_string(min) + ", " + std::to_string(max) +
+                       "], got '" + text + "'");
+}
+
+/// A node as one line of flow YAML ("3", "[1, 2]"), as --set takes it.
+std::string flow(const YAML::Node& node) {
+  YAML::Emitter out;
+  out << YAML::Flow << node;
+  return out.c_str();
+}
+
+std::string resolve(const std::string& base_dir, const std::string& path) {
+  if (path.empty() || fs::path(path).is_absolute()) return path;
+  return (fs::path(base_dir) / path).lexically_normal().string();
+}
+
+}  // namespace
+
+std::vector<std::string> BenchPoint::scenarioOverrides() const {
+  std::vector<std::string> out;
+  for (const auto& [k, v] : values)
+    if (k.rfind("planner.", 0) != 0) out.push_back(k + "=" + v);
+  return out;
+}
+
+std::vector<std::pair<std::string, double>> BenchPoint::plannerOverrides() const {
+  std::vector<std::pair<std::string, double>> out;
+  for (const auto& [k, v] : values)
+    if (k.rfind("planner.", 0) == 0) out.emplace_back(k.substr(8), std::stod(v));
+  return out;
+}
+
+std::string BenchPoint::label() const {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%04zu", index);
+  return buf;
+}
+
+BenchSpec parseBenchSpec(const std::string& yaml, const std::string& file,
+                         const std::string& base_dir) {
+  YAML::Node root;
+  try {
+    root = YAML::Load(yaml);
+  } catch (const YAML::Exception& e) {
+    throw InputError(file, "(yaml)",
+                     "valid YAML (line " + std::to_string(e.mark.line + 1) + ", column " +
+                         std::to_string(e.mark.column + 1) + ": " + e.msg + ")");
+  }
+  if (!root.IsMap()) throw InputError(file, "(root)", "expected a mapping");
+  for (const auto& kv : root) {
+    const std::string key = kv.first.as<std::string>();
+    bool known = false;
+    for (const auto& k : kKeys) known = known || k == key;
+    if (!known) {
+      const std::string hint = nearestName(key, kKeys);
+      throw InputError(file, key, "unknown key" + (hint.empty() ? "" : " (did you mean '" + hint + "'?)"));
+    }
+  }
+  BenchSpec spec;
+  spec.file = file;
+  spec.name = root["name"] ? scalar(root["name"], file, "name", "a name")
+                           : fs::path(file).stem().string();
+  if (!root["scenario"]) throw InputError(file, "scenario", "expected a scenario file");
+  spec.scenario = resolve(base_dir, scalar(root["scenario"], file, "scenario", "a scenario file"));
+  if (root["config"]) spec.config = resolve(base_dir, scalar(root["config"], file, "config", "a planner configuration file"));
+  const YAML::Node planners = root["planners"];
+  if (!planners || !planners.IsSequence() || planners.size() == 0)
+    throw InputError(file, "planners", "expected a non-empty list of configured planner names");
+  for (std::size_t i = 0; i < planners.size(); ++i)
+    spec.planners.push_back(scalar(planners[i], file, "planners[" + std::to_string(i) + "]", "a planner name"));
+  if (root["runs"]) spec.runs = int(integer(root["runs"], file, "runs", 1, 100000));
+  if (root["seed"]) spec.seed = std::uint64_t(integer(root["seed"], file, "seed", 0, (1LL << 62)));
+  if (root["time_limit"]) {
+    const std::string t = scalar(root["time_limit"], file, "time_limit", "a number of seconds");
+    try {
+      spec.time_limit = std::stod(t);
+    } catch (const std::exception&) {
+      spec.time_limit = -1;
+    }
+    if (!(spec.time_limit > 0) || !std::isfinite(spec.time_limit))
+      throw InputError(file, "time_limit", "expected a positive number of seconds, got '" + t + "'");
+  }
+  if (const YAML::Node set = root["set"]) {
+    if (!set.IsMap()) throw InputError(file, "set", "expected a mapping KEY: VALUE");
+    for (const auto& kv : set) {
+      const std::string key = kv.first.as<std::string>();
+      spec.set.push_back(key + "=" + flow(kv.second));
+    }
+  }
+  if (const YAML::Node sweep = root["sweep"]) {
+    if (!sweep.IsMap()) throw InputError(file, "sweep", "expected a mapping KEY: [values]");
+    for (const auto& kv : sweep) {
+      BenchSweep s;
+      s.key = kv.first.as<std::string>();
+      const std::string where = "sweep." + s.key;
+      if (!kv.second.IsSequence() || kv.second.size() == 0)
+        throw InputError(file, where, "expected a non-empty list of values");
+      for (std::size_t i = 0; i < kv.second.size(); ++i) {
+        s.values.push_back(flow(kv.second[i]));
+      }
+      if (s.key.rfind("planner.", 0) == 0) {
+        for (const auto& v : s.values) {
+          try {
+            std::size_t used = 0;
+            std::stod(v, &used);
+            if (used != v.size()) throw std::invalid_argument(v);
+          } catch (const std::exception&) {
+            throw InputError(file, where, "expected numbers for a planner parameter, got '" + v + "'");
+          }
+        }
+      }
+      spec.sweep.push_back(std::move(s));
+    }
+  }
+  return spec;
+}
+
+BenchSpec loadBenchSpec(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) throw InputError(path, "(file)", "cannot be read");
+  std::stringstream text;
+  text << in.rdbuf();
+  return parseBenchSpec(text.str(), path, fs::path(path).parent_path().string());
+}
+
+std::vector<BenchPoint> expandMatrix(const BenchSpec& spec) {
+  std::vector<BenchPoint> points(1);
+  for (const auto& s : spec.sweep) {
+    std::vector<BenchPoint> next;
+    for (const auto& p : points) {
+      for (const auto& v : s.values) {
+        BenchPoint q = p;
+        q.values.emplace_back(s.key, v);
+        next.push_back(std::move(q));
+      }
+    }
+    points = std::move(next);
+  }
+  for (std::size_t i = 0; i < points.size(); ++i) points[i].index = i;
+  return points;
+}
+
+std::vector<BenchPoint> shard(const std::vector<BenchPoint>& points, int k, int n) {
+  std::vector<BenchPoint> out;
+  for (std::size_t i = 0; i < points.size(); ++i)
+    if (int(i % std::size_t(n)) == k - 1) out.push_back(points[i]);
+  return out;
+}
+
+}  // namespace e2coop

@@ -1,0 +1,104 @@
+#include "e2coop/ompl/benchmark.hpp"
+
+#include <ompl/tools/benchmark/Benchmark.h>
+
+#include <cctype>
+#include <cmath>
+#include <sstream>
+
+#include "e2coop/errors.hpp"
+#include "e2coop/ompl/swarm_planner.hpp"
+#include "e2coop/ompl/swarm_space.hpp"
+#include "e2coop/scenario.hpp"
+
+#ifndef E2COOP_OMPL_VERSION
+#define E2COOP_OMPL_VERSION "unknown"
+#endif
+
+namespace e2coop::omplx {
+namespace ob = ompl::base;
+
+namespace {
+
+/// OMPL's property type for a sweep value as written: INTEGER, REAL or STRING.
+std::string typeOf(const std::string& value) {
+  try {
+    std::size_t used = 0;
+    const double v = std::stod(value, &used);
+    if (used != value.size()) return "STRING";
+    return value.find_first_of(".eE") == std::string::npos && std::floor(v) == v ? "INTEGER"
+                                                                                  : "REAL";
+  } catch (const std::exception&) {
+    return "STRING";
+  }
+}
+
+/// A sweep key as an experiment parameter name: ompl_benchmark_statistics makes it an SQL column,
+/// so "obstacles[0].speed" becomes "obstacles_0_speed".
+std::string parameterName(const std::string& key) {
+  std::string out;
+  for (char c : key) {
+    const bool keep = std::isalnum(static_cast<unsigned char>(c)) != 0;
+    if (keep || (!out.empty() && out.back() != '_')) out += keep ? c : '_';
+  }
+  while (!out.empty() && out.back() == '_') out.pop_back();
+  return out;
+}
+
+std::string experimentName(const BenchSpec& spec, const BenchPoint& point) {
+  std::string name = spec.name;
+  for (const auto& [k, v] : point.values) name += " " + k + "=" + v;
+  return name;
+}
+
+}  // namespace
+
+const char* omplVersion() { return E2COOP_OMPL_VERSION; }
+
+std::string benchmarkPoint(const BenchSpec& spec, const BenchPoint& point,
+                           const PlannerConfig& config, const PlannerRegistry& registry) {
+  std::vector<std::string> overrides = spec.set;
+  for (const auto& o : point.scenarioOverrides()) overrides.push_back(o);
+  const Scenario scenario = loadScenario(spec.scenario, overrides);
+  auto setup = makeSwarmSetup(scenario);
+
+  ompl::tools::Benchmark benchmark(*setup, experimentName(spec, point));
+  for (const auto& [key, value] : point.values) benchmark.addExperimentParameter(parameterName(key), typeOf(value), value);
+  for (const auto& name : spec.planners) {
+    ob::PlannerPtr planner = instantiateOmpl(config, name, registry, setup->getSpaceInformation());
+    for (const auto& [key, value] : point.plannerOverrides()) {
+      std::ostringstream text;
+      text.precision(17);
+      text << value;
+      if (!planner->params().setParam(key, text.str()))
+        throw InputError(spec.file, "sweep.planner." + key,
+                         "a value planner '" + name + "' accepts, got " + text.str());
+    }
+    benchmark.addPlanner(planner);
+  }
+  // Run r of every planner flies with seed spec.seed + r: reruns and shards give the same rows.
+  benchmark.setPreRunEvent([&benchmark, &spec](const ob::PlannerPtr& planner) {
+    const auto run = benchmark.getStatus().activeRun;
+    planner->params().setParam("seed", std::to_string(spec.seed + run));
+  });
+
+  ompl::tools::Benchmark::Request request;
+  request.maxTime = spec.time_limit;
+  request.maxMem = 8192.0;
+  request.runCount = static_cast<unsigned int>(spec.runs);
+  request.displayProgress = false;
+  request.saveConsoleOutput = false;
+  request.simplify = false;  // the flight is the result; OMPL's simplifier would rewrite it
+  benchmark.benchmark(request);
+
+  std::ostringstream log;
+  benchmark.saveResultsToStream(log);
+  std::string text = log.str();
+  // Debian's OMPL reports an empty version; the logs carry the one the build found.
+  const std::string empty = "OMPL version \n";
+  if (const auto at = text.find(empty); at != std::string::npos)
+    text.replace(at, empty.size(), std::string("OMPL version ") + omplVersion() + "\n");
+  return text;
+}
+
+}  // namespace e2coop::omplx

@@ -1,0 +1,8 @@
+# PPSO baseline (Cai and Yang 2014) as a pure algorithm core.
+add_library(e2coop_core_ppso
+  src/ppso.cpp
+)
+target_include_directories(e2coop_core_ppso PUBLIC
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:include>)
+target_link_libraries(e2coop_core_ppso PUBLIC e2coop_framework e2coop_planner_common
+  PRIVATE e2coop_warnings)
