@@ -7,6 +7,7 @@ add_library(e2coop_core_e2coop
   e2coop/src/e2coop.cpp
   e2coop/src/e2coop_adjustment.cpp
   e2coop/src/e2coop_fitness.cpp
+  e2coop/src/e2coop_single.cpp
 )
 target_include_directories(e2coop_core_e2coop PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/e2coop/include> $<INSTALL_INTERFACE:include>)

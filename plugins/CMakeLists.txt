@@ -11,7 +11,7 @@ function(e2coop_add_module name)
 endfunction()
 
 e2coop_add_module(e2coop_planners
-  SOURCES e2coop_planners/module.cpp e2coop_planners/register.cpp
+  SOURCES e2coop_planners/module.cpp e2coop_planners/register.cpp e2coop_planners/e2coop_ompl_planner.cpp
   LIBRARIES e2coop_core_e2coop)
 
 foreach(module e2coop_baselines e2coop_ompl)

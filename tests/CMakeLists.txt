@@ -39,7 +39,7 @@ if(TARGET e2coop_core_replanning AND TARGET test_replanning)
 endif()
 
 # Broken modules for the loader tests, kept out of the real plugin directory.
-foreach(variant CLASH THROWS OLD_API NO_ENTRY)
+foreach(variant CLASH THROWS OLD_API NO_ENTRY THROWING_PLANNER)
   string(TOLOWER ${variant} lower)
   add_library(fixture_${lower} MODULE plugins/fixtures.cpp)
   target_compile_definitions(fixture_${lower} PRIVATE FIXTURE_${variant})
@@ -51,6 +51,8 @@ endforeach()
 e2coop_test(test_plugins)
 add_dependencies(test_plugins ${fixture_modules})
 add_dependencies(test_cli ${fixture_modules})
+e2coop_test(test_bench)
+add_dependencies(test_bench ${fixture_modules})
 
 # The installed package as a user meets it: install to a temporary prefix, build both examples
 # against it and run them.
@@ -58,3 +60,6 @@ add_test(NAME install_and_examples
          COMMAND bash ${PROJECT_SOURCE_DIR}/scripts/check_install.sh ${PROJECT_BINARY_DIR})
 set_tests_properties(install_and_examples PROPERTIES TIMEOUT 900
                      ENVIRONMENT "E2COOP_CHECK_POINT_ROBOT=0")
+
+# E2Coop single-robot mode (core and OMPL face).
+e2coop_test(test_e2coop_single)

@@ -103,7 +103,8 @@ TEST_P(Conformance, EveryDeclaredParameterIsSetAndReadBackThroughParams) {
         << spec.name;
     std::string back;
     ASSERT_TRUE(params.getParam(spec.name, back));
-    EXPECT_NEAR(std::stod(back), v, 1e-9 * (1 + std::abs(v))) << spec.name;
+    // OMPL prints parameter values with std::to_string: six decimals.
+    EXPECT_NEAR(std::stod(back), v, 1e-6 + 1e-9 * std::abs(v)) << spec.name;
   }
   EXPECT_TRUE(params.hasParam("seed"));
 }

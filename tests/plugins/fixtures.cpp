@@ -17,6 +17,28 @@ namespace {
 
 [[maybe_unused]] void registerNothing(e2coop::PlannerRegistry&) {}
 
+/// A planner whose every plan() throws: the simulator and the benchmark must contain it.
+struct ThrowingCore {
+  struct Params {
+    double unused;
+  };
+  static const e2coop::ParamTable<Params>& parameters() {
+    static const e2coop::ParamTable<Params> table =
+        e2coop::ParamTable<Params>().add("unused", &Params::unused, 0.0, 0.0, 1.0, "nothing");
+    return table;
+  }
+  void configure(const Params&) {}
+  void reset(const e2coop::PlanningContext&, std::uint64_t) {}
+  void plan(const e2coop::SwarmView&, std::vector<e2coop::Arc>&) {
+    throw std::runtime_error("fixture planner always fails");
+  }
+};
+
+[[maybe_unused]] void registerThrowingPlanner(e2coop::PlannerRegistry& r) {
+  r.add<e2coop::CorePlanner<ThrowingCore>>("fixture/Throws", "always throws",
+                                           "fixture_throwing_planner");
+}
+
 }  // namespace
 
 #if defined(FIXTURE_CLASH)
@@ -29,6 +51,8 @@ extern "C" __attribute__((visibility("default"))) const e2coop::PluginInfo* e2co
                                        registerNothing};
   return &info;
 }
+#elif defined(FIXTURE_THROWING_PLANNER)
+E2COOP_PLUGIN("fixture_throwing_planner", registerThrowingPlanner)
 #elif defined(FIXTURE_NO_ENTRY)
 extern "C" __attribute__((visibility("default"))) int not_the_entry_point() { return 0; }
 #endif

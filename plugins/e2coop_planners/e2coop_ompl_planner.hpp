@@ -1,0 +1,62 @@
+#pragma once
+// E2Coop's OMPL face. On a swarm scenario (an e2coop SwarmSpaceInformation) it is the framework's
+// SwarmPlanner, unchanged. On an ordinary OMPL problem in a 2-D RealVectorStateSpace or an
+// SE2StateSpace it runs E2Coop's single-robot mode (e2coop/planners/e2coop_single.hpp):
+//
+//  - Needs: a start state, a goal that is a GoalState or a GoalSampleableRegion that can sample (the
+//    sampled state nearest the start is the target; the goal is reached when isSatisfied()), and a
+//    StateValidityChecker. Its clearance() is used when it is meaningful: the checker declares a
+//    clearance computation type, or clearance() is non-zero at some valid state among the start and a
+//    5 x 5 grid over the bounds. Otherwise (OMPL's default clearance() returns 0) the field is built
+//    from isValid() alone, by rays (parameter "rays"); slower, same results for the same geometry.
+//    SE2: validity and clearance are queried at the start's yaw while the field is built; the path's
+//    states carry the arcs' headings and every motion is checked with them.
+//  - Step length L = step_fraction x the space's maximum extent.
+//  - Returns og::PathGeometric from the start; every motion passes si->checkMotion. EXACT_SOLUTION
+//    when the last state satisfies the goal: the robot flies onto the target position (the core's
+//    tolerance is the goal's threshold) and, when that state does not satisfy the goal yet (SE2 yaw),
+//    the target state itself is appended if the motion to it is valid. APPROXIMATE_SOLUTION, with the path cut
+//    at the state closest to the goal, when the plan is blocked, runs over its length limit, or a
+//    motion fails checkMotion. TIMEOUT when the termination condition stops it (the partial path is
+//    added as an approximate solution). INVALID_START, UNRECOGNIZED_GOAL_TYPE, or ABORT (another
+//    state space) with an error message otherwise.
+
+#include <memory>
+#include <optional>
+#include <string>
+
+#include "e2coop/ompl/swarm_planner.hpp"
+#include "e2coop/params.hpp"
+#include "e2coop/planners/e2coop_single.hpp"
+
+namespace e2coop::plugins {
+
+/// Parameters of the OMPL face of the single-robot mode.
+struct E2CoopOmplParams {
+  double step_fraction;  ///< L as a fraction of the state space's maximum extent
+};
+
+class E2CoopOmplPlanner : public omplx::SwarmPlanner {
+ public:
+  static const ParamTable<E2CoopOmplParams>& faceParameters();
+
+  E2CoopOmplPlanner(const ompl::base::SpaceInformationPtr& si, const std::string& name);
+
+  /// The last single-robot plan (empty before one and after clear()).
+  const std::optional<SingleResult>& lastSingle() const { return single_result_; }
+  /// Whether the last single-robot plan used the checker's clearance (false: validity rays).
+  bool usedClearance() const { return used_clearance_; }
+  void clear() override;
+
+ protected:
+  ompl::base::PlannerStatus solveOrdinary(
+      const ompl::base::PlannerTerminationCondition& ptc) override;
+
+ private:
+  E2CoopSingleParams single_;
+  E2CoopOmplParams face_;
+  std::optional<SingleResult> single_result_;
+  bool used_clearance_ = false;
+};
+
+}  // namespace e2coop::plugins

@@ -1,0 +1,359 @@
+// E2Coop as a single-robot planner: the pure core (no OMPL) and its OMPL face on OMPL's classic
+// 2-D point-robot problem (unit square, one circular obstacle, a validity checker with clearance,
+// as in OMPL's optimal-planning demo), selected by name from the registry.
+#include <gtest/gtest.h>
+
+#include <ompl/base/ProblemDefinition.h>
+#include <ompl/base/SpaceInformation.h>
+#include <ompl/base/goals/GoalRegion.h>
+#include <ompl/base/spaces/RealVectorStateSpace.h>
+#include <ompl/base/spaces/SE2StateSpace.h>
+#include <ompl/geometric/PathGeometric.h>
+#include <ompl/util/Console.h>
+
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+
+#include "e2coop/arc.hpp"
+#include "e2coop/ompl/swarm_planner.hpp"
+#include "e2coop/planners/e2coop_single.hpp"
+#include "e2coop/plugin_loader.hpp"
+
+namespace e2coop {
+namespace {
+namespace ob = ompl::base;
+namespace og = ompl::geometric;
+
+// ---------------------------------------------------------------- the pure core
+
+/// A disc of radius 10 at (50, 0) on the straight way from (0, 0) to (100, 0), step 2.
+SingleProblem discProblem(bool with_clearance) {
+  SingleProblem p;
+  auto clearance = [](const Vec2& q) { return (q - Vec2(50, 0.3)).norm() - 10.0; };
+  if (with_clearance) p.clearance = clearance;
+  p.valid = [clearance](const Vec2& q) { return clearance(q) > 0.0; };
+  p.start = {0, 0};
+  p.start_heading = 0.0;
+  p.goal = {100, 0};
+  p.goal_tolerance = 0.0;
+  p.step = 2.0;
+  p.lower = {-10, -50};
+  p.upper = {110, 50};
+  return p;
+}
+
+double minClearance(const SingleResult& r) {
+  double m = 1e300;
+  for (std::size_t k = 1; k < r.points.size(); ++k)
+    for (int i = 0; i <= 8; ++i) {
+      const Vec2 q = r.points[k - 1] + (r.points[k] - r.points[k - 1]) * (i / 8.0);
+      m = std::min(m, (q - Vec2(50, 0.3)).norm() - 10.0);
+    }
+  return m;
+}
+
+TEST(E2CoopSingleCore, AvoidsADiscAndReachesTheGoal) {
+  E2CoopSingle core;
+  const auto r = core.plan(discProblem(true), 1);
+  ASSERT_EQ(r.status, SingleStatus::Reached) << r.message;
+  EXPECT_EQ(r.points.front(), Vec2(0, 0));
+  EXPECT_EQ(r.points.back(), Vec2(100, 0));
+  EXPECT_GT(r.avoiding_steps, 0);
+  EXPECT_GT(minClearance(r), 0.0);
+  // Around the disc, not a detour: the straight way is 100 m, half round the disc about 111 m.
+  EXPECT_LT(r.length, 130.0);
+  std::printf("core, disc: %zu points, length %.2f m, %d avoiding steps, min clearance %.2f m\n",
+              r.points.size(), r.length, r.avoiding_steps, minClearance(r));
+}
+
+TEST(E2CoopSingleCore, RecoversTheDiscFromTheClearance) {
+  E2CoopSingle core;
+  std::vector<ClearanceDisc> discs;
+  const auto field = core.field(discProblem(true), {38, 2}, &discs);
+  ASSERT_FALSE(discs.empty());
+  EXPECT_NEAR(discs[0].center.x(), 50.0, 1e-3);
+  EXPECT_NEAR(discs[0].center.y(), 0.3, 1e-3);
+  EXPECT_NEAR(discs[0].radius, 10.0, 1e-3);
+  // The goal-side source, then per disc its source and three depth markers of no strength.
+  ASSERT_EQ(field.sources().size(), 1 + 4 * discs.size());
+  EXPECT_FALSE(field.sources()[0].forbidden);
+  EXPECT_TRUE(field.sources()[1].forbidden);
+  EXPECT_NEAR(field.sources()[1].inner, 10.0 + 1.5 * 2.0, 1e-3);  // R + d_s
+  EXPECT_EQ(field.sources()[2].strength, 0.0);
+  EXPECT_NEAR(field.sources()[2].inner, 1.5 * 2.0, 1e-12);  // d_s
+}
+
+TEST(E2CoopSingleCore, WithoutClearanceTheRaysFindTheDisc) {
+  E2CoopSingle core;
+  std::vector<ClearanceDisc> discs;
+  core.field(discProblem(false), {38, 2}, &discs);
+  ASSERT_FALSE(discs.empty());
+  EXPECT_NEAR(discs[0].radius, 10.0, 0.2);
+  const auto r = core.plan(discProblem(false), 1);
+  ASSERT_EQ(r.status, SingleStatus::Reached) << r.message;
+  EXPECT_GT(minClearance(r), 0.0);
+}
+
+TEST(E2CoopSingleCore, SameSeedSamePath) {
+  E2CoopSingle core;
+  const auto a = core.plan(discProblem(true), 5);
+  const auto b = core.plan(discProblem(true), 5);
+  ASSERT_EQ(a.points.size(), b.points.size());
+  for (std::size_t k = 0; k < a.points.size(); ++k) EXPECT_EQ(a.points[k], b.points[k]);
+}
+
+TEST(E2CoopSingleCore, StopsWhenAskedAndRejectsBadProblems) {
+  E2CoopSingle core;
+  int calls = 0;
+  const auto r = core.plan(discProblem(true), 1, [&] { return ++calls > 3; });
+  EXPECT_EQ(r.status, SingleStatus::Stopped);
+  EXPECT_EQ(r.points.size(), 4u);
+  SingleProblem bad = discProblem(true);
+  bad.start = {50, 0};  // inside the disc
+  EXPECT_EQ(core.plan(bad, 1).status, SingleStatus::BadProblem);
+  bad = discProblem(true);
+  bad.clearance = nullptr;
+  bad.valid = nullptr;
+  EXPECT_EQ(core.plan(bad, 1).status, SingleStatus::BadProblem);
+}
+
+TEST(E2CoopSingleCore, ParametersAreDeclaredOnce) {
+  const auto& specs = E2CoopSingle::parameters().specs();
+  EXPECT_EQ(specs.size(), 11u);
+  for (const auto& s : specs) {
+    EXPECT_FALSE(E2Coop::parameters().has(s.name)) << s.name;  // no clash with the swarm's
+    EXPECT_GE(s.default_value, s.min) << s.name;
+    EXPECT_LE(s.default_value, s.max) << s.name;
+  }
+}
+
+// ---------------------------------------------------------------- OMPL's classic problem
+
+PlannerRegistry& registry() {
+  static PlannerRegistry r;
+  static bool loaded = [] {
+    PluginLoader loader;
+    loader.load("e2coop_planners", r);
+    return true;
+  }();
+  (void)loaded;
+  return r;
+}
+
+/// OMPL's optimal-planning demo: a circle of radius 0.25 at (0.5, 0.5) in the unit square.
+class DemoChecker : public ob::StateValidityChecker {
+ public:
+  DemoChecker(const ob::SpaceInformationPtr& si, bool se2, bool with_clearance)
+      : ob::StateValidityChecker(si), se2_(se2), with_clearance_(with_clearance) {}
+  bool isValid(const ob::State* state) const override { return distance(state) > 0.0; }
+  double clearance(const ob::State* state) const override {
+    return with_clearance_ ? distance(state) : ob::StateValidityChecker::clearance(state);
+  }
+
+ private:
+  double distance(const ob::State* state) const {
+    double x, y;
+    if (se2_) {
+      x = state->as<ob::SE2StateSpace::StateType>()->getX();
+      y = state->as<ob::SE2StateSpace::StateType>()->getY();
+    } else {
+      x = state->as<ob::RealVectorStateSpace::StateType>()->values[0];
+      y = state->as<ob::RealVectorStateSpace::StateType>()->values[1];
+    }
+    return std::sqrt((x - 0.5) * (x - 0.5) + (y - 0.5) * (y - 0.5)) - 0.25;
+  }
+  bool se2_, with_clearance_;
+};
+
+struct Demo {
+  ob::SpaceInformationPtr si;
+  ob::ProblemDefinitionPtr pdef;
+  ob::PlannerPtr planner;
+};
+
+Demo makeDemo(bool se2, bool with_clearance = true) {
+  ompl::msg::setLogLevel(ompl::msg::LOG_WARN);
+  Demo d;
+  ob::StateSpacePtr space;
+  ob::RealVectorBounds bounds(2);
+  bounds.setLow(0.0);
+  bounds.setHigh(1.0);
+  if (se2) {
+    auto s = std::make_shared<ob::SE2StateSpace>();
+    s->setBounds(bounds);
+    space = s;
+  } else {
+    auto s = std::make_shared<ob::RealVectorStateSpace>(2);
+    s->setBounds(bounds);
+    space = s;
+  }
+  d.si = std::make_shared<ob::SpaceInformation>(space);
+  d.si->setStateValidityChecker(std::make_shared<DemoChecker>(d.si, se2, with_clearance));
+  d.si->setup();
+  ob::ScopedState<> start(space), goal(space);
+  start[0] = 0.0;
+  start[1] = 0.0;
+  goal[0] = 1.0;
+  goal[1] = 1.0;
+  if (se2) {
+    start[2] = 0.0;
+    goal[2] = 0.0;
+  }
+  d.pdef = std::make_shared<ob::ProblemDefinition>(d.si);
+  d.pdef->setStartAndGoalStates(start, goal);
+  // Selected by name, where the demo allocates RRT*.
+  d.planner = omplx::plannerAllocator(registry().get("e2coop/E2Coop"), "E2Coop")(d.si);
+  d.planner->setProblemDefinition(d.pdef);
+  d.planner->setup();
+  return d;
+}
+
+void expectValidPathToGoal(const Demo& d) {
+  auto path = d.pdef->getSolutionPath()->as<og::PathGeometric>();
+  ASSERT_NE(path, nullptr);
+  ASSERT_GE(path->getStateCount(), 2u);
+  const auto* goal = d.pdef->getGoal()->as<ob::GoalRegion>();
+  EXPECT_EQ(d.si->distance(path->getState(0), d.pdef->getStartState(0)), 0.0);
+  EXPECT_TRUE(goal->isSatisfied(path->getStates().back()));
+  EXPECT_LE(goal->distanceGoal(path->getStates().back()), goal->getThreshold());
+  const auto& states = path->getStates();
+  for (std::size_t k = 1; k < states.size(); ++k)
+    EXPECT_TRUE(d.si->checkMotion(states[k - 1], states[k])) << "motion " << k;
+  EXPECT_TRUE(path->check());
+}
+
+double solveTimed(const Demo& d, double seconds, ob::PlannerStatus& status) {
+  const auto t0 = std::chrono::steady_clock::now();
+  status = d.planner->solve(seconds);
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+}
+
+TEST(E2CoopSingleOmpl, SolvesTheClassicProblemSelectedByName) {
+  const Demo d = makeDemo(false);
+  EXPECT_EQ(d.planner->getName(), "E2Coop");
+  ob::PlannerStatus status;
+  const double t = solveTimed(d, 10.0, status);
+  ASSERT_EQ(status, ob::PlannerStatus::EXACT_SOLUTION) << status.asString();
+  expectValidPathToGoal(d);
+  auto path = d.pdef->getSolutionPath()->as<og::PathGeometric>();
+  // The straight line (sqrt 2) runs through the obstacle; round it the shortest path is 1.504.
+  EXPECT_LT(path->length(), 1.8);
+  EXPECT_GT(path->length(), 1.5);
+  std::printf("classic R^2: %zu states, length %.4f, solve %.2f ms\n", path->getStateCount(),
+              path->length(), t * 1e3);
+}
+
+TEST(E2CoopSingleOmpl, SolvesTheClassicProblemInSE2) {
+  const Demo d = makeDemo(true);
+  ob::PlannerStatus status;
+  const double t = solveTimed(d, 10.0, status);
+  ASSERT_EQ(status, ob::PlannerStatus::EXACT_SOLUTION) << status.asString();
+  expectValidPathToGoal(d);
+  auto path = d.pdef->getSolutionPath()->as<og::PathGeometric>();
+  std::printf("classic SE2: %zu states, length %.4f (SE2 metric), solve %.2f ms\n",
+              path->getStateCount(), path->length(), t * 1e3);
+}
+
+TEST(E2CoopSingleOmpl, WithoutClearanceTheValidityRaysStillSolveIt) {
+  const Demo d = makeDemo(false, /*with_clearance=*/false);
+  ob::PlannerStatus status;
+  const double t = solveTimed(d, 10.0, status);
+  ASSERT_EQ(status, ob::PlannerStatus::EXACT_SOLUTION) << status.asString();
+  expectValidPathToGoal(d);
+  auto path = d.pdef->getSolutionPath()->as<og::PathGeometric>();
+  std::printf("classic R^2 without clearance: %zu states, length %.4f, solve %.2f ms\n",
+              path->getStateCount(), path->length(), t * 1e3);
+}
+
+std::vector<double> coordinates(const Demo& d) {
+  std::vector<double> out;
+  for (const auto* s : d.pdef->getSolutionPath()->as<og::PathGeometric>()->getStates()) {
+    std::vector<double> reals;
+    d.si->getStateSpace()->copyToReals(reals, s);
+    out.insert(out.end(), reals.begin(), reals.end());
+  }
+  return out;
+}
+
+TEST(E2CoopSingleOmpl, SameSeedSamePath) {
+  Demo d = makeDemo(false);
+  ASSERT_TRUE(d.planner->params().setParam("seed", "7"));
+  ASSERT_EQ(d.planner->solve(10.0), ob::PlannerStatus::EXACT_SOLUTION);
+  const auto a = coordinates(d);
+  d.planner->clear();
+  d.pdef->clearSolutionPaths();
+  ASSERT_EQ(d.planner->solve(10.0), ob::PlannerStatus::EXACT_SOLUTION);
+  EXPECT_EQ(a, coordinates(d));
+}
+
+TEST(E2CoopSingleOmpl, AOneMillisecondTerminationConditionReturnsPromptly) {
+  for (bool with_clearance : {true, false}) {
+    const Demo d = makeDemo(false, with_clearance);
+    ob::PlannerStatus status;
+    const double t = solveTimed(d, 0.001, status);
+    EXPECT_LT(t, 0.05);
+    EXPECT_TRUE(status == ob::PlannerStatus::TIMEOUT ||
+                status == ob::PlannerStatus::EXACT_SOLUTION)
+        << status.asString();
+  }
+}
+
+TEST(E2CoopSingleOmpl, DeclaresTheSingleRobotParameters) {
+  Demo d = makeDemo(false);
+  for (const auto& s : E2CoopSingle::parameters().specs())
+    EXPECT_TRUE(d.planner->params().hasParam(s.name)) << s.name;
+  EXPECT_TRUE(d.planner->params().hasParam("step_fraction"));
+  EXPECT_TRUE(d.planner->params().hasParam("lambda1"));  // the swarm's, shared
+  EXPECT_FALSE(d.planner->params().setParam("step_fraction", "2"));
+  ASSERT_TRUE(d.planner->params().setParam("step_fraction", "0.03"));
+  ASSERT_EQ(d.planner->solve(10.0), ob::PlannerStatus::EXACT_SOLUTION);
+  expectValidPathToGoal(d);
+}
+
+TEST(E2CoopSingleOmpl, RefusesOtherSpacesAndGoalsItCannotSample) {
+  ompl::msg::setLogLevel(ompl::msg::LOG_NONE);
+  auto space = std::make_shared<ob::RealVectorStateSpace>(3);
+  space->setBounds(0.0, 1.0);
+  auto si = std::make_shared<ob::SpaceInformation>(space);
+  si->setStateValidityChecker([](const ob::State*) { return true; });
+  si->setup();
+  auto planner = omplx::plannerAllocator(registry().get("e2coop/E2Coop"), "E2Coop")(si);
+  auto pdef = std::make_shared<ob::ProblemDefinition>(si);
+  ob::ScopedState<> s(si), g(si);
+  s = std::vector<double>{0.1, 0.1, 0.1};
+  g = std::vector<double>{0.9, 0.9, 0.9};
+  pdef->setStartAndGoalStates(s, g);
+  planner->setProblemDefinition(pdef);
+  planner->setup();
+  EXPECT_EQ(planner->solve(1.0), ob::PlannerStatus::ABORT);
+
+  struct Half : ob::GoalRegion {
+    explicit Half(const ob::SpaceInformationPtr& si) : ob::GoalRegion(si) {}
+    double distanceGoal(const ob::State* st) const override {
+      return std::max(0.0, 0.5 - st->as<ob::RealVectorStateSpace::StateType>()->values[0]);
+    }
+  };
+  Demo d = makeDemo(false);
+  d.pdef->setGoal(std::make_shared<Half>(d.si));
+  d.planner->setProblemDefinition(d.pdef);
+  ompl::msg::setLogLevel(ompl::msg::LOG_NONE);
+  EXPECT_EQ(d.planner->solve(1.0), ob::PlannerStatus::UNRECOGNIZED_GOAL_TYPE);
+}
+
+TEST(E2CoopSingleOmpl, AStartInTheObstacleIsAnInvalidStart) {
+  Demo d = makeDemo(false);
+  ob::ScopedState<> start(d.si->getStateSpace()), goal(d.si->getStateSpace());
+  start[0] = 0.5;
+  start[1] = 0.5;
+  goal[0] = 1.0;
+  goal[1] = 1.0;
+  d.pdef->clearStartStates();
+  d.pdef->setStartAndGoalStates(start, goal);
+  d.planner->setProblemDefinition(d.pdef);
+  ompl::msg::setLogLevel(ompl::msg::LOG_NONE);
+  EXPECT_EQ(d.planner->solve(1.0), ob::PlannerStatus::INVALID_START);
+}
+
+}  // namespace
+}  // namespace e2coop
