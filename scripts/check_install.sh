@@ -19,10 +19,8 @@ done
 echo "== embedding: the swarm scenario as an OMPL problem, E2Coop chosen by name"
 "$work/embed_in_ompl_app/embed_in_ompl_app" "$here/examples/embed_in_ompl_app/planners.yaml" E2Coop \
   "$prefix/share/e2coop/scenarios/demo_single.yaml"
-if [ "${E2COOP_CHECK_POINT_ROBOT:-1}" = 1 ]; then
-  echo "== embedding: OMPL's 2-D point robot, E2Coop chosen by name"
-  "$work/embed_in_ompl_app/embed_in_ompl_app" "$here/examples/embed_in_ompl_app/planners.yaml" E2Coop
-fi
+echo "== embedding: OMPL's 2-D point robot, E2Coop chosen by name"
+"$work/embed_in_ompl_app/embed_in_ompl_app" "$here/examples/embed_in_ompl_app/planners.yaml" E2Coop
 
 echo "== out-of-tree module on E2COOP_PLUGIN_PATH"
 export E2COOP_PLUGIN_PATH="$work/custom_planner_plugin"

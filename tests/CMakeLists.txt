@@ -58,8 +58,7 @@ add_dependencies(test_bench ${fixture_modules})
 # against it and run them.
 add_test(NAME install_and_examples
          COMMAND bash ${PROJECT_SOURCE_DIR}/scripts/check_install.sh ${PROJECT_BINARY_DIR})
-set_tests_properties(install_and_examples PROPERTIES TIMEOUT 900
-                     ENVIRONMENT "E2COOP_CHECK_POINT_ROBOT=0")
+set_tests_properties(install_and_examples PROPERTIES TIMEOUT 900)
 
 # E2Coop single-robot mode (core and OMPL face).
 e2coop_test(test_e2coop_single)
