@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # The project's front door on a Debian 12 machine.
 #
-#   bash scripts/dev.sh run    set up, build, and fly the main job (E2Coop, obstacle in front)
+#   bash scripts/dev.sh run    set up, build, and run the main job: a short version of the paper's
+#                              Fig. 16 comparison (E2Coop, FFPSO, PPSO; front and side scenarios)
 #   bash scripts/dev.sh test   set up, build, and run the whole test suite
 #   bash scripts/dev.sh setup  set up and build only
 #
@@ -49,9 +50,11 @@ case "${1:-run}" in
   run)
     install_missing
     build
-    echo
-    "$build_dir/bin/e2coop" run benchmarks/scenarios/obstacle_in_front.yaml --planner E2Coop \
-      --out "$build_dir/out/obstacle_in_front"
+    for scenario in front side; do
+      echo
+      "$build_dir/bin/e2coop" bench "benchmarks/paper/fig16_$scenario.yaml" --runs 3 --plot \
+        --out "$build_dir/out/fig16_$scenario"
+    done
     ;;
   test)
     install_missing

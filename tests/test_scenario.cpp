@@ -463,3 +463,37 @@ TEST(YamlPaths, PathSyntax) {
 
 }  // namespace
 }  // namespace e2coop
+
+namespace e2coop {
+namespace {
+
+TEST(ScenarioIntercept, TheObstacleMeetsTheSwarmsPathWhenTheSwarmGetsThere) {
+  const std::string yaml = R"(
+swarm: {count: 3, radius: 10, speed: 10, destination: [400, 0]}
+obstacles: [{intercept_distance: 200, speed: 10, heading_deg: -90}]
+)";
+  const Scenario s = parseScenario(yaml, "side.yaml");
+  EXPECT_NEAR(s.obstacles[0].position.x(), 200 / std::sqrt(2.0), 1e-9);
+  EXPECT_NEAR(s.obstacles[0].position.y(), 200 / std::sqrt(2.0), 1e-9);
+  // Both reach (141.4, 0) after 14.1 s.
+  const double t = s.obstacles[0].position.x() / 10.0;
+  EXPECT_NEAR((s.obstacles[0].position + s.obstacles[0].velocity() * t - Vec2(10.0 * t, 0)).norm(),
+              0.0, 1e-9);
+  // --set of the speed moves the start so the meeting still happens; a standing one waits ahead.
+  const Scenario standing = parseScenario(yaml, "side.yaml", {"obstacles[0].speed=0"});
+  EXPECT_NEAR((standing.obstacles[0].position - Vec2(200, 0)).norm(), 0.0, 1e-9);
+}
+
+TEST(ScenarioIntercept, PositionAndInterceptDistanceTogetherAreAnError) {
+  try {
+    parseScenario("obstacles: [{position: [1, 2], intercept_distance: 50, speed: 1, heading_deg: 0}]\n",
+                  "side.yaml");
+    FAIL();
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("side.yaml: obstacles[0].position"), std::string::npos)
+        << e.what();
+  }
+}
+
+}  // namespace
+}  // namespace e2coop

@@ -1,6 +1,7 @@
-# The paper's "Obstacle on Side": the obstacle starts 200 m from the swarm at the left-front (45 deg)
-# and moves perpendicular to the swarm's velocity, toward its path; at 10 m/s it is on a collision
-# course with the swarm's centre.
+# The paper's "Obstacle on Side": the obstacle starts 200 m from the swarm centre, on the left-front,
+# and moves perpendicular to the swarm's velocity toward its path. intercept_distance places it so
+# that it crosses the path just when the swarm centre gets there, whatever its speed (at 10 m/s it
+# starts 45 deg to the left; a standing obstacle waits on the path 200 m ahead).
 name: obstacle_on_side
 time_step: 0.2
 max_time: 120
@@ -15,7 +16,7 @@ swarm:
   uav_radius: 0.3
   vehicle: quad_industrial
 obstacles:
-  - position: [141.42, 141.42]
+  - intercept_distance: 200
     speed: 5
     heading_deg: -90      # perpendicular to v_s, toward the swarm's path
     radius: 0.5

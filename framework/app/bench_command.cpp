@@ -222,6 +222,7 @@ std::string summaryCsv(const BenchSpec& spec, const std::vector<PointResult>& re
 /// Energy, safety and time per point and planner, and E2Coop's turning-energy saving against each
 /// other planner (1 - E_E2Coop / E_other) where E2Coop is among them.
 void printTable(const BenchSpec& spec, const std::vector<PointResult>& results) {
+  std::map<std::string, std::vector<double>> savings;  // planner -> per-point saving of E2Coop
   std::printf("\n%-28s %-16s %5s %14s %9s %9s %6s %9s\n", "point", "planner", "runs",
               "turning E (J)", "min obs", "min uav", "coll", "saving");
   for (const auto& r : results) {
@@ -239,15 +240,26 @@ void printTable(const BenchSpec& spec, const std::vector<PointResult>& results) 
       std::string saving = "";
       if (std::isfinite(e2coop) && plannerName(p.name) != "E2Coop" && energy.mean > 0) {
         char buf[32];
-        std::snprintf(buf, sizeof buf, "%+.0f%%", 100.0 * (1.0 - e2coop / energy.mean));
+        const double percent = 100.0 * (1.0 - e2coop / energy.mean);
+        std::snprintf(buf, sizeof buf, "%+.0f%%", percent);
         saving = buf;
+        savings[plannerName(p.name)].push_back(percent);
       }
       std::printf("%-28s %-16s %5zu %14.1f %9.2f %9.2f %6.1f %9s\n", where.c_str(),
                   plannerName(p.name).c_str(), p.runs.size(), energy.mean, obs.mean, uav.mean,
                   coll.mean, saving.c_str());
     }
   }
-  (void)spec;
+  if (!savings.empty()) {
+    std::printf("\nE2Coop's turning-energy saving, averaged over the %zu matrix points of %s:",
+                results.size(), spec.name.c_str());
+    for (const auto& [planner, v] : savings) {
+      double sum = 0.0;
+      for (double x : v) sum += x;
+      std::printf("  vs %s %+.1f%%", planner.c_str(), sum / double(v.size()));
+    }
+    std::printf("\n");
+  }
 }
 
 std::string statisticsTool() {

@@ -47,7 +47,7 @@ const std::vector<std::string> kSwarmKeys = {
     "count", "formation",   "radius",     "center",  "heading_deg",
     "speed", "destination", "uav_radius", "vehicle", "members"};
 const std::vector<std::string> kObstacleKeys = {"position", "velocity", "speed", "heading_deg",
-                                                "radius"};
+                                                "radius",   "intercept_distance"};
 const std::vector<std::string> kSensingKeys = {"detection_range", "avoid_distance"};
 const std::vector<std::string> kSafetyKeys = {"d_obs", "d_v2v"};
 const std::vector<std::string> kGuidanceKeys = {"lookahead", "goal_tolerance", "speed_gain",
@@ -241,6 +241,11 @@ ObstacleSpec readObstacle(const YAML::Node& node, const std::string& path,
   requireMap(node, path, file);
   const MapReader r(node, path, file, kObstacleKeys);
   ObstacleSpec o;
+  if (r.has("intercept_distance")) {
+    // The start is derived from the swarm (see placeInterceptors); a position would be ignored.
+    if (r.has("position")) r.fail("position", "expected no position with intercept_distance");
+    r.read("intercept_distance", o.intercept_distance, Bound::Positive);
+  }
   r.read("position", o.position);
   r.read("radius", o.radius, Bound::Positive);
   // Exactly one form of the motion; a direction is required even for speed 0 so that
@@ -363,6 +368,29 @@ void readSwarm(const MapReader& r, const GuidanceSpec& guidance, SwarmSpec& s) {
   }
 }
 
+/// Obstacles given by intercept_distance start that far from the swarm centre, placed so that at
+/// their speed and heading they reach the centre's straight path to the destination when the centre
+/// does (a standing one waits on that path). This keeps "obstacle on side" a meeting at every
+/// obstacle speed, as the paper's scenario means it.
+void placeInterceptors(Scenario& sc, const std::string& file) {
+  const auto positions = sc.initialPositions();
+  Vec2 centre = Vec2::Zero();
+  for (const auto& p : positions) centre += p;
+  centre /= double(positions.size());
+  const Vec2 travel = (sc.swarm.destination - centre).normalized() * sc.swarm.speed;
+  for (std::size_t i = 0; i < sc.obstacles.size(); ++i) {
+    ObstacleSpec& o = sc.obstacles[i];
+    if (o.intercept_distance <= 0.0) continue;
+    const Vec2 closing = travel - o.velocity();
+    if (closing.norm() < 1e-9) {
+      throw InputError(file, childPath(childPath("obstacles", i), "intercept_distance"),
+                       "an obstacle moving like the swarm never meets it; expected another "
+                       "speed or heading");
+    }
+    o.position = centre + closing.normalized() * o.intercept_distance;
+  }
+}
+
 Scenario buildScenario(const YAML::Node& root, const std::string& file) {
   Scenario sc;
   sc.file = file;
@@ -412,6 +440,7 @@ Scenario buildScenario(const YAML::Node& root, const std::string& file) {
   const MapReader safety(top.at("safety"), "safety", file, kSafetyKeys);
   safety.read("d_obs", sc.safety.d_obs, Bound::NonNegative);
   safety.read("d_v2v", sc.safety.d_v2v, Bound::NonNegative);
+  placeInterceptors(sc, file);
   return sc;
 }
 

@@ -18,6 +18,9 @@ struct ObstacleSpec {
   double speed = 0.0;    ///< m/s, >= 0
   double heading = 0.0;  ///< rad, direction of motion (meaningful even when speed is 0)
   double radius = 0.5;   ///< m, body radius for collision checking, > 0
+  /// m, > 0 when the start is derived instead of given: this far from the swarm centre, placed so
+  /// that the obstacle meets the centre's straight path when the centre gets there (0: `position`).
+  double intercept_distance = 0.0;
   Vec2 velocity() const;
 };
 
