@@ -4,7 +4,7 @@
 planner_configs:
   E2Coop:
     type: e2coop/E2Coop
-    lambda1: 0.3
+    lambda1: 0.5
   # The baselines with their calibrated defaults (docs/baselines.md: calibrated against the paper's
   # observations in the front and side scenarios, v_obs 0..10 m/s; FFPSO ~26 m from the obstacle at
   # low v_obs, PPSO ~16 m).

@@ -4,4 +4,4 @@ plugins: [e2coop_planners]
 planner_configs:
   E2Coop:
     type: e2coop/E2Coop
-    lambda1: 0.3
+    lambda1: 0.5

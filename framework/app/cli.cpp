@@ -4,6 +4,8 @@
 
 #include <unistd.h>
 
+#include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -47,6 +49,7 @@ struct RunOptions {
   std::string scenario, planner, config, out;
   std::uint64_t seed = 1;
   bool json = false;
+  std::vector<double> field_at;  ///< s: write the environment field at these times (with --out)
   std::vector<std::string> scenario_overrides;
   std::vector<std::pair<std::string, double>> planner_overrides;
 };
@@ -67,6 +70,16 @@ RunOptions parseRun(const std::vector<std::string>& args) {
       o.out = value(i);
     } else if (a == "--json") {
       o.json = true;
+    } else if (a == "--field-at") {
+      const std::string& v = value(i);
+      try {
+        std::size_t used = 0;
+        const double t = std::stod(v, &used);
+        if (used != v.size() || !(t >= 0) || !std::isfinite(t)) throw std::invalid_argument(v);
+        o.field_at.push_back(t);
+      } catch (const std::exception&) {
+        badArgument("run", "--field-at", "a time in seconds >= 0, got '" + v + "'");
+      }
     } else if (a == "--seed") {
       const std::string& v = value(i);
       try {
@@ -96,7 +109,7 @@ RunOptions parseRun(const std::vector<std::string>& args) {
         o.scenario_overrides.push_back(kv);
       }
     } else if (!a.empty() && a[0] == '-') {
-      badArgument("run", a, "one of --planner --config --seed --out --json --set");
+      badArgument("run", a, "one of --planner --config --seed --out --json --set --field-at");
     } else if (o.scenario.empty()) {
       o.scenario = a;
     } else {
@@ -106,6 +119,7 @@ RunOptions parseRun(const std::vector<std::string>& args) {
   if (o.scenario.empty()) badArgument("run", "SCENARIO", "a scenario file");
   if (o.planner.empty()) badArgument("run", "--planner", "a planner name from the configuration");
   if (o.config.empty()) o.config = defaultPlannerConfig();
+  if (!o.field_at.empty() && o.out.empty()) badArgument("run", "--field-at", "--out DIR as well");
   return o;
 }
 
@@ -132,7 +146,29 @@ int run(const std::vector<std::string>& args) {
   auto planner = instantiate(config, o.planner, PlannerRegistry::global(), o.planner_overrides);
 
   Simulator simulator(scenario, *planner, o.seed);
-  const Flight flight = simulator.run(o.planner, entry.type);
+  Flight flight;
+  if (o.field_at.empty()) {
+    flight = simulator.run(o.planner, entry.type);
+  } else {
+    // Fly step by step, keeping the swarm's snapshot at each requested time for the field files.
+    std::vector<FieldSnapshot> snapshots;
+    std::vector<double> pending = o.field_at;
+    std::sort(pending.begin(), pending.end());
+    auto take = [&] {
+      while (!pending.empty() && simulator.time() + 1e-9 >= pending.front()) {
+        snapshots.push_back(fieldSnapshot(simulator, scenario, *planner));
+        pending.erase(pending.begin());
+      }
+    };
+    const auto t0 = std::chrono::steady_clock::now();
+    take();
+    while (simulator.step()) take();
+    take();
+    flight = simulator.finish(o.planner, entry.type);
+    flight.metrics.wall_time_s =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    for (const auto& snap : snapshots) writeFieldSnapshot(o.out, snap);
+  }
   if (!o.out.empty()) writeFlight(o.out, flight);
   if (o.json) {
     std::cout << toJson(flight.metrics) << std::endl;

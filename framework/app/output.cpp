@@ -8,6 +8,7 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <limits>
 #include <sstream>
 #include <stdexcept>
 
@@ -77,6 +78,76 @@ void writeFlight(const std::string& dir, const Flight& flight) {
   writeFileAtomically(dir + "/obstacles.csv", obstaclesCsv(flight));
   // metrics.json last: its presence says the flight's outputs are complete.
   writeFileAtomically(dir + "/metrics.json", toJson(flight.metrics) + "\n");
+}
+
+FieldSnapshot fieldSnapshot(const Simulator& simulator, const Scenario& scenario,
+                            const LocalPlanner& planner) {
+  FieldParams params;
+  params.d_obs = std::max(scenario.safety.d_obs, 1e-3);
+  auto take = [&planner](const char* name, double& into) {
+    for (const auto& spec : planner.paramSpecs())
+      if (spec.name == name) into = planner.getParam(name);
+  };
+  take("obstacle_range", params.obstacle_range);
+  take("leader_plateau", params.leader_plateau);
+  take("leader_plateau_ratio", params.leader_plateau_ratio);
+  take("leader_advance_factor", params.leader_advance_factor);
+  take("swarm_range_factor", params.swarm_range_factor);
+  FieldSnapshot snap;
+  snap.t = simulator.time();
+  snap.members = simulator.members();
+  // The field of everything the swarm perceives now (E2Coop's view), not only the threats.
+  for (const auto& o : simulator.obstacles()) {
+    double nearest = std::numeric_limits<double>::infinity();
+    for (const auto& m : snap.members) nearest = std::min(nearest, (m.position - o.position).norm());
+    if (nearest <= scenario.sensing.detection_range) snap.obstacles.push_back(o);
+  }
+  snap.field = EnvironmentField::fromSwarm(snap.members, scenario.swarm.destination, snap.obstacles,
+                                           params);
+  snap.d_obs = params.d_obs;
+  return snap;
+}
+
+void writeFieldSnapshot(const std::string& dir, const FieldSnapshot& snap) {
+  std::error_code ec;
+  std::filesystem::create_directories(dir, ec);
+  Vec2 lo = snap.field.leader(), hi = snap.field.leader();
+  for (const auto& m : snap.members) {
+    lo = lo.cwiseMin(m.position);
+    hi = hi.cwiseMax(m.position);
+  }
+  for (const auto& o : snap.obstacles) {
+    lo = lo.cwiseMin(o.position);
+    hi = hi.cwiseMax(o.position);
+  }
+  const double margin = 40.0;
+  lo -= Vec2(margin, margin);
+  hi += Vec2(margin, margin);
+  const int nx = 240, ny = int(std::ceil(nx * (hi.y() - lo.y()) / (hi.x() - lo.x())));
+  std::ostringstream csv;
+  csv << "x,y,phi\n";
+  for (int j = 0; j <= ny; ++j) {
+    for (int i = 0; i <= nx; ++i) {
+      const Vec2 q(lo.x() + (hi.x() - lo.x()) * i / nx, lo.y() + (hi.y() - lo.y()) * j / ny);
+      csv << real(q.x()) << ',' << real(q.y()) << ',' << real(snap.field.value(q)) << '\n';
+    }
+  }
+  char stem[64];
+  std::snprintf(stem, sizeof stem, "/field_%.1f", snap.t);
+  writeFileAtomically(dir + stem + ".csv", csv.str());
+  std::ostringstream json;
+  json << "{\"t\": " << real(snap.t) << ", \"leader\": [" << real(snap.field.leader().x()) << ", "
+       << real(snap.field.leader().y()) << "], \"d_obs\": " << real(snap.d_obs)
+       << ", \"members\": [";
+  for (std::size_t i = 0; i < snap.members.size(); ++i)
+    json << (i ? ", " : "") << "[" << real(snap.members[i].position.x()) << ", "
+         << real(snap.members[i].position.y()) << "]";
+  json << "], \"obstacles\": [";
+  for (std::size_t i = 0; i < snap.obstacles.size(); ++i)
+    json << (i ? ", " : "") << "[" << real(snap.obstacles[i].position.x()) << ", "
+         << real(snap.obstacles[i].position.y()) << "]";
+  json << "]}\n";
+  writeFileAtomically(dir + stem + ".json", json.str());
 }
 
 std::string summary(const Flight& flight, const Scenario& scenario) {

@@ -4,6 +4,7 @@
 
 #include <string>
 
+#include "e2coop/field.hpp"
 #include "e2coop/simulator.hpp"
 
 namespace e2coop::cli {
@@ -16,6 +17,23 @@ void writeFlight(const std::string& dir, const Flight& flight);
 
 std::string trajectoryCsv(const Flight& flight);
 std::string obstaclesCsv(const Flight& flight);
+/// The environment field around the swarm at one moment of a flight, for figures.
+struct FieldSnapshot {
+  double t = 0.0;
+  EnvironmentField field;
+  std::vector<UavState> members;
+  std::vector<ObstacleState> obstacles;
+  double d_obs = 0.0;
+};
+
+/// The field of the swarm's current state, built as E2Coop builds it: the FieldParams that the
+/// planner also declares (leader_plateau_ratio, obstacle_range, ...) are taken from the planner.
+FieldSnapshot fieldSnapshot(const Simulator& simulator, const Scenario& scenario,
+                            const LocalPlanner& planner);
+/// DIR/field_<t>.csv (x,y,phi on a grid around the swarm) and DIR/field_<t>.json (the moment:
+/// t, virtual leader, members, obstacles, d_obs).
+void writeFieldSnapshot(const std::string& dir, const FieldSnapshot& snapshot);
+
 /// The short human summary printed by `e2coop run`.
 std::string summary(const Flight& flight, const Scenario& scenario);
 

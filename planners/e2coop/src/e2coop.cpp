@@ -15,7 +15,7 @@ const ParamTable<E2CoopParams>& E2Coop::parameters() {
   using P = E2CoopParams;
   static const ParamTable<P> table =
       ParamTable<P>()
-          .add("lambda1", &P::lambda1, 0.3, 0.0, 1.0,
+          .add("lambda1", &P::lambda1, 0.5, 0.0, 1.0,
                "weight of the energy term; the safety term gets 1 - lambda1")
           .add("particles", &P::particles, 24, 1, 1000, "PSO particles per member and step")
           .add("iterations", &P::iterations, 6, 0, 1000, "PSO iterations per member and step")
@@ -31,7 +31,7 @@ const ParamTable<E2CoopParams>& E2Coop::parameters() {
                "kappa_max, 1/m: largest arc curvature (vehicle's turn limit)")
           .add("max_heading_jump_deg", &P::max_heading_jump_deg, 15.0, 0.0, 90.0,
                "dOmega_max, deg: largest heading change at the junction of two arcs")
-          .add("turn_reference_deg", &P::turn_reference_deg, 240.0, 1.0, 360.0,
+          .add("turn_reference_deg", &P::turn_reference_deg, 720.0, 1.0, 3600.0,
                "deg: the turning whose energy term equals a whole arc off the contour")
           .add("max_course_deviation_deg", &P::max_course_deviation_deg, 75.0, 0.0, 180.0,
                "deg: arcs point within this of the direction to the destination (180: no limit)")
