@@ -1,5 +1,6 @@
 # Micro-benchmarks (Google Benchmark); not run as tests.
 find_package(benchmark REQUIRED)
 add_executable(e2coop_microbench microbench.cpp)
-target_link_libraries(e2coop_microbench PRIVATE e2coop_core_e2coop benchmark::benchmark
+target_link_libraries(e2coop_microbench PRIVATE e2coop_core_e2coop e2coop_core_ffpso e2coop_core_ppso
+                      benchmark::benchmark
                       e2coop_warnings)

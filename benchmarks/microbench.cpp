@@ -1,75 +1,97 @@
-// Micro-benchmarks: one E2Coop planning step per member, and the fitness kernel's throughput.
-//   build/benchmarks/e2coop_microbench --benchmark_repetitions=5 --benchmark_report_aggregates_only
+// Micro-benchmarks (Google Benchmark; not tests):
+//   build/bin/e2coop_microbench --benchmark_repetitions=5 --benchmark_report_aggregates_only
+// - BM_PlanStep/<planner>/N/M: one planning step of every member of an N-member swarm avoiding M
+//   obstacles, for every planner core side by side; the time per
+//   member is 1 / items_per_second (the metric plan_time_mean_us measures the same in flights).
+// - BM_FitnessKernel: E2Coop's fitness kernel, in field samples per second.
 #include <benchmark/benchmark.h>
 
 #include <cmath>
 
+#include "e2coop/local_planner.hpp"
 #include "e2coop/planners/e2coop.hpp"
 #include "e2coop/planners/e2coop_fitness.hpp"
+#include "e2coop/planners/ffpso.hpp"
+#include "e2coop/planners/ppso.hpp"
 
 namespace {
 
 using namespace e2coop;
 
-/// The paper's front scenario at the moment avoidance starts: N = 5 on a 20 m circle at 10 m/s,
-/// one obstacle 30 m ahead of the front member coming head-on at 5 m/s.
-SwarmView frontView(int n) {
+/// The paper's front scenario when avoidance starts, generalised: N members on a circle of radius
+/// 20 m (grown so neighbours stay 5 m apart) at 10 m/s, M obstacles spread on an arc 30-40 m ahead
+/// of the front member, coming head-on at 5 m/s.
+SwarmView frontView(int n, int m) {
   SwarmView v;
+  const double radius = std::max(20.0, 5.0 * n / (2 * M_PI));
   for (int i = 0; i < n; ++i) {
-    UavState m;
-    m.id = i;
-    m.position = 150.0 * Vec2(1, 0) + 20.0 * Vec2(std::cos(2 * M_PI * i / n), std::sin(2 * M_PI * i / n));
-    m.heading = 0.0;
-    m.speed = 10.0;
-    v.members.push_back(m);
-    v.previous_arcs.push_back({m.position - Vec2(2, 0), 0.0, 0.0, 2.0});
+    UavState u;
+    u.id = i;
+    u.position = Vec2(150, 0) + radius * Vec2(std::cos(2 * M_PI * i / n), std::sin(2 * M_PI * i / n));
+    u.heading = 0.0;
+    u.speed = 10.0;
+    v.members.push_back(u);
+    v.previous_arcs.push_back({u.position - Vec2(2, 0), 0.0, 0.0, 2.0});
+    v.nominal.push_back({u.position, 0.0, 0.0, 2.0});
     v.modes.push_back(Mode::Avoiding);
   }
-  ObstacleState o;
-  o.position = {200, 0};
-  o.velocity = {-5, 0};
-  o.radius = 0.5;
-  v.obstacles = {o};
-  v.threats = {0};
+  for (int j = 0; j < m; ++j) {
+    ObstacleState o;
+    o.id = j;
+    const double a = m > 1 ? -0.6 + 1.2 * j / (m - 1) : 0.0;
+    o.position = Vec2(150 + radius, 0) + (30.0 + 10.0 * (j % 2)) * Vec2(std::cos(a), std::sin(a));
+    o.velocity = {-5, 0};
+    o.radius = 0.5;
+    v.obstacles.push_back(o);
+    v.threats.push_back(j);
+  }
   return v;
 }
 
-PlanningContext frontContext(int n) {
+PlanningContext frontContext(const SwarmView& v) {
   PlanningContext c;
   c.destination = {400, 0};
-  c.formation_offsets.assign(std::size_t(n), Vec2(0, 0));
+  const Vec2 centre(150, 0);
+  for (const auto& m : v.members) c.formation_offsets.push_back(m.position - centre);
   c.d_obs = 16;
   c.d_v2v = 0.5;
   return c;
 }
 
-void BM_E2CoopStepPerMember(benchmark::State& state) {
-  const int n = 5;
-  E2Coop planner;
-  planner.configure(E2Coop::parameters().defaults());
-  planner.reset(frontContext(n), 1);
-  const SwarmView view = frontView(n);
-  std::vector<Arc> arcs(static_cast<std::size_t>(n));
+template <class Core>
+void BM_PlanStep(benchmark::State& state) {
+  const int n = int(state.range(0)), m = int(state.range(1));
+  CorePlanner<Core> planner;
+  const SwarmView view = frontView(n, m);
+  planner.reset(frontContext(view), 1);
+  std::vector<Arc> arcs = view.nominal;
   for (auto _ : state) {
     planner.plan(view, arcs);
     benchmark::DoNotOptimize(arcs.data());
   }
-  // Time per member: the step plans all n members.
-  state.counters["s_per_member"] = benchmark::Counter(
-      double(state.iterations() * n), benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
+  // Members planned per second; 1e6 / items_per_second is the time per member in microseconds.
+  state.SetItemsProcessed(state.iterations() * n);
 }
-BENCHMARK(BM_E2CoopStepPerMember)->Unit(benchmark::kMicrosecond);
+
+void sizes(benchmark::internal::Benchmark* b) {
+  for (int n : {2, 5, 10, 20, 50}) b->Args({n, 1});
+  for (int m : {2, 5, 10, 20}) b->Args({5, m});
+  b->ArgNames({"N", "M"})->Unit(benchmark::kMicrosecond);
+}
+BENCHMARK_TEMPLATE(BM_PlanStep, E2Coop)->Name("BM_PlanStep/E2Coop")->Apply(sizes);
+BENCHMARK_TEMPLATE(BM_PlanStep, FFPSO)->Name("BM_PlanStep/FFPSO")->Apply(sizes);
+BENCHMARK_TEMPLATE(BM_PlanStep, PPSO)->Name("BM_PlanStep/PPSO")->Apply(sizes);
 
 void BM_FitnessKernel(benchmark::State& state) {
-  const SwarmView view = frontView(5);
+  const SwarmView view = frontView(5, 1);
   FieldParams fp;
   fp.d_obs = 16;
   const auto field = EnvironmentField::fromSwarm(view.members, {400, 0}, view.obstacles, fp);
   FitnessOptions o = {};
   o.samples = 10;
   o.horizon = 1;
-  const UavState& m = view.members[0];
-  const ArcFitness f(field, m.position, 0.0, field.value(m.position), 2.0, 0.2, o);
+  const UavState& u = view.members[0];
+  const ArcFitness f(field, u.position, 0.0, field.value(u.position), 2.0, 0.2, o);
   double w = -0.2;
   for (auto _ : state) {
     benchmark::DoNotOptimize(f(w, 0.01));
