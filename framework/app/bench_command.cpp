@@ -42,6 +42,7 @@ struct BenchOptions {
   int shard_k = 1, shard_n = 1;
   int runs = 0;  ///< 0: the file's
   bool plot = false;
+  std::vector<std::string> set;  ///< --set KEY=VALUE, added to the file's `set:`
 };
 
 [[noreturn]] void badOption(const std::string& option, const std::string& expected) {
@@ -74,6 +75,11 @@ BenchOptions parseBench(const std::vector<std::string>& args) {
       o.runs = positive("--runs", value(i));
     } else if (a == "--plot") {
       o.plot = true;
+    } else if (a == "--set") {
+      const std::string& kv = value(i);
+      if (kv.find('=') == std::string::npos || kv.find('=') == 0)
+        badOption("--set", "KEY=VALUE, got '" + kv + "'");
+      o.set.push_back(kv);
     } else if (a == "--shard") {
       const std::string v = value(i);
       const auto slash = v.find('/');
@@ -82,7 +88,7 @@ BenchOptions parseBench(const std::vector<std::string>& args) {
       o.shard_n = positive("--shard", v.substr(slash + 1));
       if (o.shard_k > o.shard_n) badOption("--shard", "K <= N, got '" + v + "'");
     } else if (!a.empty() && a[0] == '-') {
-      badOption(a, "one of --out --jobs --shard --runs --plot");
+      badOption(a, "one of --out --jobs --shard --runs --plot --set");
     } else if (o.file.empty()) {
       o.file = a;
     } else {
@@ -283,12 +289,36 @@ std::string plotScript() {
   return "";
 }
 
+/// Everything that decides a matrix point's log: the benchmark as run (after --runs and --set) and
+/// the configurations of its planners. Shards of one experiment share it.
+std::string benchIdentity(const BenchSpec& spec, const PlannerConfig& config) {
+  std::ostringstream os;
+  os << "name " << spec.name << "\nscenario " << spec.scenario << "\nruns " << spec.runs
+     << "\nseed " << spec.seed << "\ntime_limit " << spec.time_limit << "\n";
+  std::ifstream scenario(spec.scenario);
+  os << "scenario file:\n" << scenario.rdbuf() << "\n";
+  for (const auto& kv : spec.set) os << "set " << kv << "\n";
+  for (const auto& s : spec.sweep) {
+    os << "sweep " << s.key;
+    for (const auto& v : s.values) os << " " << v;
+    os << "\n";
+  }
+  for (const auto& name : spec.planners) {
+    const auto& entry = config.find(name);
+    os << "planner " << name << " " << entry.type;
+    for (const auto& [k, v] : entry.params) os << " " << k << "=" << real(v);
+    os << "\n";
+  }
+  return os.str();
+}
+
 }  // namespace
 
 int bench(const std::vector<std::string>& args) {
   BenchOptions o = parseBench(args);
   BenchSpec spec = loadBenchSpec(o.file);
   if (o.runs > 0) spec.runs = o.runs;
+  for (const auto& kv : o.set) spec.set.push_back(kv);
   if (o.out.empty()) o.out = "results/" + spec.name;
   const PlannerConfig config = loadPlannerConfig(spec.config.empty() ? defaultPlannerConfig() : spec.config);
   static PluginLoader loader;
@@ -299,13 +329,30 @@ int bench(const std::vector<std::string>& args) {
   const std::vector<BenchPoint> points = shard(all, o.shard_k, o.shard_n);
   // Every point's scenario is checked before anything runs.
   for (const auto& p : points) {
-    std::vector<std::string> overrides = spec.set;
+    std::vector<std::string> overrides;
+    for (const auto& kv : spec.set)
+      if (kv.rfind("planner.", 0) != 0) overrides.push_back(kv);
     for (const auto& s : p.scenarioOverrides()) overrides.push_back(s);
     loadScenario(spec.scenario, overrides);
   }
 
   const fs::path logs = fs::path(o.out) / "logs";
   fs::create_directories(logs);
+  // Resuming reuses finished logs, so they must come from the same experiment: the output
+  // directory remembers what it holds and refuses another.
+  const std::string identity = benchIdentity(spec, config);
+  const fs::path stamp = logs / "experiment.txt";
+  if (fs::exists(stamp)) {
+    std::ifstream in(stamp);
+    std::stringstream held;
+    held << in.rdbuf();
+    if (held.str() != identity)
+      throw InputError(o.out, "--out", "a directory for this experiment: it holds results of "
+                                       "another configuration (see " + stamp.string() +
+                                       "); use another --out or remove it");
+  } else {
+    writeFileAtomically(stamp.string(), identity);
+  }
   for (const auto& entry : fs::directory_iterator(logs))  // leftovers of an interrupted run
     if (entry.path().string().find(".tmp.") != std::string::npos) fs::remove(entry.path());
   auto logOf = [&](const BenchPoint& p) {

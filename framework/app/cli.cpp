@@ -31,6 +31,7 @@ const char* kUsage =
     "usage: e2coop run SCENARIO.yaml --planner NAME [--config PLANNERS.yaml] [--seed N]\n"
     "                  [--out DIR] [--json] [--set KEY=VALUE]...\n"
     "       e2coop bench BENCH.yaml [--out DIR] [--jobs N] [--shard K/N] [--runs R] [--plot]\n"
+    "                    [--set KEY=VALUE]...\n"
     "       e2coop planners [--config PLANNERS.yaml]\n";
 
 /// Command-line mistakes are bad input too: "e2coop run: --seed: expected ...".

@@ -57,7 +57,17 @@ const char* omplVersion() { return E2COOP_OMPL_VERSION; }
 
 std::string benchmarkPoint(const BenchSpec& spec, const BenchPoint& point,
                            const PlannerConfig& config, const PlannerRegistry& registry) {
-  std::vector<std::string> overrides = spec.set;
+  // `set:` entries apply to every point: planner.KEY to the planners, the rest to the scenario.
+  std::vector<std::string> overrides;
+  std::vector<std::pair<std::string, std::string>> planner_set;
+  for (const auto& kv : spec.set) {
+    if (kv.rfind("planner.", 0) == 0) {
+      const auto eq = kv.find('=');
+      planner_set.emplace_back(kv.substr(8, eq - 8), kv.substr(eq + 1));
+    } else {
+      overrides.push_back(kv);
+    }
+  }
   for (const auto& o : point.scenarioOverrides()) overrides.push_back(o);
   const Scenario scenario = loadScenario(spec.scenario, overrides);
   auto setup = makeSwarmSetup(scenario);
@@ -66,6 +76,12 @@ std::string benchmarkPoint(const BenchSpec& spec, const BenchPoint& point,
   for (const auto& [key, value] : point.values) benchmark.addExperimentParameter(parameterName(key), typeOf(value), value);
   for (const auto& name : spec.planners) {
     ob::PlannerPtr planner = instantiateOmpl(config, name, registry, setup->getSpaceInformation());
+    for (const auto& [key, value] : planner_set) {
+      // Only planners that declare the parameter take it (a comparison sets E2Coop's alone).
+      if (planner->params().hasParam(key) && !planner->params().setParam(key, value))
+        throw InputError(spec.file, "set.planner." + key,
+                         "a value planner '" + name + "' accepts, got " + value);
+    }
     for (const auto& [key, value] : point.plannerOverrides()) {
       std::ostringstream text;
       text.precision(17);

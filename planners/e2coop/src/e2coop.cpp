@@ -33,6 +33,9 @@ const ParamTable<E2CoopParams>& E2Coop::parameters() {
                "dOmega_max, deg: largest heading change at the junction of two arcs")
           .add("turn_reference_deg", &P::turn_reference_deg, 720.0, 1.0, 3600.0,
                "deg: the turning whose energy term equals a whole arc off the contour")
+          .add("bank_weighted", &P::bank_weighted, 1, 0, 1,
+               "1: an arc's turning costs sin(bank angle) per radian, a heading jump 1 (the paper's "
+               "e_v per arc); 0: every radian alike")
           .add("max_course_deviation_deg", &P::max_course_deviation_deg, 75.0, 0.0, 180.0,
                "deg: arcs point within this of the direction to the destination (180: no limit)")
           .add("adjust_iterations", &P::adjust_iterations, 5, 0, 100,
@@ -41,6 +44,9 @@ const ParamTable<E2CoopParams>& E2Coop::parameters() {
                "1: level shift scaled by |grad Phi| (see e2coop_adjustment.hpp); 0: literal eq. 20")
           .add("adjust_gain", &P::adjust_gain, 1.0, 0.0, 100.0,
                "multiplier of the scaled level shift")
+          .add("contact_margin", &P::contact_margin, 0.3, 0.0, 100.0,
+               "m: the adjustment also keeps members this far beyond body contact when D_v2v "
+               "is smaller than that")
           .add("obstacle_range", &P::obstacle_range, 50.0, 1.0, 10000.0,
                "R_o, m: influence range of an obstacle's field")
           .add("leader_plateau", &P::leader_plateau, 1.0, 0.01, 1000.0,
@@ -111,6 +117,7 @@ Arc E2Coop::planMember(const EnvironmentField& field, const UavState& member, co
   options.samples = params_.arc_samples;
   options.horizon = params_.horizon_steps;
   options.turn_reference = params_.turn_reference_deg * M_PI / 180.0;
+  options.bank_weighted = params_.bank_weighted != 0;
   const ArcFitness fitness(field, member.position, heading, level, length, dt, options);
 
   // omega's interval: within the junction's jump of the current heading and, where possible, within
@@ -169,9 +176,13 @@ void E2Coop::plan(const SwarmView& view, std::vector<Arc>& arcs) {
   levels_.assign(n, std::numeric_limits<double>::quiet_NaN());
   adjustments_.assign(n, 0.0);
   const bool scaled = params_.adjust_scaled != 0;
+  // The paper's D_v2v = 0.5 m is less than the bodies' contact distance (2 x 0.3 m in its
+  // scenarios): the adjustment keeps at least contact plus a margin, so honouring it never means
+  // touching.
+  const double separation =
+      std::max(context_.d_v2v, 2.0 * context_.uav_radius + params_.contact_margin);
   // Round 0: the paper's adjustment from the current positions.
-  std::vector<double> delta =
-      levelAdjustments(inputs, context_.d_v2v, scaled, params_.adjust_gain);
+  std::vector<double> delta = levelAdjustments(inputs, separation, scaled, params_.adjust_gain);
   std::vector<bool> replan(n, true);
   for (int round = 0;; ++round) {
     for (std::size_t i = 0; i < n; ++i) {
@@ -184,7 +195,7 @@ void E2Coop::plan(const SwarmView& view, std::vector<Arc>& arcs) {
     // Further rounds: adjust again where the planned end points are still too close.
     std::vector<AdjustmentInput> predicted = inputs;
     for (std::size_t i = 0; i < n; ++i) predicted[i].position = arcEnd(arcs[i]);
-    delta = levelAdjustments(predicted, context_.d_v2v, scaled, params_.adjust_gain);
+    delta = levelAdjustments(predicted, separation, scaled, params_.adjust_gain);
     bool any = false;
     for (std::size_t i = 0; i < n; ++i) {
       replan[i] = view.modes[i] == Mode::Avoiding && delta[i] != 0.0;

@@ -19,7 +19,15 @@ ArcFitness::ArcFitness(const EnvironmentField& field, const Vec2& start, double 
       inv_two_sigma2_(1.0 / (2.0 * options.edge_width * options.edge_width)) {}
 
 double ArcFitness::energyTerm(double omega, double kappa) const {
-  const double turning = std::abs(wrapAngle(omega - previous_heading_)) + std::abs(kappa) * length_;
+  double arc_weight = 1.0;
+  if (options_.bank_weighted) {
+    constexpr double kGravity = 9.81;
+    const double speed = duration_ > 0.0 ? length_ / duration_ : 0.0;
+    const double tan_beta = speed * speed * std::abs(kappa) / kGravity;
+    arc_weight = tan_beta / std::sqrt(1.0 + tan_beta * tan_beta);  // sin(atan(x))
+  }
+  const double turning =
+      std::abs(wrapAngle(omega - previous_heading_)) + arc_weight * std::abs(kappa) * length_;
   return turning / std::max(options_.turn_reference, 1e-12);
 }
 

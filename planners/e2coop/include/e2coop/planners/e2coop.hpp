@@ -27,10 +27,12 @@ struct E2CoopParams {
   double max_curvature;
   double max_heading_jump_deg;
   double turn_reference_deg;
+  int bank_weighted;
   double max_course_deviation_deg;
   int adjust_iterations;
   int adjust_scaled;
   double adjust_gain;
+  double contact_margin;
   double obstacle_range;
   double leader_plateau;
   double leader_plateau_ratio;

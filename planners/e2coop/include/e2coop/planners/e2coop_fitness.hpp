@@ -4,7 +4,10 @@
 //   f(C) = lambda1 * f_e(C) + (1 - lambda1) * f_s(C),   C = previous arc joined to the candidate.
 //
 // Energy term, exact for arcs parametrised by arc length: the total absolute turning of C that the
-// candidate decides, |heading jump at the junction| + |kappa| * L, divided by the largest turning
+// candidate decides, |heading jump at the junction| + |kappa| * L, each radian weighted by the
+// sin(beta) of the paper's e_v = m v^2 (v sin(alpha) + v_i) sin(beta) (1 for a jump, the bank angle
+// tan(beta) = v^2 |kappa| / g for the arc; the other factors are the same for every candidate of a
+// step), divided by the largest turning
 // reference turn (a right angle by default: the turn that costs as much as leaving the contour
 // altogether), so lambda1 trades radians of turning against the fraction of the arc on the edge.
 //
@@ -33,6 +36,9 @@ struct FitnessOptions {
   double edge_width = 1.0;   ///< sigma, m: width of the smoothed edge
   int samples = 12;          ///< K, samples per arc
   double turn_reference = M_PI / 2;  ///< rad: the turning that costs f_e = 1
+  /// Weigh the arc's turning by sin(beta) of its bank angle (the paper's e_v, exact per arc) while a
+  /// heading jump counts in full (sin(beta) = 1); false: every radian counts alike.
+  bool bank_weighted = true;
   /// The safety term is evaluated along the candidate continued for this many steps at the same
   /// curvature (1: the step alone, the paper's C). Only the first step is flown.
   int horizon = 1;
