@@ -21,11 +21,21 @@ TEST(E2CoopFitness, EnergyTermIsTheJunctionJumpPlusArcTurning) {
   const auto field = singleObstacle();
   FitnessOptions o;
   o.turn_reference = 1.0;
+  o.bank_weighted = false;  // every radian alike
   const ArcFitness f(field, {30, 0}, 0.2, field.value({30, 0}), 2.0, 0.2, o);
   EXPECT_NEAR(f.energyTerm(0.2, 0.0), 0.0, 1e-15);
   EXPECT_NEAR(f.energyTerm(0.5, 0.0), 0.3, 1e-12);
   EXPECT_NEAR(f.energyTerm(0.2, -0.1), 0.2, 1e-12);
   EXPECT_NEAR(f.energyTerm(0.0, 0.1), 0.2 + 0.2, 1e-12);
+  // Bank-weighted (the paper's e_v per arc): the arc's 0.2 rad at 10 m/s and kappa 0.1 cost
+  // sin(beta) with tan(beta) = v^2 kappa / g; the junction's jump costs in full.
+  o.bank_weighted = true;
+  const ArcFitness w(field, {30, 0}, 0.2, field.value({30, 0}), 2.0, 0.2, o);
+  const double sin_beta = std::sin(std::atan(100.0 * 0.1 / 9.81));
+  EXPECT_NEAR(w.energyTerm(0.2, -0.1), 0.2 * sin_beta, 1e-12);
+  EXPECT_NEAR(w.energyTerm(0.0, 0.1), 0.2 + 0.2 * sin_beta, 1e-12);
+  EXPECT_NEAR(w.energyTerm(0.5, 0.0), 0.3, 1e-12);
+  EXPECT_LT(w.energyTerm(0.2, 0.05), w.energyTerm(0.3, 0.0));  // a smooth turn beats a kink
   // The junction's jump is wrapped: -pi + 0.1 vs pi - 0.1 is a 0.2 rad jump.
   const ArcFitness g(field, {30, 0}, M_PI - 0.1, 0.0, 2.0, 0.2, o);
   EXPECT_NEAR(g.energyTerm(-M_PI + 0.1, 0.0), 0.2, 1e-12);
