@@ -5,6 +5,9 @@
 #                              Fig. 16 comparison (E2Coop, FFPSO, PPSO; front and side scenarios)
 #   bash scripts/dev.sh test   set up, build, and run the whole test suite
 #   bash scripts/dev.sh setup  set up and build only
+#   bash scripts/dev.sh check  the deeper checks CI adds: the test suite under AddressSanitizer and
+#                              UndefinedBehaviorSanitizer (build-asan/), cppcheck on the project's
+#                              code, and each fuzz target for a bounded time
 #
 # Set-up installs the Debian packages the project needs only when some are missing (so it is fast
 # when all are present), then configures and builds into build/ (BUILD_DIR overrides).
@@ -22,6 +25,7 @@ packages=(
   libfcl-dev libeigen3-dev libyaml-cpp-dev
   libgtest-dev libbenchmark-dev
   python3 python3-matplotlib sqlite3
+  cppcheck
 )
 
 install_missing() {
@@ -40,6 +44,25 @@ install_missing() {
 build() {
   cmake -S . -B "$build_dir" -DCMAKE_BUILD_TYPE=Release >/dev/null
   cmake --build "$build_dir" -j "$jobs"
+}
+
+# cppcheck over the project's own sources (not the examples' or tests' fixtures), warnings fail.
+lint() {
+  local includes=()
+  for dir in framework/include planners/*/include; do includes+=(-I "$dir"); done
+  cppcheck --enable=warning,performance,portability --std=c++17 --language=c++ \
+    --error-exitcode=1 --inline-suppr --quiet --suppress=missingIncludeSystem \
+    "${includes[@]}" framework/src framework/app planners/*/src plugins
+}
+
+sanitize() {
+  cmake -S . -B build-asan -DCMAKE_BUILD_TYPE=RelWithDebInfo -DE2COOP_SANITIZE=ON \
+    -DE2COOP_BUILD_BENCHMARKS=OFF >/dev/null
+  cmake --build build-asan -j "$jobs"
+  # The installed-package check builds outside the tree without the sanitizers; it runs in `test`.
+  (cd build-asan && ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 \
+    UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
+    ctest --output-on-failure -j "$jobs" -E install_and_examples)
 }
 
 case "${1:-run}" in
@@ -62,8 +85,14 @@ case "${1:-run}" in
     cd "$build_dir"
     ctest --output-on-failure -j "$jobs"
     ;;
+  check)
+    install_missing
+    lint
+    sanitize
+    if [ -f scripts/fuzz.sh ]; then bash scripts/fuzz.sh "${FUZZ_SECONDS:-20}"; fi
+    ;;
   *)
-    echo "usage: bash scripts/dev.sh [run|test|setup]" >&2
+    echo "usage: bash scripts/dev.sh [run|test|setup|check]" >&2
     exit 2
     ;;
 esac

@@ -22,7 +22,7 @@ class Rng {
   static std::uint64_t derive(std::uint64_t seed, std::uint64_t stream);
 
  private:
-  std::uint64_t s_[4];
+  std::uint64_t s_[4] = {0, 0, 0, 0};
 };
 
 }  // namespace e2coop
