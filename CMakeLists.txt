@@ -8,6 +8,7 @@ option(E2COOP_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(E2COOP_BUILD_BENCHMARKS "Build the Google Benchmark micro-benchmarks" ON)
 option(E2COOP_WARNINGS_AS_ERRORS "Treat compiler warnings as errors" ON)
 option(E2COOP_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(E2COOP_FUZZ "Build the libFuzzer targets of fuzz/ (clang only; scripts/fuzz.sh)" OFF)
 
 set(CMAKE_CXX_STANDARD 17)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
@@ -48,9 +49,9 @@ find_package(Boost 1.74 REQUIRED)  # headers only: Boost.DLL
 find_package(ompl REQUIRED)
 
 # OMPL's CMake config defines no imported target: wrap it in one of our own.
-add_library(e2coop_ompl INTERFACE)
-target_include_directories(e2coop_ompl SYSTEM INTERFACE ${OMPL_INCLUDE_DIRS})
-target_link_libraries(e2coop_ompl INTERFACE ${OMPL_LIBRARIES})
+add_library(e2coop_ompl_deps INTERFACE)
+target_include_directories(e2coop_ompl_deps SYSTEM INTERFACE ${OMPL_INCLUDE_DIRS})
+target_link_libraries(e2coop_ompl_deps INTERFACE ${OMPL_LIBRARIES})
 # OMPL_VERSION is empty in Debian's build of config.h; the version the logs report comes from here.
 set(E2COOP_OMPL_VERSION "${OMPL_VERSION}")
 
@@ -61,6 +62,9 @@ add_subdirectory(framework)
 add_subdirectory(planners)
 add_subdirectory(plugins)
 add_subdirectory(framework/app)
+if(E2COOP_FUZZ)
+  add_subdirectory(fuzz)
+endif()
 
 include(cmake/install.cmake)
 

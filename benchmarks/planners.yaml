@@ -12,3 +12,15 @@ planner_configs:
     type: baselines/FFPSO
   PPSO:
     type: baselines/PPSO
+  # OMPL's planners, receding-horizon (planners/replanning): each avoiding member replans in a local
+  # Dubins window every step under a 5 ms budget; the optimising ones use the energy objective.
+  RRTConnect:
+    type: ompl/RRTConnect
+  RRTstar:
+    type: ompl/RRTstar
+  InformedRRTstar:
+    type: ompl/InformedRRTstar
+  BITstar:
+    type: ompl/BITstar
+  PRMstar:
+    type: ompl/PRMstar

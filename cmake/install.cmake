@@ -11,9 +11,9 @@ set_target_properties(e2coop PROPERTIES INSTALL_RPATH "$ORIGIN/../${CMAKE_INSTAL
 get_property(e2coop_modules GLOBAL PROPERTY E2COOP_MODULES)
 set_target_properties(${e2coop_modules} PROPERTIES INSTALL_RPATH "$ORIGIN/../..")
 
-set_target_properties(e2coop_ompl PROPERTIES EXPORT_NAME ompl)
+set_target_properties(e2coop_ompl_deps PROPERTIES EXPORT_NAME ompl)
 set_target_properties(e2coop_framework PROPERTIES EXPORT_NAME framework)
-install(TARGETS e2coop_framework e2coop_ompl e2coop_planner_common
+install(TARGETS e2coop_framework e2coop_ompl_deps e2coop_planner_common
         EXPORT e2coopTargets
         LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
         ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}

@@ -11,6 +11,7 @@ add_library(e2coop_framework SHARED
   src/ompl/swarm_planner.cpp
   src/ompl/swarm_space.cpp
   src/params.cpp
+  src/perception.cpp
   src/planner_config.cpp
   src/plugin_loader.cpp
   src/registry.cpp
@@ -27,7 +28,7 @@ target_include_directories(e2coop_framework
   PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:include>
   PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_link_libraries(e2coop_framework
-  PUBLIC Eigen3::Eigen e2coop_ompl
+  PUBLIC Eigen3::Eigen e2coop_ompl_deps
   PRIVATE fcl yaml-cpp Boost::headers ${CMAKE_DL_LIBS} e2coop_warnings)
 target_compile_definitions(e2coop_framework PRIVATE E2COOP_OMPL_VERSION="${E2COOP_OMPL_VERSION}")
 set_target_properties(e2coop_framework PROPERTIES VERSION ${PROJECT_VERSION} SOVERSION 0)

@@ -26,6 +26,7 @@ packages=(
   libgtest-dev libbenchmark-dev
   python3 python3-matplotlib sqlite3
   cppcheck
+  clang libclang-rt-14-dev               # scripts/fuzz.sh: clang++ and libFuzzer
 )
 
 install_missing() {

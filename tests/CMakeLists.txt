@@ -62,3 +62,5 @@ set_tests_properties(install_and_examples PROPERTIES TIMEOUT 900)
 
 # E2Coop single-robot mode (core and OMPL face).
 e2coop_test(test_e2coop_single)
+e2coop_test(test_fuzz_regressions)
+e2coop_test(test_perception)

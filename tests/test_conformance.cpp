@@ -103,8 +103,8 @@ TEST_P(Conformance, EveryDeclaredParameterIsSetAndReadBackThroughParams) {
         << spec.name;
     std::string back;
     ASSERT_TRUE(params.getParam(spec.name, back));
-    // OMPL prints parameter values with std::to_string: six decimals.
-    EXPECT_NEAR(std::stod(back), v, 1e-6 + 1e-9 * std::abs(v)) << spec.name;
+    // Parameter values travel through OMPL as text of six significant digits or decimals.
+    EXPECT_NEAR(std::stod(back), v, 2e-6 * std::max(1.0, std::abs(v))) << spec.name;
   }
   EXPECT_TRUE(params.hasParam("seed"));
 }
@@ -148,6 +148,8 @@ TEST_P(Conformance, AMemberStartingInCollisionIsAnInvalidStart) {
 }
 
 TEST_P(Conformance, SameSeedSamePath) {
+  if (!registry().get(GetParam()).deterministic)
+    GTEST_SKIP() << GetParam() << " plans under a wall-clock budget: not bit-reproducible";
   planner_->params().setParam("seed", "7");
   ASSERT_TRUE(setup_->solve(60.0));
   const auto a = pathCoordinates();

@@ -6,6 +6,7 @@
 #include <fstream>
 
 #include "e2coop/errors.hpp"
+#include "e2coop/plugin.hpp"
 #include "e2coop/plugin_loader.hpp"
 
 namespace e2coop {
@@ -70,7 +71,8 @@ TEST(PluginLoader, ALibraryWithoutTheEntryPointIsRefused) {
 }
 
 TEST(PluginLoader, AModuleBuiltForAnotherApiVersionIsRefused) {
-  expectRefused(fixture("fixture_old_api"), "plugin API version 42");
+  expectRefused(fixture("fixture_old_api"),
+                "plugin API version " + std::to_string(kPluginApiVersion + 41));
 }
 
 TEST(PluginLoader, AModuleRegisteringATakenTypeIsRefusedWhole) {

@@ -315,7 +315,7 @@ TEST(ScenarioValidation, EachInvalidInputNamesFileAndKey) {
 
 TEST(ScenarioValidation, MessagesSayWhatWasExpected) {
   EXPECT_EQ(parseError("swarm: {count: abc}"),
-            "test.yaml: swarm.count: expected an integer >= 1, got 'abc'");
+            "test.yaml: swarm.count: expected an integer in [1, 1000], got 'abc'");
   EXPECT_EQ(parseError("swarm: {speed: .nan}"),
             "test.yaml: swarm.speed: expected a finite number > 0, got '.nan'");
   EXPECT_EQ(parseError("swarm: {center: [1, 2, 3]}"),
@@ -413,7 +413,7 @@ TEST(ScenarioOverride, Errors) {
             0u);
   // A bad value from --set is reported against --set, by the rules of the file.
   EXPECT_EQ(parseError(kExample, {"swarm.count=abc"}),
-            "--set: swarm.count: expected an integer >= 1, got 'abc'");
+            "--set: swarm.count: expected an integer in [1, 1000], got 'abc'");
   EXPECT_EQ(parseError(kExample, {"obstacles[0].speed=-1"}),
             "--set: obstacles[0].speed: expected a finite number >= 0, got '-1'");
   EXPECT_EQ(parseError(kExample, {"swarm.center=[1]"}),
@@ -493,6 +493,101 @@ TEST(ScenarioIntercept, PositionAndInterceptDistanceTogetherAreAnError) {
     EXPECT_NE(std::string(e.what()).find("side.yaml: obstacles[0].position"), std::string::npos)
         << e.what();
   }
+}
+
+// ----- Perception: sensing noise, dropout, communication (docs/e2coop.md, "Perception") -------
+
+TEST(ScenarioPerception, PerfectSensingByDefault) {
+  const Scenario s = parseScenario(kExample, "front.yaml");
+  EXPECT_TRUE(s.perfectSensing());
+  EXPECT_DOUBLE_EQ(s.sensing.range_noise, 0.0);
+  EXPECT_DOUBLE_EQ(s.sensing.bearing_noise, 0.0);
+  EXPECT_DOUBLE_EQ(s.sensing.dropout, 0.0);
+  EXPECT_DOUBLE_EQ(s.communication.loss, 0.0);
+  EXPECT_DOUBLE_EQ(s.communication.latency, 0.0);
+  EXPECT_EQ(s.latencySteps(), 0);
+  // The tracking keys alone leave sensing perfect: they only tune the filter.
+  EXPECT_TRUE(parseScenario("sensing: {process_noise: 3, track_timeout: 2}", "t.yaml").perfectSensing());
+}
+
+TEST(ScenarioPerception, EveryKeyAndItsUnit) {
+  const Scenario s = parseScenario(R"(
+sensing: {detection_range: 50, avoid_distance: 30, range_noise: 0.5, bearing_noise_deg: 2,
+          dropout: 0.1, process_noise: 0.5, track_timeout: 2}
+communication: {loss: 0.2, latency: 0.4}
+)",
+                                   "t.yaml");
+  EXPECT_FALSE(s.perfectSensing());
+  EXPECT_DOUBLE_EQ(s.sensing.range_noise, 0.5);
+  EXPECT_NEAR(s.sensing.bearing_noise, 2 * kPi / 180, 1e-12);  // radians inside
+  EXPECT_DOUBLE_EQ(s.sensing.dropout, 0.1);
+  EXPECT_DOUBLE_EQ(s.sensing.process_noise, 0.5);
+  EXPECT_DOUBLE_EQ(s.sensing.track_timeout, 2.0);
+  EXPECT_DOUBLE_EQ(s.communication.loss, 0.2);
+  EXPECT_DOUBLE_EQ(s.communication.latency, 0.4);
+  EXPECT_EQ(s.latencySteps(), 2);
+  // Each model alone makes sensing imperfect.
+  for (const char* key : {"sensing.range_noise=0.1", "sensing.bearing_noise_deg=1",
+                          "sensing.dropout=0.1", "communication.loss=0.1",
+                          "communication.latency=0.2"}) {
+    SCOPED_TRACE(key);
+    EXPECT_FALSE(parseScenario(kExample, "t.yaml", {key}).perfectSensing());
+  }
+}
+
+TEST(ScenarioPerception, LatencyIsRoundedUpToWholeTimeSteps) {
+  for (const auto& [latency, steps] :
+       std::vector<std::pair<double, int>>{{0.0, 0}, {0.05, 1}, {0.2, 1}, {0.3, 2}, {0.4, 2},
+                                           {0.6, 3}, {1.0, 5}}) {
+    SCOPED_TRACE(latency);
+    const Scenario s =
+        parseScenario(kExample, "t.yaml", {"communication.latency=" + std::to_string(latency)});
+    EXPECT_EQ(s.latencySteps(), steps);
+  }
+}
+
+TEST(ScenarioPerception, InvalidValuesNameFileAndKey) {
+  struct Case {
+    const char* yaml;
+    const char* key;
+    const char* expected;
+  };
+  const std::vector<Case> cases = {
+      {"sensing: {range_noise: -0.5}", "sensing.range_noise", "expected a finite number >= 0"},
+      {"sensing: {range_noise: .inf}", "sensing.range_noise", "expected a finite number >= 0"},
+      {"sensing: {range_noise: abc}", "sensing.range_noise", "expected a finite number >= 0"},
+      {"sensing: {bearing_noise_deg: -1}", "sensing.bearing_noise_deg",
+       "expected a finite number >= 0"},
+      {"sensing: {dropout: 1}", "sensing.dropout", "expected a probability in [0, 1), got '1'"},
+      {"sensing: {dropout: -0.1}", "sensing.dropout", "expected a probability in [0, 1)"},
+      {"sensing: {dropout: .nan}", "sensing.dropout", "expected a probability in [0, 1)"},
+      {"sensing: {dropout: often}", "sensing.dropout", "expected a probability in [0, 1)"},
+      {"sensing: {process_noise: -1}", "sensing.process_noise", "expected a finite number >= 0"},
+      {"sensing: {track_timeout: 0}", "sensing.track_timeout", "expected a finite number > 0"},
+      {"communication: 3", "communication", "expected"},
+      {"communication: {loss: 1.5}", "communication.loss", "expected a probability in [0, 1)"},
+      {"communication: {loss: 1}", "communication.loss", "expected a probability in [0, 1)"},
+      {"communication: {latency: -0.2}", "communication.latency",
+       "expected a finite number >= 0"},
+      {"communication: {latency: 120}", "communication.latency", "expected a latency < max_time"},
+      {"communication: {latncy: 0.2}", "communication.latncy",
+       "unknown key (did you mean 'latency'?)"},
+      {"sensing: {range_nosie: 1}", "sensing.range_nosie",
+       "unknown key (did you mean 'range_noise'?)"},
+  };
+  for (const Case& c : cases) {
+    SCOPED_TRACE(c.yaml);
+    const std::string msg = parseError(c.yaml);
+    EXPECT_EQ(msg.rfind(std::string("test.yaml: ") + c.key + ": " + c.expected, 0), 0u) << msg;
+    EXPECT_EQ(msg.find('\n'), std::string::npos) << msg;
+  }
+  // From --set, reported against --set; an absent section is created.
+  EXPECT_EQ(parseError(kExample, {"communication.loss=2"}),
+            "--set: communication.loss: expected a probability in [0, 1), got '2'");
+  EXPECT_EQ(parseError(kExample, {"communication.los=0.1"}),
+            "--set: communication.los: unknown key (did you mean 'loss'?)");
+  EXPECT_DOUBLE_EQ(parseScenario(kExample, "t.yaml", {"communication.loss=0.3"}).communication.loss,
+                   0.3);
 }
 
 }  // namespace

@@ -39,6 +39,60 @@ long long integer(const YAML::Node& n, const std::string& file, const std::strin
                        "], got '" + text + "'");
 }
 
+// The matrix is built in memory, each point holding its own copy of its keys and values, so what a
+// benchmark file may ask for is bounded: at most kMaxMatrixPoints experiments (the product of the
+// sweep's list lengths), kMaxMatrixCells values in all (experiments times keys) and
+// kMaxMatrixText bytes of their keys and values. More is an InputError, not an allocation that
+// grows with the product.
+constexpr std::size_t kMaxMatrixPoints = 10000;
+constexpr std::size_t kMaxMatrixCells = 100000;
+constexpr std::size_t kMaxMatrixText = std::size_t(16) << 20;
+
+void checkMatrixSize(const std::vector<BenchSweep>& sweep, const std::string& file) {
+  double points = 1;  // doubles: the product of many lists overflows any integer
+  for (const auto& s : sweep) points *= double(s.values.size());
+  if (points > double(kMaxMatrixPoints)) {
+    char got[32];
+    std::snprintf(got, sizeof got, points < 1e15 ? "%.0f" : "%.3g", points);
+    throw InputError(file, "sweep",
+                     "expected at most " + std::to_string(kMaxMatrixPoints) +
+                         " experiments (the product of the lists' lengths), got " + got);
+  }
+  const double cells = points * double(sweep.size());
+  if (cells > double(kMaxMatrixCells)) {
+    throw InputError(file, "sweep",
+                     "expected at most " + std::to_string(kMaxMatrixCells) +
+                         " values in the matrix (experiments times keys), got " +
+                         std::to_string(std::size_t(cells)));
+  }
+  // Per key: the key once per point and each of its values points / (its list's length) times.
+  double text = 0;
+  for (const auto& s : sweep) {
+    double values = 0;
+    for (const auto& v : s.values) values += double(v.size());
+    if (s.values.empty()) continue;
+    text += points * (double(s.key.size()) + values / double(s.values.size()));
+  }
+  if (text > double(kMaxMatrixText)) {
+    char got[32];
+    std::snprintf(got, sizeof got, "%.1f", text / double(1 << 20));
+    throw InputError(file, "sweep",
+                     "expected at most " + std::to_string(kMaxMatrixText >> 20) +
+                         " MiB of keys and values in the matrix (experiments times the text of "
+                         "one), got " + got + " MiB");
+  }
+}
+
+/// A map key as text. yaml-cpp's conversion to std::string throws its own BadConversion for a list
+/// or map used as a key ("[a]: 1", "? {a: 1}"), which must be an InputError like any bad input.
+std::string keyText(const YAML::Node& key, const std::string& file, const std::string& where) {
+  if (key.IsNull()) return "null";  // "~: ..." read as "null" before; kept
+  if (!key.IsScalar()) {
+    throw InputError(file, where, "expected text keys, got a list or map as a key");
+  }
+  return key.Scalar();
+}
+
 /// A node as one line of flow YAML ("3", "[1, 2]"), as --set takes it.
 std::string flow(const YAML::Node& node) {
   YAML::Emitter out;
@@ -85,7 +139,7 @@ BenchSpec parseBenchSpec(const std::string& yaml, const std::string& file,
   }
   if (!root.IsMap()) throw InputError(file, "(root)", "expected a mapping");
   for (const auto& kv : root) {
-    const std::string key = kv.first.as<std::string>();
+    const std::string key = keyText(kv.first, file, "(root)");
     bool known = false;
     for (const auto& k : kKeys) known = known || k == key;
     if (!known) {
@@ -120,7 +174,7 @@ BenchSpec parseBenchSpec(const std::string& yaml, const std::string& file,
   if (const YAML::Node set = root["set"]) {
     if (!set.IsMap()) throw InputError(file, "set", "expected a mapping KEY: VALUE");
     for (const auto& kv : set) {
-      const std::string key = kv.first.as<std::string>();
+      const std::string key = keyText(kv.first, file, "set");
       spec.set.push_back(key + "=" + flow(kv.second));
     }
   }
@@ -128,7 +182,7 @@ BenchSpec parseBenchSpec(const std::string& yaml, const std::string& file,
     if (!sweep.IsMap()) throw InputError(file, "sweep", "expected a mapping KEY: [values]");
     for (const auto& kv : sweep) {
       BenchSweep s;
-      s.key = kv.first.as<std::string>();
+      s.key = keyText(kv.first, file, "sweep");
       const std::string where = "sweep." + s.key;
       if (!kv.second.IsSequence() || kv.second.size() == 0)
         throw InputError(file, where, "expected a non-empty list of values");
@@ -139,7 +193,7 @@ BenchSpec parseBenchSpec(const std::string& yaml, const std::string& file,
         for (const auto& v : s.values) {
           try {
             std::size_t used = 0;
-            std::stod(v, &used);
+            (void)std::stod(v, &used);
             if (used != v.size()) throw std::invalid_argument(v);
           } catch (const std::exception&) {
             throw InputError(file, where, "expected numbers for a planner parameter, got '" + v + "'");
@@ -148,6 +202,7 @@ BenchSpec parseBenchSpec(const std::string& yaml, const std::string& file,
       }
       spec.sweep.push_back(std::move(s));
     }
+    checkMatrixSize(spec.sweep, file);
   }
   return spec;
 }
@@ -161,6 +216,7 @@ BenchSpec loadBenchSpec(const std::string& path) {
 }
 
 std::vector<BenchPoint> expandMatrix(const BenchSpec& spec) {
+  checkMatrixSize(spec.sweep, spec.file);  // also for a spec not read by parseBenchSpec
   std::vector<BenchPoint> points(1);
   for (const auto& s : spec.sweep) {
     std::vector<BenchPoint> next;

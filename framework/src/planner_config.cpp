@@ -40,6 +40,17 @@ double numberAt(const YAML::Node& node, const std::string& file, const std::stri
   }
 }
 
+
+/// A map key as text. yaml-cpp's conversion to std::string throws its own BadConversion for a list
+/// or map used as a key ("[a]: 1", "? {a: 1}"), which must be an InputError like any bad input.
+std::string keyText(const YAML::Node& key, const std::string& file, const std::string& where) {
+  if (key.IsNull()) return "null";  // "~: ..." read as "null" before; kept
+  if (!key.IsScalar()) {
+    throw InputError(file, where, "expected text keys, got a list or map as a key");
+  }
+  return key.Scalar();
+}
+
 }  // namespace
 
 const PlannerConfigEntry& PlannerConfig::find(const std::string& name) const {
@@ -67,7 +78,7 @@ PlannerConfig parsePlannerConfig(const std::string& yaml, const std::string& fil
   config.file = file;
   static const std::vector<std::string> top_keys = {"plugins", "planner_configs"};
   for (const auto& kv : root) {
-    const std::string key = kv.first.as<std::string>();
+    const std::string key = keyText(kv.first, file, "(root)");
     if (key != "plugins" && key != "planner_configs")
       throw InputError(file, key, withHint("unknown key", key, top_keys));
   }
@@ -85,11 +96,11 @@ PlannerConfig parsePlannerConfig(const std::string& yaml, const std::string& fil
     throw InputError(file, "planner_configs", "expected a mapping of configuration names");
   for (const auto& kv : configs) {
     PlannerConfigEntry entry;
-    entry.name = kv.first.as<std::string>();
+    entry.name = keyText(kv.first, file, "planner_configs");
     const std::string base = "planner_configs." + entry.name;
     if (!kv.second.IsMap()) throw InputError(file, base, "expected a mapping with 'type'");
     for (const auto& p : kv.second) {
-      const std::string key = p.first.as<std::string>();
+      const std::string key = keyText(p.first, file, base);
       if (key == "type") {
         if (!p.second.IsScalar() || p.second.Scalar().empty())
           throw InputError(file, base + ".type", "expected a planner type such as e2coop/E2Coop");

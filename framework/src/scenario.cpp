@@ -42,13 +42,18 @@ double radToDeg(double rad) {
 
 const std::vector<std::string> kTopKeys = {"name",    "time_step", "max_time",
                                            "swarm",   "obstacles", "static_obstacles",
-                                           "sensing", "safety",    "guidance"};
+                                           "sensing", "safety",    "guidance",
+                                           "communication"};
 const std::vector<std::string> kSwarmKeys = {
     "count", "formation",   "radius",     "center",  "heading_deg",
     "speed", "destination", "uav_radius", "vehicle", "members"};
 const std::vector<std::string> kObstacleKeys = {"position", "velocity", "speed", "heading_deg",
                                                 "radius",   "intercept_distance"};
-const std::vector<std::string> kSensingKeys = {"detection_range", "avoid_distance"};
+const std::vector<std::string> kSensingKeys = {"detection_range", "avoid_distance",
+                                               "range_noise",     "bearing_noise_deg",
+                                               "dropout",         "process_noise",
+                                               "track_timeout"};
+const std::vector<std::string> kCommunicationKeys = {"loss", "latency"};
 const std::vector<std::string> kSafetyKeys = {"d_obs", "d_v2v"};
 const std::vector<std::string> kGuidanceKeys = {"lookahead", "goal_tolerance", "speed_gain",
                                                 "max_speed_ratio", "max_turn_rate_deg"};
@@ -65,6 +70,10 @@ const std::vector<ShapeKeys> kShapes = {
     {"cylinder", StaticObstacleSpec::Shape::Cylinder, {"type", "center", "radius", "height"}},
     {"sphere", StaticObstacleSpec::Shape::Sphere, {"type", "center", "radius"}},
 };
+
+// The largest swarm a scenario may describe: the loader and every simulation step allocate in
+// proportion to it (and the steps are quadratic in it), so a mistyped count must not be taken.
+constexpr int kMaxSwarmCount = 1000;
 
 const std::vector<std::string> kFormations = {"circle", "members"};
 // Swarm keys that only mean something in one formation, with that formation.
@@ -87,6 +96,7 @@ const detail::Schema& scenarioSchema() {
                           {"obstacles[]", kObstacleKeys},
                           {"static_obstacles[]", staticKeys},
                           {"sensing", kSensingKeys},
+                          {"communication", kCommunicationKeys},
                           {"safety", kSafetyKeys},
                           {"guidance", kGuidanceKeys}};
   }();
@@ -178,15 +188,24 @@ class MapReader {
   void read(const std::string& key, double& out, Bound bound) const {
     if (has(key)) out = toNumber(at(key), path(key), file_, bound);
   }
-  void readDeg(const std::string& key, double& outRad) const {
-    if (has(key)) outRad = degToRad(toNumber(at(key), path(key), file_, Bound::Any));
+  void readDeg(const std::string& key, double& outRad, Bound bound = Bound::Any) const {
+    if (has(key)) outRad = degToRad(toNumber(at(key), path(key), file_, bound));
   }
-  void read(const std::string& key, int& out, int min) const {
+  /// A probability in [0, 1) (1 would mean "never", which is no setting of a sensor or a link).
+  void readProbability(const std::string& key, double& out) const {
+    if (!has(key)) return;
+    double value = 0.0;
+    if (!YAML::convert<double>::decode(at(key), value) || !(value >= 0.0 && value < 1.0)) {
+      fail(key, "expected a probability in [0, 1), got " + detail::describe(at(key)));
+    }
+    out = value;
+  }
+  void read(const std::string& key, int& out, int min, int max) const {
     if (!has(key)) return;
     int value = 0;
-    if (!YAML::convert<int>::decode(at(key), value) || value < min) {
-      fail(key,
-           "expected an integer >= " + std::to_string(min) + ", got " + detail::describe(at(key)));
+    if (!YAML::convert<int>::decode(at(key), value) || value < min || value > max) {
+      fail(key, "expected an integer in [" + std::to_string(min) + ", " + std::to_string(max) +
+                    "], got " + detail::describe(at(key)));
     }
     out = value;
   }
@@ -306,7 +325,7 @@ void readSwarm(const MapReader& r, const GuidanceSpec& guidance, SwarmSpec& s) {
       r.fail(key, "only with formation: " + formation + " (formation is " + s.formation + ")");
     }
   }
-  r.read("count", s.count, 1);
+  r.read("count", s.count, 1, kMaxSwarmCount);
   r.read("radius", s.radius, Bound::NonNegative);
   r.read("center", s.center);
   r.readDeg("heading_deg", s.heading);
@@ -323,8 +342,11 @@ void readSwarm(const MapReader& r, const GuidanceSpec& guidance, SwarmSpec& s) {
   const double minGap = 2.0 * s.uav_radius;  // closer than this, two members' bodies overlap
   if (s.formation == "members") {
     const std::vector<YAML::Node> members = r.list("members");
-    if (members.empty())
-      r.fail("members", "expected a non-empty list of [x, y] with formation: members");
+    if (members.empty() || members.size() > std::size_t(kMaxSwarmCount)) {
+      r.fail("members", "expected a non-empty list of at most " + std::to_string(kMaxSwarmCount) +
+                            " [x, y] with formation: members, got " +
+                            std::to_string(members.size()));
+    }
     s.members.clear();
     for (std::size_t i = 0; i < members.size(); ++i) {
       s.members.push_back(
@@ -403,6 +425,13 @@ Scenario buildScenario(const YAML::Node& root, const std::string& file) {
     top.fail("max_time", "expected a duration > time_step (" + fmt(sc.time_step) + " s), got " +
                              fmt(sc.max_time));
   }
+  // A flight is at most kMaxSteps planning steps: more would run for days and overflow the step
+  // counters derived from the ratio (latency in steps, ...).
+  constexpr double kMaxSteps = 1e7;
+  if (sc.max_time / sc.time_step > kMaxSteps) {
+    top.fail("time_step", "expected at most " + fmt(kMaxSteps) + " steps in max_time (" +
+                              fmt(sc.max_time) + " s), got a step of " + fmt(sc.time_step) + " s");
+  }
 
   // Guidance first: the swarm's destination is checked against its goal tolerance.
   const MapReader guidance(top.at("guidance"), "guidance", file, kGuidanceKeys);
@@ -435,6 +464,21 @@ Scenario buildScenario(const YAML::Node& root, const std::string& file) {
     sensing.fail("avoid_distance", "expected at most detection_range (" +
                                        fmt(sc.sensing.detection_range) + " m), got " +
                                        fmt(sc.sensing.avoid_distance));
+  }
+  sensing.read("range_noise", sc.sensing.range_noise, Bound::NonNegative);
+  sensing.readDeg("bearing_noise_deg", sc.sensing.bearing_noise, Bound::NonNegative);
+  sensing.readProbability("dropout", sc.sensing.dropout);
+  sensing.read("process_noise", sc.sensing.process_noise, Bound::NonNegative);
+  sensing.read("track_timeout", sc.sensing.track_timeout, Bound::Positive);
+
+  const MapReader communication(top.at("communication"), "communication", file,
+                                kCommunicationKeys);
+  communication.readProbability("loss", sc.communication.loss);
+  communication.read("latency", sc.communication.latency, Bound::NonNegative);
+  // A latency beyond the flight delivers nothing; bounding it keeps its step count an int.
+  if (!(sc.communication.latency < sc.max_time)) {
+    communication.fail("latency", "expected a latency < max_time (" + fmt(sc.max_time) +
+                                      " s), got " + fmt(sc.communication.latency));
   }
 
   const MapReader safety(top.at("safety"), "safety", file, kSafetyKeys);
@@ -495,6 +539,16 @@ std::vector<Vec2> Scenario::initialPositions() const {
     positions.push_back(swarm.center + swarm.radius * Vec2(std::cos(angle), std::sin(angle)));
   }
   return positions;
+}
+
+bool Scenario::perfectSensing() const {
+  return sensing.range_noise == 0.0 && sensing.bearing_noise == 0.0 && sensing.dropout == 0.0 &&
+         communication.loss == 0.0 && communication.latency == 0.0;
+}
+
+int Scenario::latencySteps() const {
+  // Rounded up, with a little slack so that a latency of exactly k time steps is k steps.
+  return static_cast<int>(std::ceil(communication.latency / time_step - 1e-9));
 }
 
 Scenario parseScenario(const std::string& yaml, const std::string& file,

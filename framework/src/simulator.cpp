@@ -9,6 +9,7 @@
 
 #include "e2coop/arc.hpp"
 #include "e2coop/errors.hpp"
+#include "e2coop/perception.hpp"
 
 namespace e2coop {
 namespace {
@@ -248,6 +249,9 @@ Simulator::Simulator(const Scenario& scenario, LocalPlanner& planner, std::uint6
     obstacles_.push_back({int(j), o.position, o.velocity(), o.radius});
   }
   detected_.assign(obstacles_.size(), false);
+  perceived_ = obstacles_;
+  if (!scenario.perfectSensing())
+    perception_ = std::make_unique<Perception>(scenario, n, obstacles_.size(), seed);
   active_.assign(obstacles_.size(), false);
   modes_.assign(n, Mode::Nominal);
 
@@ -266,26 +270,50 @@ Simulator::Simulator(const Scenario& scenario, LocalPlanner& planner, std::uint6
   planner_.reset(context_, seed_);
 
   recorder_ = std::make_unique<Recorder>(scenario, n);
-  perceive();
+  sense();
+  buildView();
   updateThreats();
   record();
 }
 
 Simulator::~Simulator() = default;
 
-void Simulator::perceive() {
-  // Perfect, shared sensing (the paper's assumption): an obstacle is in the swarm's view while any
-  // member is within R_d. The perception layer with noise and message loss replaces this function.
+void Simulator::sense() {
+  const double rd = scenario_.sensing.detection_range;
+  if (!perception_) {
+    // Perfect, shared sensing (the paper's assumption): an obstacle is in the swarm's view, as it
+    // is, while any member is within R_d.
+    perceived_ = obstacles_;
+    for (std::size_t j = 0; j < obstacles_.size(); ++j) {
+      double nearest = kInfinity;
+      for (const auto& m : members_)
+        nearest = std::min(nearest, (m.position - obstacles_[j].position).norm());
+      detected_[j] = nearest <= rd;
+    }
+    return;
+  }
+  // Tracked view: the members measure (ground truth within R_d, with noise and dropout),
+  // broadcast, and track; the swarm's view of an obstacle is its most certain member track, and
+  // the obstacle is detected while that track is within R_d of some member.
+  perception_->update(steps_, members_, obstacles_);
+  for (std::size_t j = 0; j < obstacles_.size(); ++j) {
+    detected_[j] = false;
+    if (perception_->bestTracker(j) < 0) continue;
+    perceived_[j] = perception_->fused(j);
+    double nearest = kInfinity;
+    for (const auto& m : members_)
+      nearest = std::min(nearest, (m.position - perceived_[j].position).norm());
+    detected_[j] = nearest <= rd;
+  }
+}
+
+void Simulator::buildView() {
   view_.obstacles.clear();
   std::vector<int> view_index(obstacles_.size(), -1);
   for (std::size_t j = 0; j < obstacles_.size(); ++j) {
-    double nearest = kInfinity;
-    for (const auto& m : members_)
-      nearest = std::min(nearest, (m.position - obstacles_[j].position).norm());
-    detected_[j] = nearest <= scenario_.sensing.detection_range;
     if (detected_[j]) {
       view_index[j] = int(view_.obstacles.size());
-      view_.obstacles.push_back(obstacles_[j]);
+      view_.obstacles.push_back(perceived_[j]);
     }
   }
   view_.threats.clear();
@@ -303,14 +331,16 @@ void Simulator::updateThreats() {
                              Vec2(std::cos(scenario_.swarm.heading), std::sin(scenario_.swarm.heading)));
   const double da = scenario_.sensing.avoid_distance;
   std::fill(modes_.begin(), modes_.end(), Mode::Nominal);
+  // Everything here is decided from the perceived obstacles (the tracked view under imperfect
+  // sensing).
   for (std::size_t j = 0; j < obstacles_.size(); ++j) {
     bool triggered = false, anyone_before = false;
     std::vector<bool> passed(members_.size());
     for (std::size_t i = 0; i < members_.size(); ++i) {
-      const Vec2 rel = obstacles_[j].position - members_[i].position;
+      const Vec2 rel = perceived_[j].position - members_[i].position;
       const double d = rel.norm();
       triggered = triggered || d < da;
-      const Vec2 closing = obstacles_[j].velocity -
+      const Vec2 closing = perceived_[j].velocity -
                            members_[i].speed * Vec2(std::cos(members_[i].heading),
                                                     std::sin(members_[i].heading));
       const bool receding = rel.dot(closing) > 0.0;  // d/dt |rel| > 0
@@ -335,8 +365,9 @@ bool Simulator::step() {
   const std::size_t n = members_.size();
   const double dt = scenario_.time_step;
 
-  // Phase 1: everyone plans from the same snapshot.
-  perceive();
+  // Phase 1: everyone plans from the same snapshot (the perception of this instant was taken at
+  // the end of the previous step; the view is rebuilt with the threats decided since).
+  buildView();
   const Vec2 centre = centroidOf(members_);
   const Vec2 to_goal = scenario_.swarm.destination - centre;
   const Vec2 travel = unitOr(to_goal, Vec2(std::cos(scenario_.swarm.heading),
@@ -385,7 +416,8 @@ bool Simulator::step() {
   for (auto& o : obstacles_) o.position += o.velocity * dt;
   time_ = double(++steps_) * dt;
 
-  perceive();
+  sense();
+  buildView();
   updateThreats();
   record();
 

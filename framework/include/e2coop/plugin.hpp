@@ -15,7 +15,7 @@ namespace e2coop {
 
 /// Bumped whenever PluginInfo, PlannerRegistry, LocalPlanner or the plain types change in a way a
 /// module built against the old headers could not survive.
-constexpr int kPluginApiVersion = 1;
+constexpr int kPluginApiVersion = 2;  // 2: PlannerType::ompl and ::deterministic
 
 struct PluginInfo {
   int api_version;                              ///< kPluginApiVersion the module was built with

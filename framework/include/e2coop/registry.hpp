@@ -27,6 +27,9 @@ struct PlannerType {
   std::function<std::shared_ptr<ompl::base::Planner>(
       const std::shared_ptr<ompl::base::SpaceInformation>&, const std::string& name)>
       ompl;
+  /// Same seed, same flight, bit for bit. False for planners that work under a wall-clock budget
+  /// (OMPL's, replanning): the conformance suite then checks determinism of nothing but the rest.
+  bool deterministic = true;
 };
 
 class PlannerRegistry {

@@ -48,9 +48,27 @@ struct SwarmSpec {
   std::vector<Vec2> members;           ///< explicit initial positions (formation: members)
 };
 
+/// What each member's Lidar measures and how the measurements are tracked (docs/e2coop.md,
+/// "Perception"). With every noise, dropout and the communication's loss and latency at 0 (the
+/// defaults) sensing is perfect and shared, the paper's assumption, and the tracking keys are unused.
 struct SensingSpec {
   double detection_range = 50.0;  ///< R_d, m: an obstacle is seen when any member is this close
   double avoid_distance = 30.0;   ///< D_a, m: the swarm starts avoiding when any member is this close
+  double range_noise = 0.0;       ///< m, >= 0: standard deviation of a measured range
+  double bearing_noise = 0.0;     ///< rad, >= 0: standard deviation of a measured bearing
+  double dropout = 0.0;           ///< [0, 1): probability that one measurement is missed
+  /// m/s^2, >= 0: standard deviation of the obstacles' unmodelled acceleration, the Kalman filter's
+  /// process noise (discrete white-noise acceleration per time_step).
+  double process_noise = 1.0;
+  double track_timeout = 1.0;     ///< s, > 0: a track not updated for longer is dropped
+};
+
+/// The members' broadcasts of their state and measurements (WiFi in the paper).
+struct CommunicationSpec {
+  double loss = 0.0;     ///< [0, 1): probability that one message is lost, per receiver
+  /// s, >= 0: delay of every message; delivered at the first step at or after sending + latency
+  /// (rounded up to a whole number of time steps).
+  double latency = 0.0;
 };
 
 struct SafetySpec {
@@ -76,11 +94,17 @@ struct Scenario {
   std::vector<ObstacleSpec> obstacles;
   std::vector<StaticObstacleSpec> static_obstacles;
   SensingSpec sensing;
+  CommunicationSpec communication;
   SafetySpec safety;
   GuidanceSpec guidance;
 
   /// Initial member positions (circle formation or explicit members).
   std::vector<Vec2> initialPositions() const;
+  /// True when sensing is perfect and shared (no noise, dropout, loss or latency): the simulator
+  /// then gives the planners the ground truth within R_d and draws no random numbers for it.
+  bool perfectSensing() const;
+  /// communication.latency in whole time steps (rounded up).
+  int latencySteps() const;
 };
 
 /// Loads `path`, applies `overrides` ("key.path=value", e.g. "swarm.count=8",

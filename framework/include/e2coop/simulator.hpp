@@ -17,6 +17,8 @@
 
 namespace e2coop {
 
+class Perception;
+
 /// One row of trajectory.csv per member per step, and of obstacles.csv per obstacle per step.
 struct TrajectorySample {
   double t;
@@ -66,10 +68,18 @@ class Simulator {
   double time() const { return time_; }
   /// The snapshot the planner saw in the last step.
   const SwarmView& lastView() const { return view_; }
+  /// The obstacles as the swarm perceives them now, one per obstacle (meaningful where detected):
+  /// the ground truth under perfect sensing, else the tracked view (docs/e2coop.md, "Perception").
+  const std::vector<ObstacleState>& perceivedObstacles() const { return perceived_; }
+  /// Whether each obstacle is in the swarm's view now.
+  const std::vector<bool>& detected() const { return detected_; }
+  /// The members' tracks; null under perfect sensing (Scenario::perfectSensing()).
+  const Perception* perception() const { return perception_.get(); }
 
  private:
   class Recorder;
-  void perceive();
+  void sense();
+  void buildView();
   void updateThreats();
   void record();
 
@@ -82,6 +92,8 @@ class Simulator {
   std::vector<UavState> members_;
   std::vector<Arc> previous_arcs_;
   std::vector<ObstacleState> obstacles_;  ///< ground truth
+  std::vector<ObstacleState> perceived_;  ///< what the swarm perceives (see perceivedObstacles())
+  std::unique_ptr<Perception> perception_;  ///< null under perfect sensing
   std::vector<bool> detected_, active_;
   std::vector<Mode> modes_;
   SwarmView view_;

@@ -1,0 +1,5 @@
+scenario: s.yaml
+planners: [E2Coop]
+set:
+  ? [swarm.count]
+  : 3

@@ -1,0 +1,3 @@
+scenario: s.yaml
+planners: [E2Coop]
+[a]: 1

@@ -1,0 +1,5 @@
+scenario: s.yaml
+planners: [E2Coop]
+sweep:
+  ? {a: 1}
+  : [1, 2]

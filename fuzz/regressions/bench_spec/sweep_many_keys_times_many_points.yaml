@@ -1,0 +1,14 @@
+scenario: s.yaml
+planners: [E2Coop]
+sweep:
+  a: &l [0, 1, 2, 3, 4, 5, 6, 7, 8, 9]
+  b: *l
+  c: *l
+  d: *l
+  e: [0]
+  f: [0]
+  g: [0]
+  h: [0]
+  i: [0]
+  j: [0]
+  k: [0]

@@ -1,0 +1,3 @@
+planner_configs:
+  ? {a: 1}
+  : {type: e2coop/E2Coop}

@@ -1,0 +1,108 @@
+// Every input the fuzzers found a problem with (fuzz/regressions/<target>/, one file per finding)
+// replayed through the loaders under the fuzzers' contract (fuzz/fuzz_targets.hpp): it yields a
+// valid object or a one-line InputError, nothing else. The seeds of fuzz/corpus/ are replayed too,
+// as a check that the harness and the contract hold on real files. Each file is one test case.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <filesystem>
+#include <fstream>
+#include <functional>
+#include <iterator>
+#include <map>
+#include <ostream>
+#include <string>
+#include <vector>
+
+#include "../fuzz/fuzz_targets.hpp"
+
+namespace e2coop {
+namespace {
+namespace fs = std::filesystem;
+
+const fs::path kFuzzDir = fs::path(E2COOP_SOURCE_DIR) / "fuzz";
+
+using Loader = std::function<void(std::string_view)>;
+const std::map<std::string, Loader>& loaders() {
+  static const std::map<std::string, Loader> table = {
+      {"scenario", fuzz::loadScenarioInput},
+      {"planner_config", fuzz::loadPlannerConfigInput},
+      {"bench_spec", fuzz::loadBenchSpecInput},
+  };
+  return table;
+}
+
+struct Case {
+  std::string target;  // the fuzz target's name without "fuzz_"
+  fs::path file;
+};
+
+// What gtest prints for a failing case: the file, not the bytes of the struct.
+void PrintTo(const Case& c, std::ostream* os) { *os << c.file.string(); }
+
+std::vector<Case> casesUnder(const std::string& folder) {
+  std::vector<Case> cases;
+  for (const auto& [target, load] : loaders()) {
+    const fs::path dir = kFuzzDir / folder / target;
+    if (!fs::is_directory(dir)) continue;
+    std::vector<fs::path> files;
+    for (const auto& entry : fs::directory_iterator(dir)) {
+      if (entry.is_regular_file()) files.push_back(entry.path());
+    }
+    std::sort(files.begin(), files.end());
+    for (const fs::path& f : files) cases.push_back({target, f});
+  }
+  return cases;
+}
+
+std::string readFile(const fs::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+}
+
+class FuzzRegression : public testing::TestWithParam<Case> {};
+
+TEST_P(FuzzRegression, YieldsAnObjectOrAOneLineInputError) {
+  const Case& c = GetParam();
+  const std::string data = readFile(c.file);
+  const Loader& load = loaders().at(c.target);
+  EXPECT_EQ(fuzz::checkContract([&] { load(data); }), "") << c.file.string();
+}
+
+std::string caseName(const testing::TestParamInfo<Case>& info) {
+  std::string name = info.param.target + "_" + info.param.file.stem().string();
+  std::replace_if(
+      name.begin(), name.end(), [](unsigned char ch) { return !std::isalnum(ch); }, '_');
+  return name;
+}
+
+INSTANTIATE_TEST_SUITE_P(Regressions, FuzzRegression, testing::ValuesIn(casesUnder("regressions")),
+                         caseName);
+INSTANTIATE_TEST_SUITE_P(Seeds, FuzzRegression, testing::ValuesIn(casesUnder("corpus")), caseName);
+// No regression yet is not an error.
+GTEST_ALLOW_UNINSTANTIATED_PARAMETERIZED_TEST(FuzzRegression);
+
+// The contract itself: what the checker accepts and refuses.
+TEST(FuzzContract, AcceptsAnObjectAndAOneLineInputError) {
+  EXPECT_EQ(fuzz::checkContract([] {}), "");
+  EXPECT_EQ(fuzz::checkContract([] { throw InputError("f", "k", "expected x"); }), "");
+  // InputError makes any message one line.
+  EXPECT_EQ(fuzz::checkContract([] { throw InputError("f\n", "k\r", "a\nb"); }), "");
+}
+
+TEST(FuzzContract, RefusesAnyOtherException) {
+  EXPECT_NE(fuzz::checkContract([] { throw std::runtime_error("x"); }), "");
+  EXPECT_NE(fuzz::checkContract([] { throw 3; }), "");
+}
+
+TEST(FuzzContract, SplitsTheScenarioInputAtTheSetLine) {
+  const auto [yaml, overrides] = fuzz::splitScenarioInput("swarm: {count: 2}\n#set\na=1\n\nb=2");
+  EXPECT_EQ(yaml, "swarm: {count: 2}\n");
+  EXPECT_EQ(overrides, (std::vector<std::string>{"a=1", "b=2"}));
+  const auto [all, none] = fuzz::splitScenarioInput("name: x\n#settle: 1\n");
+  EXPECT_EQ(all, "name: x\n#settle: 1\n");
+  EXPECT_TRUE(none.empty());
+}
+
+}  // namespace
+}  // namespace e2coop
