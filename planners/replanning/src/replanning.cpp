@@ -775,8 +775,9 @@ void Replanning::plan(const SwarmView& view, std::vector<Arc>& arcs) {
 // The LocalPlanner adapter
 // =================================================================================================
 ReplanningPlanner::ReplanningPlanner(const std::string& ompl_planner)
-    : params_(Replanning::parameters().defaults()), core_(ompl_planner) {
-  specs_ = Replanning::parameters().specs();
+    : params_(Replanning::parameters().defaults()),
+      core_(ompl_planner),
+      specs_(Replanning::parameters().specs()) {
   for (const auto& s : core_.omplParamSpecs()) specs_.push_back(s);
 }
 
