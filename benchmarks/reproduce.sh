@@ -17,7 +17,7 @@ for f in fig16_front fig16_side fig17_dobs fig17_dv2v_tau20 fig17_dv2v_tau10 fig
 done
 if [ -f benchmarks/paper/ompl_comparison.yaml ]; then
   rm -rf results/ompl_comparison
-  "$bin" bench benchmarks/paper/ompl_comparison.yaml --out results/ompl_comparison --plot |
+  "$bin" bench benchmarks/paper/ompl_comparison.yaml --out results/ompl_comparison --plot --jobs 1 |
     tee results/ompl_comparison.txt
 fi
 
@@ -41,5 +41,6 @@ cp results/fig17_dv2v_tau10/figures/turning_energy_vs_swarm_count.png "$figures/
 if [ -d results/ompl_comparison ]; then
   cp results/ompl_comparison/figures/turning_energy_vs_obstacles0_speed.png "$figures/ompl_energy.png"
   cp results/ompl_comparison/figures/plan_time_mean_us_vs_obstacles0_speed.png "$figures/ompl_plan_time.png"
+  cp results/ompl_comparison/figures/min_obstacle_distance_vs_obstacles0_speed.png "$figures/ompl_distance.png"
 fi
 echo "reproduce.sh: figures in $figures, data in results/"
