@@ -196,3 +196,42 @@ obstacles: [{position: [150, 0], speed: 0, heading_deg: 0, radius: 0.5}]
 
 }  // namespace
 }  // namespace e2coop
+
+namespace e2coop {
+namespace {
+
+TEST(Guidance, SeparationSteersConvergingMembersApartAndLeavesDivergingOnesAlone) {
+  std::vector<UavState> m(2);
+  m[0].position = {0, 0};
+  m[0].heading = 0.0;
+  m[0].speed = 10;
+  m[1].position = {10, 9};
+  m[1].heading = -M_PI / 2;  // crossing member 0's way 10 m ahead, just behind it
+  m[1].speed = 10;
+  const Vec2 shift = separationShift(0, m, 3.0, 3.0);
+  EXPECT_GT(shift.norm(), 0.0);
+  // At the closest approach (0.95 s, 0.7 m) member 1 is ahead and to the right of member 0, which
+  // is pushed back and left.
+  EXPECT_GT(shift.y(), 0.0);
+  EXPECT_LT(shift.x(), 0.0);
+  EXPECT_LE(shift.norm(), 1.0 + 1e-12);
+  // Opposite pushes, so the pair opens up.
+  EXPECT_LT(shift.dot(separationShift(1, m, 3.0, 3.0)), 0.0);
+  // Parallel members 20 m apart never come within 3 m.
+  m[1].position = {0, 20};
+  m[1].heading = 0.0;
+  EXPECT_EQ(separationShift(0, m, 3.0, 3.0), Vec2(0, 0));
+}
+
+TEST(Guidance, SeparationKeepsMembersReturningToFormationFromColliding) {
+  // Ten members on a tight circle (6 m between neighbours) meeting an obstacle head-on: after
+  // avoiding, members cross each other's way back to their slots.
+  for (std::uint64_t seed : {1, 2, 4}) {
+    const Flight f = fly("obstacle_in_front", {"swarm.radius=10", "swarm.count=10"}, seed);
+    EXPECT_TRUE(f.metrics.reached_goal);
+    EXPECT_LE(f.metrics.collisions, 1) << "seed " << seed;  // 0 gain: 2, 1, 2 collisions
+  }
+}
+
+}  // namespace
+}  // namespace e2coop

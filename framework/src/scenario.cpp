@@ -55,8 +55,9 @@ const std::vector<std::string> kSensingKeys = {"detection_range", "avoid_distanc
                                                "track_timeout"};
 const std::vector<std::string> kCommunicationKeys = {"loss", "latency"};
 const std::vector<std::string> kSafetyKeys = {"d_obs", "d_v2v"};
-const std::vector<std::string> kGuidanceKeys = {"lookahead", "goal_tolerance", "speed_gain",
-                                                "max_speed_ratio", "max_turn_rate_deg"};
+const std::vector<std::string> kGuidanceKeys = {
+    "lookahead",         "goal_tolerance",     "speed_gain",     "max_speed_ratio",
+    "max_turn_rate_deg", "separation_margin", "separation_horizon", "separation_gain"};
 
 // A static obstacle's keys depend on its type; every optional field is read unconditionally,
 // and the per-type key table is what keeps, say, `radius` off a box.
@@ -444,6 +445,9 @@ Scenario buildScenario(const YAML::Node& root, const std::string& file) {
   if (!(g.max_speed_ratio < 1.0))
     guidance.fail("max_speed_ratio", "expected a number in [0, 1), got " + fmt(g.max_speed_ratio));
   guidance.read("max_turn_rate_deg", g.max_turn_rate_deg, Bound::Positive);
+  guidance.read("separation_margin", g.separation_margin, Bound::NonNegative);
+  guidance.read("separation_horizon", g.separation_horizon, Bound::NonNegative);
+  guidance.read("separation_gain", g.separation_gain, Bound::NonNegative);
 
   readSwarm(MapReader(top.at("swarm"), "swarm", file, kSwarmKeys), sc.guidance, sc.swarm);
 

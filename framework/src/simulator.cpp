@@ -66,6 +66,31 @@ Arc nominalArc(const UavState& member, const Vec2& slot_target, double along_tra
   return {member.position, member.heading, length > 0 ? turn / length : 0.0, length};
 }
 
+Vec2 separationShift(std::size_t i, const std::vector<UavState>& members, double separation,
+                     double horizon) {
+  auto velocity = [](const UavState& m) {
+    return Vec2(m.speed * std::cos(m.heading), m.speed * std::sin(m.heading));
+  };
+  Vec2 shift = Vec2::Zero();
+  const UavState& me = members[i];
+  for (std::size_t j = 0; j < members.size(); ++j) {
+    if (j == i) continue;
+    const Vec2 r = me.position - members[j].position;
+    const Vec2 w = velocity(me) - velocity(members[j]);
+    const double w2 = w.squaredNorm();
+    const double t = w2 > 1e-12 ? std::clamp(-r.dot(w) / w2, 0.0, horizon) : 0.0;
+    const Vec2 apart = r + w * t;  // from the other to me at the closest approach
+    const double d = apart.norm();
+    if (d >= separation) continue;
+    // Coincident at the closest approach: break the tie by the ids, sideways to my heading.
+    const Vec2 away = d > 1e-9 ? Vec2(apart / d)
+                               : Vec2(Vec2(-std::sin(me.heading), std::cos(me.heading)) *
+                                      (i < j ? 1.0 : -1.0));
+    shift += away * ((separation - d) / separation);
+  }
+  return shift;
+}
+
 // ---------------------------------------------------------------------------------------------
 // Recorder: samples, energies, distances, safety episodes -> Flight
 // ---------------------------------------------------------------------------------------------
@@ -379,10 +404,20 @@ bool Simulator::step() {
   view_.previous_arcs = previous_arcs_;
   view_.modes = modes_;
   view_.nominal.resize(n);
+  const GuidanceSpec& g = scenario_.guidance;
+  const double separation = std::max(scenario_.safety.d_v2v, 2.0 * scenario_.swarm.uav_radius) +
+                            g.separation_margin;
   for (std::size_t i = 0; i < n; ++i) {
     const Vec2 slot = centre + context_.formation_offsets[i];
     const double along = (slot - members_[i].position).dot(travel);
-    view_.nominal[i] = nominalArc(members_[i], slot + travel * ahead, along, scenario_);
+    Vec2 target = slot + travel * ahead;
+    // Members returning to their slots may cross each other's way: the guidance steers them apart
+    // (a full-weight shift turns the steering direction by about 45 degrees).
+    if (modes_[i] == Mode::Nominal && g.separation_gain > 0.0) {
+      const Vec2 shift = separationShift(i, members_, separation, g.separation_horizon);
+      target += shift * (g.separation_gain * (target - members_[i].position).norm());
+    }
+    view_.nominal[i] = nominalArc(members_[i], target, along, scenario_);
   }
   std::vector<Arc> arcs = view_.nominal;
   const int avoiding = int(std::count(modes_.begin(), modes_.end(), Mode::Avoiding));

@@ -43,6 +43,13 @@ struct Flight {
 Arc nominalArc(const UavState& member, const Vec2& slot_target, double along_track_error,
                const Scenario& scenario);
 
+/// The guidance's separation for member i: the sum, over the members it would come closer to than
+/// `separation` within `horizon` seconds at the current velocities, of the unit vector from the
+/// other's position to its own at their closest approach, weighted by the shortfall as a fraction
+/// of `separation` (so each term is in (0, 1]). Zero when no one comes that close.
+Vec2 separationShift(std::size_t i, const std::vector<UavState>& members, double separation,
+                     double horizon);
+
 class Simulator {
  public:
   /// `planner` must outlive the simulator. The planner is reset with the context and `seed`.
