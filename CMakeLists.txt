@@ -34,7 +34,10 @@ if(E2COOP_WARNINGS_AS_ERRORS)
   target_compile_options(e2coop_warnings INTERFACE -Werror)
 endif()
 if(E2COOP_SANITIZE)
-  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=all)
+  # GCC 12's instrumentation makes -Wmaybe-uninitialized fire inside libstdc++ (std::regex,
+  # std::function): false positives, so that one warning is off in sanitizer builds only.
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=all
+                      -Wno-maybe-uninitialized)
   add_link_options(-fsanitize=address,undefined)
 endif()
 
