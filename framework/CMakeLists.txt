@@ -3,6 +3,7 @@
 add_library(e2coop_framework SHARED
   src/arc.cpp
   src/bench.cpp
+  src/campaign.cpp
   src/energy.cpp
   src/errors.cpp
   src/field.cpp

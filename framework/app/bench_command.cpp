@@ -27,6 +27,7 @@
 #include "e2coop/plugin_loader.hpp"
 #include "e2coop/scenario.hpp"
 #include "output.hpp"
+#include "progress.hpp"
 
 namespace e2coop::cli {
 namespace fs = std::filesystem;
@@ -99,47 +100,6 @@ BenchOptions parseBench(const std::vector<std::string>& args) {
   if (o.jobs == 0) o.jobs = int(std::max(1u, std::thread::hardware_concurrency()));
   return o;
 }
-
-std::string clock(double seconds) {
-  const long s = std::lround(std::max(0.0, seconds));
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%ld:%02ld", s / 60, s % 60);
-  return buf;
-}
-
-/// A progress bar with an estimate of the time left, on a terminal only.
-class Progress {
- public:
-  Progress(std::size_t total, std::size_t done) : total_(total), start_done_(done), done_(done) {
-    tty_ = ::isatty(STDERR_FILENO) != 0;
-    draw();
-  }
-  void advance() {
-    ++done_;
-    draw();
-  }
-  void finish() {
-    if (tty_) std::cerr << "\n";
-  }
-
- private:
-  void draw() const {
-    if (!tty_ || total_ == 0) return;
-    const double elapsed =
-        std::chrono::duration<double>(std::chrono::steady_clock::now() - t0_).count();
-    const std::size_t fresh = done_ - start_done_;
-    const double left = fresh ? elapsed / double(fresh) * double(total_ - done_) : 0.0;
-    const int width = 30;
-    const int filled = int(width * double(done_) / double(total_));
-    std::cerr << "\r[" << std::string(std::size_t(filled), '#')
-              << std::string(std::size_t(width - filled), '.') << "] " << done_ << "/" << total_
-              << " points, " << clock(elapsed) << " elapsed"
-              << (fresh ? ", ~" + clock(left) + " left" : std::string()) << "   " << std::flush;
-  }
-  std::size_t total_, start_done_, done_;
-  bool tty_ = false;
-  std::chrono::steady_clock::time_point t0_ = std::chrono::steady_clock::now();
-};
 
 /// Runs one matrix point in this (child) process and writes its log; never returns.
 [[noreturn]] void runPoint(const BenchSpec& spec, const BenchPoint& point,
@@ -372,7 +332,7 @@ int bench(const std::vector<std::string>& args) {
   sigaction(SIGTERM, &action, nullptr);
 
   const auto t0 = std::chrono::steady_clock::now();
-  Progress progress(points.size(), points.size() - todo.size());
+  Progress progress(points.size(), points.size() - todo.size(), "points");
   std::map<pid_t, BenchPoint> running;
   std::size_t next = 0;
   int failures = 0, bad_input = 0;

@@ -32,7 +32,11 @@ const char* kUsage =
     "                  [--out DIR] [--json] [--set KEY=VALUE]...\n"
     "       e2coop bench BENCH.yaml [--out DIR] [--jobs N] [--shard K/N] [--runs R] [--plot]\n"
     "                    [--set KEY=VALUE]...\n"
-    "       e2coop planners [--config PLANNERS.yaml]\n";
+    "       e2coop planners [--config PLANNERS.yaml]\n"
+    "       e2coop campaign [--count N] [--seed S] [--planners A,B,...] [--config PLANNERS.yaml]\n"
+    "                       [--degraded] [--jobs J] [--out DIR] [--strict]\n"
+    "       e2coop campaign --replay SEED --planner NAME [--degraded] [--out DIR]\n"
+    "       e2coop campaign --write-scenario SEED FILE [--degraded]\n";
 
 /// Command-line mistakes are bad input too: "e2coop run: --seed: expected ...".
 [[noreturn]] void badArgument(const std::string& command, const std::string& option,
@@ -220,7 +224,7 @@ int planners(const std::vector<std::string>& args) {
 int main(int argc, char** argv) {
   std::vector<std::string> args(argv + 1, argv + argc);
   if (args.empty()) {
-    std::cerr << "e2coop: expected a command (run, bench or planners); see e2coop --help\n";
+    std::cerr << "e2coop: expected a command (run, bench, campaign or planners); see e2coop --help\n";
     return kBadInput;
   }
   if (args[0] == "--help" || args[0] == "-h" || args[0] == "help") {
@@ -235,11 +239,12 @@ int main(int argc, char** argv) {
     if (command == "run") return run(args);
     if (command == "planners") return planners(args);
     if (command == "bench") return bench(args);
+    if (command == "campaign") return campaign(args);
     if (command == "--version") {
       std::cout << "e2coop " << E2COOP_VERSION << "\n";
       return kOk;
     }
-    std::cerr << "e2coop: " << command << ": unknown command (expected run, bench or planners; see "
+    std::cerr << "e2coop: " << command << ": unknown command (expected run, bench, campaign or planners; see "
               << "e2coop --help)\n";
     return kBadInput;
   } catch (const InputError& e) {

@@ -10,6 +10,7 @@ namespace e2coop::cli {
 int run(const std::vector<std::string>& args);
 int planners(const std::vector<std::string>& args);
 int bench(const std::vector<std::string>& args);
+int campaign(const std::vector<std::string>& args);
 int main(int argc, char** argv);
 
 /// Where the default planner configuration lives (next to the executable's prefix).
