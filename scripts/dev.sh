@@ -62,6 +62,7 @@ sanitize() {
   cmake --build build-asan -j "$jobs"
   # The installed-package check builds outside the tree without the sanitizers; it runs in `test`.
   (cd build-asan && ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 \
+    LSAN_OPTIONS="suppressions=$here/tests/sanitizers/lsan.supp" \
     UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
     ctest --output-on-failure -j "$jobs" -E install_and_examples)
 }
