@@ -77,6 +77,7 @@ case "${1:-run}" in
     build
     for scenario in front side; do
       echo
+      rm -rf "$build_dir/out/fig16_$scenario"  # a fresh comparison each time
       "$build_dir/bin/e2coop" bench "benchmarks/paper/fig16_$scenario.yaml" --runs 3 --plot \
         --out "$build_dir/out/fig16_$scenario"
     done
