@@ -5,13 +5,14 @@
 #include <limits>
 
 #include "e2coop/arc.hpp"
+#include "e2coop/planners/next_position.hpp"
 
 namespace e2coop {
 namespace {
 
 constexpr double kDeg = M_PI / 180.0;
 
-Vec2 unit(double angle) { return {std::cos(angle), std::sin(angle)}; }
+using next_position::unit;
 
 /// The reach set R_i of one step: step lengths in [l_min, l_max], directions heading + a with
 /// a in [a_lo, a_hi] (polar coordinates about the member).
@@ -172,28 +173,17 @@ Arc FFPSO::planMember(const UavState& member, const Arc& previous, const Vec2& g
   const double offset =
       std::clamp(wrapAngle(std::atan2(r.y(), r.x()) - reach.heading), reach.a_lo, reach.a_hi);
   const double length = std::clamp(r.norm(), reach.l_min, reach.l_max);
-  const double omega = std::clamp(offset, -jump, jump);
-  const double kappa = length > 0.0 ? std::clamp(2.0 * (offset - omega) / length,
-                                                 -params_.max_curvature, params_.max_curvature)
-                                    : 0.0;
-  return {member.position, wrapAngle(reach.heading + omega), kappa, length};
+  return next_position::arcToward(member.position, reach.heading, offset, length, jump,
+                                 params_.max_curvature);
 }
 
 void FFPSO::plan(const SwarmView& view, std::vector<Arc>& arcs) {
-  const double dt = context_.time_step;
-  std::vector<Vec2> obstacles;
-  for (const auto& o : view.obstacles) obstacles.push_back(o.position + o.velocity * dt);
-  std::vector<Vec2> ahead;
-  for (const auto& m : view.members) ahead.push_back(m.position + m.speed * dt * unit(m.heading));
-  std::vector<Vec2> others;
-  for (std::size_t i = 0; i < view.members.size(); ++i) {
-    if (view.modes[i] != Mode::Avoiding) continue;
-    others.clear();
-    for (std::size_t k = 0; k < ahead.size(); ++k)
-      if (k != i) others.push_back(ahead[k]);
-    arcs[i] = planMember(view.members[i], view.previous_arcs[i], goal(i), obstacles, others,
-                         rngs_[i]);
-  }
+  next_position::forEachAvoiding(
+      view, context_.time_step,
+      [&](std::size_t i, const std::vector<Vec2>& obstacles, const std::vector<Vec2>& others) {
+        arcs[i] = planMember(view.members[i], view.previous_arcs[i], goal(i), obstacles, others,
+                             rngs_[i]);
+      });
 }
 
 }  // namespace e2coop

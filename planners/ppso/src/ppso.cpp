@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "e2coop/arc.hpp"
+#include "e2coop/planners/next_position.hpp"
 #include "e2coop/planners/pso.hpp"
 
 namespace e2coop {
@@ -11,7 +12,7 @@ namespace {
 
 constexpr double kDeg = M_PI / 180.0;
 
-Vec2 unit(double angle) { return {std::cos(angle), std::sin(angle)}; }
+using next_position::unit;
 
 }  // namespace
 
@@ -136,29 +137,17 @@ Arc PPSO::planMember(const UavState& member, const Arc& previous, const Vec2& go
   const auto best = pso::minimise<2>(
       [&](const V& xi) { return field(p + xi[1] * unit(heading + xi[0])); }, V(a_lo, l_min),
       V(a_hi, l_max), seeds, o, rng);
-  const double offset = best.best[0], length = best.best[1];
-  const double omega = std::clamp(offset, -jump, jump);
-  const double kappa = length > 0.0 ? std::clamp(2.0 * (offset - omega) / length,
-                                                 -params_.max_curvature, params_.max_curvature)
-                                    : 0.0;
-  return {p, wrapAngle(heading + omega), kappa, length};
+  return next_position::arcToward(p, heading, best.best[0], best.best[1], jump,
+                                 params_.max_curvature);
 }
 
 void PPSO::plan(const SwarmView& view, std::vector<Arc>& arcs) {
-  const double dt = context_.time_step;
-  std::vector<Vec2> obstacles;
-  for (const auto& o : view.obstacles) obstacles.push_back(o.position + o.velocity * dt);
-  std::vector<Vec2> ahead;
-  for (const auto& m : view.members) ahead.push_back(m.position + m.speed * dt * unit(m.heading));
-  std::vector<Vec2> others;
-  for (std::size_t i = 0; i < view.members.size(); ++i) {
-    if (view.modes[i] != Mode::Avoiding) continue;
-    others.clear();
-    for (std::size_t k = 0; k < ahead.size(); ++k)
-      if (k != i) others.push_back(ahead[k]);
-    arcs[i] = planMember(view.members[i], view.previous_arcs[i], goal(i), obstacles, others,
-                         rngs_[i]);
-  }
+  next_position::forEachAvoiding(
+      view, context_.time_step,
+      [&](std::size_t i, const std::vector<Vec2>& obstacles, const std::vector<Vec2>& others) {
+        arcs[i] = planMember(view.members[i], view.previous_arcs[i], goal(i), obstacles, others,
+                             rngs_[i]);
+      });
 }
 
 }  // namespace e2coop
