@@ -7,6 +7,7 @@ add_library(e2coop_framework SHARED
   src/energy.cpp
   src/errors.cpp
   src/field.cpp
+  src/isolation.cpp
   src/metrics.cpp
   src/ompl/benchmark.cpp
   src/ompl/swarm_planner.cpp

@@ -39,7 +39,7 @@ if(TARGET e2coop_core_replanning AND TARGET test_replanning)
 endif()
 
 # Broken modules for the loader tests, kept out of the real plugin directory.
-foreach(variant CLASH THROWS OLD_API NO_ENTRY THROWING_PLANNER)
+foreach(variant CLASH THROWS OLD_API NO_ENTRY FAULTY_PLANNERS)
   string(TOLOWER ${variant} lower)
   add_library(fixture_${lower} MODULE plugins/fixtures.cpp)
   target_compile_definitions(fixture_${lower} PRIVATE FIXTURE_${variant})
@@ -65,3 +65,4 @@ e2coop_test(test_e2coop_single)
 e2coop_test(test_fuzz_regressions)
 e2coop_test(test_perception)
 e2coop_test(test_campaign)
+e2coop_test(test_isolation)

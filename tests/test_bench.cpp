@@ -3,12 +3,16 @@
 // rows of one unsharded run; a throwing planner is a failed run and the sweep finishes; an
 // interrupted run resumes without redoing or duplicating points.
 #include <gtest/gtest.h>
+#include <signal.h>
 #include <sys/wait.h>
+#include <unistd.h>
 
 #include <algorithm>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
+#include <map>
 #include <sstream>
 
 #include "e2coop/bench.hpp"
@@ -41,16 +45,18 @@ std::string capture(const std::string& command, int* status = nullptr) {
 }
 
 /// A benchmark file over demo_single: E2Coop and PPSO (or `planners`), two speeds, two runs.
-std::string benchFile(const std::string& name, const std::string& planners = "[E2Coop, PPSO]") {
+std::string benchFile(const std::string& name, const std::string& planners = "[E2Coop, PPSO]",
+                      const std::string& extra = "") {
   const std::string config = temp(name + "_planners.yaml");
   write(config,
-        "plugins: [e2coop_planners, e2coop_baselines, fixture_throwing_planner]\n"
+        "plugins: [e2coop_planners, e2coop_baselines, fixture_faulty_planners]\n"
         "planner_configs:\n  E2Coop: {type: e2coop/E2Coop}\n  PPSO: {type: baselines/PPSO}\n"
-        "  Throws: {type: fixture/Throws}\n");
+        "  Throws: {type: fixture/Throws}\n  Segfaults: {type: fixture/Segfaults}\n"
+        "  Hangs: {type: fixture/Hangs}\n");
   const std::string file = temp(name + ".yaml");
   write(file, "name: " + name + "\nscenario: " + kSource +
                   "/benchmarks/scenarios/demo_single.yaml\nconfig: " + config +
-                  "\nplanners: " + planners + "\nruns: 2\nseed: 3\nsweep:\n  obstacles[0].speed: [5, 10]\n");
+                  "\nplanners: " + planners + "\nruns: 2\nseed: 3\nsweep:\n  obstacles[0].speed: [5, 10]\n" + extra);
   return file;
 }
 
@@ -122,18 +128,42 @@ TEST(Bench, TwoShardsMergedGiveTheRowsOfOneUnshardedRun) {
   EXPECT_EQ(merged, runRows(whole + "/results.db"));
 }
 
+/// Runs of `planner` in results.db with the given OMPL status ("Crash", "Timeout") and no solution.
+std::string failedRuns(const std::string& db, const std::string& planner, const std::string& status) {
+  return sql(db, "SELECT COUNT(*) FROM runs r JOIN plannerConfigs p ON r.plannerid = p.id"
+                 " WHERE p.name LIKE '%" + planner + "%' AND r.solved = 0 AND r.status ="
+                 " (SELECT value FROM enums WHERE name='status' AND description='" + status + "')");
+}
+
 TEST(Bench, AThrowingPlannerIsAFailedRunAndTheSweepFinishes) {
   const std::string out = temp("throws");
   ASSERT_EQ(bench(benchFile("throws", "[E2Coop, Throws]"), out), 0);
-  const std::string crashed = sql(out + "/results.db",
-                                  "SELECT COUNT(*) FROM runs r JOIN plannerConfigs p ON r.plannerid = p.id"
-                                  " WHERE p.name LIKE '%Throws%' AND r.solved = 0 AND r.status ="
-                                  " (SELECT value FROM enums WHERE name='status' AND description='Crash')");
-  EXPECT_EQ(crashed, "4\n");
+  EXPECT_EQ(failedRuns(out + "/results.db", "Throws", "Crash"), "4\n");
   EXPECT_EQ(sql(out + "/results.db",
                 "SELECT COUNT(*) FROM runs r JOIN plannerConfigs p ON r.plannerid = p.id"
                 " WHERE p.name LIKE '%E2Coop%' AND r.solved = 1"),
             "4\n");
+}
+
+TEST(Bench, APlannerThatCrashesTheProcessIsACrashedRunAndTheSweepFinishes) {
+  const std::string out = temp("segfaults");
+  ASSERT_EQ(bench(benchFile("segfaults", "[E2Coop, Segfaults]"), out), 0);
+  EXPECT_EQ(failedRuns(out + "/results.db", "Segfaults", "Crash"), "4\n");
+  EXPECT_EQ(sql(out + "/results.db",
+                "SELECT COUNT(*) FROM runs r JOIN plannerConfigs p ON r.plannerid = p.id"
+                " WHERE p.name LIKE '%E2Coop%' AND r.solved = 1 AND r.turning_energy > 0"),
+            "4\n");
+}
+
+TEST(Bench, APlannerThatNeverReturnsIsATimedOutRunAndTheSweepFinishes) {
+  const std::string out = temp("hangs");
+  // 1 s per run, then 2 s to stop before the flight is killed: 2 points in parallel, ~3 s each.
+  ASSERT_EQ(bench(benchFile("hangs", "[Hangs, E2Coop]", "time_limit: 1\n"), out, "--runs 1"), 0);
+  EXPECT_EQ(failedRuns(out + "/results.db", "Hangs", "Timeout"), "2\n");
+  EXPECT_EQ(sql(out + "/results.db",
+                "SELECT COUNT(*) FROM runs r JOIN plannerConfigs p ON r.plannerid = p.id"
+                " WHERE p.name LIKE '%E2Coop%' AND r.solved = 1"),
+            "2\n");
 }
 
 TEST(Bench, AnInterruptedRunResumesWithoutRedoingOrDuplicatingPoints) {
@@ -148,6 +178,62 @@ TEST(Bench, AnInterruptedRunResumesWithoutRedoingOrDuplicatingPoints) {
   EXPECT_TRUE(fs::exists(out + "/logs/resume_0001.log"));
   EXPECT_FALSE(fs::exists(out + "/logs/resume_0001.log.tmp.12345"));
   EXPECT_EQ(sql(out + "/results.db", "SELECT COUNT(*) FROM runs"), "8\n");
+}
+
+TEST(Bench, CtrlCKeepsEveryFinishedLogCompleteAndTheRunResumes) {
+  // Twenty points, one at a time; Ctrl-C (SIGINT to the command's process group, as a terminal
+  // sends it) as soon as the first log is there.
+  const std::string file = temp("sigint.yaml");
+  write(file, "name: sigint\nscenario: " + kSource +
+                  "/benchmarks/scenarios/demo_single.yaml\nplanners: [E2Coop, PPSO]\nruns: 2\n"
+                  "sweep:\n  obstacles[0].speed: [0, 0.5, 1, 1.5, 2, 2.5, 3, 3.5, 4, 4.5, 5, 5.5, 6,"
+                  " 6.5, 7, 7.5, 8, 8.5, 9, 9.5]\n");
+  const std::string out = temp("sigint");
+  const std::string err = temp("sigint.err");
+  const pid_t pid = ::fork();
+  ASSERT_GE(pid, 0);
+  if (pid == 0) {
+    ::setpgid(0, 0);
+    std::freopen(err.c_str(), "w", stderr);
+    std::freopen("/dev/null", "w", stdout);
+    ::execl(kBinary.c_str(), kBinary.c_str(), "bench", file.c_str(), "--out", out.c_str(), "--jobs",
+            "1", static_cast<char*>(nullptr));
+    ::_exit(127);
+  }
+  ::setpgid(pid, pid);
+  const fs::path first = out + "/logs/sigint_0000.log";
+  for (int i = 0; i < 6000 && !fs::exists(first); ++i) ::usleep(5000);
+  ASSERT_TRUE(fs::exists(first));
+  ::kill(-pid, SIGINT);
+  int status = 0;
+  ASSERT_EQ(::waitpid(pid, &status, 0), pid);
+  ASSERT_TRUE(WIFEXITED(status));
+  std::ifstream in(err);
+  const std::string message((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  EXPECT_EQ(WEXITSTATUS(status), 130) << message;
+  EXPECT_NE(message.find("interrupted with "), std::string::npos) << message;
+  EXPECT_NE(message.find("run the same command again to resume"), std::string::npos) << message;
+
+  // Every log left is complete: OMPL's tool reads each into 2 planners x 2 runs.
+  std::vector<std::string> logs;
+  for (const auto& e : fs::directory_iterator(out + "/logs"))
+    if (e.path().extension() == ".log") logs.push_back(e.path().string());
+  ASSERT_GE(logs.size(), 1u);
+  ASSERT_LT(logs.size(), 20u) << "the sweep finished before the interrupt";
+  std::map<std::string, fs::file_time_type> finished;
+  for (const auto& log : logs) {
+    const std::string db = temp("one.db");
+    fs::remove(db);
+    capture("ompl_benchmark_statistics " + log + " -d " + db + " >/dev/null 2>&1");
+    EXPECT_EQ(sql(db, "SELECT COUNT(*) FROM runs WHERE turning_energy IS NOT NULL"), "4\n") << log;
+    finished[log] = fs::last_write_time(log);
+  }
+  // The same command again finishes the rest and redoes nothing.
+  int again = -1;
+  capture(kBinary + " bench " + file + " --out " + out + " --jobs 2 2>&1", &again);
+  EXPECT_EQ(again, 0);
+  for (const auto& [log, when] : finished) EXPECT_EQ(fs::last_write_time(log), when) << log;
+  EXPECT_EQ(sql(out + "/results.db", "SELECT COUNT(*) FROM runs"), "80\n");
 }
 
 TEST(BenchSpec, MatrixIsTheCartesianProductInFileOrder) {

@@ -387,6 +387,61 @@ TEST(CliPlugins, AModuleThatCannotBeLoadedExitsWithStatus3NamingTheFile) {
   EXPECT_NE(old.err.find("API version"), std::string::npos) << old.err;
 }
 
+/// `e2coop run` with a planner of the faulty fixture module; --out DIR is `out`.
+Result runFaulty(const std::string& type, const std::string& out,
+                 const std::vector<std::string>& extra = {}) {
+  const std::string fixture = std::string(E2COOP_BINARY_DIR) + "/tests/plugins/libfixture_faulty_planners.so";
+  const std::string config =
+      writeTemp("planners_faulty.yaml", "plugins: [" + fixture + "]\nplanner_configs: {Faulty: {type: " + type + "}}\n");
+  std::vector<std::string> args = {"run", kDemo, "--planner", "Faulty", "--config", config, "--out", out};
+  args.insert(args.end(), extra.begin(), extra.end());
+  Result r = runCli(args);
+  fs::remove(config);
+  return r;
+}
+
+TEST(CliFaults, APlannerThatCrashesTheProcessEndsRunWithAMessageAndNoOutput) {
+  const std::string out = tempPath("segfault_out");
+  const Result r = runFaulty("fixture/Segfaults", out);
+  EXPECT_EQ(r.status, 1) << r.err;
+  EXPECT_NE(r.err.find("e2coop: run: planner 'Faulty' (type fixture/Segfaults, module "
+                       "fixture_faulty_planners) crashed while flying"),
+            std::string::npos)
+      << r.err;
+  EXPECT_NE(r.err.find("nothing was written"), std::string::npos) << r.err;
+  EXPECT_FALSE(fs::exists(out + "/metrics.json"));
+  EXPECT_TRUE(r.out.empty()) << r.out;
+}
+
+TEST(CliFaults, APlannerThatNeverReturnsIsStoppedAtTheTimeLimit) {
+  const std::string out = tempPath("hang_out");
+  const Result r = runFaulty("fixture/Hangs", out, {"--time-limit", "0.5"});
+  EXPECT_EQ(r.status, 1) << r.err;
+  EXPECT_NE(r.err.find("did not finish"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("within --time-limit 0.5 s"), std::string::npos) << r.err;
+  EXPECT_EQ(lineCount(r.err), 1u) << r.err;
+  EXPECT_FALSE(fs::exists(out + "/metrics.json"));
+}
+
+TEST(CliFaults, APlannerThatThrowsEndsRunWithItsMessage) {
+  const Result r = runFaulty("fixture/Throws", tempPath("throw_out"));
+  EXPECT_EQ(r.status, 1) << r.err;
+  EXPECT_NE(r.err.find("e2coop: run: planner 'Faulty' (type fixture/Throws, module "
+                       "fixture_faulty_planners) failed while flying"),
+            std::string::npos)
+      << r.err;
+  EXPECT_NE(r.err.find("fixture planner always fails"), std::string::npos) << r.err;
+  EXPECT_EQ(lineCount(r.err), 1u) << r.err;
+}
+
+TEST(CliFaults, ABadTimeLimitIsBadInput) {
+  const Result r = runCli({"run", kDemo, "--planner", "E2Coop", "--time-limit", "-3"});
+  EXPECT_EQ(r.status, 2);
+  EXPECT_NE(r.err.find("--time-limit: expected a positive number of seconds, got '-3'"),
+            std::string::npos)
+      << r.err;
+}
+
 TEST(CliPlugins, NamedModulesAreLoaded) {
   const Result r = runWithPlugins("[e2coop_planners]");
   EXPECT_EQ(r.status, 0) << r.err;

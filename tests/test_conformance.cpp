@@ -12,6 +12,7 @@
 #include <cmath>
 #include <sstream>
 
+#include "e2coop/metrics.hpp"
 #include "e2coop/ompl/swarm_planner.hpp"
 #include "e2coop/ompl/swarm_space.hpp"
 #include "e2coop/plugin_loader.hpp"
@@ -157,6 +158,37 @@ TEST_P(Conformance, SameSeedSamePath) {
   ASSERT_TRUE(setup_->solve(60.0));
   const auto b = pathCoordinates();
   EXPECT_EQ(a, b);
+}
+
+TEST_P(Conformance, FlyingInAChildProcessGivesTheSameFlight) {
+  if (!registry().get(GetParam()).deterministic)
+    GTEST_SKIP() << GetParam() << " plans under a wall-clock budget: not bit-reproducible";
+  auto* swarm = dynamic_cast<omplx::SwarmPlanner*>(planner_.get());
+  ASSERT_NE(swarm, nullptr);
+  planner_->params().setParam("seed", "7");
+  const auto in_process = setup_->solve(60.0);
+  const auto a = pathCoordinates();
+  const std::string metrics_a = toJson(*swarm->lastMetrics(), false);
+  setup_->clear();
+  swarm->setIsolated(true);
+  const auto isolated = setup_->solve(60.0);
+  EXPECT_EQ(ob::PlannerStatus::StatusType(isolated), ob::PlannerStatus::StatusType(in_process));
+  EXPECT_EQ(pathCoordinates(), a);
+  ASSERT_TRUE(swarm->lastMetrics());
+  EXPECT_EQ(toJson(*swarm->lastMetrics(), false), metrics_a);
+}
+
+TEST_P(Conformance, AnIsolatedFlightHonoursAOneMillisecondTerminationCondition) {
+  dynamic_cast<omplx::SwarmPlanner&>(*planner_).setIsolated(true);
+  const auto t0 = std::chrono::steady_clock::now();
+  const auto status = setup_->solve(0.001);
+  const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  EXPECT_LT(elapsed, 1.0);  // the stop request, then one planning step at most
+  // The quick planners may finish this short flight before the stop request reaches the child.
+  EXPECT_TRUE(status == ob::PlannerStatus::TIMEOUT ||
+              status == ob::PlannerStatus::APPROXIMATE_SOLUTION ||
+              status == ob::PlannerStatus::EXACT_SOLUTION)
+      << status.asString();
 }
 
 INSTANTIATE_TEST_SUITE_P(EveryRegisteredType, Conformance, ::testing::ValuesIn(allTypes()),

@@ -15,6 +15,7 @@
 
 #include "e2coop/energy.hpp"
 #include "e2coop/errors.hpp"
+#include "e2coop/isolation.hpp"
 #include "e2coop/planner_config.hpp"
 #include "e2coop/plugin_loader.hpp"
 #include "e2coop/registry.hpp"
@@ -29,7 +30,7 @@ constexpr int kOk = 0, kFailure = 1, kBadInput = 2, kPluginError = 3;
 
 const char* kUsage =
     "usage: e2coop run SCENARIO.yaml --planner NAME [--config PLANNERS.yaml] [--seed N]\n"
-    "                  [--out DIR] [--json] [--set KEY=VALUE]...\n"
+    "                  [--out DIR] [--json] [--set KEY=VALUE]... [--time-limit SECONDS]\n"
     "       e2coop bench BENCH.yaml [--out DIR] [--jobs N] [--shard K/N] [--runs R] [--plot]\n"
     "                    [--set KEY=VALUE]...\n"
     "       e2coop planners [--config PLANNERS.yaml]\n"
@@ -54,6 +55,7 @@ struct RunOptions {
   std::string scenario, planner, config, out;
   std::uint64_t seed = 1;
   bool json = false;
+  double time_limit = 0.0;  ///< s of wall-clock time for the flight; 0: none
   std::vector<double> field_at;  ///< s: write the environment field at these times (with --out)
   std::vector<std::string> scenario_overrides;
   std::vector<std::pair<std::string, double>> planner_overrides;
@@ -85,6 +87,16 @@ RunOptions parseRun(const std::vector<std::string>& args) {
       } catch (const std::exception&) {
         badArgument("run", "--field-at", "a time in seconds >= 0, got '" + v + "'");
       }
+    } else if (a == "--time-limit") {
+      const std::string& v = value(i);
+      try {
+        std::size_t used = 0;
+        o.time_limit = std::stod(v, &used);
+        if (used != v.size() || !(o.time_limit > 0) || !std::isfinite(o.time_limit))
+          throw std::invalid_argument(v);
+      } catch (const std::exception&) {
+        badArgument("run", "--time-limit", "a positive number of seconds, got '" + v + "'");
+      }
     } else if (a == "--seed") {
       const std::string& v = value(i);
       try {
@@ -114,7 +126,8 @@ RunOptions parseRun(const std::vector<std::string>& args) {
         o.scenario_overrides.push_back(kv);
       }
     } else if (!a.empty() && a[0] == '-') {
-      badArgument("run", a, "one of --planner --config --seed --out --json --set --field-at");
+      badArgument("run", a,
+                  "one of --planner --config --seed --out --json --set --field-at --time-limit");
     } else if (o.scenario.empty()) {
       o.scenario = a;
     } else {
@@ -126,6 +139,25 @@ RunOptions parseRun(const std::vector<std::string>& args) {
   if (o.config.empty()) o.config = defaultPlannerConfig();
   if (!o.field_at.empty() && o.out.empty()) badArgument("run", "--field-at", "--out DIR as well");
   return o;
+}
+
+/// The command's exit status for an error, after its one-line message.
+int reportError(const std::exception_ptr& error) {
+  try {
+    std::rethrow_exception(error);
+  } catch (const InputError& e) {
+    std::cerr << "e2coop: " << e.what() << "\n";
+    return kBadInput;
+  } catch (const PluginError& e) {
+    std::cerr << "e2coop: " << e.what() << "\n";
+    return kPluginError;
+  } catch (const std::exception& e) {
+    std::cerr << "e2coop: error: " << e.what() << "\n";
+    return kFailure;
+  } catch (...) {
+    std::cerr << "e2coop: error: unknown exception\n";
+    return kFailure;
+  }
 }
 
 /// Loads the modules the configuration names (all found when it names none) into the registry.
@@ -150,38 +182,75 @@ int run(const std::vector<std::string>& args) {
   const auto& entry = config.find(o.planner);
   auto planner = instantiate(config, o.planner, PlannerRegistry::global(), o.planner_overrides);
 
-  Simulator simulator(scenario, *planner, o.seed);
-  Flight flight;
-  if (o.field_at.empty()) {
-    flight = simulator.run(o.planner, entry.type);
+  // The flight, its files and its report, in a child process: a planner module that crashes or
+  // overruns --time-limit ends the command with a message instead of a core dump or a hang, and
+  // leaves no output behind (the files are written, atomically, only after the flight).
+  auto fly = [&]() -> int {
+    Simulator simulator(scenario, *planner, o.seed);
+    Flight flight;
+    if (o.field_at.empty()) {
+      flight = simulator.run(o.planner, entry.type);
+    } else {
+      // Fly step by step, keeping the swarm's snapshot at each requested time for the field files.
+      std::vector<FieldSnapshot> snapshots;
+      std::vector<double> pending = o.field_at;
+      std::sort(pending.begin(), pending.end());
+      auto take = [&] {
+        while (!pending.empty() && simulator.time() + 1e-9 >= pending.front()) {
+          snapshots.push_back(fieldSnapshot(simulator, scenario, *planner));
+          pending.erase(pending.begin());
+        }
+      };
+      const auto t0 = std::chrono::steady_clock::now();
+      take();
+      while (simulator.step()) take();
+      take();
+      flight = simulator.finish(o.planner, entry.type);
+      flight.metrics.wall_time_s =
+          std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+      for (const auto& snap : snapshots) writeFieldSnapshot(o.out, snap);
+    }
+    if (!o.out.empty()) writeFlight(o.out, flight);
+    if (o.json) {
+      std::cout << toJson(flight.metrics) << std::endl;
+    } else {
+      std::cout << summary(flight, scenario);
+      if (!o.out.empty()) std::cout << "  outputs:  " << o.out << "/{metrics.json,trajectory.csv,obstacles.csv}\n";
+    }
+    return kOk;
+  };
+  const std::string who = "planner '" + o.planner + "' (type " + entry.type + ", module " +
+                          PlannerRegistry::global().get(entry.type).module + ")";
+  const auto t0 = std::chrono::steady_clock::now();
+  const ChildOutcome outcome = runInChild(
+      [&](int) {
+        try {
+          return fly();
+        } catch (const InputError&) {
+          return reportError(std::current_exception());
+        } catch (const std::exception& e) {
+          std::cerr << "e2coop: run: " << who << " failed while flying " << o.scenario << ": "
+                    << e.what() << "; nothing was written\n";
+          return kFailure;
+        }
+      },
+      [&] {
+        return o.time_limit > 0 &&
+               std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count() >
+                   o.time_limit;
+      },
+      0.0);
+  if (outcome.kind == ChildOutcome::Kind::Exited) return outcome.code;
+  if (outcome.kind == ChildOutcome::Kind::Killed) {
+    char limit[32];
+    std::snprintf(limit, sizeof limit, "%g", o.time_limit);
+    std::cerr << "e2coop: run: " << who << " did not finish " << o.scenario << " within --time-limit "
+              << limit << " s; the flight was stopped and nothing was written\n";
   } else {
-    // Fly step by step, keeping the swarm's snapshot at each requested time for the field files.
-    std::vector<FieldSnapshot> snapshots;
-    std::vector<double> pending = o.field_at;
-    std::sort(pending.begin(), pending.end());
-    auto take = [&] {
-      while (!pending.empty() && simulator.time() + 1e-9 >= pending.front()) {
-        snapshots.push_back(fieldSnapshot(simulator, scenario, *planner));
-        pending.erase(pending.begin());
-      }
-    };
-    const auto t0 = std::chrono::steady_clock::now();
-    take();
-    while (simulator.step()) take();
-    take();
-    flight = simulator.finish(o.planner, entry.type);
-    flight.metrics.wall_time_s =
-        std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    for (const auto& snap : snapshots) writeFieldSnapshot(o.out, snap);
+    std::cerr << "e2coop: run: " << who << " crashed while flying " << o.scenario << " ("
+              << outcome.describe() << "); nothing was written\n";
   }
-  if (!o.out.empty()) writeFlight(o.out, flight);
-  if (o.json) {
-    std::cout << toJson(flight.metrics) << std::endl;
-  } else {
-    std::cout << summary(flight, scenario);
-    if (!o.out.empty()) std::cout << "  outputs:  " << o.out << "/{metrics.json,trajectory.csv,obstacles.csv}\n";
-  }
-  return kOk;
+  return kFailure;
 }
 
 int planners(const std::vector<std::string>& args) {
@@ -247,15 +316,8 @@ int main(int argc, char** argv) {
     std::cerr << "e2coop: " << command << ": unknown command (expected run, bench, campaign or planners; see "
               << "e2coop --help)\n";
     return kBadInput;
-  } catch (const InputError& e) {
-    std::cerr << "e2coop: " << e.what() << "\n";
-    return kBadInput;
-  } catch (const PluginError& e) {
-    std::cerr << "e2coop: " << e.what() << "\n";
-    return kPluginError;
-  } catch (const std::exception& e) {
-    std::cerr << "e2coop: error: " << e.what() << "\n";
-    return kFailure;
+  } catch (...) {
+    return reportError(std::current_exception());
   }
 }
 

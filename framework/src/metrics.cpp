@@ -1,7 +1,10 @@
 #include "e2coop/metrics.hpp"
 
+#include <cctype>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
+#include <stdexcept>
 #include <sstream>
 
 namespace e2coop {
@@ -159,6 +162,177 @@ std::vector<std::string> scalarMetricValues(const FlightMetrics& m) {
           r(m.flight_time),                 std::to_string(m.steps),
           std::to_string(m.rejected_arcs),  r(m.plan_time_mean_us),
           r(m.plan_time_p99_us),            r(m.wall_time_s)};
+}
+
+namespace {
+
+/// Space-separated tokens: numbers in hexadecimal floating point (exact), strings with '%', space
+/// and control characters percent-escaped.
+class TokenWriter {
+ public:
+  TokenWriter& num(double v) {
+    char buf[48];
+    std::snprintf(buf, sizeof buf, "%a", v);
+    return token(buf);
+  }
+  TokenWriter& integer(long long v) { return token(std::to_string(v)); }
+  TokenWriter& str(const std::string& s) {
+    std::string out = "s";  // never empty
+    for (unsigned char c : s) {
+      if (c == '%' || c <= 0x20 || c == 0x7f) {
+        char buf[4];
+        std::snprintf(buf, sizeof buf, "%%%02x", c);
+        out += buf;
+      } else {
+        out += char(c);
+      }
+    }
+    return token(out);
+  }
+  const std::string& text() const { return text_; }
+
+ private:
+  TokenWriter& token(const std::string& t) {
+    if (!text_.empty()) text_ += ' ';
+    text_ += t;
+    return *this;
+  }
+  std::string text_;
+};
+
+class TokenReader {
+ public:
+  explicit TokenReader(const std::string& line) : in_(line) {}
+  double num() {
+    const std::string t = next();
+    char* end = nullptr;
+    const double v = std::strtod(t.c_str(), &end);
+    if (end != t.c_str() + t.size()) fail("a number", t);
+    return v;
+  }
+  long long integer() {
+    const std::string t = next();
+    try {
+      std::size_t used = 0;
+      const long long v = std::stoll(t, &used);
+      if (used == t.size()) return v;
+    } catch (const std::exception&) {
+    }
+    fail("an integer", t);
+  }
+  std::string str() {
+    const std::string t = next();
+    if (t.empty() || t[0] != 's') fail("a string", t);
+    std::string out;
+    for (std::size_t i = 1; i < t.size(); ++i) {
+      if (t[i] != '%') {
+        out += t[i];
+        continue;
+      }
+      if (i + 2 >= t.size() || !std::isxdigit(static_cast<unsigned char>(t[i + 1])) ||
+          !std::isxdigit(static_cast<unsigned char>(t[i + 2])))
+        fail("a %XX escape", t);
+      out += char(std::stoi(t.substr(i + 1, 2), nullptr, 16));
+      i += 2;
+    }
+    return out;
+  }
+  void end() {
+    std::string extra;
+    if (in_ >> extra) fail("the end of the line", extra);
+  }
+
+ private:
+  std::string next() {
+    std::string t;
+    if (!(in_ >> t)) fail("more fields", "the end of the line");
+    return t;
+  }
+  [[noreturn]] static void fail(const std::string& expected, const std::string& got) {
+    throw std::invalid_argument("flight metrics: expected " + expected + ", got '" + got + "'");
+  }
+  std::istringstream in_;
+};
+
+}  // namespace
+
+std::string encodeMetrics(const FlightMetrics& m) {
+  TokenWriter w;
+  w.str(m.scenario).str(m.planner).str(m.planner_type).integer(static_cast<long long>(m.seed));
+  w.integer(m.reached_goal).integer(m.collisions).integer(m.obstacle_violations).integer(m.uav_violations);
+  w.num(m.min_obstacle_distance).num(m.min_uav_distance).num(m.min_static_distance);
+  w.num(m.turning_energy).num(m.flight_energy).num(m.total_turning).num(m.path_length);
+  w.num(m.flight_time).integer(m.steps).integer(m.rejected_arcs);
+  w.num(m.plan_time_mean_us).num(m.plan_time_p99_us).num(m.wall_time_s);
+  w.integer(static_cast<long long>(m.uavs.size()));
+  for (const UavMetrics& u : m.uavs) {
+    w.integer(u.id).integer(u.collisions).integer(u.obstacle_violations).integer(u.uav_violations);
+    w.num(u.min_obstacle_distance).num(u.min_uav_distance).num(u.min_static_distance);
+    w.num(u.turning_energy).num(u.flight_energy).num(u.total_turning).num(u.path_length);
+    w.integer(u.avoiding_steps).integer(u.rejected_arcs);
+  }
+  w.integer(static_cast<long long>(m.episodes.size()));
+  for (const SafetyEpisode& e : m.episodes)
+    w.str(e.kind).integer(e.uav).integer(e.other).num(e.start).integer(e.steps).num(e.min_distance);
+  return w.text();
+}
+
+FlightMetrics decodeMetrics(const std::string& line) {
+  TokenReader r(line);
+  FlightMetrics m;
+  auto count = [&r] {
+    const long long n = r.integer();
+    if (n < 0 || n > 1000000) throw std::invalid_argument("flight metrics: a bad count");
+    return static_cast<std::size_t>(n);
+  };
+  m.scenario = r.str();
+  m.planner = r.str();
+  m.planner_type = r.str();
+  m.seed = static_cast<std::uint64_t>(r.integer());
+  m.reached_goal = r.integer() != 0;
+  m.collisions = int(r.integer());
+  m.obstacle_violations = int(r.integer());
+  m.uav_violations = int(r.integer());
+  m.min_obstacle_distance = r.num();
+  m.min_uav_distance = r.num();
+  m.min_static_distance = r.num();
+  m.turning_energy = r.num();
+  m.flight_energy = r.num();
+  m.total_turning = r.num();
+  m.path_length = r.num();
+  m.flight_time = r.num();
+  m.steps = int(r.integer());
+  m.rejected_arcs = int(r.integer());
+  m.plan_time_mean_us = r.num();
+  m.plan_time_p99_us = r.num();
+  m.wall_time_s = r.num();
+  m.uavs.resize(count());
+  for (UavMetrics& u : m.uavs) {
+    u.id = int(r.integer());
+    u.collisions = int(r.integer());
+    u.obstacle_violations = int(r.integer());
+    u.uav_violations = int(r.integer());
+    u.min_obstacle_distance = r.num();
+    u.min_uav_distance = r.num();
+    u.min_static_distance = r.num();
+    u.turning_energy = r.num();
+    u.flight_energy = r.num();
+    u.total_turning = r.num();
+    u.path_length = r.num();
+    u.avoiding_steps = int(r.integer());
+    u.rejected_arcs = int(r.integer());
+  }
+  m.episodes.resize(count());
+  for (SafetyEpisode& e : m.episodes) {
+    e.kind = r.str();
+    e.uav = int(r.integer());
+    e.other = int(r.integer());
+    e.start = r.num();
+    e.steps = int(r.integer());
+    e.min_distance = r.num();
+  }
+  r.end();
+  return m;
 }
 
 }  // namespace e2coop

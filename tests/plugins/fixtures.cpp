@@ -1,4 +1,8 @@
 // Deliberately broken modules for the loader tests. One source, one macro per variant.
+#include <chrono>
+#include <csignal>
+#include <thread>
+
 #include "e2coop/local_planner.hpp"
 #include "e2coop/plugin.hpp"
 #include "e2coop/planners/e2coop.hpp"
@@ -17,8 +21,12 @@ namespace {
 
 [[maybe_unused]] void registerNothing(e2coop::PlannerRegistry&) {}
 
-/// A planner whose every plan() throws: the simulator and the benchmark must contain it.
-struct ThrowingCore {
+/// Planners that fail in plan() in each way the framework must contain: by throwing, by crashing
+/// the process, by never returning.
+enum class Fault { Throws, Segfaults, Hangs };
+
+template <Fault kFault>
+struct FaultyCore {
   struct Params {
     double unused;
   };
@@ -30,13 +38,20 @@ struct ThrowingCore {
   void configure(const Params&) {}
   void reset(const e2coop::PlanningContext&, std::uint64_t) {}
   void plan(const e2coop::SwarmView&, std::vector<e2coop::Arc>&) {
-    throw std::runtime_error("fixture planner always fails");
+    if constexpr (kFault == Fault::Throws) throw std::runtime_error("fixture planner always fails");
+    if constexpr (kFault == Fault::Segfaults) std::raise(SIGSEGV);
+    if constexpr (kFault == Fault::Hangs)
+      for (;;) std::this_thread::sleep_for(std::chrono::milliseconds(50));
   }
 };
 
-[[maybe_unused]] void registerThrowingPlanner(e2coop::PlannerRegistry& r) {
-  r.add<e2coop::CorePlanner<ThrowingCore>>("fixture/Throws", "always throws",
-                                           "fixture_throwing_planner");
+[[maybe_unused]] void registerFaultyPlanners(e2coop::PlannerRegistry& r) {
+  r.add<e2coop::CorePlanner<FaultyCore<Fault::Throws>>>("fixture/Throws", "always throws",
+                                                        "fixture_faulty_planners");
+  r.add<e2coop::CorePlanner<FaultyCore<Fault::Segfaults>>>(
+      "fixture/Segfaults", "raises SIGSEGV in its first plan()", "fixture_faulty_planners");
+  r.add<e2coop::CorePlanner<FaultyCore<Fault::Hangs>>>(
+      "fixture/Hangs", "never returns from its first plan()", "fixture_faulty_planners");
 }
 
 }  // namespace
@@ -51,8 +66,8 @@ extern "C" __attribute__((visibility("default"))) const e2coop::PluginInfo* e2co
                                        registerNothing};
   return &info;
 }
-#elif defined(FIXTURE_THROWING_PLANNER)
-E2COOP_PLUGIN("fixture_throwing_planner", registerThrowingPlanner)
+#elif defined(FIXTURE_FAULTY_PLANNERS)
+E2COOP_PLUGIN("fixture_faulty_planners", registerFaultyPlanners)
 #elif defined(FIXTURE_NO_ENTRY)
 extern "C" __attribute__((visibility("default"))) int not_the_entry_point() { return 0; }
 #endif

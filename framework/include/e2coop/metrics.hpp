@@ -75,4 +75,10 @@ struct MetricField {
 const std::vector<MetricField>& scalarMetricFields();
 std::vector<std::string> scalarMetricValues(const FlightMetrics& metrics);
 
+/// The metrics as one line of text and back, exactly (numbers as hexadecimal floating point): how a
+/// flight flown in a child process (isolation.hpp) reports to its parent. decodeMetrics throws
+/// std::invalid_argument on text that encodeMetrics did not write.
+std::string encodeMetrics(const FlightMetrics& metrics);
+FlightMetrics decodeMetrics(const std::string& line);
+
 }  // namespace e2coop

@@ -2,6 +2,7 @@
 
 #include <ompl/tools/benchmark/Benchmark.h>
 
+#include <algorithm>
 #include <cctype>
 #include <cmath>
 #include <sstream>
@@ -90,6 +91,10 @@ std::string benchmarkPoint(const BenchSpec& spec, const BenchPoint& point,
         throw InputError(spec.file, "sweep.planner." + key,
                          "a value planner '" + name + "' accepts, got " + text.str());
     }
+    // Each flight in its own process: a module that crashes or never returns costs one failed run
+    // (Crash, Timeout), not the sweep.
+    if (auto* swarm = dynamic_cast<SwarmPlanner*>(planner.get()))
+      swarm->setIsolated(true, std::max(2.0, 0.25 * spec.time_limit));
     benchmark.addPlanner(planner);
   }
   // Run r of every planner flies with seed spec.seed + r: reruns and shards give the same rows.

@@ -5,8 +5,12 @@
 
 #include <atomic>
 #include <cstdio>
+#include <cstdlib>
+#include <functional>
+#include <sstream>
 
 #include "e2coop/errors.hpp"
+#include "e2coop/isolation.hpp"
 #include "e2coop/ompl/swarm_space.hpp"
 #include "e2coop/simulator.hpp"
 
@@ -77,6 +81,34 @@ ob::PlannerStatus SwarmPlanner::solveOrdinary(const ob::PlannerTerminationCondit
   return ob::PlannerStatus::UNRECOGNIZED_GOAL_TYPE;
 }
 
+namespace {
+
+/// One step of the flight on the wire: "p ENERGY DISTANCE x0 y0 h0 x1 y1 h1 ...".
+std::string stepLine(const Simulator& sim) {
+  std::string line = "p";
+  auto add = [&line](double v) {
+    char buf[48];
+    std::snprintf(buf, sizeof buf, " %a", v);
+    line += buf;
+  };
+  add(sim.turningEnergy());
+  add(sim.distanceToGoal());
+  for (const auto& m : sim.members()) {
+    add(m.position.x());
+    add(m.position.y());
+    add(m.heading);
+  }
+  return line + "\n";
+}
+
+std::string oneLine(std::string text) {
+  for (char& c : text)
+    if (c == '\n' || c == '\r') c = ' ';
+  return text;
+}
+
+}  // namespace
+
 ob::PlannerStatus SwarmPlanner::solve(const ob::PlannerTerminationCondition& ptc) {
   checkValidity();
   const auto swarm = std::dynamic_pointer_cast<SwarmSpaceInformation>(si_);
@@ -85,36 +117,117 @@ ob::PlannerStatus SwarmPlanner::solve(const ob::PlannerTerminationCondition& ptc
   if (start == nullptr || !swarm->startValid(start)) return ob::PlannerStatus::INVALID_START;
 
   const Scenario scenario = scenarioFrom(*swarm, start);
-  Simulator sim(scenario, *local_, seed_);
+  const std::size_t members = si_->getStateSpace()->as<SwarmStateSpace>()->members();
   auto path = std::make_shared<og::PathGeometric>(si_);
-  auto record = [&] {
-    ob::State* s = si_->allocState();
-    for (std::size_t i = 0; i < sim.members().size(); ++i)
-      SwarmStateSpace::setMember(s, i, sim.members()[i].position, sim.members()[i].heading);
-    path->append(s);
-    si_->freeState(s);
-    progress_energy_ = sim.turningEnergy();
-    progress_distance_ = sim.distanceToGoal();
+  ob::State* scratch = si_->allocState();
+  auto record = [&](const double* pose) {  // pose: x, y, heading per member
+    for (std::size_t i = 0; i < members; ++i)
+      SwarmStateSpace::setMember(scratch, i, Vec2(pose[3 * i], pose[3 * i + 1]), pose[3 * i + 2]);
+    path->append(scratch);
   };
-  record();
-  bool stopped = false;
-  try {
+  // Flies the scenario until it is finished or `stop` says so; on_step sees every state.
+  auto fly = [&](const std::function<bool()>& stop, const std::function<void(const Simulator&)>& on_step,
+                 bool& stopped) {
+    Simulator sim(scenario, *local_, seed_);
+    on_step(sim);
     while (!sim.finished()) {
-      if (ptc) {
+      if (stop()) {
         stopped = true;
         break;
       }
       sim.step();
-      record();
+      on_step(sim);
     }
-  } catch (const std::exception& e) {
-    OMPL_ERROR("%s: the local planner failed: %s", getName().c_str(), e.what());
+    return sim.finish(getName(), type_);
+  };
+
+  bool stopped = false;
+  double remaining = 0.0;
+  std::optional<FlightMetrics> metrics;
+  std::string failure;  // the local planner's exception
+  if (!isolated_) {
+    std::vector<double> pose(3 * members);
+    try {
+      const Flight flight = fly([&ptc] { return bool(ptc); },
+                                [&](const Simulator& sim) {
+                                  for (std::size_t i = 0; i < members; ++i) {
+                                    pose[3 * i] = sim.members()[i].position.x();
+                                    pose[3 * i + 1] = sim.members()[i].position.y();
+                                    pose[3 * i + 2] = sim.members()[i].heading;
+                                  }
+                                  record(pose.data());
+                                  progress_energy_ = sim.turningEnergy();
+                                  progress_distance_ = remaining = sim.distanceToGoal();
+                                },
+                                stopped);
+      metrics = flight.metrics;
+    } catch (const std::exception& e) {
+      failure = e.what();
+    }
+  } else {
+    // The child streams every step ("p ..."), then the metrics ("m ...") and the end ("r STOPPED
+    // DISTANCE"), or the local planner's exception ("e MESSAGE").
+    std::string pending;
+    std::vector<double> pose;
+    bool ended = false;
+    auto line = [&](const std::string& l) {
+      if (l.rfind("p ", 0) == 0) {
+        std::istringstream in(l.substr(2));
+        std::vector<double> v;
+        for (std::string t; in >> t;) v.push_back(std::strtod(t.c_str(), nullptr));
+        if (v.size() != 2 + 3 * members) return;
+        progress_energy_ = v[0];
+        progress_distance_ = remaining = v[1];
+        record(v.data() + 2);
+      } else if (l.rfind("m ", 0) == 0) {
+        metrics = decodeMetrics(l.substr(2));
+      } else if (l.rfind("r ", 0) == 0) {
+        stopped = l.size() > 2 && l[2] == '1';
+        ended = true;
+      } else if (l.rfind("e ", 0) == 0) {
+        failure = l.substr(2);
+      }
+    };
+    const ChildOutcome outcome = runInChild(
+        [&](int fd) {
+          try {
+            bool child_stopped = false;
+            const Flight flight = fly([] { return childStopRequested(); },
+                                      [fd](const Simulator& sim) { writeAll(fd, stepLine(sim)); },
+                                      child_stopped);
+            writeAll(fd, "m " + encodeMetrics(flight.metrics) + "\n");
+            writeAll(fd, std::string("r ") + (child_stopped ? "1" : "0") + "\n");
+          } catch (const std::exception& e) {
+            writeAll(fd, "e " + oneLine(e.what()) + "\n");
+          }
+          return 0;
+        },
+        [&ptc] { return bool(ptc); }, grace_s_,
+        [&](std::string_view chunk) {
+          pending.append(chunk);
+          for (std::size_t nl; (nl = pending.find('\n')) != std::string::npos;) {
+            line(pending.substr(0, nl));
+            pending.erase(0, nl + 1);
+          }
+        });
+    if (outcome.kind == ChildOutcome::Kind::Killed) {
+      si_->freeState(scratch);
+      OMPL_ERROR("%s: the local planner did not stop within %g s of the termination condition; "
+                 "its flight was killed",
+                 getName().c_str(), grace_s_);
+      return ob::PlannerStatus::TIMEOUT;
+    }
+    if (failure.empty() && (!outcome.ok() || !ended || !metrics))
+      failure = "the flight's process ended abnormally (" + outcome.describe() + ")";
+  }
+  si_->freeState(scratch);
+  if (!failure.empty()) {
+    OMPL_ERROR("%s: the local planner failed: %s", getName().c_str(), failure.c_str());
     return ob::PlannerStatus::CRASH;
   }
-  const Flight flight = sim.finish(getName(), type_);
-  metrics_ = flight.metrics;
-  const bool reached = flight.metrics.reached_goal;
-  pdef_->addSolutionPath(path, !reached, reached ? 0.0 : sim.distanceToGoal(), getName());
+  metrics_ = metrics;
+  const bool reached = metrics_->reached_goal;
+  pdef_->addSolutionPath(path, !reached, reached ? 0.0 : remaining, getName());
   if (reached) return ob::PlannerStatus::EXACT_SOLUTION;
   return stopped ? ob::PlannerStatus::TIMEOUT : ob::PlannerStatus::APPROXIMATE_SOLUTION;
 }

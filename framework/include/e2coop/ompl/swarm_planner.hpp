@@ -36,6 +36,17 @@ class SwarmPlanner : public ompl::base::Planner {
   unsigned long seed() const { return seed_; }
   void setSeed(unsigned long seed) { seed_ = seed; }
 
+  /// Isolation (off by default): each solve() flies in a forked child process (isolation.hpp), so
+  /// that a local planner that crashes ends the run with CRASH and one that keeps flying past the
+  /// termination condition is killed `grace_s` seconds later and ends it with TIMEOUT, instead of
+  /// taking the caller down or hanging it. Results are identical to flying in-process, bit for
+  /// bit. `e2coop bench` turns it on for every swarm planner.
+  void setIsolated(bool isolated, double grace_s = 2.0) {
+    isolated_ = isolated;
+    grace_s_ = grace_s;
+  }
+  bool isolated() const { return isolated_; }
+
  protected:
   /// Problems that are not a swarm scenario. The base class cannot plan them (returns
   /// UNRECOGNIZED_GOAL_TYPE after an error message); E2Coop overrides it with its single-robot mode.
@@ -46,6 +57,8 @@ class SwarmPlanner : public ompl::base::Planner {
   std::string type_;
   unsigned long seed_ = 1;
   std::optional<FlightMetrics> metrics_;
+  bool isolated_ = false;
+  double grace_s_ = 2.0;
   std::atomic<double> progress_energy_{0.0}, progress_distance_{0.0};  ///< read by OMPL's progress thread
 };
 
