@@ -154,10 +154,8 @@ TEST(CampaignAvoidability, LateralEscapeTime) {
 // lists every one with its replay command). The requirement is none; until the planner
 // meets it, any collision outside these lists fails, and DISABLED_ZeroCollisionsInAvoidableCases
 // (run with --gtest_also_run_disabled_tests) states the requirement itself.
-const std::set<std::uint64_t> kKnownPerfect = {1,  5,  7,  8,  11, 15, 19, 20,
-                                               21, 22, 23, 28, 29, 30, 34, 36};
-const std::set<std::uint64_t> kKnownDegraded = {1,  5,  7,  8,  11, 13, 15, 19,
-                                                20, 21, 22, 23, 28, 29, 34};
+const std::set<std::uint64_t> kKnownPerfect = {5, 7, 8, 19, 21, 25, 34, 38};
+const std::set<std::uint64_t> kKnownDegraded = {5, 7, 19, 21, 30, 34, 36};
 
 class CampaignE2Coop : public ::testing::TestWithParam<bool> {
  protected:

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <limits>
 
+#include "e2coop/arc.hpp"
 #include "e2coop/planner_config.hpp"
 #include "e2coop/plugin_loader.hpp"
 #include "e2coop/scenario.hpp"
@@ -200,7 +201,10 @@ obstacles: [{position: [150, 0], speed: 0, heading_deg: 0, radius: 0.5}]
 namespace e2coop {
 namespace {
 
-TEST(Guidance, SeparationSteersConvergingMembersApartAndLeavesDivergingOnesAlone) {
+TEST(Guidance, SeparationSteersConvergingMembersApartAndLeavesOthersAlone) {
+  Scenario s;
+  s.time_step = 0.2;
+  s.swarm.speed = 10;
   std::vector<UavState> m(2);
   m[0].position = {0, 0};
   m[0].heading = 0.0;
@@ -208,19 +212,34 @@ TEST(Guidance, SeparationSteersConvergingMembersApartAndLeavesDivergingOnesAlone
   m[1].position = {10, 9};
   m[1].heading = -M_PI / 2;  // crossing member 0's way 10 m ahead, just behind it
   m[1].speed = 10;
-  const Vec2 shift = separationShift(0, m, 3.0, 3.0);
-  EXPECT_GT(shift.norm(), 0.0);
-  // At the closest approach (0.95 s, 0.7 m) member 1 is ahead and to the right of member 0, which
-  // is pushed back and left.
-  EXPECT_GT(shift.y(), 0.0);
-  EXPECT_LT(shift.x(), 0.0);
-  EXPECT_LE(shift.norm(), 1.0 + 1e-12);
-  // Opposite pushes, so the pair opens up.
-  EXPECT_LT(shift.dot(separationShift(1, m, 3.0, 3.0)), 0.0);
-  // Parallel members 20 m apart never come within 3 m.
+  const std::vector<Arc> previous(2);
+  const Arc straight{m[0].position, 0.0, 0.0, 2.0};
+  const double separation = 3.0;
+  const Arc a = separatedArc(0, straight, m, previous, separation, s);
+  EXPECT_TRUE(a.curvature != 0.0 || a.length != straight.length);  // turned or changed speed
+  // The chosen arc keeps farther from member 1 over the next second than the straight one.
+  auto closest = [&](const Arc& arc) {
+    double d = 1e9;
+    for (double t = 0.2; t <= 3.0 + 1e-9; t += 0.2)
+      d = std::min(d, (arcPoint(arc, arc.length / 0.2 * t) - (m[1].position + Vec2(0, -10 * t))).norm());
+    return d;
+  };
+  EXPECT_GT(closest(a), closest(straight));
+  // Within the guidance's limits: no heading jump, turn rate and speed bounded.
+  EXPECT_EQ(a.heading, m[0].heading);
+  EXPECT_LE(std::abs(a.curvature * a.length), 30.0 * M_PI / 180.0 * 0.2 + 1e-12);
+  EXPECT_LE(a.length, 10 * 1.2 * 0.2 + 1e-12);
+  // Parallel members 20 m apart never come within 3 m: the desired arc stays.
   m[1].position = {0, 20};
   m[1].heading = 0.0;
-  EXPECT_EQ(separationShift(0, m, 3.0, 3.0), Vec2(0, 0));
+  const Arc kept = separatedArc(0, straight, m, previous, separation, s);
+  EXPECT_EQ(kept.curvature, straight.curvature);
+  EXPECT_EQ(kept.length, straight.length);
+  // Gain 0 turns it off.
+  m[1].position = {10, 9};
+  m[1].heading = -M_PI / 2;
+  s.guidance.separation_gain = 0.0;
+  EXPECT_EQ(separatedArc(0, straight, m, previous, separation, s).length, straight.length);
 }
 
 TEST(Guidance, SeparationKeepsMembersReturningToFormationFromColliding) {

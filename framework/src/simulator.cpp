@@ -1,6 +1,7 @@
 #include "e2coop/simulator.hpp"
 
 #include <algorithm>
+#include <cstdlib>
 #include <chrono>
 #include <cmath>
 #include <map>
@@ -66,29 +67,81 @@ Arc nominalArc(const UavState& member, const Vec2& slot_target, double along_tra
   return {member.position, member.heading, length > 0 ? turn / length : 0.0, length};
 }
 
-Vec2 separationShift(std::size_t i, const std::vector<UavState>& members, double separation,
-                     double horizon) {
-  auto velocity = [](const UavState& m) {
-    return Vec2(m.speed * std::cos(m.heading), m.speed * std::sin(m.heading));
-  };
-  Vec2 shift = Vec2::Zero();
-  const UavState& me = members[i];
-  for (std::size_t j = 0; j < members.size(); ++j) {
-    if (j == i) continue;
-    const Vec2 r = me.position - members[j].position;
-    const Vec2 w = velocity(me) - velocity(members[j]);
-    const double w2 = w.squaredNorm();
-    const double t = w2 > 1e-12 ? std::clamp(-r.dot(w) / w2, 0.0, horizon) : 0.0;
-    const Vec2 apart = r + w * t;  // from the other to me at the closest approach
-    const double d = apart.norm();
-    if (d >= separation) continue;
-    // Coincident at the closest approach: break the tie by the ids, sideways to my heading.
-    const Vec2 away = d > 1e-9 ? Vec2(apart / d)
-                               : Vec2(Vec2(-std::sin(me.heading), std::cos(me.heading)) *
-                                      (i < j ? 1.0 : -1.0));
-    shift += away * ((separation - d) / separation);
+namespace {
+
+/// The crowding cost's weight per unit of separation_gain: a predicted pass at half the separation
+/// (5) outweighs the largest deviation (turning the other way at the limit, 4).
+constexpr double kCrowdingWeight = 20.0;
+
+/// Crowding of a candidate (see separatedArc): for each other member, the worst shortfall
+/// max over t of (1 - d(t) / separation)^2, summed. `others[j][k]` is member j at t = (k + 1) dt;
+/// `path` is scratch space.
+double crowding(const Arc& candidate, double speed, const std::vector<std::vector<Vec2>>& others,
+                double separation, double dt, std::vector<Vec2>& path) {
+  const std::size_t samples = others.front().size();
+  path.resize(samples);
+  for (std::size_t k = 0; k < samples; ++k) path[k] = arcPoint(candidate, speed * dt * double(k + 1));
+  const double s2 = separation * separation;
+  double cost = 0.0;
+  for (const auto& q : others) {
+    double closest2 = s2;
+    for (std::size_t k = 0; k < samples; ++k) closest2 = std::min(closest2, (path[k] - q[k]).squaredNorm());
+    if (closest2 >= s2) continue;
+    const double x = 1.0 - std::sqrt(closest2) / separation;
+    cost += x * x;
   }
-  return shift;
+  return cost;
+}
+
+}  // namespace
+
+Arc separatedArc(std::size_t i, const Arc& desired, const std::vector<UavState>& members,
+                 const std::vector<Arc>& previous_arcs, double separation, const Scenario& scenario) {
+  const GuidanceSpec& g = scenario.guidance;
+  const double dt = scenario.time_step;
+  if (g.separation_gain <= 0.0 || separation <= 0.0) return desired;
+  const UavState& me = members[i];
+  const double vs = scenario.swarm.speed;
+  const double fastest = vs * (1.0 + g.max_speed_ratio);
+  const int samples = std::max(1, int(std::floor(std::max(g.separation_horizon, dt) / dt + 1e-9)));
+  // The others within reach, each continuing its previous arc at its speed.
+  std::vector<std::vector<Vec2>> others;
+  for (std::size_t j = 0; j < members.size(); ++j) {
+    const UavState& o = members[j];
+    if (j == i || (o.position - me.position).norm() > (fastest + o.speed) * dt * samples + separation)
+      continue;
+    const Arc other{o.position, o.heading, previous_arcs[j].curvature, 0.0};
+    others.emplace_back(std::size_t(samples));
+    for (int k = 0; k < samples; ++k) others.back()[std::size_t(k)] = arcPoint(other, o.speed * dt * (k + 1));
+  }
+  const double desired_speed = desired.length / dt;
+  std::vector<Vec2> path;
+  if (others.empty() || crowding(desired, desired_speed, others, separation, dt, path) == 0.0)
+    return desired;
+  const double max_turn = g.max_turn_rate_deg * M_PI / 180.0 * dt;
+  const double desired_turn = desired.curvature * desired.length;
+  const double speed_span = std::max(vs * g.max_speed_ratio, 1e-9);
+  Arc best = desired;
+  double best_cost = std::numeric_limits<double>::infinity();
+  constexpr int kTurns = 11, kSpeeds = 5;
+  for (int a = 0; a < kTurns; ++a) {
+    const double turn = max_turn * (2.0 * a / (kTurns - 1) - 1.0);
+    for (int b = 0; b < kSpeeds; ++b) {
+      const double speed = vs * (1.0 + g.max_speed_ratio * (2.0 * b / (kSpeeds - 1) - 1.0));
+      const double length = speed * dt;
+      const Arc candidate{me.position, me.heading, length > 0 ? turn / length : 0.0, length};
+      const double dev_turn = max_turn > 0 ? (turn - desired_turn) / max_turn : 0.0;
+      const double dev_speed = (speed - desired_speed) / speed_span;
+      const double cost = dev_turn * dev_turn + dev_speed * dev_speed +
+                          kCrowdingWeight * g.separation_gain *
+                              crowding(candidate, speed, others, separation, dt, path);
+      if (cost < best_cost) {
+        best_cost = cost;
+        best = candidate;
+      }
+    }
+  }
+  return best;
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -410,14 +463,11 @@ bool Simulator::step() {
   for (std::size_t i = 0; i < n; ++i) {
     const Vec2 slot = centre + context_.formation_offsets[i];
     const double along = (slot - members_[i].position).dot(travel);
-    Vec2 target = slot + travel * ahead;
-    // Members returning to their slots may cross each other's way: the guidance steers them apart
-    // (a full-weight shift turns the steering direction by about 45 degrees).
-    if (modes_[i] == Mode::Nominal && g.separation_gain > 0.0) {
-      const Vec2 shift = separationShift(i, members_, separation, g.separation_horizon);
-      target += shift * (g.separation_gain * (target - members_[i].position).norm());
-    }
+    const Vec2 target = slot + travel * ahead;
     view_.nominal[i] = nominalArc(members_[i], target, along, scenario_);
+    // Members returning to their slots may cross each other's way: the guidance steers them apart.
+    if (modes_[i] == Mode::Nominal)
+      view_.nominal[i] = separatedArc(i, view_.nominal[i], members_, previous_arcs_, separation, scenario_);
   }
   std::vector<Arc> arcs = view_.nominal;
   const int avoiding = int(std::count(modes_.begin(), modes_.end(), Mode::Avoiding));

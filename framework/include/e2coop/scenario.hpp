@@ -83,11 +83,12 @@ struct GuidanceSpec {
   double speed_gain = 0.1;        ///< 1/s, along-track slot error to speed correction
   double max_speed_ratio = 0.2;   ///< the nominal speed stays within v_s * (1 +/- this)
   double max_turn_rate_deg = 30;  ///< deg/s, nominal turning limit (bounded curvature)
-  /// Members following the guidance steer apart when, at their current velocities, they would come
-  /// closer than max(d_v2v, 2 uav_radius) + separation_margin within separation_horizon.
+  /// Members following the guidance steer apart (turn and speed, separatedArc in simulator.hpp)
+  /// when, continuing their arcs, they would come closer than max(d_v2v, 2 uav_radius) +
+  /// separation_margin within separation_horizon.
   double separation_margin = 2.0;   ///< m, >= 0
   double separation_horizon = 3.0;  ///< s, >= 0
-  double separation_gain = 1.0;     ///< >= 0; 0 turns the separation off
+  double separation_gain = 1.0;     ///< >= 0, weight of the crowding cost; 0 turns it off
 };
 
 struct Scenario {

@@ -43,12 +43,17 @@ struct Flight {
 Arc nominalArc(const UavState& member, const Vec2& slot_target, double along_track_error,
                const Scenario& scenario);
 
-/// The guidance's separation for member i: the sum, over the members it would come closer to than
-/// `separation` within `horizon` seconds at the current velocities, of the unit vector from the
-/// other's position to its own at their closest approach, weighted by the shortfall as a fraction
-/// of `separation` (so each term is in (0, 1]). Zero when no one comes that close.
-Vec2 separationShift(std::size_t i, const std::vector<UavState>& members, double separation,
-                     double horizon);
+/// The guidance's separation for member i, a dynamic-window choice: among the arcs the guidance
+/// can fly this step (11 turns within the turn-rate limit x 5 speeds within max_speed_ratio, no
+/// heading jump), the one of least cost
+///   ((turn - desired turn) / max turn)^2 + ((speed - desired speed) / (v_s max_speed_ratio))^2
+///   + 20 separation_gain * sum over the other members of max(0, max over the samples
+///     t = dt, 2 dt, .. <= horizon of 1 - d(t) / separation)^2,
+/// d(t) the distance between i continuing the candidate and j continuing its previous arc at its
+/// speed. `desired` itself when it keeps `separation` from everyone (so open formations fly
+/// exactly the plain guidance). Exposed for tests.
+Arc separatedArc(std::size_t i, const Arc& desired, const std::vector<UavState>& members,
+                 const std::vector<Arc>& previous_arcs, double separation, const Scenario& scenario);
 
 class Simulator {
  public:

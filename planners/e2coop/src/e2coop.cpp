@@ -5,6 +5,7 @@
 #include <limits>
 
 #include "e2coop/arc.hpp"
+#include "e2coop/world.hpp"
 #include "e2coop/planners/e2coop_adjustment.hpp"
 #include "e2coop/planners/e2coop_fitness.hpp"
 #include "e2coop/planners/pso.hpp"
@@ -47,6 +48,12 @@ const ParamTable<E2CoopParams>& E2Coop::parameters() {
           .add("contact_margin", &P::contact_margin, 0.3, 0.0, 100.0,
                "m: the adjustment also keeps members this far beyond body contact when D_v2v "
                "is smaller than that")
+          .add("clearance_weight", &P::clearance_weight, 4.0, 0.0, 1000.0,
+               "weight of the clearance term (other members, buildings); 0: the paper's fitness")
+          .add("separation_margin", &P::separation_margin, 2.0, 0.0, 100.0,
+               "m: the clearance term keeps members max(D_v2v, body contact) plus this apart")
+          .add("static_margin", &P::static_margin, 3.0, 0.0, 100.0,
+               "m: the clearance term keeps members this far from buildings' surfaces")
           .add("obstacle_range", &P::obstacle_range, 50.0, 1.0, 10000.0,
                "R_o, m: influence range of an obstacle's field")
           .add("leader_plateau", &P::leader_plateau, 1.0, 0.01, 1000.0,
@@ -105,7 +112,7 @@ double E2Coop::ownLevel(const EnvironmentField& field, const UavState& member,
 }
 
 Arc E2Coop::planMember(const EnvironmentField& field, const UavState& member, const Arc& previous,
-                       double level, Rng& rng) const {
+                       double level, Rng& rng, const Clearances* clearances) const {
   const double dt = context_.time_step;
   const double length = member.speed * dt;
   const double jump_max = params_.max_heading_jump_deg * M_PI / 180.0;
@@ -118,7 +125,10 @@ Arc E2Coop::planMember(const EnvironmentField& field, const UavState& member, co
   options.horizon = params_.horizon_steps;
   options.turn_reference = params_.turn_reference_deg * M_PI / 180.0;
   options.bank_weighted = params_.bank_weighted != 0;
-  const ArcFitness fitness(field, member.position, heading, level, length, dt, options);
+  options.clearance_weight = params_.clearance_weight;
+  options.separation = separationDistance();
+  options.static_margin = params_.static_margin;
+  const ArcFitness fitness(field, member.position, heading, level, length, dt, options, clearances);
 
   // omega's interval: within the junction's jump of the current heading and, where possible, within
   // the course limit of the direction to the destination (a member never plans to fly backwards
@@ -144,8 +154,19 @@ Arc E2Coop::planMember(const EnvironmentField& field, const UavState& member, co
   o.iterations = params_.iterations;
   o.inertia = params_.inertia;
   o.acceleration = params_.acceleration;
-  const auto best = pso::minimise<2>(
+  auto best = pso::minimise<2>(
       [&](const V& xi) { return fitness(xi[0], xi[1]); }, lo, hi, seeds, o, rng);
+  // The course limit must not hold a member on a way into a building or another member: when the
+  // best arc within it is crowded, the arcs beyond it (within the junction's jump) are searched too.
+  const double jump_lo = offset - jump_max, jump_hi = offset + jump_max;
+  if (clearances != nullptr && (w_lo > jump_lo || w_hi < jump_hi) &&
+      fitness.clearanceTerm(best.best[0], best.best[1]) > 0.0) {
+    const V wide_lo(course + jump_lo, -params_.max_curvature);
+    const V wide_hi(course + jump_hi, params_.max_curvature);
+    const auto wide = pso::minimise<2>(
+        [&](const V& xi) { return fitness(xi[0], xi[1]); }, wide_lo, wide_hi, {best.best}, o, rng);
+    if (wide.value < best.value) best = wide;
+  }
   return {member.position, wrapAngle(best.best[0]), best.best[1], length};
 }
 
@@ -181,28 +202,105 @@ void E2Coop::plan(const SwarmView& view, std::vector<Arc>& arcs) {
   // touching.
   const double separation =
       std::max(context_.d_v2v, 2.0 * context_.uav_radius + params_.contact_margin);
+
+  // Where every member is expected over the horizon: nominal members on their guidance arc,
+  // avoiding members on their previous curvature at first, then on their arc of the last round.
+  const int horizon = std::max(1, params_.horizon_steps);
+  const bool clearing = params_.clearance_weight > 0.0;
+  std::vector<std::vector<Vec2>> predicted(n);
+  auto predict = [&](std::size_t j, const Arc& arc) {
+    Arc continued = arc;
+    continued.length = arc.length * horizon;
+    predicted[j].resize(std::size_t(horizon));
+    for (int h = 1; h <= horizon; ++h) predicted[j][std::size_t(h - 1)] = arcPoint(continued, arc.length * h);
+  };
+  std::vector<Clearances> clearances(n);
+  if (clearing) {
+    for (std::size_t j = 0; j < n; ++j) {
+      const UavState& m = view.members[j];
+      predict(j, view.modes[j] == Mode::Avoiding
+                     ? Arc{m.position, m.heading, view.previous_arcs[j].curvature, m.speed * context_.time_step}
+                     : view.nominal[j]);
+    }
+    for (std::size_t i = 0; i < n; ++i)
+      if (view.modes[i] == Mode::Avoiding) clearances[i] = staticClearance(view.members[i]);
+  }
+  const double sep = separationDistance();
+  auto neighbours = [&](std::size_t i) {
+    auto& out = clearances[i].neighbours;
+    out.clear();
+    const double reach_i = view.members[i].speed * context_.time_step * horizon;
+    for (std::size_t j = 0; j < n; ++j) {
+      if (j == i) continue;
+      const double reach = reach_i + view.members[j].speed * context_.time_step * horizon + sep;
+      if ((view.members[i].position - view.members[j].position).norm() < reach) out.push_back(predicted[j]);
+    }
+  };
+  // Whether member i's planned arc, continued, comes within the separation of another's.
+  auto crowded = [&](std::size_t i) {
+    for (std::size_t j = 0; j < n; ++j) {
+      if (j == i || predicted[j].empty()) continue;
+      for (int h = 0; h < horizon; ++h)
+        if ((predicted[i][std::size_t(h)] - predicted[j][std::size_t(h)]).norm() < sep) return true;
+    }
+    return false;
+  };
+
   // Round 0: the paper's adjustment from the current positions.
   std::vector<double> delta = levelAdjustments(inputs, separation, scaled, params_.adjust_gain);
   std::vector<bool> replan(n, true);
   for (int round = 0;; ++round) {
+    if (clearing)
+      for (std::size_t i = 0; i < n; ++i)
+        if (view.modes[i] == Mode::Avoiding && replan[i]) neighbours(i);
     for (std::size_t i = 0; i < n; ++i) {
       if (view.modes[i] != Mode::Avoiding || !replan[i]) continue;
       adjustments_[i] += delta[i];
       levels_[i] = base[i] + adjustments_[i];
-      arcs[i] = planMember(field, view.members[i], view.previous_arcs[i], levels_[i], rngs_[i]);
+      arcs[i] = planMember(field, view.members[i], view.previous_arcs[i], levels_[i], rngs_[i],
+                           clearing ? &clearances[i] : nullptr);
     }
+    if (clearing)
+      for (std::size_t i = 0; i < n; ++i)
+        if (view.modes[i] == Mode::Avoiding) predict(i, arcs[i]);
     if (round >= params_.adjust_iterations) break;
-    // Further rounds: adjust again where the planned end points are still too close.
-    std::vector<AdjustmentInput> predicted = inputs;
-    for (std::size_t i = 0; i < n; ++i) predicted[i].position = arcEnd(arcs[i]);
-    delta = levelAdjustments(predicted, separation, scaled, params_.adjust_gain);
+    // Further rounds: adjust again where the planned end points are still too close, and plan
+    // again the members whose arcs run into another's.
+    std::vector<AdjustmentInput> predicted_ends = inputs;
+    for (std::size_t i = 0; i < n; ++i) predicted_ends[i].position = arcEnd(arcs[i]);
+    delta = levelAdjustments(predicted_ends, separation, scaled, params_.adjust_gain);
     bool any = false;
     for (std::size_t i = 0; i < n; ++i) {
-      replan[i] = view.modes[i] == Mode::Avoiding && delta[i] != 0.0;
+      replan[i] = view.modes[i] == Mode::Avoiding && (delta[i] != 0.0 || (clearing && crowded(i)));
       any = any || replan[i];
     }
     if (!any) break;
   }
+}
+
+double E2Coop::separationDistance() const {
+  return std::max(context_.d_v2v, 2.0 * context_.uav_radius) + params_.separation_margin;
+}
+
+Clearances E2Coop::staticClearance(const UavState& member) const {
+  Clearances c;
+  if (context_.world == nullptr || params_.static_margin <= 0.0 || !context_.world->hasStaticObstacles())
+    return c;
+  const Vec2 p = member.position;
+  const double d = context_.world->staticClearance(p);
+  const double reach = member.speed * context_.time_step * std::max(1, params_.horizon_steps);
+  if (!std::isfinite(d) || d > params_.static_margin + reach) return c;
+  // The clearance's gradient (central differences) is the normal of the nearest surface.
+  constexpr double kStep = 0.05;
+  const Vec2 g((context_.world->staticClearance(p + Vec2(kStep, 0)) -
+                context_.world->staticClearance(p - Vec2(kStep, 0))) / (2 * kStep),
+               (context_.world->staticClearance(p + Vec2(0, kStep)) -
+                context_.world->staticClearance(p - Vec2(0, kStep))) / (2 * kStep));
+  if (!(g.norm() > 1e-6)) return c;
+  c.has_static = true;
+  c.static_normal = g.normalized();
+  c.static_point = p - c.static_normal * d;
+  return c;
 }
 
 }  // namespace e2coop

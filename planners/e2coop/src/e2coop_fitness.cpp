@@ -8,7 +8,8 @@
 namespace e2coop {
 
 ArcFitness::ArcFitness(const EnvironmentField& field, const Vec2& start, double previous_heading,
-                       double level, double length, double duration, const FitnessOptions& options)
+                       double level, double length, double duration, const FitnessOptions& options,
+                       const Clearances* clearances)
     : field_(field),
       start_(start),
       previous_heading_(previous_heading),
@@ -16,6 +17,7 @@ ArcFitness::ArcFitness(const EnvironmentField& field, const Vec2& start, double 
       length_(length),
       duration_(duration),
       options_(options),
+      clearances_(clearances),
       inv_two_sigma2_(1.0 / (2.0 * options.edge_width * options.edge_width)) {}
 
 double ArcFitness::energyTerm(double omega, double kappa) const {
@@ -69,9 +71,37 @@ double ArcFitness::safetyTerm(double omega, double kappa) const {
   return -sum / k_max;
 }
 
+double ArcFitness::clearanceTerm(double omega, double kappa) const {
+  if (clearances_ == nullptr) return 0.0;
+  const int horizon = std::max(1, options_.horizon);
+  const Arc arc{start_, omega, kappa, length_ * horizon};
+  const double inv_sep = options_.separation > 0.0 ? 1.0 / options_.separation : 0.0;
+  const double inv_margin = options_.static_margin > 0.0 ? 1.0 / options_.static_margin : 0.0;
+  double sum = 0.0;
+  for (int h = 1; h <= horizon; ++h) {
+    const Vec2 p = arcPoint(arc, length_ * h);
+    if (inv_sep > 0.0) {
+      for (const auto& q : clearances_->neighbours) {
+        if (q.size() < std::size_t(h)) continue;
+        const double x = 1.0 - (p - q[std::size_t(h - 1)]).norm() * inv_sep;
+        if (x > 0.0) sum += x * x;
+      }
+    }
+    if (inv_margin > 0.0 && clearances_->has_static) {
+      const double x =
+          1.0 - (p - clearances_->static_point).dot(clearances_->static_normal) * inv_margin;
+      if (x > 0.0) sum += std::min(x, 2.0) * std::min(x, 2.0);
+    }
+  }
+  return sum;
+}
+
 double ArcFitness::operator()(double omega, double kappa) const {
-  return options_.lambda1 * energyTerm(omega, kappa) +
-         (1.0 - options_.lambda1) * safetyTerm(omega, kappa);
+  double f = options_.lambda1 * energyTerm(omega, kappa) +
+             (1.0 - options_.lambda1) * safetyTerm(omega, kappa);
+  if (clearances_ != nullptr && options_.clearance_weight > 0.0)
+    f += options_.clearance_weight * clearanceTerm(omega, kappa);
+  return f;
 }
 
 }  // namespace e2coop

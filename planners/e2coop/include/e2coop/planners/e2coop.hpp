@@ -3,13 +3,16 @@
 // member builds the environment field from the swarm's virtual leader and the detected obstacles,
 // shifts its binarisation level by the trajectory adjustment, and picks its next arc [omega, kappa]
 // by PSO of the fitness in e2coop_fitness.hpp in its own 2-D sub-space. The adjustment is repeated
-// on the planned end points until every pair is D_v2v apart or the iterations run out.
+// on the planned end points until every pair is D_v2v apart or the iterations run out. Beyond the
+// paper, the fitness also keeps each member clear of the others' predicted positions and of the
+// buildings of the world (Clearances in e2coop_fitness.hpp; clearance_weight 0 turns it off).
 
 #include <cstdint>
 #include <vector>
 
 #include "e2coop/field.hpp"
 #include "e2coop/params.hpp"
+#include "e2coop/planners/e2coop_fitness.hpp"
 #include "e2coop/rng.hpp"
 #include "e2coop/swarm_view.hpp"
 
@@ -33,6 +36,9 @@ struct E2CoopParams {
   int adjust_scaled;
   double adjust_gain;
   double contact_margin;
+  double clearance_weight;
+  double separation_margin;
+  double static_margin;
   double obstacle_range;
   double leader_plateau;
   double leader_plateau_ratio;
@@ -55,7 +61,7 @@ class E2Coop {
 
   /// Plans one member's arc at binarisation level `level` (exposed for tests and benchmarks).
   Arc planMember(const EnvironmentField& field, const UavState& member, const Arc& previous,
-                 double level, Rng& rng) const;
+                 double level, Rng& rng, const Clearances* clearances = nullptr) const;
   /// The member's own level Phi(p) or, inside a forbidden area, the level just outside its edge
   /// (so that a member that entered one is drawn back to the boundary, paper Fig. 9).
   double ownLevel(const EnvironmentField& field, const UavState& member,
@@ -67,6 +73,11 @@ class E2Coop {
   const std::vector<double>& lastAdjustments() const { return adjustments_; }
 
  private:
+  /// Centre-to-centre distance the clearance term keeps between members.
+  double separationDistance() const;
+  /// The nearest building's half-plane for `member`, when one is within reach of the horizon.
+  Clearances staticClearance(const UavState& member) const;
+
   Params params_;
   PlanningContext context_;
   std::vector<Rng> rngs_;  ///< one stream per member: results do not depend on planning order

@@ -42,6 +42,28 @@ struct FitnessOptions {
   /// The safety term is evaluated along the candidate continued for this many steps at the same
   /// curvature (1: the step alone, the paper's C). Only the first step is flown.
   int horizon = 1;
+  /// Clearance term (see Clearances): weight and the distances below which it starts to count.
+  double clearance_weight = 0.0;  ///< 0: off
+  double separation = 0.0;        ///< m, centre to centre, to other members
+  double static_margin = 0.0;     ///< m, centre to a building's surface
+};
+
+/// What a member keeps clear of while it plans (not in the paper; E2COOP-SPEC leaves members'
+/// separation to the level adjustment and buildings to the global planner, which kept neither
+/// apart in tight formations): the other members' positions predicted at the end of each step of
+/// the horizon, and the nearest building as the half-plane through its nearest surface point (for
+/// a convex building a lower bound of the clearance). The clearance term is
+///
+///   f_c = sum over steps h and members j of max(0, 1 - |p(h) - q_j(h)| / separation)^2
+///       + sum over steps h of max(0, 1 - c(p(h)) / static_margin)^2,
+///
+/// added to the fitness with `clearance_weight`; zero wherever the member keeps its distances, so
+/// it leaves the paper's fitness untouched in open formations.
+struct Clearances {
+  std::vector<std::vector<Vec2>> neighbours;  ///< [member][h - 1], h = 1..horizon
+  bool has_static = false;
+  Vec2 static_point{0, 0};   ///< nearest point of the nearest building's surface
+  Vec2 static_normal{1, 0};  ///< unit, pointing away from the building
 };
 
 class ArcFitness {
@@ -49,10 +71,13 @@ class ArcFitness {
   /// `level` is z = Phi(p0) + delta Phi; `previous_heading` is the end heading of the previous arc;
   /// `length` is the arc length L and `duration` the step's dt.
   ArcFitness(const EnvironmentField& field, const Vec2& start, double previous_heading,
-             double level, double length, double duration, const FitnessOptions& options);
+             double level, double length, double duration, const FitnessOptions& options,
+             const Clearances* clearances = nullptr);
 
   double energyTerm(double omega, double kappa) const;
   double safetyTerm(double omega, double kappa) const;
+  /// f_c of the candidate continued over the horizon (0 without clearances).
+  double clearanceTerm(double omega, double kappa) const;
   double operator()(double omega, double kappa) const;
 
   /// The smoothed edge response at q and time t, in [0, 1]; inside a forbidden area minus the
@@ -64,6 +89,7 @@ class ArcFitness {
   Vec2 start_;
   double previous_heading_, level_, length_, duration_;
   FitnessOptions options_;
+  const Clearances* clearances_;
   double inv_two_sigma2_;
 };
 
