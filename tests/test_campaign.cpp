@@ -150,13 +150,6 @@ TEST(CampaignAvoidability, LateralEscapeTime) {
   EXPECT_TRUE(std::isinf(lateralEscapeTime(100.0, 10.0, 0.5)));
 }
 
-// E2Coop's collisions in avoidable cases among seeds 1..40 as of this campaign (docs/safety.md
-// lists every one with its replay command). The requirement is none; until the planner
-// meets it, any collision outside these lists fails, and DISABLED_ZeroCollisionsInAvoidableCases
-// (run with --gtest_also_run_disabled_tests) states the requirement itself.
-const std::set<std::uint64_t> kKnownPerfect = {5, 7, 8, 19, 21, 25, 34, 38};
-const std::set<std::uint64_t> kKnownDegraded = {5, 7, 19, 21, 30, 34, 36};
-
 class CampaignE2Coop : public ::testing::TestWithParam<bool> {
  protected:
   /// Flies seeds 1..40 and returns the avoidable ones that collided; checks NaN/inf on the way.
@@ -182,16 +175,9 @@ class CampaignE2Coop : public ::testing::TestWithParam<bool> {
   }
 };
 
-TEST_P(CampaignE2Coop, NoNaNAndNoCollisionInAvoidableCasesBeyondTheKnownOnes) {
-  const bool degraded = GetParam();
-  const auto& known = degraded ? kKnownDegraded : kKnownPerfect;
-  for (std::uint64_t seed : avoidableCollisions()) {
-    EXPECT_TRUE(known.count(seed)) << "new collision in avoidable seed " << seed << ": "
-                                   << replay(seed, degraded);
-  }
-}
-
-TEST_P(CampaignE2Coop, DISABLED_ZeroCollisionsInAvoidableCases) {
+// The requirement on a CI-sized slice of the campaign (seeds 1..40; docs/safety.md has
+// the 1000-case runs): no NaN/inf, and no collision in any avoidable case.
+TEST_P(CampaignE2Coop, NoNaNAndZeroCollisionsInAvoidableCases) {
   for (std::uint64_t seed : avoidableCollisions())
     ADD_FAILURE() << "collision in avoidable seed " << seed << ": " << replay(seed, GetParam());
 }

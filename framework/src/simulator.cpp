@@ -77,12 +77,18 @@ constexpr double kCrowdingWeight = 20.0;
 /// max over t of (1 - d(t) / separation)^2, summed. `others[j][k]` is member j at t = (k + 1) dt;
 /// `path` is scratch space.
 double crowding(const Arc& candidate, double speed, const std::vector<std::vector<Vec2>>& others,
-                double separation, double dt, std::vector<Vec2>& path) {
-  const std::size_t samples = others.front().size();
+                double separation, double dt, std::size_t samples,
+                const World::SurfaceHalfPlane* building, std::vector<Vec2>& path) {
   path.resize(samples);
   for (std::size_t k = 0; k < samples; ++k) path[k] = arcPoint(candidate, speed * dt * double(k + 1));
   const double s2 = separation * separation;
   double cost = 0.0;
+  if (building != nullptr) {
+    double worst = 0.0;
+    for (std::size_t k = 0; k < samples; ++k)
+      worst = std::max(worst, 1.0 - (path[k] - building->surface).dot(building->normal) / separation);
+    cost += std::min(worst, 2.0) * std::min(worst, 2.0);
+  }
   for (const auto& q : others) {
     double closest2 = s2;
     for (std::size_t k = 0; k < samples; ++k) closest2 = std::min(closest2, (path[k] - q[k]).squaredNorm());
@@ -96,7 +102,8 @@ double crowding(const Arc& candidate, double speed, const std::vector<std::vecto
 }  // namespace
 
 Arc separatedArc(std::size_t i, const Arc& desired, const std::vector<UavState>& members,
-                 const std::vector<Arc>& previous_arcs, double separation, const Scenario& scenario) {
+                 const std::vector<Arc>& previous_arcs, double separation, const Scenario& scenario,
+                 const World::SurfaceHalfPlane* building) {
   const GuidanceSpec& g = scenario.guidance;
   const double dt = scenario.time_step;
   if (g.separation_gain <= 0.0 || separation <= 0.0) return desired;
@@ -116,7 +123,8 @@ Arc separatedArc(std::size_t i, const Arc& desired, const std::vector<UavState>&
   }
   const double desired_speed = desired.length / dt;
   std::vector<Vec2> path;
-  if (others.empty() || crowding(desired, desired_speed, others, separation, dt, path) == 0.0)
+  if ((others.empty() && building == nullptr) ||
+      crowding(desired, desired_speed, others, separation, dt, std::size_t(samples), building, path) == 0.0)
     return desired;
   const double max_turn = g.max_turn_rate_deg * M_PI / 180.0 * dt;
   const double desired_turn = desired.curvature * desired.length;
@@ -134,7 +142,8 @@ Arc separatedArc(std::size_t i, const Arc& desired, const std::vector<UavState>&
       const double dev_speed = (speed - desired_speed) / speed_span;
       const double cost = dev_turn * dev_turn + dev_speed * dev_speed +
                           kCrowdingWeight * g.separation_gain *
-                              crowding(candidate, speed, others, separation, dt, path);
+                              crowding(candidate, speed, others, separation, dt,
+                                       std::size_t(samples), building, path);
       if (cost < best_cost) {
         best_cost = cost;
         best = candidate;
@@ -466,8 +475,15 @@ bool Simulator::step() {
     const Vec2 target = slot + travel * ahead;
     view_.nominal[i] = nominalArc(members_[i], target, along, scenario_);
     // Members returning to their slots may cross each other's way: the guidance steers them apart.
-    if (modes_[i] == Mode::Nominal)
-      view_.nominal[i] = separatedArc(i, view_.nominal[i], members_, previous_arcs_, separation, scenario_);
+    if (modes_[i] == Mode::Nominal) {
+      // ... and of the buildings near their way.
+      World::SurfaceHalfPlane building;
+      const double reach = scenario_.swarm.speed * (1.0 + g.max_speed_ratio) *
+                           std::max(g.separation_horizon, dt) + separation;
+      const bool near = g.separation_gain > 0.0 && world_.nearestSurface(members_[i].position, reach, building);
+      view_.nominal[i] = separatedArc(i, view_.nominal[i], members_, previous_arcs_, separation,
+                                      scenario_, near ? &building : nullptr);
+    }
   }
   std::vector<Arc> arcs = view_.nominal;
   const int avoiding = int(std::count(modes_.begin(), modes_.end(), Mode::Avoiding));

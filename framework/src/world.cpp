@@ -159,6 +159,20 @@ double World::staticClearance(const Vec2& point, double radius) const {
   return std::max(clearance, 0.0);
 }
 
+bool World::nearestSurface(const Vec2& point, double max_clearance, SurfaceHalfPlane& out) const {
+  if (impl_->statics.empty()) return false;
+  const double d = staticClearance(point);
+  if (!(d > 0.0) || d > max_clearance) return false;
+  constexpr double kStep = 0.05;
+  const Vec2 g((staticClearance(point + Vec2(kStep, 0)) - staticClearance(point - Vec2(kStep, 0))),
+               (staticClearance(point + Vec2(0, kStep)) - staticClearance(point - Vec2(0, kStep))));
+  if (!(g.norm() > 1e-9)) return false;
+  out.normal = g.normalized();
+  out.surface = point - out.normal * d;
+  out.clearance = d;
+  return true;
+}
+
 bool World::hasStaticObstacles() const { return !impl_->statics.empty(); }
 std::size_t World::memberCount() const { return impl_->members.size(); }
 std::size_t World::obstacleCount() const { return impl_->obstacles.size(); }

@@ -50,10 +50,13 @@ Arc nominalArc(const UavState& member, const Vec2& slot_target, double along_tra
 ///   + 20 separation_gain * sum over the other members of max(0, max over the samples
 ///     t = dt, 2 dt, .. <= horizon of 1 - d(t) / separation)^2,
 /// d(t) the distance between i continuing the candidate and j continuing its previous arc at its
-/// speed. `desired` itself when it keeps `separation` from everyone (so open formations fly
-/// exactly the plain guidance). Exposed for tests.
+/// speed, plus, with a `building` (the nearest static surface as a half-plane), the same weight
+/// times max(0, max over the samples of 1 - c(t) / separation)^2, c(t) the candidate's clearance
+/// from it. `desired` itself when it keeps `separation` from everyone and everything (so open
+/// formations fly exactly the plain guidance). Exposed for tests.
 Arc separatedArc(std::size_t i, const Arc& desired, const std::vector<UavState>& members,
-                 const std::vector<Arc>& previous_arcs, double separation, const Scenario& scenario);
+                 const std::vector<Arc>& previous_arcs, double separation, const Scenario& scenario,
+                 const World::SurfaceHalfPlane* building = nullptr);
 
 class Simulator {
  public:

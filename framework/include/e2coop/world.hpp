@@ -38,6 +38,17 @@ class World {
   double staticClearance(const Vec2& point, double radius = 0.0) const;
   bool hasStaticObstacles() const;
 
+  /// The nearest static surface seen from `point`, as the half-plane clearance(q) ~
+  /// (q - surface) . normal: for a convex obstacle a lower bound of the clearance near `point`.
+  struct SurfaceHalfPlane {
+    Vec2 surface{0, 0};  ///< nearest point of the surface
+    Vec2 normal{1, 0};   ///< unit, away from the obstacle (central differences, 5 cm)
+    double clearance = 0.0;
+  };
+  /// False when there is no static obstacle, the point is inside one, or the nearest surface is
+  /// farther than `max_clearance`.
+  bool nearestSurface(const Vec2& point, double max_clearance, SurfaceHalfPlane& out) const;
+
   std::size_t memberCount() const;
   std::size_t obstacleCount() const;
 

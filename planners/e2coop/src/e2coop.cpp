@@ -54,6 +54,11 @@ const ParamTable<E2CoopParams>& E2Coop::parameters() {
                "m: the clearance term keeps members max(D_v2v, body contact) plus this apart")
           .add("static_margin", &P::static_margin, 3.0, 0.0, 100.0,
                "m: the clearance term keeps members this far from buildings' surfaces")
+          .add("obstacle_margin", &P::obstacle_margin, 3.0, 0.0, 100.0,
+               "m: the clearance term keeps members this far beyond body contact with obstacles")
+          .add("obstacle_horizon", &P::obstacle_horizon, 2.0, 0.0, 12.0,
+               "s: how far ahead the clearance term looks for obstacles (the candidate flown one "
+               "step, then straight on)")
           .add("obstacle_range", &P::obstacle_range, 50.0, 1.0, 10000.0,
                "R_o, m: influence range of an obstacle's field")
           .add("leader_plateau", &P::leader_plateau, 1.0, 0.01, 1000.0,
@@ -126,7 +131,6 @@ Arc E2Coop::planMember(const EnvironmentField& field, const UavState& member, co
   options.turn_reference = params_.turn_reference_deg * M_PI / 180.0;
   options.bank_weighted = params_.bank_weighted != 0;
   options.clearance_weight = params_.clearance_weight;
-  options.separation = separationDistance();
   options.static_margin = params_.static_margin;
   const ArcFitness fitness(field, member.position, heading, level, length, dt, options, clearances);
 
@@ -160,7 +164,7 @@ Arc E2Coop::planMember(const EnvironmentField& field, const UavState& member, co
   // best arc within it is crowded, the arcs beyond it (within the junction's jump) are searched too.
   const double jump_lo = offset - jump_max, jump_hi = offset + jump_max;
   if (clearances != nullptr && (w_lo > jump_lo || w_hi < jump_hi) &&
-      fitness.clearanceTerm(best.best[0], best.best[1]) > 0.0) {
+      fitness.clearanceTerm(best.best[0], best.best[1]) > 0.25) {
     const V wide_lo(course + jump_lo, -params_.max_curvature);
     const V wide_hi(course + jump_hi, params_.max_curvature);
     const auto wide = pso::minimise<2>(
@@ -226,15 +230,33 @@ void E2Coop::plan(const SwarmView& view, std::vector<Arc>& arcs) {
       if (view.modes[i] == Mode::Avoiding) clearances[i] = staticClearance(view.members[i]);
   }
   const double sep = separationDistance();
+  // The obstacles the swarm perceives, at constant velocity over the horizon.
+  std::vector<Clearances::Body> obstacle_bodies;
+  const int obstacle_steps = std::clamp(
+      int(std::ceil(params_.obstacle_horizon / context_.time_step - 1e-9)), 1, 64);
+  if (clearing) {
+    for (const auto& o : view.obstacles) {
+      Clearances::Body b;
+      b.separation = context_.uav_radius + o.radius + params_.obstacle_margin;
+      b.straight_on = true;
+      for (int h = 1; h <= obstacle_steps; ++h) b.path.push_back(o.position + o.velocity * (context_.time_step * h));
+      obstacle_bodies.push_back(std::move(b));
+    }
+  }
   auto neighbours = [&](std::size_t i) {
-    auto& out = clearances[i].neighbours;
+    auto& out = clearances[i].bodies;
     out.clear();
     const double reach_i = view.members[i].speed * context_.time_step * horizon;
     for (std::size_t j = 0; j < n; ++j) {
       if (j == i) continue;
       const double reach = reach_i + view.members[j].speed * context_.time_step * horizon + sep;
-      if ((view.members[i].position - view.members[j].position).norm() < reach) out.push_back(predicted[j]);
+      if ((view.members[i].position - view.members[j].position).norm() < reach)
+        out.push_back({predicted[j], sep});
     }
+    const double obstacle_reach = view.members[i].speed * context_.time_step * obstacle_steps;
+    for (const auto& b : obstacle_bodies)
+      if ((view.members[i].position - b.path.back()).norm() < 2.0 * obstacle_reach + b.separation)
+        out.push_back(b);
   };
   // Whether member i's planned arc, continued, comes within the separation of another's.
   auto crowded = [&](std::size_t i) {
@@ -284,22 +306,13 @@ double E2Coop::separationDistance() const {
 
 Clearances E2Coop::staticClearance(const UavState& member) const {
   Clearances c;
-  if (context_.world == nullptr || params_.static_margin <= 0.0 || !context_.world->hasStaticObstacles())
-    return c;
-  const Vec2 p = member.position;
-  const double d = context_.world->staticClearance(p);
+  if (context_.world == nullptr || params_.static_margin <= 0.0) return c;
   const double reach = member.speed * context_.time_step * std::max(1, params_.horizon_steps);
-  if (!std::isfinite(d) || d > params_.static_margin + reach) return c;
-  // The clearance's gradient (central differences) is the normal of the nearest surface.
-  constexpr double kStep = 0.05;
-  const Vec2 g((context_.world->staticClearance(p + Vec2(kStep, 0)) -
-                context_.world->staticClearance(p - Vec2(kStep, 0))) / (2 * kStep),
-               (context_.world->staticClearance(p + Vec2(0, kStep)) -
-                context_.world->staticClearance(p - Vec2(0, kStep))) / (2 * kStep));
-  if (!(g.norm() > 1e-6)) return c;
+  World::SurfaceHalfPlane plane;
+  if (!context_.world->nearestSurface(member.position, params_.static_margin + reach, plane)) return c;
   c.has_static = true;
-  c.static_normal = g.normalized();
-  c.static_point = p - c.static_normal * d;
+  c.static_normal = plane.normal;
+  c.static_point = plane.surface;
   return c;
 }
 

@@ -73,23 +73,41 @@ double ArcFitness::safetyTerm(double omega, double kappa) const {
 
 double ArcFitness::clearanceTerm(double omega, double kappa) const {
   if (clearances_ == nullptr) return 0.0;
-  const int horizon = std::max(1, options_.horizon);
+  constexpr int kMaxSteps = 64;
+  const int horizon = std::min(std::max(1, options_.horizon), kMaxSteps);
+  // The candidate over the horizon on its curvature, and over up to kMaxSteps straight on after
+  // its first step (computed when a body asks for it).
   const Arc arc{start_, omega, kappa, length_ * horizon};
-  const double inv_sep = options_.separation > 0.0 ? 1.0 / options_.separation : 0.0;
-  const double inv_margin = options_.static_margin > 0.0 ? 1.0 / options_.static_margin : 0.0;
-  double sum = 0.0;
-  for (int h = 1; h <= horizon; ++h) {
-    const Vec2 p = arcPoint(arc, length_ * h);
-    if (inv_sep > 0.0) {
-      for (const auto& q : clearances_->neighbours) {
-        if (q.size() < std::size_t(h)) continue;
-        const double x = 1.0 - (p - q[std::size_t(h - 1)]).norm() * inv_sep;
-        if (x > 0.0) sum += x * x;
-      }
+  Vec2 curved[kMaxSteps], straight[kMaxSteps];
+  for (int h = 1; h <= horizon; ++h) curved[h - 1] = arcPoint(arc, length_ * h);
+  int straight_steps = 0;
+  auto straightPath = [&](int steps) {
+    if (straight_steps == 0) {
+      const Arc first{start_, omega, kappa, length_};
+      straight[0] = arcEnd(first);
+      const double end_heading = omega + kappa * length_;
+      const Vec2 step = length_ * Vec2(std::cos(end_heading), std::sin(end_heading));
+      for (int h = 1; h < kMaxSteps; ++h) straight[h] = straight[h - 1] + step;
+      straight_steps = kMaxSteps;
     }
-    if (inv_margin > 0.0 && clearances_->has_static) {
-      const double x =
-          1.0 - (p - clearances_->static_point).dot(clearances_->static_normal) * inv_margin;
+    (void)steps;
+    return straight;
+  };
+  double sum = 0.0;
+  for (const auto& body : clearances_->bodies) {
+    const int n = std::min(int(body.path.size()), body.straight_on ? kMaxSteps : horizon);
+    const Vec2* own = body.straight_on ? straightPath(n) : curved;
+    const double s2 = body.separation * body.separation;
+    double closest2 = s2;
+    for (int h = 0; h < n; ++h) closest2 = std::min(closest2, (own[h] - body.path[std::size_t(h)]).squaredNorm());
+    if (closest2 >= s2) continue;
+    const double x = 1.0 - std::sqrt(closest2) / body.separation;
+    sum += x * x;
+  }
+  if (options_.static_margin > 0.0 && clearances_->has_static) {
+    const double inv_margin = 1.0 / options_.static_margin;
+    for (int h = 0; h < horizon; ++h) {
+      const double x = 1.0 - (curved[h] - clearances_->static_point).dot(clearances_->static_normal) * inv_margin;
       if (x > 0.0) sum += std::min(x, 2.0) * std::min(x, 2.0);
     }
   }

@@ -39,6 +39,8 @@ struct E2CoopParams {
   double clearance_weight;
   double separation_margin;
   double static_margin;
+  double obstacle_margin;
+  double obstacle_horizon;
   double obstacle_range;
   double leader_plateau;
   double leader_plateau_ratio;

@@ -42,25 +42,35 @@ struct FitnessOptions {
   /// The safety term is evaluated along the candidate continued for this many steps at the same
   /// curvature (1: the step alone, the paper's C). Only the first step is flown.
   int horizon = 1;
-  /// Clearance term (see Clearances): weight and the distances below which it starts to count.
+  /// Clearance term (see Clearances): its weight and the distance to buildings below which it
+  /// starts to count.
   double clearance_weight = 0.0;  ///< 0: off
-  double separation = 0.0;        ///< m, centre to centre, to other members
   double static_margin = 0.0;     ///< m, centre to a building's surface
 };
 
 /// What a member keeps clear of while it plans (not in the paper; E2COOP-SPEC leaves members'
-/// separation to the level adjustment and buildings to the global planner, which kept neither
-/// apart in tight formations): the other members' positions predicted at the end of each step of
-/// the horizon, and the nearest building as the half-plane through its nearest surface point (for
-/// a convex building a lower bound of the clearance). The clearance term is
+/// separation to the level adjustment and buildings to the global planner, and the field keeps
+/// D_obs only softly, which in tight formations kept none of them apart): bodies (the other
+/// members, the obstacles) at their predicted positions at the end of each step h of their
+/// horizon, each with the centre distance to keep, and the nearest building as the half-plane
+/// through its nearest surface point (for a convex building a lower bound of the clearance). Over
+/// a member's horizon the candidate is continued at its curvature (as the safety term does); over
+/// an obstacle's, usually longer, horizon it is flown for one step and then straight on (so that
+/// stepping aside from a faster obstacle is seen to let it pass, instead of running ahead of it).
+/// The term is
 ///
-///   f_c = sum over steps h and members j of max(0, 1 - |p(h) - q_j(h)| / separation)^2
+///   f_c = sum over bodies b of max over steps h of max(0, 1 - |p(h) - q_b(h)| / separation_b)^2
 ///       + sum over steps h of max(0, 1 - c(p(h)) / static_margin)^2,
 ///
 /// added to the fitness with `clearance_weight`; zero wherever the member keeps its distances, so
 /// it leaves the paper's fitness untouched in open formations.
 struct Clearances {
-  std::vector<std::vector<Vec2>> neighbours;  ///< [member][h - 1], h = 1..horizon
+  struct Body {
+    std::vector<Vec2> path;  ///< [h - 1], h = 1..its horizon (at most 64 steps)
+    double separation = 0.0;  ///< m, centre to centre
+    bool straight_on = false;  ///< the candidate is continued straight after its first step
+  };
+  std::vector<Body> bodies;
   bool has_static = false;
   Vec2 static_point{0, 0};   ///< nearest point of the nearest building's surface
   Vec2 static_normal{1, 0};  ///< unit, pointing away from the building
