@@ -212,10 +212,12 @@ TEST(Guidance, SeparationSteersConvergingMembersApartAndLeavesOthersAlone) {
   m[1].position = {10, 9};
   m[1].heading = -M_PI / 2;  // crossing member 0's way 10 m ahead, just behind it
   m[1].speed = 10;
-  const std::vector<Arc> previous(2);
+  auto expected = [&] {
+    return std::vector<Arc>{{m[0].position, m[0].heading, 0.0, 2.0}, {m[1].position, m[1].heading, 0.0, 2.0}};
+  };
   const Arc straight{m[0].position, 0.0, 0.0, 2.0};
   const double separation = 3.0;
-  const Arc a = separatedArc(0, straight, m, previous, separation, s);
+  const Arc a = separatedArc(0, straight, expected(), separation, s);
   EXPECT_TRUE(a.curvature != 0.0 || a.length != straight.length);  // turned or changed speed
   // The chosen arc keeps farther from member 1 over the next second than the straight one.
   auto closest = [&](const Arc& arc) {
@@ -232,14 +234,14 @@ TEST(Guidance, SeparationSteersConvergingMembersApartAndLeavesOthersAlone) {
   // Parallel members 20 m apart never come within 3 m: the desired arc stays.
   m[1].position = {0, 20};
   m[1].heading = 0.0;
-  const Arc kept = separatedArc(0, straight, m, previous, separation, s);
+  const Arc kept = separatedArc(0, straight, expected(), separation, s);
   EXPECT_EQ(kept.curvature, straight.curvature);
   EXPECT_EQ(kept.length, straight.length);
   // Gain 0 turns it off.
   m[1].position = {10, 9};
   m[1].heading = -M_PI / 2;
   s.guidance.separation_gain = 0.0;
-  EXPECT_EQ(separatedArc(0, straight, m, previous, separation, s).length, straight.length);
+  EXPECT_EQ(separatedArc(0, straight, expected(), separation, s).length, straight.length);
 }
 
 TEST(Guidance, SeparationKeepsMembersReturningToFormationFromColliding) {

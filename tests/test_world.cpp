@@ -247,6 +247,36 @@ TEST(WorldClearance, Sphere) {
   EXPECT_DOUBLE_EQ(world.staticClearance(Vec2(4, 5), 3.5), 0.0);
 }
 
+TEST(WorldSurfaces, OneHalfPlanePerBuildingWithinReach) {
+  World world(scenarioWith(R"(static_obstacles:
+  - {type: box, center: [0, 0], size: [4, 6, 10], yaw_deg: 90}
+  - {type: cylinder, center: [12, 0], radius: 3, height: 12}
+)"));
+  // Between the two: the box's face x = 3 (yawed) 2 m away, the cylinder's side 4 m away.
+  auto near = world.nearbySurfaces(Vec2(5, 0), 10.0);
+  ASSERT_EQ(near.size(), 2u);
+  std::sort(near.begin(), near.end(), [](const auto& a, const auto& b) { return a.clearance < b.clearance; });
+  EXPECT_NEAR(near[0].clearance, 2.0, kTol);
+  EXPECT_NEAR(near[0].surface.x(), 3.0, 1e-4);
+  EXPECT_NEAR(near[0].normal.x(), 1.0, 1e-4);  // away from the box: +x
+  EXPECT_NEAR(near[1].clearance, 4.0, kTol);
+  EXPECT_NEAR(near[1].surface.x(), 9.0, 1e-4);
+  EXPECT_NEAR(near[1].normal.x(), -1.0, 1e-4);  // away from the cylinder: -x
+  // Each half-plane is a lower bound of its building's clearance near the point (convex buildings).
+  World box(scenarioWith(R"(static_obstacles:
+  - {type: box, center: [0, 0], size: [4, 6, 10], yaw_deg: 90}
+)"));
+  for (const Vec2& q : {Vec2(5, 1), Vec2(6, -2), Vec2(4.5, 3)}) {
+    EXPECT_LE((q - near[0].surface).dot(near[0].normal), box.staticClearance(q) + 1e-6);
+    EXPECT_LE((q - near[1].surface).dot(near[1].normal), (q - Vec2(12, 0)).norm() - 3.0 + 1e-6);
+  }
+  // Reach and inside.
+  EXPECT_EQ(world.nearbySurfaces(Vec2(5, 0), 3.0).size(), 1u);
+  EXPECT_EQ(world.nearbySurfaces(Vec2(12, 0), 100.0).size(), 1u);  // inside the cylinder
+  World none(scenarioWith(kOneObstacle));
+  EXPECT_TRUE(none.nearbySurfaces(Vec2(0, 0), 1e9).empty());
+}
+
 TEST(WorldClearance, NearestOfSeveral) {
   World world(scenarioWith(kStatics));
   // From the origin: box face x = 49, cylinder side 47 m, sphere surface 48 m.

@@ -73,58 +73,76 @@ namespace {
 /// (5) outweighs the largest deviation (turning the other way at the limit, 4).
 constexpr double kCrowdingWeight = 20.0;
 
+/// Steps over which a guidance candidate's turn is continued before it flies straight on.
+constexpr std::size_t kTurnSteps = 5;
+
+/// `arc` continued: on its curvature for `turning` steps of its length, then straight on, at the
+/// end of each of `samples` steps.
+void continued(const Arc& arc, std::size_t turning, std::size_t samples, std::vector<Vec2>& out) {
+  out.resize(samples);
+  const std::size_t bend = std::min(std::max<std::size_t>(turning, 1), samples);
+  for (std::size_t k = 0; k < bend; ++k) out[k] = arcPoint(arc, arc.length * double(k + 1));
+  const double end = arc.heading + arc.curvature * arc.length * double(bend);
+  const Vec2 step = arc.length * Vec2(std::cos(end), std::sin(end));
+  for (std::size_t k = bend; k < samples; ++k) out[k] = out[k - 1] + step;
+}
+
 /// Crowding of a candidate (see separatedArc): for each other member, the worst shortfall
 /// max over t of (1 - d(t) / separation)^2, summed. `others[j][k]` is member j at t = (k + 1) dt;
 /// `path` is scratch space.
-double crowding(const Arc& candidate, double speed, const std::vector<std::vector<Vec2>>& others,
-                double separation, double dt, std::size_t samples,
-                const World::SurfaceHalfPlane* building, std::vector<Vec2>& path) {
-  path.resize(samples);
-  for (std::size_t k = 0; k < samples; ++k) path[k] = arcPoint(candidate, speed * dt * double(k + 1));
+double crowding(const Arc& candidate, const std::vector<std::vector<Vec2>>& others,
+                double separation, std::size_t samples,
+                const std::vector<World::SurfaceHalfPlane>& buildings, std::vector<Vec2>& path) {
+  continued(candidate, kTurnSteps, samples, path);
   const double s2 = separation * separation;
   double cost = 0.0;
-  if (building != nullptr) {
+  for (const auto* building = buildings.data(); building != buildings.data() + buildings.size(); ++building) {
     double worst = 0.0;
     for (std::size_t k = 0; k < samples; ++k)
       worst = std::max(worst, 1.0 - (path[k] - building->surface).dot(building->normal) / separation);
-    cost += std::min(worst, 2.0) * std::min(worst, 2.0);
+    cost += worst * worst;  // uncapped: the deeper a candidate would cross the plane, the worse
   }
   for (const auto& q : others) {
-    double closest2 = s2;
-    for (std::size_t k = 0; k < samples; ++k) closest2 = std::min(closest2, (path[k] - q[k]).squaredNorm());
-    if (closest2 >= s2) continue;
-    const double x = 1.0 - std::sqrt(closest2) / separation;
-    cost += x * x;
+    // The worst shortfall (the closest approach) plus the mean squared shortfall (so that of two
+    // candidates that start equally close, the one that opens up sooner is better).
+    double worst = 0.0, mean = 0.0;
+    for (std::size_t k = 0; k < samples; ++k) {
+      const double d2 = (path[k] - q[k]).squaredNorm();
+      if (d2 >= s2) continue;
+      const double x = 1.0 - std::sqrt(d2) / separation;
+      worst = std::max(worst, x);
+      mean += x * x;
+    }
+    cost += worst * worst + mean / double(samples);
   }
   return cost;
 }
 
 }  // namespace
 
-Arc separatedArc(std::size_t i, const Arc& desired, const std::vector<UavState>& members,
-                 const std::vector<Arc>& previous_arcs, double separation, const Scenario& scenario,
-                 const World::SurfaceHalfPlane* building) {
+Arc separatedArc(std::size_t i, const Arc& desired, const std::vector<Arc>& expected,
+                 double separation, const Scenario& scenario,
+                 const std::vector<World::SurfaceHalfPlane>& buildings) {
   const GuidanceSpec& g = scenario.guidance;
   const double dt = scenario.time_step;
   if (g.separation_gain <= 0.0 || separation <= 0.0) return desired;
-  const UavState& me = members[i];
+  const Vec2 me = desired.start;
   const double vs = scenario.swarm.speed;
   const double fastest = vs * (1.0 + g.max_speed_ratio);
   const int samples = std::max(1, int(std::floor(std::max(g.separation_horizon, dt) / dt + 1e-9)));
-  // The others within reach, each continuing its previous arc at its speed.
+  // The others within reach, each continuing the arc it is expected to fly, at its speed.
   std::vector<std::vector<Vec2>> others;
-  for (std::size_t j = 0; j < members.size(); ++j) {
-    const UavState& o = members[j];
-    if (j == i || (o.position - me.position).norm() > (fastest + o.speed) * dt * samples + separation)
+  for (std::size_t j = 0; j < expected.size(); ++j) {
+    const Arc& o = expected[j];
+    if (j == i || (o.start - me).norm() > (fastest + o.length / dt) * dt * samples + separation)
       continue;
-    const Arc other{o.position, o.heading, previous_arcs[j].curvature, 0.0};
-    others.emplace_back(std::size_t(samples));
-    for (int k = 0; k < samples; ++k) others.back()[std::size_t(k)] = arcPoint(other, o.speed * dt * (k + 1));
+    others.emplace_back();
+    continued(o, 1, std::size_t(samples), others.back());
   }
   const double desired_speed = desired.length / dt;
   std::vector<Vec2> path;
-  if ((others.empty() && building == nullptr) ||
-      crowding(desired, desired_speed, others, separation, dt, std::size_t(samples), building, path) == 0.0)
+  if ((others.empty() && buildings.empty()) ||
+      crowding(desired, others, separation, std::size_t(samples), buildings, path) == 0.0)
     return desired;
   const double max_turn = g.max_turn_rate_deg * M_PI / 180.0 * dt;
   const double desired_turn = desired.curvature * desired.length;
@@ -137,13 +155,13 @@ Arc separatedArc(std::size_t i, const Arc& desired, const std::vector<UavState>&
     for (int b = 0; b < kSpeeds; ++b) {
       const double speed = vs * (1.0 + g.max_speed_ratio * (2.0 * b / (kSpeeds - 1) - 1.0));
       const double length = speed * dt;
-      const Arc candidate{me.position, me.heading, length > 0 ? turn / length : 0.0, length};
+      const Arc candidate{me, desired.heading, length > 0 ? turn / length : 0.0, length};
       const double dev_turn = max_turn > 0 ? (turn - desired_turn) / max_turn : 0.0;
       const double dev_speed = (speed - desired_speed) / speed_span;
       const double cost = dev_turn * dev_turn + dev_speed * dev_speed +
                           kCrowdingWeight * g.separation_gain *
-                              crowding(candidate, speed, others, separation, dt,
-                                       std::size_t(samples), building, path);
+                              crowding(candidate, others, separation, std::size_t(samples),
+                                       buildings, path);
       if (cost < best_cost) {
         best_cost = cost;
         best = candidate;
@@ -474,16 +492,29 @@ bool Simulator::step() {
     const double along = (slot - members_[i].position).dot(travel);
     const Vec2 target = slot + travel * ahead;
     view_.nominal[i] = nominalArc(members_[i], target, along, scenario_);
-    // Members returning to their slots may cross each other's way: the guidance steers them apart.
-    if (modes_[i] == Mode::Nominal) {
-      // ... and of the buildings near their way.
-      World::SurfaceHalfPlane building;
-      const double reach = scenario_.swarm.speed * (1.0 + g.max_speed_ratio) *
-                           std::max(g.separation_horizon, dt) + separation;
-      const bool near = g.separation_gain > 0.0 && world_.nearestSurface(members_[i].position, reach, building);
-      view_.nominal[i] = separatedArc(i, view_.nominal[i], members_, previous_arcs_, separation,
-                                      scenario_, near ? &building : nullptr);
+  }
+  // Members returning to their slots may cross each other's way, or a building's: the guidance
+  // steers them apart. Each expects the others to fly their plain guidance arc (avoiding members
+  // their previous curvature) or the arc already chosen for them this step.
+  if (g.separation_gain > 0.0) {
+    std::vector<Arc> expected(n);
+    std::vector<std::vector<World::SurfaceHalfPlane>> buildings(n);
+    const double reach = scenario_.swarm.speed * (1.0 + g.max_speed_ratio) *
+                             std::max(g.separation_horizon, dt) + separation;
+    for (std::size_t i = 0; i < n; ++i) {
+      const UavState& m = members_[i];
+      expected[i] = modes_[i] == Mode::Nominal
+                        ? view_.nominal[i]
+                        : Arc{m.position, m.heading, previous_arcs_[i].curvature, m.speed * dt};
+      if (modes_[i] == Mode::Nominal) buildings[i] = world_.nearbySurfaces(m.position, reach);
     }
+    // Member by member (each sees the choices made before it), twice.
+    for (int pass = 0; pass < 2; ++pass)
+      for (std::size_t i = 0; i < n; ++i)
+        if (modes_[i] == Mode::Nominal)
+          expected[i] = separatedArc(i, view_.nominal[i], expected, separation, scenario_, buildings[i]);
+    for (std::size_t i = 0; i < n; ++i)
+      if (modes_[i] == Mode::Nominal) view_.nominal[i] = expected[i];
   }
   std::vector<Arc> arcs = view_.nominal;
   const int avoiding = int(std::count(modes_.begin(), modes_.end(), Mode::Avoiding));

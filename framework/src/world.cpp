@@ -159,18 +159,26 @@ double World::staticClearance(const Vec2& point, double radius) const {
   return std::max(clearance, 0.0);
 }
 
-bool World::nearestSurface(const Vec2& point, double max_clearance, SurfaceHalfPlane& out) const {
-  if (impl_->statics.empty()) return false;
-  const double d = staticClearance(point);
-  if (!(d > 0.0) || d > max_clearance) return false;
-  constexpr double kStep = 0.05;
-  const Vec2 g((staticClearance(point + Vec2(kStep, 0)) - staticClearance(point - Vec2(kStep, 0))),
-               (staticClearance(point + Vec2(0, kStep)) - staticClearance(point - Vec2(0, kStep))));
-  if (!(g.norm() > 1e-9)) return false;
-  out.normal = g.normalized();
-  out.surface = point - out.normal * d;
-  out.clearance = d;
-  return true;
+std::vector<World::SurfaceHalfPlane> World::nearbySurfaces(const Vec2& point,
+                                                           double max_clearance) const {
+  std::vector<SurfaceHalfPlane> out;
+  if (impl_->statics.empty()) return out;
+  constexpr double kPointRadius = 1e-6;  // FCL needs a body; a tiny sphere stands for the point
+  Object probe(std::make_shared<fcl::Sphered>(kPointRadius), placement(point));
+  probe.computeAABB();
+  for (const auto& building : impl_->statics) {
+    fcl::DistanceRequestd request;
+    request.enable_nearest_points = true;
+    fcl::DistanceResultd result;
+    fcl::distance(&probe, building.get(), request, result);
+    const double clearance = result.min_distance + kPointRadius;
+    if (!(result.min_distance > 0.0) || clearance > max_clearance) continue;
+    const Vec2 surface(result.nearest_points[1].x(), result.nearest_points[1].y());
+    const Vec2 away = point - surface;
+    if (!(away.norm() > 1e-9)) continue;
+    out.push_back({surface, away.normalized(), clearance});
+  }
+  return out;
 }
 
 bool World::hasStaticObstacles() const { return !impl_->statics.empty(); }

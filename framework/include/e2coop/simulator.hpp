@@ -44,19 +44,21 @@ Arc nominalArc(const UavState& member, const Vec2& slot_target, double along_tra
                const Scenario& scenario);
 
 /// The guidance's separation for member i, a dynamic-window choice: among the arcs the guidance
-/// can fly this step (11 turns within the turn-rate limit x 5 speeds within max_speed_ratio, no
-/// heading jump), the one of least cost
+/// can fly this step from `desired`'s start and heading (11 turns within the turn-rate limit x 5
+/// speeds within max_speed_ratio, no heading jump), the one of least cost
 ///   ((turn - desired turn) / max turn)^2 + ((speed - desired speed) / (v_s max_speed_ratio))^2
-///   + 20 separation_gain * sum over the other members of max(0, max over the samples
-///     t = dt, 2 dt, .. <= horizon of 1 - d(t) / separation)^2,
-/// d(t) the distance between i continuing the candidate and j continuing its previous arc at its
-/// speed, plus, with a `building` (the nearest static surface as a half-plane), the same weight
+///   + 20 separation_gain * sum over the other members of (w^2 + the mean of x(t)^2), x(t) =
+///     max(0, 1 - d(t) / separation) at the samples t = dt, 2 dt, .. <= horizon, w its maximum,
+/// d(t) the distance between i continuing the candidate (its turn for 1 s, then straight on) and j
+/// flying `expected[j]` (the arc it is expected to fly this step) and then straight on, plus, per
+/// building near (its nearest surface as a half-plane, World::nearbySurfaces), the same weight
 /// times max(0, max over the samples of 1 - c(t) / separation)^2, c(t) the candidate's clearance
-/// from it. `desired` itself when it keeps `separation` from everyone and everything (so open
-/// formations fly exactly the plain guidance). Exposed for tests.
-Arc separatedArc(std::size_t i, const Arc& desired, const std::vector<UavState>& members,
-                 const std::vector<Arc>& previous_arcs, double separation, const Scenario& scenario,
-                 const World::SurfaceHalfPlane* building = nullptr);
+/// from it. `desired` itself when it keeps
+/// `separation` from everyone and everything (so open formations fly exactly the plain guidance).
+/// Exposed for tests.
+Arc separatedArc(std::size_t i, const Arc& desired, const std::vector<Arc>& expected,
+                 double separation, const Scenario& scenario,
+                 const std::vector<World::SurfaceHalfPlane>& buildings = {});
 
 class Simulator {
  public:

@@ -45,9 +45,9 @@ class World {
     Vec2 normal{1, 0};   ///< unit, away from the obstacle (central differences, 5 cm)
     double clearance = 0.0;
   };
-  /// False when there is no static obstacle, the point is inside one, or the nearest surface is
-  /// farther than `max_clearance`.
-  bool nearestSurface(const Vec2& point, double max_clearance, SurfaceHalfPlane& out) const;
+  /// One half-plane per static obstacle whose surface is within `max_clearance` of `point` (those
+  /// the point is inside of are left out), from FCL's nearest points.
+  std::vector<SurfaceHalfPlane> nearbySurfaces(const Vec2& point, double max_clearance) const;
 
   std::size_t memberCount() const;
   std::size_t obstacleCount() const;

@@ -56,9 +56,9 @@ const ParamTable<E2CoopParams>& E2Coop::parameters() {
                "m: the clearance term keeps members this far from buildings' surfaces")
           .add("obstacle_margin", &P::obstacle_margin, 3.0, 0.0, 100.0,
                "m: the clearance term keeps members this far beyond body contact with obstacles")
-          .add("obstacle_horizon", &P::obstacle_horizon, 2.0, 0.0, 12.0,
-               "s: how far ahead the clearance term looks for obstacles (the candidate flown one "
-               "step, then straight on)")
+          .add("clearance_horizon", &P::clearance_horizon, 2.0, 0.0, 12.0,
+               "s: how far ahead the clearance term looks at members and obstacles (the candidate "
+               "flown one step, then straight on)")
           .add("obstacle_range", &P::obstacle_range, 50.0, 1.0, 10000.0,
                "R_o, m: influence range of an obstacle's field")
           .add("leader_plateau", &P::leader_plateau, 1.0, 0.01, 1000.0,
@@ -207,16 +207,19 @@ void E2Coop::plan(const SwarmView& view, std::vector<Arc>& arcs) {
   const double separation =
       std::max(context_.d_v2v, 2.0 * context_.uav_radius + params_.contact_margin);
 
-  // Where every member is expected over the horizon: nominal members on their guidance arc,
-  // avoiding members on their previous curvature at first, then on their arc of the last round.
-  const int horizon = std::max(1, params_.horizon_steps);
+  // Where every member is expected over the clearance horizon: its arc of this step (nominal
+  // members their guidance arc, avoiding members their previous curvature at first, then their arc
+  // of the last round), then straight on.
   const bool clearing = params_.clearance_weight > 0.0;
+  const int steps = std::clamp(int(std::ceil(params_.clearance_horizon / context_.time_step - 1e-9)), 1, 64);
   std::vector<std::vector<Vec2>> predicted(n);
   auto predict = [&](std::size_t j, const Arc& arc) {
-    Arc continued = arc;
-    continued.length = arc.length * horizon;
-    predicted[j].resize(std::size_t(horizon));
-    for (int h = 1; h <= horizon; ++h) predicted[j][std::size_t(h - 1)] = arcPoint(continued, arc.length * h);
+    auto& path = predicted[j];
+    path.resize(std::size_t(steps));
+    path[0] = arcEnd(arc);
+    const double end = arc.heading + arc.curvature * arc.length;
+    const Vec2 step = arc.length * Vec2(std::cos(end), std::sin(end));
+    for (int h = 1; h < steps; ++h) path[std::size_t(h)] = path[std::size_t(h - 1)] + step;
   };
   std::vector<Clearances> clearances(n);
   if (clearing) {
@@ -230,39 +233,36 @@ void E2Coop::plan(const SwarmView& view, std::vector<Arc>& arcs) {
       if (view.modes[i] == Mode::Avoiding) clearances[i] = staticClearance(view.members[i]);
   }
   const double sep = separationDistance();
-  // The obstacles the swarm perceives, at constant velocity over the horizon.
+  // The obstacles the swarm perceives, at constant velocity.
   std::vector<Clearances::Body> obstacle_bodies;
-  const int obstacle_steps = std::clamp(
-      int(std::ceil(params_.obstacle_horizon / context_.time_step - 1e-9)), 1, 64);
   if (clearing) {
     for (const auto& o : view.obstacles) {
       Clearances::Body b;
       b.separation = context_.uav_radius + o.radius + params_.obstacle_margin;
       b.straight_on = true;
-      for (int h = 1; h <= obstacle_steps; ++h) b.path.push_back(o.position + o.velocity * (context_.time_step * h));
+      for (int h = 1; h <= steps; ++h) b.path.push_back(o.position + o.velocity * (context_.time_step * h));
       obstacle_bodies.push_back(std::move(b));
     }
   }
   auto neighbours = [&](std::size_t i) {
     auto& out = clearances[i].bodies;
     out.clear();
-    const double reach_i = view.members[i].speed * context_.time_step * horizon;
+    const double reach_i = view.members[i].speed * context_.time_step * steps;
     for (std::size_t j = 0; j < n; ++j) {
       if (j == i) continue;
-      const double reach = reach_i + view.members[j].speed * context_.time_step * horizon + sep;
+      const double reach = reach_i + view.members[j].speed * context_.time_step * steps + sep;
       if ((view.members[i].position - view.members[j].position).norm() < reach)
-        out.push_back({predicted[j], sep});
+        out.push_back({predicted[j], sep, true});
     }
-    const double obstacle_reach = view.members[i].speed * context_.time_step * obstacle_steps;
     for (const auto& b : obstacle_bodies)
-      if ((view.members[i].position - b.path.back()).norm() < 2.0 * obstacle_reach + b.separation)
+      if ((view.members[i].position - b.path.back()).norm() < 2.0 * reach_i + b.separation)
         out.push_back(b);
   };
   // Whether member i's planned arc, continued, comes within the separation of another's.
   auto crowded = [&](std::size_t i) {
     for (std::size_t j = 0; j < n; ++j) {
       if (j == i || predicted[j].empty()) continue;
-      for (int h = 0; h < horizon; ++h)
+      for (int h = 0; h < steps; ++h)
         if ((predicted[i][std::size_t(h)] - predicted[j][std::size_t(h)]).norm() < sep) return true;
     }
     return false;
@@ -308,11 +308,8 @@ Clearances E2Coop::staticClearance(const UavState& member) const {
   Clearances c;
   if (context_.world == nullptr || params_.static_margin <= 0.0) return c;
   const double reach = member.speed * context_.time_step * std::max(1, params_.horizon_steps);
-  World::SurfaceHalfPlane plane;
-  if (!context_.world->nearestSurface(member.position, params_.static_margin + reach, plane)) return c;
-  c.has_static = true;
-  c.static_normal = plane.normal;
-  c.static_point = plane.surface;
+  for (const auto& plane : context_.world->nearbySurfaces(member.position, params_.static_margin + reach))
+    c.walls.push_back({plane.surface, plane.normal});
   return c;
 }
 

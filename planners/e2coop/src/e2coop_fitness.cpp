@@ -104,11 +104,13 @@ double ArcFitness::clearanceTerm(double omega, double kappa) const {
     const double x = 1.0 - std::sqrt(closest2) / body.separation;
     sum += x * x;
   }
-  if (options_.static_margin > 0.0 && clearances_->has_static) {
+  if (options_.static_margin > 0.0) {
     const double inv_margin = 1.0 / options_.static_margin;
-    for (int h = 0; h < horizon; ++h) {
-      const double x = 1.0 - (curved[h] - clearances_->static_point).dot(clearances_->static_normal) * inv_margin;
-      if (x > 0.0) sum += std::min(x, 2.0) * std::min(x, 2.0);
+    for (const auto& wall : clearances_->walls) {
+      for (int h = 0; h < horizon; ++h) {
+        const double x = 1.0 - (curved[h] - wall.point).dot(wall.normal) * inv_margin;
+        if (x > 0.0) sum += std::min(x, 2.0) * std::min(x, 2.0);
+      }
     }
   }
   return sum;

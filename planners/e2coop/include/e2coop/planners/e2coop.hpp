@@ -40,7 +40,7 @@ struct E2CoopParams {
   double separation_margin;
   double static_margin;
   double obstacle_margin;
-  double obstacle_horizon;
+  double clearance_horizon;
   double obstacle_range;
   double leader_plateau;
   double leader_plateau_ratio;
@@ -77,7 +77,7 @@ class E2Coop {
  private:
   /// Centre-to-centre distance the clearance term keeps between members.
   double separationDistance() const;
-  /// The nearest building's half-plane for `member`, when one is within reach of the horizon.
+  /// The half-planes of the buildings within reach of `member`'s horizon.
   Clearances staticClearance(const UavState& member) const;
 
   Params params_;

@@ -52,7 +52,7 @@ struct FitnessOptions {
 /// separation to the level adjustment and buildings to the global planner, and the field keeps
 /// D_obs only softly, which in tight formations kept none of them apart): bodies (the other
 /// members, the obstacles) at their predicted positions at the end of each step h of their
-/// horizon, each with the centre distance to keep, and the nearest building as the half-plane
+/// horizon, each with the centre distance to keep, and every building near as the half-plane
 /// through its nearest surface point (for a convex building a lower bound of the clearance). Over
 /// a member's horizon the candidate is continued at its curvature (as the safety term does); over
 /// an obstacle's, usually longer, horizon it is flown for one step and then straight on (so that
@@ -60,7 +60,7 @@ struct FitnessOptions {
 /// The term is
 ///
 ///   f_c = sum over bodies b of max over steps h of max(0, 1 - |p(h) - q_b(h)| / separation_b)^2
-///       + sum over steps h of max(0, 1 - c(p(h)) / static_margin)^2,
+///       + sum over buildings and steps h of max(0, 1 - c(p(h)) / static_margin)^2,
 ///
 /// added to the fitness with `clearance_weight`; zero wherever the member keeps its distances, so
 /// it leaves the paper's fitness untouched in open formations.
@@ -71,9 +71,11 @@ struct Clearances {
     bool straight_on = false;  ///< the candidate is continued straight after its first step
   };
   std::vector<Body> bodies;
-  bool has_static = false;
-  Vec2 static_point{0, 0};   ///< nearest point of the nearest building's surface
-  Vec2 static_normal{1, 0};  ///< unit, pointing away from the building
+  struct Wall {
+    Vec2 point{0, 0};   ///< nearest point of the building's surface
+    Vec2 normal{1, 0};  ///< unit, pointing away from the building
+  };
+  std::vector<Wall> walls;
 };
 
 class ArcFitness {
