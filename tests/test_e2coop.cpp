@@ -77,6 +77,42 @@ TEST(E2CoopFitness, TheArcAlongTheOwnContourScoresBestInSafety) {
   EXPECT_LT(f.safetyTerm(M_PI / 2, 0.0), f.safetyTerm(M_PI, 0.0));
 }
 
+TEST(E2CoopFitness, ClearanceTermCountsOnlyShortfallsAndPrefersTheArcThatOpensUp) {
+  const auto field = singleObstacle();
+  FitnessOptions o;
+  o.horizon = 4;
+  o.clearance_weight = 4.0;
+  o.static_margin = 3.0;
+  Clearances c;
+  // A member 10 m ahead, coming head-on at 10 m/s (2 m per step), to keep 3 m from.
+  Clearances::Body other;
+  other.start = {40, 0};
+  other.separation = 3.0;
+  other.straight_on = true;
+  for (int h = 1; h <= 10; ++h) other.path.push_back(Vec2(40 - 2.0 * h, 0));
+  c.bodies.push_back(other);
+  const ArcFitness f(field, {30, 0}, 0.0, field.value({30, 0}), 2.0, 0.2, o, &c);
+  // Straight at it: they meet after 2.5 steps (between two step ends), the full shortfall.
+  EXPECT_NEAR(f.clearanceTerm(0.0, 0.0), 1.0, 1e-12);
+  // Stepping aside helps, more the farther aside; 30 deg off, the pass is wider than 3 m.
+  EXPECT_LT(f.clearanceTerm(0.2, 0.0), f.clearanceTerm(0.0, 0.0));
+  EXPECT_LT(f.clearanceTerm(0.4, 0.0), f.clearanceTerm(0.2, 0.0));
+  EXPECT_EQ(f.clearanceTerm(M_PI / 3, 0.0), 0.0);
+  // The fitness is the paper's plus the weighted term; without clearances, the paper's.
+  const ArcFitness plain(field, {30, 0}, 0.0, field.value({30, 0}), 2.0, 0.2, o);
+  EXPECT_EQ(plain.clearanceTerm(0.0, 0.0), 0.0);
+  EXPECT_NEAR(f(0.0, 0.0), plain(0.0, 0.0) + 4.0 * 1.0, 1e-12);
+  // A wall 3 m ahead (x = 33, facing -x): straight on crosses it, along it does not.
+  Clearances w;
+  w.walls.push_back({Vec2(33, 0), Vec2(-1, 0)});
+  const ArcFitness g(field, {30, 0}, 0.0, field.value({30, 0}), 2.0, 0.2, o, &w);
+  // Straight on: clearance 1, -1, -3, -5 m at the step ends; shortfalls 2/3, 4/3, then capped at 2.
+  EXPECT_NEAR(g.clearanceTerm(0.0, 0.0), 4.0 / 9 + 16.0 / 9 + 4 + 4, 1e-9);
+  EXPECT_GT(g.clearanceTerm(M_PI / 4, 0.0), 0.0);
+  EXPECT_LT(g.clearanceTerm(M_PI / 4, 0.0), g.clearanceTerm(0.0, 0.0));
+  EXPECT_NEAR(g.clearanceTerm(M_PI / 2, 0.0), 0.0, 1e-9);  // along the wall, 3 m off
+}
+
 TEST(E2CoopAdjustment, SignRulesAndTieBreaks) {
   AdjustmentInput near, far;
   near.id = 0;
@@ -235,6 +271,54 @@ TEST(E2CoopPlanner, AdjustmentSendsTheFartherMemberOutward) {
   planner.plan(view, arcs);
   EXPECT_GT(planner.lastAdjustments()[0], 0.0);  // nearer to the obstacle: toward it
   EXPECT_LT(planner.lastAdjustments()[1], 0.0);  // farther: away
+}
+
+TEST(E2CoopPlanner, TwoMembersMeetingOnOneContourKeepApartOnlyWithTheClearanceTerm) {
+  // Two avoiding members on the same contour round a standing obstacle (20 m from it), flying
+  // along it toward each other. With the clearance term they keep apart; with clearance_weight 0
+  // (the paper's fitness; the level adjustment acts only inside D_v2v) they meet.
+  auto closest = [](double weight) {
+    E2Coop planner;
+    E2CoopParams p = E2Coop::parameters().defaults();
+    p.clearance_weight = weight;
+    p.max_course_deviation_deg = 180;
+    planner.configure(p);
+    PlanningContext c = context(2);
+    c.destination = {0, -400};
+    planner.reset(c, 1);
+    SwarmView view;
+    view.members.resize(2);
+    const double a0 = -130 * M_PI / 180, a1 = -50 * M_PI / 180;
+    view.members[0].position = 20.0 * Vec2(std::cos(a0), std::sin(a0));
+    view.members[0].heading = a0 + M_PI / 2;  // counter-clockwise
+    view.members[1].id = 1;
+    view.members[1].position = 20.0 * Vec2(std::cos(a1), std::sin(a1));
+    view.members[1].heading = a1 - M_PI / 2;  // clockwise
+    for (auto& m : view.members) {
+      m.speed = 10;
+      const Vec2 back = 2.0 * Vec2(std::cos(m.heading), std::sin(m.heading));
+      view.previous_arcs.push_back({m.position - back, m.heading, 0.0, 2.0});
+    }
+    view.obstacles = {ObstacleState{}};  // standing at the origin
+    view.threats = {0};
+    view.modes = {Mode::Avoiding, Mode::Avoiding};
+    double d = 1e9;
+    for (int step = 0; step < 15; ++step) {
+      std::vector<Arc> arcs(2);
+      view.nominal = arcs;
+      planner.plan(view, arcs);
+      for (std::size_t i = 0; i < 2; ++i) {
+        view.members[i].position = arcEnd(arcs[i]);
+        view.members[i].heading = arcEndHeading(arcs[i]);
+        view.previous_arcs[i] = arcs[i];
+      }
+      d = std::min(d, (view.members[0].position - view.members[1].position).norm());
+    }
+    return d;
+  };
+  const double with = closest(4.0), without = closest(0.0);
+  EXPECT_GT(with, 2.0);  // the clearance term's distance is 2 x 0.3 + 2 m
+  EXPECT_LT(without, 1.0) << "the scenario no longer brings the members together";
 }
 
 TEST(E2CoopPlanner, SameSeedSameArcs) {

@@ -88,9 +88,14 @@ void continued(const Arc& arc, std::size_t turning, std::size_t samples, std::ve
 }
 
 /// Crowding of a candidate (see separatedArc): for each other member, the worst shortfall
-/// max over t of (1 - d(t) / separation)^2, summed. `others[j][k]` is member j at t = (k + 1) dt;
+/// max over t of (1 - d(t) / separation)^2 plus the mean squared shortfall at the samples, summed;
 /// `path` is scratch space.
-double crowding(const Arc& candidate, const std::vector<std::vector<Vec2>>& others,
+struct Predicted {
+  Vec2 start;              ///< where the other member is now
+  std::vector<Vec2> path;  ///< at t = (k + 1) dt
+};
+
+double crowding(const Arc& candidate, const std::vector<Predicted>& others,
                 double separation, std::size_t samples,
                 const std::vector<World::SurfaceHalfPlane>& buildings, std::vector<Vec2>& path) {
   continued(candidate, kTurnSteps, samples, path);
@@ -102,16 +107,26 @@ double crowding(const Arc& candidate, const std::vector<std::vector<Vec2>>& othe
       worst = std::max(worst, 1.0 - (path[k] - building->surface).dot(building->normal) / separation);
     cost += worst * worst;  // uncapped: the deeper a candidate would cross the plane, the worse
   }
-  for (const auto& q : others) {
-    // The worst shortfall (the closest approach) plus the mean squared shortfall (so that of two
-    // candidates that start equally close, the one that opens up sooner is better).
+  for (const auto& other : others) {
+    const std::vector<Vec2>& q = other.path;
+    // The worst shortfall (the closest approach, the two moving linearly between samples, so
+    // that a fast crossing is not missed) plus the mean squared shortfall at the samples (so that
+    // of two candidates that start equally close, the one that opens up sooner is better).
     double worst = 0.0, mean = 0.0;
+    Vec2 a = candidate.start, b = other.start;
     for (std::size_t k = 0; k < samples; ++k) {
+      const Vec2 r0 = a - b, dr = (path[k] - q[k]) - r0;
+      const double dd = dr.squaredNorm();
+      const double t = dd > 0.0 ? std::clamp(-r0.dot(dr) / dd, 0.0, 1.0) : 0.0;
+      const double closest2 = (r0 + t * dr).squaredNorm();
+      if (closest2 < s2) worst = std::max(worst, 1.0 - std::sqrt(closest2) / separation);
       const double d2 = (path[k] - q[k]).squaredNorm();
-      if (d2 >= s2) continue;
-      const double x = 1.0 - std::sqrt(d2) / separation;
-      worst = std::max(worst, x);
-      mean += x * x;
+      if (d2 < s2) {
+        const double x = 1.0 - std::sqrt(d2) / separation;
+        mean += x * x;
+      }
+      a = path[k];
+      b = q[k];
     }
     cost += worst * worst + mean / double(samples);
   }
@@ -131,13 +146,13 @@ Arc separatedArc(std::size_t i, const Arc& desired, const std::vector<Arc>& expe
   const double fastest = vs * (1.0 + g.max_speed_ratio);
   const int samples = std::max(1, int(std::floor(std::max(g.separation_horizon, dt) / dt + 1e-9)));
   // The others within reach, each continuing the arc it is expected to fly, at its speed.
-  std::vector<std::vector<Vec2>> others;
+  std::vector<Predicted> others;
   for (std::size_t j = 0; j < expected.size(); ++j) {
     const Arc& o = expected[j];
     if (j == i || (o.start - me).norm() > (fastest + o.length / dt) * dt * samples + separation)
       continue;
-    others.emplace_back();
-    continued(o, 1, std::size_t(samples), others.back());
+    others.push_back({o.start, {}});
+    continued(o, 1, std::size_t(samples), others.back().path);
   }
   const double desired_speed = desired.length / dt;
   std::vector<Vec2> path;

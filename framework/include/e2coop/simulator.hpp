@@ -48,7 +48,8 @@ Arc nominalArc(const UavState& member, const Vec2& slot_target, double along_tra
 /// speeds within max_speed_ratio, no heading jump), the one of least cost
 ///   ((turn - desired turn) / max turn)^2 + ((speed - desired speed) / (v_s max_speed_ratio))^2
 ///   + 20 separation_gain * sum over the other members of (w^2 + the mean of x(t)^2), x(t) =
-///     max(0, 1 - d(t) / separation) at the samples t = dt, 2 dt, .. <= horizon, w its maximum,
+///     max(0, 1 - d(t) / separation) at the samples t = dt, 2 dt, .. <= horizon, w the same for
+///     the closest approach (the two moving linearly between samples),
 /// d(t) the distance between i continuing the candidate (its turn for 1 s, then straight on) and j
 /// flying `expected[j]` (the arc it is expected to fly this step) and then straight on, plus, per
 /// building near (its nearest surface as a half-plane, World::nearbySurfaces), the same weight

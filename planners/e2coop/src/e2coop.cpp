@@ -238,6 +238,7 @@ void E2Coop::plan(const SwarmView& view, std::vector<Arc>& arcs) {
   if (clearing) {
     for (const auto& o : view.obstacles) {
       Clearances::Body b;
+      b.start = o.position;
       b.separation = context_.uav_radius + o.radius + params_.obstacle_margin;
       b.straight_on = true;
       for (int h = 1; h <= steps; ++h) b.path.push_back(o.position + o.velocity * (context_.time_step * h));
@@ -252,7 +253,7 @@ void E2Coop::plan(const SwarmView& view, std::vector<Arc>& arcs) {
       if (j == i) continue;
       const double reach = reach_i + view.members[j].speed * context_.time_step * steps + sep;
       if ((view.members[i].position - view.members[j].position).norm() < reach)
-        out.push_back({predicted[j], sep, true});
+        out.push_back({view.members[j].position, predicted[j], sep, true});
     }
     for (const auto& b : obstacle_bodies)
       if ((view.members[i].position - b.path.back()).norm() < 2.0 * reach_i + b.separation)

@@ -6,6 +6,18 @@
 #include "e2coop/arc.hpp"
 
 namespace e2coop {
+namespace {
+
+/// Squared closest distance of two points moving linearly from a0, b0 to a1, b1 over one interval.
+double closestOnSegment2(const Vec2& a0, const Vec2& a1, const Vec2& b0, const Vec2& b1) {
+  const Vec2 r0 = a0 - b0;
+  const Vec2 dr = (a1 - b1) - r0;
+  const double dd = dr.squaredNorm();
+  const double t = dd > 0.0 ? std::clamp(-r0.dot(dr) / dd, 0.0, 1.0) : 0.0;
+  return (r0 + t * dr).squaredNorm();
+}
+
+}  // namespace
 
 ArcFitness::ArcFitness(const EnvironmentField& field, const Vec2& start, double previous_heading,
                        double level, double length, double duration, const FitnessOptions& options,
@@ -80,26 +92,31 @@ double ArcFitness::clearanceTerm(double omega, double kappa) const {
   const Arc arc{start_, omega, kappa, length_ * horizon};
   Vec2 curved[kMaxSteps], straight[kMaxSteps];
   for (int h = 1; h <= horizon; ++h) curved[h - 1] = arcPoint(arc, length_ * h);
-  int straight_steps = 0;
-  auto straightPath = [&](int steps) {
-    if (straight_steps == 0) {
+  bool straight_done = false;
+  auto straightPath = [&]() -> const Vec2* {
+    if (!straight_done) {
       const Arc first{start_, omega, kappa, length_};
       straight[0] = arcEnd(first);
       const double end_heading = omega + kappa * length_;
       const Vec2 step = length_ * Vec2(std::cos(end_heading), std::sin(end_heading));
       for (int h = 1; h < kMaxSteps; ++h) straight[h] = straight[h - 1] + step;
-      straight_steps = kMaxSteps;
+      straight_done = true;
     }
-    (void)steps;
     return straight;
   };
   double sum = 0.0;
   for (const auto& body : clearances_->bodies) {
     const int n = std::min(int(body.path.size()), body.straight_on ? kMaxSteps : horizon);
-    const Vec2* own = body.straight_on ? straightPath(n) : curved;
+    const Vec2* own = body.straight_on ? straightPath() : curved;
     const double s2 = body.separation * body.separation;
     double closest2 = s2;
-    for (int h = 0; h < n; ++h) closest2 = std::min(closest2, (own[h] - body.path[std::size_t(h)]).squaredNorm());
+    Vec2 a = start_, b = body.start;
+    for (int h = 0; h < n; ++h) {
+      const Vec2& b_next = body.path[std::size_t(h)];
+      closest2 = std::min(closest2, closestOnSegment2(a, own[h], b, b_next));
+      a = own[h];
+      b = b_next;
+    }
     if (closest2 >= s2) continue;
     const double x = 1.0 - std::sqrt(closest2) / body.separation;
     sum += x * x;

@@ -59,13 +59,16 @@ struct FitnessOptions {
 /// stepping aside from a faster obstacle is seen to let it pass, instead of running ahead of it).
 /// The term is
 ///
-///   f_c = sum over bodies b of max over steps h of max(0, 1 - |p(h) - q_b(h)| / separation_b)^2
+///   f_c = sum over bodies b of max(0, 1 - d_b / separation_b)^2, d_b the closest approach of
+///         the member and b moving linearly between the step ends (so that a fast crossing is not
+///         missed between samples)
 ///       + sum over buildings and steps h of max(0, 1 - c(p(h)) / static_margin)^2,
 ///
 /// added to the fitness with `clearance_weight`; zero wherever the member keeps its distances, so
 /// it leaves the paper's fitness untouched in open formations.
 struct Clearances {
   struct Body {
+    Vec2 start{0, 0};        ///< where it is now
     std::vector<Vec2> path;  ///< [h - 1], h = 1..its horizon (at most 64 steps)
     double separation = 0.0;  ///< m, centre to centre
     bool straight_on = false;  ///< the candidate is continued straight after its first step
