@@ -145,7 +145,15 @@ TEST(Bench, AThrowingPlannerIsAFailedRunAndTheSweepFinishes) {
             "4\n");
 }
 
+#if defined(__SANITIZE_ADDRESS__)
+#define SKIP_WITHOUT_ISOLATION() \
+  GTEST_SKIP() << "sanitizer build: bench flights run in process (framework/src/ompl/benchmark.cpp)"
+#else
+#define SKIP_WITHOUT_ISOLATION() (void)0
+#endif
+
 TEST(Bench, APlannerThatCrashesTheProcessIsACrashedRunAndTheSweepFinishes) {
+  SKIP_WITHOUT_ISOLATION();
   const std::string out = temp("segfaults");
   ASSERT_EQ(bench(benchFile("segfaults", "[E2Coop, Segfaults]"), out), 0);
   EXPECT_EQ(failedRuns(out + "/results.db", "Segfaults", "Crash"), "4\n");
@@ -156,6 +164,7 @@ TEST(Bench, APlannerThatCrashesTheProcessIsACrashedRunAndTheSweepFinishes) {
 }
 
 TEST(Bench, APlannerThatNeverReturnsIsATimedOutRunAndTheSweepFinishes) {
+  SKIP_WITHOUT_ISOLATION();
   const std::string out = temp("hangs");
   // 1 s per run, then 2 s to stop before the flight is killed: 2 points in parallel, ~3 s each.
   ASSERT_EQ(bench(benchFile("hangs", "[Hangs, E2Coop]", "time_limit: 1\n"), out, "--runs 1"), 0);

@@ -166,12 +166,14 @@ TEST_P(Conformance, FlyingInAChildProcessGivesTheSameFlight) {
   auto* swarm = dynamic_cast<omplx::SwarmPlanner*>(planner_.get());
   ASSERT_NE(swarm, nullptr);
   planner_->params().setParam("seed", "7");
-  const auto in_process = setup_->solve(60.0);
+  // A termination condition without its own thread: forking while another thread allocates can
+  // deadlock under AddressSanitizer (see framework/src/ompl/benchmark.cpp).
+  const auto in_process = setup_->solve(ob::timedPlannerTerminationCondition(60.0));
   const auto a = pathCoordinates();
   const std::string metrics_a = toJson(*swarm->lastMetrics(), false);
   setup_->clear();
   swarm->setIsolated(true);
-  const auto isolated = setup_->solve(60.0);
+  const auto isolated = setup_->solve(ob::timedPlannerTerminationCondition(60.0));
   EXPECT_EQ(ob::PlannerStatus::StatusType(isolated), ob::PlannerStatus::StatusType(in_process));
   EXPECT_EQ(pathCoordinates(), a);
   ASSERT_TRUE(swarm->lastMetrics());

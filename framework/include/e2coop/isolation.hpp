@@ -6,6 +6,11 @@
 // Stopping: once `stop()` turns true the child is asked to stop (SIGUSR1: childStopRequested()
 // turns true in the child, which its work polls) and gets `grace_s` seconds to finish before it is
 // killed. POSIX only.
+//
+// The child has only the calling thread. With glibc's allocator that is safe whatever the other
+// threads do; with GCC 12's AddressSanitizer runtime a child forked while another thread
+// allocates can deadlock (it then ends as Killed), so sanitizer builds of `e2coop bench`, where
+// OMPL runs threads during solve(), fly in process.
 
 #include <functional>
 #include <string>

@@ -21,6 +21,16 @@ namespace ob = ompl::base;
 
 namespace {
 
+#if defined(__SANITIZE_ADDRESS__)
+// GCC 12's AddressSanitizer runtime does not keep its allocator consistent across fork() while
+// another thread allocates, and OMPL's Benchmark runs its termination-condition and progress
+// threads during solve(): flights forked there can deadlock in the child. Sanitizer builds fly
+// in process (the containment tests are skipped there; the release suite runs them).
+constexpr bool kIsolateFlights = false;
+#else
+constexpr bool kIsolateFlights = true;
+#endif
+
 /// OMPL's property type for a sweep value as written: INTEGER, REAL or STRING.
 std::string typeOf(const std::string& value) {
   try {
@@ -94,7 +104,7 @@ std::string benchmarkPoint(const BenchSpec& spec, const BenchPoint& point,
     // Each flight in its own process: a module that crashes or never returns costs one failed run
     // (Crash, Timeout), not the sweep.
     if (auto* swarm = dynamic_cast<SwarmPlanner*>(planner.get()))
-      swarm->setIsolated(true, std::max(2.0, 0.25 * spec.time_limit));
+      swarm->setIsolated(kIsolateFlights, std::max(2.0, 0.25 * spec.time_limit));
     benchmark.addPlanner(planner);
   }
   // Run r of every planner flies with seed spec.seed + r: reruns and shards give the same rows.
