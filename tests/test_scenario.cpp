@@ -6,6 +6,7 @@
 #include <cmath>
 #include <cstdio>
 #include <fstream>
+#include <set>
 #include <string>
 #include <vector>
 
@@ -59,6 +60,25 @@ std::string errorOf(F parse) {
 
 std::string parseError(const std::string& yaml, const std::vector<std::string>& overrides = {}) {
   return errorOf([&] { parseScenario(yaml, "test.yaml", overrides); });
+}
+
+TEST(ScenarioKeys, DocsScenarioMdNamesEveryKeyTheLoaderAccepts) {
+  std::ifstream in(std::string(E2COOP_SOURCE_DIR) + "/docs/scenario.md");
+  ASSERT_TRUE(in) << "docs/scenario.md";
+  std::set<std::string> documented;
+  for (std::string line; std::getline(in, line);) {
+    // Table rows whose first cell is a key in backticks: "| `swarm.count` | ...".
+    if (line.rfind("| `", 0) != 0 && line.rfind("| **`", 0) != 0) continue;
+    const auto open = line.find('`'), close = line.find('`', open + 1);
+    const std::string key = line.substr(open + 1, close - open - 1);
+    if (line.rfind("| **`", 0) == 0) continue;  // a section heading (swarm, obstacles[i], ...)
+    documented.insert(key);
+  }
+  const auto keys = scenarioKeys();
+  const std::set<std::string> accepted(keys.begin(), keys.end());
+  for (const auto& k : accepted) EXPECT_TRUE(documented.count(k)) << k << " is not in docs/scenario.md";
+  for (const auto& k : documented) EXPECT_TRUE(accepted.count(k)) << k << " is documented but not accepted";
+  EXPECT_GE(accepted.size(), 40u) << accepted.size();  // 44 today
 }
 
 TEST(ScenarioParse, InterfacesExample) {

@@ -607,4 +607,29 @@ Scenario loadScenario(const std::string& path, const std::vector<std::string>& o
   return parseScenario(text, path, overrides);
 }
 
+std::vector<std::string> scenarioKeys() {
+  std::vector<std::string> keys;
+  auto add = [&keys](const std::string& prefix, const std::vector<std::string>& table) {
+    for (const auto& key : table) keys.push_back(prefix + key);
+  };
+  for (const auto& key : kTopKeys) {
+    if (key == "swarm") add("swarm.", kSwarmKeys);
+    else if (key == "obstacles") add("obstacles[i].", kObstacleKeys);
+    else if (key == "sensing") add("sensing.", kSensingKeys);
+    else if (key == "communication") add("communication.", kCommunicationKeys);
+    else if (key == "safety") add("safety.", kSafetyKeys);
+    else if (key == "guidance") add("guidance.", kGuidanceKeys);
+    else if (key == "static_obstacles") {
+      std::vector<std::string> shape_keys;
+      for (const auto& shape : kShapes)
+        for (const auto& k : shape.keys)
+          if (std::find(shape_keys.begin(), shape_keys.end(), k) == shape_keys.end()) shape_keys.push_back(k);
+      add("static_obstacles[i].", shape_keys);
+    } else {
+      keys.push_back(key);
+    }
+  }
+  return keys;
+}
+
 }  // namespace e2coop

@@ -113,6 +113,11 @@ struct Scenario {
   int latencySteps() const;
 };
 
+/// Every key a scenario file may hold, as the paths `--set` takes ("swarm.count",
+/// "obstacles[i].speed", "static_obstacles[i].radius", ...), from the loader's own key tables
+/// (docs/scenario.md documents each).
+std::vector<std::string> scenarioKeys();
+
 /// Loads `path`, applies `overrides` ("key.path=value", e.g. "swarm.count=8",
 /// "obstacles[0].speed=3") and validates. Throws InputError.
 Scenario loadScenario(const std::string& path, const std::vector<std::string>& overrides = {});
