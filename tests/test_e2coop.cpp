@@ -89,7 +89,9 @@ TEST(E2CoopFitness, ClearanceTermCountsOnlyShortfallsAndPrefersTheArcThatOpensUp
   other.start = {40, 0};
   other.separation = 3.0;
   other.straight_on = true;
-  for (int h = 1; h <= 10; ++h) other.path.push_back(Vec2(40 - 2.0 * h, 0));
+  std::vector<Vec2> path;
+  for (int h = 1; h <= 10; ++h) path.push_back(Vec2(40 - 2.0 * h, 0));
+  other.path = &path;
   c.bodies.push_back(other);
   const ArcFitness f(field, {30, 0}, 0.0, field.value({30, 0}), 2.0, 0.2, o, &c);
   // Straight at it: they meet after 2.5 steps (between two step ends), the full shortfall.

@@ -75,6 +75,17 @@ bool nearestDistance(Object* a, Object* b, void* data, double& dist) {
   return search->best <= 0.0;  // touching: nothing can be nearer
 }
 
+// FCL needs a body; a tiny sphere stands for a point.
+constexpr double kPointRadius = 1e-6;
+
+/// A sphere of `radius` (at least kPointRadius) at `point`, for distance queries.
+std::unique_ptr<Object> probeAt(const Vec2& point, double radius) {
+  auto probe = std::make_unique<Object>(std::make_shared<fcl::Sphered>(std::max(radius, kPointRadius)),
+                                        placement(point));
+  probe->computeAABB();
+  return probe;
+}
+
 }  // namespace
 
 struct World::Impl {
@@ -148,13 +159,10 @@ std::vector<Contact> World::contacts() const {
 
 double World::staticClearance(const Vec2& point, double radius) const {
   if (impl_->statics.empty()) return std::numeric_limits<double>::infinity();
-  // FCL needs a body; a tiny sphere stands for a point.
-  constexpr double kPointRadius = 1e-6;
   const double probe_radius = std::max(radius, kPointRadius);
-  Object probe(std::make_shared<fcl::Sphered>(probe_radius), placement(point));
-  probe.computeAABB();
+  const auto probe = probeAt(point, radius);
   DistanceSearch search;
-  impl_->static_manager.distance(&probe, &search, nearestDistance);
+  impl_->static_manager.distance(probe.get(), &search, nearestDistance);
   const double clearance = search.best + (probe_radius - radius);
   return std::max(clearance, 0.0);
 }
@@ -163,14 +171,12 @@ std::vector<World::SurfaceHalfPlane> World::nearbySurfaces(const Vec2& point,
                                                            double max_clearance) const {
   std::vector<SurfaceHalfPlane> out;
   if (impl_->statics.empty()) return out;
-  constexpr double kPointRadius = 1e-6;  // FCL needs a body; a tiny sphere stands for the point
-  Object probe(std::make_shared<fcl::Sphered>(kPointRadius), placement(point));
-  probe.computeAABB();
+  const auto probe = probeAt(point, 0.0);
   for (const auto& building : impl_->statics) {
     fcl::DistanceRequestd request;
     request.enable_nearest_points = true;
     fcl::DistanceResultd result;
-    fcl::distance(&probe, building.get(), request, result);
+    fcl::distance(probe.get(), building.get(), request, result);
     const double clearance = result.min_distance + kPointRadius;
     if (!(result.min_distance > 0.0) || clearance > max_clearance) continue;
     const Vec2 surface(result.nearest_points[1].x(), result.nearest_points[1].y());

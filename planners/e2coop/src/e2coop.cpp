@@ -230,19 +230,23 @@ void E2Coop::plan(const SwarmView& view, std::vector<Arc>& arcs) {
                      : view.nominal[j]);
     }
     for (std::size_t i = 0; i < n; ++i)
-      if (view.modes[i] == Mode::Avoiding) clearances[i] = staticClearance(view.members[i]);
+      if (view.modes[i] == Mode::Avoiding) clearances[i].walls = nearbyWalls(view.members[i]);
   }
   const double sep = separationDistance();
   // The obstacles the swarm perceives, at constant velocity.
   std::vector<Clearances::Body> obstacle_bodies;
+  std::vector<std::vector<Vec2>> obstacle_paths(clearing ? view.obstacles.size() : 0);
   if (clearing) {
-    for (const auto& o : view.obstacles) {
+    for (std::size_t j = 0; j < view.obstacles.size(); ++j) {
+      const ObstacleState& o = view.obstacles[j];
+      for (int h = 1; h <= steps; ++h)
+        obstacle_paths[j].push_back(o.position + o.velocity * (context_.time_step * h));
       Clearances::Body b;
       b.start = o.position;
       b.separation = context_.uav_radius + o.radius + params_.obstacle_margin;
       b.straight_on = true;
-      for (int h = 1; h <= steps; ++h) b.path.push_back(o.position + o.velocity * (context_.time_step * h));
-      obstacle_bodies.push_back(std::move(b));
+      b.path = &obstacle_paths[j];
+      obstacle_bodies.push_back(b);
     }
   }
   auto neighbours = [&](std::size_t i) {
@@ -253,10 +257,10 @@ void E2Coop::plan(const SwarmView& view, std::vector<Arc>& arcs) {
       if (j == i) continue;
       const double reach = reach_i + view.members[j].speed * context_.time_step * steps + sep;
       if ((view.members[i].position - view.members[j].position).norm() < reach)
-        out.push_back({view.members[j].position, predicted[j], sep, true});
+        out.push_back({view.members[j].position, &predicted[j], sep, true});
     }
     for (const auto& b : obstacle_bodies)
-      if ((view.members[i].position - b.path.back()).norm() < 2.0 * reach_i + b.separation)
+      if ((view.members[i].position - b.path->back()).norm() < 2.0 * reach_i + b.separation)
         out.push_back(b);
   };
   // Whether member i's planned arc, continued, comes within the separation of another's.
@@ -305,13 +309,13 @@ double E2Coop::separationDistance() const {
   return std::max(context_.d_v2v, 2.0 * context_.uav_radius) + params_.separation_margin;
 }
 
-Clearances E2Coop::staticClearance(const UavState& member) const {
-  Clearances c;
-  if (context_.world == nullptr || params_.static_margin <= 0.0) return c;
+std::vector<Clearances::Wall> E2Coop::nearbyWalls(const UavState& member) const {
+  std::vector<Clearances::Wall> walls;
+  if (context_.world == nullptr || params_.static_margin <= 0.0) return walls;
   const double reach = member.speed * context_.time_step * std::max(1, params_.horizon_steps);
   for (const auto& plane : context_.world->nearbySurfaces(member.position, params_.static_margin + reach))
-    c.walls.push_back({plane.surface, plane.normal});
-  return c;
+    walls.push_back({plane.surface, plane.normal});
+  return walls;
 }
 
 }  // namespace e2coop

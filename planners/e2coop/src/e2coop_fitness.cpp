@@ -106,13 +106,15 @@ double ArcFitness::clearanceTerm(double omega, double kappa) const {
   };
   double sum = 0.0;
   for (const auto& body : clearances_->bodies) {
-    const int n = std::min(int(body.path.size()), body.straight_on ? kMaxSteps : horizon);
+    if (body.path == nullptr) continue;
+    const std::vector<Vec2>& path = *body.path;
+    const int n = std::min(int(path.size()), body.straight_on ? kMaxSteps : horizon);
     const Vec2* own = body.straight_on ? straightPath() : curved;
     const double s2 = body.separation * body.separation;
     double closest2 = s2;
     Vec2 a = start_, b = body.start;
     for (int h = 0; h < n; ++h) {
-      const Vec2& b_next = body.path[std::size_t(h)];
+      const Vec2& b_next = path[std::size_t(h)];
       closest2 = std::min(closest2, closestOnSegment2(a, own[h], b, b_next));
       a = own[h];
       b = b_next;

@@ -78,7 +78,7 @@ class E2Coop {
   /// Centre-to-centre distance the clearance term keeps between members.
   double separationDistance() const;
   /// The half-planes of the buildings within reach of `member`'s horizon.
-  Clearances staticClearance(const UavState& member) const;
+  std::vector<Clearances::Wall> nearbyWalls(const UavState& member) const;
 
   Params params_;
   PlanningContext context_;

@@ -68,8 +68,10 @@ struct FitnessOptions {
 /// it leaves the paper's fitness untouched in open formations.
 struct Clearances {
   struct Body {
-    Vec2 start{0, 0};        ///< where it is now
-    std::vector<Vec2> path;  ///< [h - 1], h = 1..its horizon (at most 64 steps)
+    Vec2 start{0, 0};  ///< where it is now
+    /// [h - 1], h = 1..its horizon (at most 64 steps); owned by the caller, which keeps it alive
+    /// while the fitness is evaluated (the planner's predictions, shared by every member).
+    const std::vector<Vec2>* path = nullptr;
     double separation = 0.0;  ///< m, centre to centre
     bool straight_on = false;  ///< the candidate is continued straight after its first step
   };
