@@ -77,6 +77,38 @@ TEST(E2CoopFitness, TheArcAlongTheOwnContourScoresBestInSafety) {
   EXPECT_LT(f.safetyTerm(M_PI / 2, 0.0), f.safetyTerm(M_PI, 0.0));
 }
 
+TEST(E2CoopFitness, EdgeInFieldUnitsIsSharpWhereTheFieldIsSteepAndFaintWhereItIsFlat) {
+  // The edge smoothed in field units: s = (Phi - z) / g_ref with g_ref the slope at D_s = 5 m.
+  const auto field = singleObstacle();
+  FitnessOptions o;
+  o.edge_width = 0.5;
+  o.edge_gradient = 20.0 / 125.0;  // |grad Phi| at r = 5 for strength 10
+  auto response = [&](double r_from, double r_to) {
+    const ArcFitness f(field, {r_from, 0}, M_PI / 2, field.value({r_from, 0}), 2.0, 0.2, o);
+    return f.edgeResponse({r_to, 0}, 0);
+  };
+  EXPECT_NEAR(response(30, 30), 1.0, 1e-12);
+  const double diff = 10.0 / 36.0 - 10.0 / 49.0;  // from 7 m to 6 m
+  EXPECT_NEAR(response(7, 6), std::exp(-diff * diff / (2 * 0.25 * o.edge_gradient * o.edge_gradient)),
+              1e-12);
+  // One metre closer costs much more near the forbidden edge than 30 m out...
+  EXPECT_LT(response(7, 6), 0.9);
+  EXPECT_GT(response(31, 30), 0.999);
+  // ...where, in metres, it costs the same as near the edge (first-order distance about 1 m).
+  FitnessOptions metres = o;
+  metres.edge_gradient = 0.0;
+  const ArcFitness m(field, {31, 0}, M_PI / 2, field.value({31, 0}), 2.0, 0.2, metres);
+  EXPECT_LT(m.edgeResponse({30, 0}, 0), 0.9);
+  // The arc along the own contour still scores best in safety.
+  o.samples = 10;
+  const double r = 8.0;
+  const ArcFitness f(field, {r, 0}, M_PI / 2, field.value({r, 0}), 2.0, 0.2, o);
+  const double on_contour = f.safetyTerm(M_PI / 2, 1.0 / r);
+  EXPECT_LT(on_contour, -0.999);
+  for (double w = M_PI / 2 - 0.5; w <= M_PI / 2 + 0.5; w += 0.05)
+    for (double k = -0.1; k <= 0.1; k += 0.01) EXPECT_LE(on_contour, f.safetyTerm(w, k) + 1e-9);
+}
+
 TEST(E2CoopFitness, ClearanceTermCountsOnlyShortfallsAndPrefersTheArcThatOpensUp) {
   const auto field = singleObstacle();
   FitnessOptions o;
@@ -185,8 +217,10 @@ PlanningContext context(int members) {
 TEST(E2CoopPlanner, FollowsItsOwnContourRoundAStandingObstacle) {
   // One member, one standing obstacle, no other members: the member starts tangent to its contour
   // at 30 m and the chosen arcs keep it on that contour (to within the edge's width, 1 m here).
+  // The edge in metres: in field units (the default) a contour 6 D_s out is faint by design.
   E2Coop planner;
   E2CoopParams p = E2Coop::parameters().defaults();
+  p.edge_in_field_units = 0;
   p.edge_width = 1.0;
   p.max_course_deviation_deg = 180;  // all the way round: no course limit toward the destination
   planner.configure(p);
@@ -210,6 +244,39 @@ TEST(E2CoopPlanner, FollowsItsOwnContourRoundAStandingObstacle) {
   }
   // 40 steps of 2 m on a 30 m circle: about 2.7 rad of the way round, counter-clockwise.
   EXPECT_GT(std::atan2(m.position.y(), m.position.x()), 2.0);
+}
+
+TEST(E2CoopPlanner, FarFromTheObstacleTheFieldUnitEdgeLetsAMemberFlyStraightOn) {
+  // A member 40 m beside a standing obstacle (D_s = 5 m), heading past it. In metres its contour
+  // (the 40 m circle) pulls it round; in field units that contour is faint and it holds its course.
+  auto turned = [](int field_units) {
+    E2Coop planner;
+    E2CoopParams p = E2Coop::parameters().defaults();
+    p.edge_in_field_units = field_units;
+    p.edge_width = field_units ? 8.0 : 3.0;
+    planner.configure(p);
+    PlanningContext c = context(1);
+    c.destination = {400, 40};
+    planner.reset(c, 1);
+    const auto field = singleObstacle();
+    UavState m;
+    m.position = {-10, 40};
+    m.heading = 0;
+    m.speed = 10;
+    Arc previous{m.position - Vec2(2, 0), 0.0, 0.0, 2.0};
+    Rng rng(3);
+    double turning = 0;
+    for (int step = 0; step < 10; ++step) {
+      const Arc arc = planner.planMember(field, m, previous, planner.ownLevel(field, m, {}), rng);
+      turning += std::abs(wrapAngle(arc.heading - arcEndHeading(previous))) +
+                 std::abs(arc.curvature) * arc.length;
+      m.position = arcEnd(arc);
+      previous = arc;
+    }
+    return turning;
+  };
+  EXPECT_LT(turned(1), 0.05);
+  EXPECT_GT(turned(0), 0.2);
 }
 
 TEST(E2CoopPlanner, ArcsRespectTheDeclaredBounds) {
@@ -282,6 +349,9 @@ TEST(E2CoopPlanner, TwoMembersMeetingOnOneContourKeepApartOnlyWithTheClearanceTe
   auto closest = [](double weight) {
     E2Coop planner;
     E2CoopParams p = E2Coop::parameters().defaults();
+    // The edge in metres (3 m wide): the contour 4 D_s out is followed as firmly as near the edge.
+    p.edge_in_field_units = 0;
+    p.edge_width = 3.0;
     p.clearance_weight = weight;
     p.max_course_deviation_deg = 180;
     planner.configure(p);

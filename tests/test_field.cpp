@@ -109,5 +109,33 @@ TEST(Field, SuperpositionOfSources) {
   EXPECT_NEAR((ab.gradient(q) - a.gradient(q) - b.gradient(q)).norm(), 0.0, 1e-15);
 }
 
+TEST(Field, AContinuousSourceFallsToZeroAtItsRangeWithTheSameSlope) {
+  // The paper's field steps from k / R_o^2 to 0 at R_o; the continuous one is shifted down by that
+  // step inside R_o, so its level sets are the same circles and its gradient is unchanged.
+  EnvironmentField stepped, continuous;
+  stepped.addSource({{0, 0}, {0, 0}, 10.0, 5.0, 50.0, true, false});
+  continuous.addSource({{0, 0}, {0, 0}, 10.0, 5.0, 50.0, true, true});
+  EXPECT_NEAR(stepped.value({49.999, 0}), 10.0 / (49.999 * 49.999), 1e-15);
+  EXPECT_NEAR(continuous.value({49.999, 0}), 0.0, 1e-6);
+  EXPECT_DOUBLE_EQ(continuous.value({50.001, 0}), 0.0);
+  for (const Vec2& q : {Vec2(3, 0), Vec2(20, 10), Vec2(-30, 30)}) {
+    EXPECT_NEAR(continuous.value(q), stepped.value(q) - 10.0 / 2500.0, 1e-15);
+    EXPECT_NEAR((continuous.gradient(q) - stepped.gradient(q)).norm(), 0.0, 1e-18);
+    Vec2 g;
+    EXPECT_DOUBLE_EQ(continuous.valueAndGradient(q, g), continuous.value(q));
+  }
+  // fromSwarm builds continuous sources when asked.
+  FieldParams params;
+  params.continuous = true;
+  std::vector<UavState> members(2);
+  members[0].position = {0, 5};
+  members[1].position = {0, -5};
+  for (auto& m : members) m.speed = 10;
+  ObstacleState o;
+  o.position = {40, 0};
+  const auto field = EnvironmentField::fromSwarm(members, {400, 0}, {o}, params);
+  for (const auto& s : field.sources()) EXPECT_TRUE(s.continuous);
+}
+
 }  // namespace
 }  // namespace e2coop

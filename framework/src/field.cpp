@@ -36,13 +36,15 @@ EnvironmentField EnvironmentField::fromSwarm(const std::vector<UavState>& member
   for (const auto& m : members) reach = std::max(reach, (m.position - field.leader_).norm());
   const double swarm_range = std::max(params.swarm_range_factor * reach, plateau);
   field.sources_.push_back(
-      {field.leader_, params.moving_leader ? Vec2(direction * mean_speed) : Vec2(Vec2::Zero()), mean_speed, plateau, swarm_range});
+      {field.leader_, params.moving_leader ? Vec2(direction * mean_speed) : Vec2(Vec2::Zero()),
+       mean_speed, plateau, swarm_range, false, params.continuous});
 
   for (const auto& o : obstacles) {
     const double strength = std::max(o.velocity.norm(), mean_speed);
     const double outer = std::max(params.obstacle_range, params.d_obs);
     const Vec2 velocity = params.moving_obstacles ? o.velocity : Vec2(Vec2::Zero());
-    field.sources_.push_back({o.position, velocity, strength, params.d_obs, outer, true});
+    field.sources_.push_back(
+        {o.position, velocity, strength, params.d_obs, outer, true, params.continuous});
   }
   return field;
 }
@@ -58,6 +60,7 @@ double EnvironmentField::valueAndGradient(const Vec2& q, Vec2& gradient, double 
     const Vec2 d = q - (s.center + s.velocity * t);
     const double r2 = d.squaredNorm();
     if (r2 > s.outer * s.outer) continue;
+    if (s.continuous) phi -= s.strength / (s.outer * s.outer);
     if (r2 <= s.inner * s.inner) {
       phi += s.strength / (s.inner * s.inner);  // plateau: flat, no gradient
       if (s.forbidden) depth = std::max(depth, 1.0 - std::sqrt(r2) / s.inner);
@@ -79,6 +82,7 @@ double EnvironmentField::value(const Vec2& q, double t) const {
     const double r2 = (q - (s.center + s.velocity * t)).squaredNorm();
     if (r2 > s.outer * s.outer) continue;
     phi += s.strength / std::max(r2, s.inner * s.inner);
+    if (s.continuous) phi -= s.strength / (s.outer * s.outer);
   }
   return phi;
 }

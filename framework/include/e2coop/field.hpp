@@ -21,6 +21,10 @@ struct FieldSource {
   double outer = 50.0;    ///< m, >= inner: influence range
   /// The flat inner disc is a forbidden area (obstacles: radius D_s); the swarm's is not.
   bool forbidden = false;
+  /// Subtract strength / outer^2 inside `outer`, so the field falls to 0 at `outer` instead of
+  /// stepping there. A step is an edge of every binarised field whose level lies within it: a member
+  /// crossing `outer` would follow that circle as if it were a contour of the obstacle.
+  bool continuous = false;
 };
 
 /// How the field is built from a swarm snapshot.
@@ -40,6 +44,7 @@ struct FieldParams {
   double leader_advance_factor = 2.0;
   bool moving_leader = true;        ///< the swarm source moves with the swarm (v_s toward d)
   bool moving_obstacles = false;    ///< obstacle sources move with their obstacles' velocity
+  bool continuous = false;          ///< every source falls continuously to 0 at its range
 };
 
 class EnvironmentField {

@@ -24,15 +24,15 @@ const ParamTable<E2CoopParams>& E2Coop::parameters() {
           .add("acceleration", &P::acceleration, 1.0, 0.0, 4.0,
                "mu1, mu2 ~ U[0, acceleration] (the paper: 1)")
           .add("arc_samples", &P::arc_samples, 2, 1, 200, "K, field samples per candidate arc")
-          .add("horizon_steps", &P::horizon_steps, 4, 1, 100,
+          .add("horizon_steps", &P::horizon_steps, 8, 1, 100,
                "steps over which a candidate arc is continued to score its safety (1: the paper's C)")
-          .add("edge_width", &P::edge_width, 3.0, 0.01, 100.0,
+          .add("edge_width", &P::edge_width, 8.0, 0.01, 100.0,
                "sigma, m: width of the smoothed edge of the binary field")
           .add("max_curvature", &P::max_curvature, 0.1, 0.0, 10.0,
                "kappa_max, 1/m: largest arc curvature (vehicle's turn limit)")
           .add("max_heading_jump_deg", &P::max_heading_jump_deg, 15.0, 0.0, 90.0,
                "dOmega_max, deg: largest heading change at the junction of two arcs")
-          .add("turn_reference_deg", &P::turn_reference_deg, 720.0, 1.0, 3600.0,
+          .add("turn_reference_deg", &P::turn_reference_deg, 360.0, 1.0, 3600.0,
                "deg: the turning whose energy term equals a whole arc off the contour")
           .add("bank_weighted", &P::bank_weighted, 1, 0, 1,
                "1: an arc's turning costs sin(bank angle) per radian, a heading jump 1 (the paper's "
@@ -59,11 +59,11 @@ const ParamTable<E2CoopParams>& E2Coop::parameters() {
           .add("clearance_horizon", &P::clearance_horizon, 2.0, 0.0, 12.0,
                "s: how far ahead the clearance term looks at members and obstacles (the candidate "
                "flown one step, then straight on)")
-          .add("obstacle_range", &P::obstacle_range, 50.0, 1.0, 10000.0,
+          .add("obstacle_range", &P::obstacle_range, 100.0, 1.0, 10000.0,
                "R_o, m: influence range of an obstacle's field")
           .add("leader_plateau", &P::leader_plateau, 1.0, 0.01, 1000.0,
                "m: the swarm field is clamped below this distance to the virtual leader")
-          .add("leader_plateau_ratio", &P::leader_plateau_ratio, 0.5, 0.0, 10.0,
+          .add("leader_plateau_ratio", &P::leader_plateau_ratio, 0.8, 0.0, 10.0,
                "the swarm field is also clamped below this fraction of the swarm's radius")
           .add("leader_advance_factor", &P::leader_advance_factor, 1.0, 0.0, 100.0,
                "S_adv as a multiple of the farthest member's distance to the swarm centre")
@@ -74,7 +74,13 @@ const ParamTable<E2CoopParams>& E2Coop::parameters() {
                "its level); 0: the snapshot")
           .add("moving_obstacles", &P::moving_obstacles, 1, 0, 1,
                "1: candidate arcs see obstacle fields move with their obstacles; 0: the snapshot "
-               "(the paper)");
+               "(the paper)")
+          .add("continuous_field", &P::continuous_field, 1, 0, 1,
+               "1: every field falls continuously to 0 at its range (R_o, R_s); 0: the paper's "
+               "step there")
+          .add("edge_in_field_units", &P::edge_in_field_units, 1, 0, 1,
+               "1: the edge is smoothed in field units, edge_width measured at an obstacle's "
+               "forbidden edge (faint where the field is flat); 0: in metres everywhere");
   return table;
 }
 
@@ -97,6 +103,7 @@ FieldParams E2Coop::fieldParams() const {
   f.swarm_range_factor = params_.swarm_range_factor;
   f.moving_leader = params_.moving_leader != 0;
   f.moving_obstacles = params_.moving_obstacles != 0;
+  f.continuous = params_.continuous_field != 0;
   return f;
 }
 
@@ -132,6 +139,11 @@ Arc E2Coop::planMember(const EnvironmentField& field, const UavState& member, co
   options.bank_weighted = params_.bank_weighted != 0;
   options.clearance_weight = params_.clearance_weight;
   options.static_margin = params_.static_margin;
+  if (params_.edge_in_field_units) {
+    // The slope of an obstacle's field at its forbidden edge, at the swarm's speed (its weakest).
+    const double d_s = fieldParams().d_obs;
+    options.edge_gradient = 2.0 * std::max(member.speed, 1e-3) / (d_s * d_s * d_s);
+  }
   const ArcFitness fitness(field, member.position, heading, level, length, dt, options, clearances);
 
   // omega's interval: within the junction's jump of the current heading and, where possible, within

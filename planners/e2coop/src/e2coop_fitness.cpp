@@ -55,7 +55,8 @@ double ArcFitness::edgeResponse(const Vec2& q, double t) const {
   // stay out still takes the way that leaves soonest rather than the straightest.
   if (depth > 0.0) return -depth;
   if (diff == 0.0) return 1.0;  // on the level set, also where the field is flat
-  const double g2 = g.squaredNorm();
+  const double g2 = options_.edge_gradient > 0.0 ? options_.edge_gradient * options_.edge_gradient
+                                                 : g.squaredNorm();
   if (g2 <= 0.0) return 0.0;  // flat field off the level: no edge here
   const double s2 = diff * diff / g2;
   return std::exp(-s2 * inv_two_sigma2_);

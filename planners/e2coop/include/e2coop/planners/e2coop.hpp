@@ -48,6 +48,8 @@ struct E2CoopParams {
   double swarm_range_factor;
   int moving_leader;
   int moving_obstacles;
+  int continuous_field;
+  int edge_in_field_units;
 };
 
 class E2Coop {

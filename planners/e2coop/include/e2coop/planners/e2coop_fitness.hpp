@@ -34,6 +34,11 @@ namespace e2coop {
 struct FitnessOptions {
   double lambda1 = 0.5;      ///< weight of the energy term; lambda2 = 1 - lambda1
   double edge_width = 1.0;   ///< sigma, m: width of the smoothed edge
+  /// 0: the edge is smoothed in metres, s = (Phi - z) / |grad Phi(q)| (first-order distance to the
+  /// level set). > 0: in field units, s = (Phi - z) / edge_gradient, i.e. sigma is measured where
+  /// the field's slope is edge_gradient (e.g. an obstacle's forbidden edge), so the edge is sharp
+  /// where the field is steep and faint where it is nearly flat.
+  double edge_gradient = 0.0;
   int samples = 12;          ///< K, samples per arc
   double turn_reference = M_PI / 2;  ///< rad: the turning that costs f_e = 1
   /// Weigh the arc's turning by sin(beta) of its bank angle (the paper's e_v, exact per arc) while a
