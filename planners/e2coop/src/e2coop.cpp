@@ -48,7 +48,7 @@ const ParamTable<E2CoopParams>& E2Coop::parameters() {
           .add("contact_margin", &P::contact_margin, 0.3, 0.0, 100.0,
                "m: the adjustment also keeps members this far beyond body contact when D_v2v "
                "is smaller than that")
-          .add("clearance_weight", &P::clearance_weight, 4.0, 0.0, 1000.0,
+          .add("clearance_weight", &P::clearance_weight, 8.0, 0.0, 1000.0,
                "weight of the clearance term (other members, buildings); 0: the paper's fitness")
           .add("separation_margin", &P::separation_margin, 2.0, 0.0, 100.0,
                "m: the clearance term keeps members max(D_v2v, body contact) plus this apart")
