@@ -27,7 +27,8 @@ const ParamTable<E2CoopParams>& E2Coop::parameters() {
           .add("horizon_steps", &P::horizon_steps, 8, 1, 100,
                "steps over which a candidate arc is continued to score its safety (1: the paper's C)")
           .add("edge_width", &P::edge_width, 8.0, 0.01, 100.0,
-               "sigma, m: width of the smoothed edge of the binary field")
+               "sigma, m: width of the smoothed edge of the binary field (with edge_in_field_units, "
+               "as measured at an obstacle's forbidden edge)")
           .add("max_curvature", &P::max_curvature, 0.1, 0.0, 10.0,
                "kappa_max, 1/m: largest arc curvature (vehicle's turn limit)")
           .add("max_heading_jump_deg", &P::max_heading_jump_deg, 15.0, 0.0, 90.0,
