@@ -24,8 +24,10 @@ echo "== embedding: OMPL's 2-D point robot, E2Coop chosen by name"
 
 echo "== out-of-tree module on E2COOP_PLUGIN_PATH"
 export E2COOP_PLUGIN_PATH="$work/custom_planner_plugin"
-"$prefix/bin/e2coop" planners --config "$here/examples/custom_planner_plugin/planners.yaml" |
-  grep -q "example/Evade" || { echo "example/Evade not listed" >&2; exit 1; }
+# The listing is captured before it is searched: with pipefail, `e2coop planners | grep -q` fails
+# whenever grep exits at its first match while e2coop is still writing (SIGPIPE).
+listing="$("$prefix/bin/e2coop" planners --config "$here/examples/custom_planner_plugin/planners.yaml")"
+grep -q "example/Evade" <<<"$listing" || { echo "example/Evade not listed" >&2; exit 1; }
 "$prefix/bin/e2coop" run "$prefix/share/e2coop/scenarios/obstacle_in_front.yaml" --planner Evade \
   --config "$here/examples/custom_planner_plugin/planners.yaml"
 echo "install check: OK"

@@ -89,7 +89,7 @@ for target in "${targets[@]}"; do
   speed="$(sed -n 's/^stat::average_exec_per_sec: *//p' "$log" | tail -1)"
   if [ "$status" -ne 0 ]; then
     echo "fuzz.sh: $target FAILED (exit $status) after ${runs:-?} runs; from its log:" >&2
-    grep -E 'contract violated|ERROR|SUMMARY|^ +#[0-9]+ .* in e2coop::' "$log" | head -30 >&2
+    grep -E 'contract violated|ERROR|SUMMARY|^ +#[0-9]+ .* in e2coop::' "$log" | head -30 >&2 || true  # head may close the pipe first
     ls -1 "$artifacts" | sed "s|^|fuzz.sh:   input: $artifacts|" >&2
     failed+=("$target")
   else
