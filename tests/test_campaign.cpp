@@ -30,14 +30,15 @@ namespace fs = std::filesystem;
 const std::string kBinary = std::string(E2COOP_BINARY_DIR) + "/bin/e2coop";
 const std::string kConfig = std::string(E2COOP_SOURCE_DIR) + "/benchmarks/planners.yaml";
 
-Flight fly(const Scenario& scenario, std::uint64_t seed) {
+Flight fly(const Scenario& scenario, std::uint64_t seed,
+           const std::vector<std::pair<std::string, double>>& overrides = {}) {
   static PlannerRegistry registry;
   static PluginLoader loader;
   static bool loaded = false;
   if (!loaded) loader.load("e2coop_planners", registry);
   loaded = true;
   const auto config = loadPlannerConfig(kConfig);
-  auto planner = instantiate(config, "E2Coop", registry);
+  auto planner = instantiate(config, "E2Coop", registry, overrides);
   Simulator sim(scenario, *planner, seed);
   return sim.run("E2Coop", "e2coop/E2Coop");
 }
@@ -187,6 +188,23 @@ std::string sensingName(const ::testing::TestParamInfo<bool>& p) {
 }
 INSTANTIATE_TEST_SUITE_P(PerfectAndDegraded, CampaignE2Coop, ::testing::Values(false, true),
                          sensingName);
+
+// The 1000-case campaign's closest calls with the field-unit edge (docs/safety.md): seed 195, two
+// members turning side by side, each predicting the other to fly straight on, touched; seed 522
+// came to 0.68 m. With the turning prediction both keep well clear; without it 195 collides again
+// (if a later change makes that blind flight miss, the case no longer shows the failure and wants
+// another seed from a campaign run with turning_prediction: 0).
+TEST(CampaignE2CoopRegression, MembersTurningSideBySideKeepApart) {
+  for (std::uint64_t seed : {195u, 522u}) {
+    const Scenario s = randomScenario(seed, false);
+    ASSERT_TRUE(assessAvoidability(s).avoidable) << seed;
+    const Flight f = fly(s, seed);
+    EXPECT_FALSE(judgeFlight(f).collided) << "seed " << seed;
+    EXPECT_GT(f.metrics.min_uav_distance, 1.0) << "seed " << seed;
+  }
+  const Flight blind = fly(randomScenario(195, false), 195, {{"turning_prediction", 0.0}});
+  EXPECT_TRUE(judgeFlight(blind).collided);
+}
 
 TEST(CampaignCommand, ReplayReproducesTheCampaignsRecord) {
   const std::string out = tempDir("run"), replay = tempDir("replay");

@@ -147,6 +147,40 @@ TEST(E2CoopFitness, ClearanceTermCountsOnlyShortfallsAndPrefersTheArcThatOpensUp
   EXPECT_NEAR(g.clearanceTerm(M_PI / 2, 0.0), 0.0, 1e-9);  // along the wall, 3 m off
 }
 
+TEST(E2CoopFitness, ATurningPredictionCatchesTheMemberThatTurnsAcrossTheWay) {
+  const auto field = singleObstacle();
+  FitnessOptions o;
+  o.horizon = 8;
+  o.clearance_weight = 4.0;
+  // A member 6 m ahead and 6 m to the left, flying parallel at 10 m/s (2 m per step) but turning
+  // right at 1/6 per metre: straight on it never comes closer than 6 m, turning it crosses the way.
+  Clearances::Body other;
+  other.start = {36, 6};
+  other.separation = 3.0;
+  other.straight_on = true;
+  std::vector<Vec2> straight, turning;
+  const Arc bend{other.start, 0.0, -1.0 / 6.0, 16.0};
+  for (int h = 1; h <= 8; ++h) {
+    straight.push_back(Vec2(36 + 2.0 * h, 6));
+    turning.push_back(arcPoint(bend, 2.0 * h));
+  }
+  other.path = &straight;
+  Clearances only_straight;
+  only_straight.bodies.push_back(other);
+  other.turning_path = &turning;
+  Clearances both;
+  both.bodies.push_back(other);
+  const ArcFitness blind(field, {30, 0}, 0.0, field.value({30, 0}), 2.0, 0.2, o, &only_straight);
+  const ArcFitness seeing(field, {30, 0}, 0.0, field.value({30, 0}), 2.0, 0.2, o, &both);
+  EXPECT_EQ(blind.clearanceTerm(0.0, 0.0), 0.0);
+  EXPECT_GT(seeing.clearanceTerm(0.0, 0.0), 0.1);
+  // The closer of the two predictions counts, so seeing never costs less; turning right, away from
+  // it, is clear of both.
+  for (double w = -0.6; w <= 0.6; w += 0.1)
+    EXPECT_GE(seeing.clearanceTerm(w, 0.0), blind.clearanceTerm(w, 0.0));
+  EXPECT_EQ(seeing.clearanceTerm(-M_PI / 3, -0.1), 0.0);
+}
+
 TEST(E2CoopAdjustment, SignRulesAndTieBreaks) {
   AdjustmentInput near, far;
   near.id = 0;

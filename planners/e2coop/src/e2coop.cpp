@@ -81,7 +81,10 @@ const ParamTable<E2CoopParams>& E2Coop::parameters() {
                "step there")
           .add("edge_in_field_units", &P::edge_in_field_units, 1, 0, 1,
                "1: the edge is smoothed in field units, edge_width measured at an obstacle's "
-               "forbidden edge (faint where the field is flat); 0: in metres everywhere");
+               "forbidden edge (faint where the field is flat); 0: in metres everywhere")
+          .add("turning_prediction", &P::turning_prediction, 1, 0, 1,
+               "1: the clearance term also predicts other members turning on at their arc's "
+               "curvature and keeps clear of the closer prediction; 0: straight on only");
   return table;
 }
 
@@ -225,7 +228,8 @@ void E2Coop::plan(const SwarmView& view, std::vector<Arc>& arcs) {
   // of the last round), then straight on.
   const bool clearing = params_.clearance_weight > 0.0;
   const int steps = std::clamp(int(std::ceil(params_.clearance_horizon / context_.time_step - 1e-9)), 1, 64);
-  std::vector<std::vector<Vec2>> predicted(n);
+  std::vector<std::vector<Vec2>> predicted(n), turning(n);
+  const bool turning_on = params_.turning_prediction != 0;
   auto predict = [&](std::size_t j, const Arc& arc) {
     auto& path = predicted[j];
     path.resize(std::size_t(steps));
@@ -233,6 +237,12 @@ void E2Coop::plan(const SwarmView& view, std::vector<Arc>& arcs) {
     const double end = arc.heading + arc.curvature * arc.length;
     const Vec2 step = arc.length * Vec2(std::cos(end), std::sin(end));
     for (int h = 1; h < steps; ++h) path[std::size_t(h)] = path[std::size_t(h - 1)] + step;
+    if (turning_on) {
+      auto& bent = turning[j];
+      bent.resize(std::size_t(steps));
+      const Arc on{arc.start, arc.heading, arc.curvature, arc.length * steps};
+      for (int h = 1; h <= steps; ++h) bent[std::size_t(h - 1)] = arcPoint(on, arc.length * h);
+    }
   };
   std::vector<Clearances> clearances(n);
   if (clearing) {
@@ -270,7 +280,8 @@ void E2Coop::plan(const SwarmView& view, std::vector<Arc>& arcs) {
       if (j == i) continue;
       const double reach = reach_i + view.members[j].speed * context_.time_step * steps + sep;
       if ((view.members[i].position - view.members[j].position).norm() < reach)
-        out.push_back({view.members[j].position, &predicted[j], sep, true});
+        out.push_back({view.members[j].position, &predicted[j], sep, true,
+                       turning_on ? &turning[j] : nullptr});
     }
     for (const auto& b : obstacle_bodies)
       if ((view.members[i].position - b.path->back()).norm() < 2.0 * reach_i + b.separation)

@@ -120,6 +120,16 @@ double ArcFitness::clearanceTerm(double omega, double kappa) const {
       a = own[h];
       b = b_next;
     }
+    if (body.turning_path != nullptr) {
+      const std::vector<Vec2>& turning = *body.turning_path;
+      const int m = std::min(int(turning.size()), horizon);
+      Vec2 a2 = start_, b2 = body.start;
+      for (int h = 0; h < m; ++h) {
+        closest2 = std::min(closest2, closestOnSegment2(a2, curved[h], b2, turning[std::size_t(h)]));
+        a2 = curved[h];
+        b2 = turning[std::size_t(h)];
+      }
+    }
     if (closest2 >= s2) continue;
     const double x = 1.0 - std::sqrt(closest2) / body.separation;
     sum += x * x;

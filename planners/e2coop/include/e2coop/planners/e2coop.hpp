@@ -50,6 +50,7 @@ struct E2CoopParams {
   int moving_obstacles;
   int continuous_field;
   int edge_in_field_units;
+  int turning_prediction;
 };
 
 class E2Coop {

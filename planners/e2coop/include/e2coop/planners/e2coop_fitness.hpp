@@ -79,6 +79,10 @@ struct Clearances {
     const std::vector<Vec2>* path = nullptr;
     double separation = 0.0;  ///< m, centre to centre
     bool straight_on = false;  ///< the candidate is continued straight after its first step
+    /// Optional second prediction, [h - 1] as `path`: the body keeps turning at its arc's
+    /// curvature. When set, the candidate continued at its own curvature is checked against it too
+    /// (over the candidate's horizon) and the closer approach of the two predictions counts.
+    const std::vector<Vec2>* turning_path = nullptr;
   };
   std::vector<Body> bodies;
   struct Wall {
