@@ -190,20 +190,22 @@ INSTANTIATE_TEST_SUITE_P(PerfectAndDegraded, CampaignE2Coop, ::testing::Values(f
                          sensingName);
 
 // The 1000-case campaign's closest calls with the field-unit edge (docs/safety.md): seed 195, two
-// members turning side by side, each predicting the other to fly straight on, touched; seed 522
-// came to 0.68 m. With the turning prediction both keep well clear; without it 195 collides again
-// (if a later change makes that blind flight miss, the case no longer shows the failure and wants
-// another seed from a campaign run with turning_prediction: 0).
-TEST(CampaignE2CoopRegression, MembersTurningSideBySideKeepApart) {
-  for (std::uint64_t seed : {195u, 522u}) {
-    const Scenario s = randomScenario(seed, false);
+// members turning side by side, each predicting the other to fly straight on, touched (seed 522
+// came to 0.68 m); seed 451 with degraded sensing, two members head-on in a dense swarm, both
+// planning again against the other's previous plan, swerved to the same side and touched. With the
+// turning prediction and the yield rule all keep well clear. Without the yield rule 451 collides
+// again (if a later change makes that flight miss, the case no longer shows the failure and wants
+// another seed from a campaign run with yield_rule: 0).
+TEST(CampaignE2CoopRegression, MembersTurningSideBySideOrHeadOnKeepApart) {
+  for (const auto& [seed, degraded] : {std::pair{195u, false}, {522u, false}, {451u, true}}) {
+    const Scenario s = randomScenario(seed, degraded);
     ASSERT_TRUE(assessAvoidability(s).avoidable) << seed;
     const Flight f = fly(s, seed);
     EXPECT_FALSE(judgeFlight(f).collided) << "seed " << seed;
     EXPECT_GT(f.metrics.min_uav_distance, 1.0) << "seed " << seed;
   }
-  const Flight blind = fly(randomScenario(195, false), 195, {{"turning_prediction", 0.0}});
-  EXPECT_TRUE(judgeFlight(blind).collided);
+  const Flight both = fly(randomScenario(451, true), 451, {{"yield_rule", 0.0}});
+  EXPECT_TRUE(judgeFlight(both).collided);
 }
 
 TEST(CampaignCommand, ReplayReproducesTheCampaignsRecord) {

@@ -427,6 +427,47 @@ TEST(E2CoopPlanner, TwoMembersMeetingOnOneContourKeepApartOnlyWithTheClearanceTe
   EXPECT_LT(without, 1.0) << "the scenario no longer brings the members together";
 }
 
+TEST(E2CoopPlanner, OfTwoMembersWhosePlansConflictOnlyTheOneThatGivesWayPlansAgain) {
+  // Two avoiding members head-on 24 m apart, 20 m beside a standing obstacle: their first plans
+  // still meet. Equal distance to the obstacle and equal speed: the larger id (1) gives way.
+  auto plan = [](int yield_rule, int adjust_iterations) {
+    E2Coop planner;
+    E2CoopParams p = E2Coop::parameters().defaults();
+    p.yield_rule = yield_rule;
+    p.adjust_iterations = adjust_iterations;
+    planner.configure(p);
+    PlanningContext c = context(2);
+    c.destination = {0, -400};
+    planner.reset(c, 7);
+    SwarmView view;
+    view.members.resize(2);
+    view.members[0].position = {-12, -20};
+    view.members[0].heading = 0.0;
+    view.members[1].id = 1;
+    view.members[1].position = {12, -20};
+    view.members[1].heading = M_PI;
+    for (auto& m : view.members) {
+      m.speed = 10;
+      const Vec2 back = 2.0 * Vec2(std::cos(m.heading), std::sin(m.heading));
+      view.previous_arcs.push_back({m.position - back, m.heading, 0.0, 2.0});
+    }
+    view.obstacles = {ObstacleState{}};
+    view.threats = {0};
+    view.modes = {Mode::Avoiding, Mode::Avoiding};
+    std::vector<Arc> arcs(2);
+    view.nominal = arcs;
+    planner.plan(view, arcs);
+    return arcs;
+  };
+  const auto first = plan(1, 0);  // the first round only
+  const auto yielding = plan(1, 5), both = plan(0, 5);
+  EXPECT_EQ(yielding[0].heading, first[0].heading);  // member 0 keeps its first plan
+  EXPECT_EQ(yielding[0].curvature, first[0].curvature);
+  EXPECT_NE(yielding[1].heading, first[1].heading);  // member 1 plans again
+  EXPECT_NE(both[0].heading, first[0].heading);      // without the rule both do
+  EXPECT_NE(both[1].heading, first[1].heading);
+}
+
 TEST(E2CoopPlanner, SameSeedSameArcs) {
   // Five members on a 20 m circle, an obstacle 20 m ahead of the front member.
   auto run = [](std::uint64_t seed, double obstacle_y) {

@@ -18,8 +18,8 @@ const ParamTable<E2CoopParams>& E2Coop::parameters() {
       ParamTable<P>()
           .add("lambda1", &P::lambda1, 0.5, 0.0, 1.0,
                "weight of the energy term; the safety term gets 1 - lambda1")
-          .add("particles", &P::particles, 24, 1, 1000, "PSO particles per member and step")
-          .add("iterations", &P::iterations, 6, 0, 1000, "PSO iterations per member and step")
+          .add("particles", &P::particles, 20, 1, 1000, "PSO particles per member and step")
+          .add("iterations", &P::iterations, 8, 0, 1000, "PSO iterations per member and step")
           .add("inertia", &P::inertia, 0.5, 0.0, 1.5, "PSO inertia weight mu0")
           .add("acceleration", &P::acceleration, 1.0, 0.0, 4.0,
                "mu1, mu2 ~ U[0, acceleration] (the paper: 1)")
@@ -64,7 +64,7 @@ const ParamTable<E2CoopParams>& E2Coop::parameters() {
                "R_o, m: influence range of an obstacle's field")
           .add("leader_plateau", &P::leader_plateau, 1.0, 0.01, 1000.0,
                "m: the swarm field is clamped below this distance to the virtual leader")
-          .add("leader_plateau_ratio", &P::leader_plateau_ratio, 0.8, 0.0, 10.0,
+          .add("leader_plateau_ratio", &P::leader_plateau_ratio, 0.9, 0.0, 10.0,
                "the swarm field is also clamped below this fraction of the swarm's radius")
           .add("leader_advance_factor", &P::leader_advance_factor, 1.0, 0.0, 100.0,
                "S_adv as a multiple of the farthest member's distance to the swarm centre")
@@ -84,7 +84,10 @@ const ParamTable<E2CoopParams>& E2Coop::parameters() {
                "forbidden edge (faint where the field is flat); 0: in metres everywhere")
           .add("turning_prediction", &P::turning_prediction, 1, 0, 1,
                "1: the clearance term also predicts other members turning on at their arc's "
-               "curvature and keeps clear of the closer prediction; 0: straight on only");
+               "curvature and keeps clear of the closer prediction; 0: straight on only")
+          .add("yield_rule", &P::yield_rule, 1, 0, 1,
+               "1: of two avoiding members whose plans conflict, only the one the adjustment's "
+               "rule sends away plans again; 0: both do");
   return table;
 }
 
@@ -287,10 +290,18 @@ void E2Coop::plan(const SwarmView& view, std::vector<Arc>& arcs) {
       if ((view.members[i].position - b.path->back()).norm() < 2.0 * reach_i + b.separation)
         out.push_back(b);
   };
-  // Whether member i's planned arc, continued, comes within the separation of another's.
+  // Whether member i's planned arc, continued, comes within the separation of another's and i is
+  // the one of the pair to plan again. With yield_rule, of two avoiding members the one the
+  // adjustment's rule sends away (movesAway) plans again and the other keeps its arc, so the one
+  // that gives way plans against a plan that stays put (both planning again against each other's
+  // previous plan can swerve to the same side, round after round); a member in conflict with one
+  // that is not avoiding always plans again.
+  const bool yield_rule = params_.yield_rule != 0;
   auto crowded = [&](std::size_t i) {
     for (std::size_t j = 0; j < n; ++j) {
       if (j == i || predicted[j].empty()) continue;
+      if (yield_rule && view.modes[j] == Mode::Avoiding && !movesAway(inputs[i], inputs[j]))
+        continue;
       for (int h = 0; h < steps; ++h)
         if ((predicted[i][std::size_t(h)] - predicted[j][std::size_t(h)]).norm() < sep) return true;
     }

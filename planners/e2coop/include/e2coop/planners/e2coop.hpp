@@ -51,6 +51,7 @@ struct E2CoopParams {
   int continuous_field;
   int edge_in_field_units;
   int turning_prediction;
+  int yield_rule;
 };
 
 class E2Coop {
