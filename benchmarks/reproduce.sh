@@ -11,7 +11,7 @@ py=/usr/bin/python3   # Debian's matplotlib lives there
 figures=benchmarks/figures
 mkdir -p "$figures" results
 
-for f in fig16_front fig16_side fig16_front_dobs26 fig16_side_dobs26 fig17_dobs fig17_dv2v_tau20 fig17_dv2v_tau10 fig17_lambda; do
+for f in fig16_front fig16_side fig16_front_dobs26 fig16_side_dobs26 fig16_front_early fig16_side_early fig17_dobs fig17_dv2v_tau20 fig17_dv2v_tau10 fig17_lambda; do
   rm -rf "results/$f"
   "$bin" bench "benchmarks/paper/$f.yaml" --out "results/$f" --plot | tee "results/$f.txt"
 done

@@ -17,6 +17,8 @@
 
 #include "e2coop/bench.hpp"
 #include "e2coop/errors.hpp"
+#include "e2coop/planner_config.hpp"
+#include "e2coop/scenario.hpp"
 
 namespace e2coop {
 namespace {
@@ -259,6 +261,26 @@ TEST(BenchSpec, MatrixIsTheCartesianProductInFileOrder) {
   const auto a = shard(points, 1, 2), b = shard(points, 2, 2);
   EXPECT_EQ(a.size() + b.size(), points.size());
   EXPECT_EQ(b.front().index, 1u);
+}
+
+TEST(BenchSpec, EveryShippedBenchmarkFileLoadsAndEveryPointIsAValidScenario) {
+  // benchmarks/paper/ is what reproduce.sh runs: a file that no longer matches the loaders (a key
+  // renamed, a range tightened) fails here rather than in a long sweep.
+  int files = 0;
+  for (const auto& entry : std::filesystem::directory_iterator(kSource + "/benchmarks/paper")) {
+    if (entry.path().extension() != ".yaml") continue;
+    ++files;
+    SCOPED_TRACE(entry.path().string());
+    const BenchSpec spec = loadBenchSpec(entry.path().string());
+    const auto config = loadPlannerConfig(spec.config);
+    for (const auto& planner : spec.planners) EXPECT_NO_THROW(config.find(planner)) << planner;
+    for (const BenchPoint& point : expandMatrix(spec)) {
+      std::vector<std::string> overrides = spec.set;
+      for (const auto& o : point.scenarioOverrides()) overrides.push_back(o);
+      EXPECT_NO_THROW(loadScenario(spec.scenario, overrides)) << point.label();
+    }
+  }
+  EXPECT_GE(files, 11);
 }
 
 TEST(BenchSpec, BadInputNamesTheFileAndKey) {

@@ -159,6 +159,36 @@ obstacles: [{position: [150, 0], speed: 0, heading_deg: 180}]
   EXPECT_EQ(v.nominal.size(), 3u);
 }
 
+TEST(Simulator, WithALeadTimeAFasterObstacleIsAvoidedFarther) {
+  // A head-on obstacle at 10 m/s: with avoid_lead_time 2 s the swarm starts avoiding at
+  // D_a + 2 s x 10 m/s = 50 m (D_a = 30 m, R_d raised to 80 m so that it is seen in time);
+  // a standing one is avoided at D_a, as without the lead time.
+  auto nearestAtStart = [](double obstacle_speed) {
+    std::string text = std::string(kBase) + "obstacles: [{position: [250, 0], speed: " +
+                       std::to_string(obstacle_speed) + ", heading_deg: 180}]\n";
+    const std::string sensing = "sensing: {detection_range: 50, avoid_distance: 30}";
+    text.replace(text.find(sensing), sensing.size(),
+                 "sensing: {detection_range: 80, avoid_distance: 30, avoid_lead_time: 2}");
+    const Scenario s = parseScenario(text, "rules.yaml");
+    FakePlanner planner;
+    Simulator sim(s, planner, 1);
+    while (sim.step() && planner.calls == 0) {
+    }
+    EXPECT_FALSE(planner.views.empty());
+    if (planner.views.empty()) return -1.0;
+    const SwarmView& v = planner.views.front();
+    double nearest = 1e9;
+    for (const auto& m : v.members)
+      nearest = std::min(nearest, (m.position - v.obstacles.front().position).norm());
+    return nearest;
+  };
+  const double fast = nearestAtStart(10.0), standing = nearestAtStart(0.0);
+  EXPECT_LT(fast, 50.0);
+  EXPECT_GT(fast, 50.0 - 2 * 20 * 0.2);
+  EXPECT_LT(standing, 30.0);
+  EXPECT_GT(standing, 30.0 - 2 * 10 * 0.2);
+}
+
 class RejectedArcs : public ::testing::TestWithParam<FakePlanner::Answer> {};
 
 TEST_P(RejectedArcs, ImpossibleArcsAreRefusedAndTheMemberHoldsItsCourse) {

@@ -317,6 +317,7 @@ TEST(ScenarioValidation, EachInvalidInputNamesFileAndKey) {
       {"sensing: {detection_range: 0}", "sensing.detection_range"},
       {"sensing: {avoid_distance: 0}", "sensing.avoid_distance"},
       {"sensing: {detection_range: 20, avoid_distance: 30}", "sensing.avoid_distance"},
+      {"sensing: {avoid_lead_time: -1}", "sensing.avoid_lead_time"},
       {"safety: {d_obs: -1}", "safety.d_obs"},
       {"safety: {d_v2v: -0.1}", "safety.d_v2v"},
       {"guidance: {lookahead: 0}", "guidance.lookahead"},

@@ -50,9 +50,9 @@ const std::vector<std::string> kSwarmKeys = {
 const std::vector<std::string> kObstacleKeys = {"position", "velocity", "speed", "heading_deg",
                                                 "radius",   "intercept_distance"};
 const std::vector<std::string> kSensingKeys = {"detection_range", "avoid_distance",
-                                               "range_noise",     "bearing_noise_deg",
-                                               "dropout",         "process_noise",
-                                               "track_timeout"};
+                                               "avoid_lead_time", "range_noise",
+                                               "bearing_noise_deg", "dropout",
+                                               "process_noise",   "track_timeout"};
 const std::vector<std::string> kCommunicationKeys = {"loss", "latency"};
 const std::vector<std::string> kSafetyKeys = {"d_obs", "d_v2v"};
 const std::vector<std::string> kGuidanceKeys = {
@@ -469,6 +469,7 @@ Scenario buildScenario(const YAML::Node& root, const std::string& file) {
                                        fmt(sc.sensing.detection_range) + " m), got " +
                                        fmt(sc.sensing.avoid_distance));
   }
+  sensing.read("avoid_lead_time", sc.sensing.avoid_lead_time, Bound::NonNegative);
   sensing.read("range_noise", sc.sensing.range_noise, Bound::NonNegative);
   sensing.readDeg("bearing_noise_deg", sc.sensing.bearing_noise, Bound::NonNegative);
   sensing.readProbability("dropout", sc.sensing.dropout);

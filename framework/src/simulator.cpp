@@ -442,18 +442,20 @@ void Simulator::buildView() {
 }
 
 void Simulator::updateThreats() {
-  // The swarm starts avoiding an obstacle when any member is within D_a of it. A member stops
+  // The swarm starts avoiding an obstacle when any member is within D_a of it (D_a plus
+  // avoid_lead_time times the obstacle's perceived speed). A member stops
   // avoiding it once the obstacle is behind the member (relative to the swarm's direction of
   // travel) and either outside D_a or receding from it (a member that followed a contour round a
   // standing obstacle would otherwise orbit it, inside D_a, for ever); the obstacle stops being a
   // threat when every member has passed it.
   const Vec2 travel = unitOr(scenario_.swarm.destination - centroidOf(members_),
                              Vec2(std::cos(scenario_.swarm.heading), std::sin(scenario_.swarm.heading)));
-  const double da = scenario_.sensing.avoid_distance;
   std::fill(modes_.begin(), modes_.end(), Mode::Nominal);
   // Everything here is decided from the perceived obstacles (the tracked view under imperfect
   // sensing).
   for (std::size_t j = 0; j < obstacles_.size(); ++j) {
+    const double da = scenario_.sensing.avoid_distance +
+                      scenario_.sensing.avoid_lead_time * perceived_[j].velocity.norm();
     bool triggered = false, anyone_before = false;
     std::vector<bool> passed(members_.size());
     for (std::size_t i = 0; i < members_.size(); ++i) {

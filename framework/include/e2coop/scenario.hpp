@@ -54,6 +54,10 @@ struct SwarmSpec {
 struct SensingSpec {
   double detection_range = 50.0;  ///< R_d, m: an obstacle is seen when any member is this close
   double avoid_distance = 30.0;   ///< D_a, m: the swarm starts avoiding when any member is this close
+  /// s, >= 0: D_a grows by this times the obstacle's (perceived) speed, so that a faster obstacle
+  /// is avoided earlier (the paper's prototype: D_a = 60 m + v_obs x 1 s; E2COOP-SPEC section 8).
+  /// The obstacle must still be detected (within R_d).
+  double avoid_lead_time = 0.0;
   double range_noise = 0.0;       ///< m, >= 0: standard deviation of a measured range
   double bearing_noise = 0.0;     ///< rad, >= 0: standard deviation of a measured bearing
   double dropout = 0.0;           ///< [0, 1): probability that one measurement is missed
