@@ -143,6 +143,20 @@ obstacles:
   EXPECT_FALSE(assessAvoidability(s).avoidable);
 }
 
+TEST(CampaignAvoidability, TheLeadTimeGivesTheSwarmTheTimeItAddsToD_a) {
+  // Head-on at 10 + 10 m/s: from D_a = 15 m the swarm has about 0.75 s, less than the escape
+  // (about 1 s); with a lead time of 1 s D_a becomes 25 m (1.25 s).
+  Scenario s = parseScenario(R"(
+swarm: {count: 2, radius: 10, speed: 10, destination: [300, 0]}
+sensing: {detection_range: 50, avoid_distance: 15}
+obstacles:
+  - {position: [200, 0], speed: 10, heading_deg: 180}
+)", "t");
+  EXPECT_FALSE(assessAvoidability(s).avoidable);
+  s.sensing.avoid_lead_time = 1.0;
+  EXPECT_TRUE(assessAvoidability(s).avoidable) << assessAvoidability(s).reason;
+}
+
 TEST(CampaignAvoidability, LateralEscapeTime) {
   EXPECT_DOUBLE_EQ(lateralEscapeTime(0.0, 10, 0.5), 0.0);
   // v / w (1 - cos w t) = width.

@@ -195,10 +195,11 @@ Avoidability assessAvoidability(const Scenario& sc) {
     const Vec2 ov = o.velocity();
     const double touch = sc.swarm.uav_radius + o.radius;
     // The swarm's trigger: the first time any member (flying the nominal straight course) comes
-    // within D_a of this obstacle.
+    // within D_a of this obstacle (grown by the lead time times its speed, as the simulator does).
+    const double d_a_j = d_a + sc.sensing.avoid_lead_time * ov.norm();
     double trigger = kInfinity;
     for (const Vec2& p : starts) {
-      const double t = firstWithin(o.position - p, ov - travel, d_a + touch);
+      const double t = firstWithin(o.position - p, ov - travel, d_a_j + touch);
       if (t == 0.0)
         return fail("obstacle " + std::to_string(j) + " starts within D_a of a member");
       if (t > 0.0) trigger = std::min(trigger, t);
