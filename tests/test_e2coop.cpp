@@ -248,6 +248,27 @@ PlanningContext context(int members) {
   return c;
 }
 
+/// Two avoiding members at 10 m/s with straight previous arcs of one step, and a standing obstacle
+/// at the origin that both avoid.
+SwarmView twoAvoidingMembers(const Vec2& p0, double heading0, const Vec2& p1, double heading1) {
+  SwarmView view;
+  view.members.resize(2);
+  view.members[0].position = p0;
+  view.members[0].heading = heading0;
+  view.members[1].id = 1;
+  view.members[1].position = p1;
+  view.members[1].heading = heading1;
+  for (auto& m : view.members) {
+    m.speed = 10;
+    const Vec2 back = 2.0 * Vec2(std::cos(m.heading), std::sin(m.heading));
+    view.previous_arcs.push_back({m.position - back, m.heading, 0.0, 2.0});
+  }
+  view.obstacles = {ObstacleState{}};
+  view.threats = {0};
+  view.modes = {Mode::Avoiding, Mode::Avoiding};
+  return view;
+}
+
 TEST(E2CoopPlanner, FollowsItsOwnContourRoundAStandingObstacle) {
   // One member, one standing obstacle, no other members: the member starts tangent to its contour
   // at 30 m and the chosen arcs keep it on that contour (to within the edge's width, 1 m here).
@@ -392,22 +413,10 @@ TEST(E2CoopPlanner, TwoMembersMeetingOnOneContourKeepApartOnlyWithTheClearanceTe
     PlanningContext c = context(2);
     c.destination = {0, -400};
     planner.reset(c, 1);
-    SwarmView view;
-    view.members.resize(2);
+    // Member 0 counter-clockwise, member 1 clockwise.
     const double a0 = -130 * M_PI / 180, a1 = -50 * M_PI / 180;
-    view.members[0].position = 20.0 * Vec2(std::cos(a0), std::sin(a0));
-    view.members[0].heading = a0 + M_PI / 2;  // counter-clockwise
-    view.members[1].id = 1;
-    view.members[1].position = 20.0 * Vec2(std::cos(a1), std::sin(a1));
-    view.members[1].heading = a1 - M_PI / 2;  // clockwise
-    for (auto& m : view.members) {
-      m.speed = 10;
-      const Vec2 back = 2.0 * Vec2(std::cos(m.heading), std::sin(m.heading));
-      view.previous_arcs.push_back({m.position - back, m.heading, 0.0, 2.0});
-    }
-    view.obstacles = {ObstacleState{}};  // standing at the origin
-    view.threats = {0};
-    view.modes = {Mode::Avoiding, Mode::Avoiding};
+    SwarmView view = twoAvoidingMembers(20.0 * Vec2(std::cos(a0), std::sin(a0)), a0 + M_PI / 2,
+                                        20.0 * Vec2(std::cos(a1), std::sin(a1)), a1 - M_PI / 2);
     double d = 1e9;
     for (int step = 0; step < 15; ++step) {
       std::vector<Arc> arcs(2);
@@ -439,21 +448,7 @@ TEST(E2CoopPlanner, OfTwoMembersWhosePlansConflictOnlyTheOneThatGivesWayPlansAga
     PlanningContext c = context(2);
     c.destination = {0, -400};
     planner.reset(c, 7);
-    SwarmView view;
-    view.members.resize(2);
-    view.members[0].position = {-12, -20};
-    view.members[0].heading = 0.0;
-    view.members[1].id = 1;
-    view.members[1].position = {12, -20};
-    view.members[1].heading = M_PI;
-    for (auto& m : view.members) {
-      m.speed = 10;
-      const Vec2 back = 2.0 * Vec2(std::cos(m.heading), std::sin(m.heading));
-      view.previous_arcs.push_back({m.position - back, m.heading, 0.0, 2.0});
-    }
-    view.obstacles = {ObstacleState{}};
-    view.threats = {0};
-    view.modes = {Mode::Avoiding, Mode::Avoiding};
+    SwarmView view = twoAvoidingMembers({-12, -20}, 0.0, {12, -20}, M_PI);
     std::vector<Arc> arcs(2);
     view.nominal = arcs;
     planner.plan(view, arcs);
