@@ -1,5 +1,6 @@
 # Installation: libraries, headers, planner modules, the command, data files and the CMake package
-# (find_package(e2coop) -> e2coop::framework).
+# (find_package(e2coop) -> e2coop::framework, and e2coop::core for planner cores that need nothing
+# but the plain types, field and planner interface).
 include(CMakePackageConfigHelpers)
 
 set(E2COOP_INSTALL_PLUGIN_DIR ${CMAKE_INSTALL_LIBDIR}/e2coop/plugins)
@@ -13,7 +14,8 @@ set_target_properties(${e2coop_modules} PROPERTIES INSTALL_RPATH "$ORIGIN/../.."
 
 set_target_properties(e2coop_ompl_deps PROPERTIES EXPORT_NAME ompl)
 set_target_properties(e2coop_framework PROPERTIES EXPORT_NAME framework)
-install(TARGETS e2coop_framework e2coop_ompl_deps e2coop_planner_common
+set_target_properties(e2coop_core PROPERTIES EXPORT_NAME core)
+install(TARGETS e2coop_core e2coop_framework e2coop_ompl_deps e2coop_planner_common
         EXPORT e2coopTargets
         LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
         ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}

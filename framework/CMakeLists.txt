@@ -1,26 +1,39 @@
-# The host library: scenario, world (FCL), field, energy, simulator, metrics, planner interface and
-# registry. Installed as e2coop::framework.
-add_library(e2coop_framework SHARED
+# The core library: plain types, arcs, the environment field, energy, parameters, random numbers,
+# errors, the planner interface (local_planner.hpp) and the static-world query
+# (static_world_query.hpp). Eigen and the standard library only: planner cores link this and nothing
+# else of the framework, so no FCL, yaml-cpp, Boost.DLL or OMPL reaches them. Installed as
+# e2coop::core.
+add_library(e2coop_core SHARED
   src/arc.cpp
-  src/bench.cpp
-  src/campaign.cpp
   src/energy.cpp
   src/errors.cpp
   src/field.cpp
+  src/params.cpp
+  src/rng.cpp
+  src/types.cpp
+)
+add_library(e2coop::core ALIAS e2coop_core)
+target_include_directories(e2coop_core
+  PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:include>)
+target_link_libraries(e2coop_core PUBLIC Eigen3::Eigen PRIVATE e2coop_warnings)
+set_target_properties(e2coop_core PROPERTIES VERSION ${PROJECT_VERSION} SOVERSION 0)
+
+# The host library: scenario, world (FCL), simulator, metrics, registry, plugin loader, OMPL adapters,
+# on the core library. Installed as e2coop::framework.
+add_library(e2coop_framework SHARED
+  src/bench.cpp
+  src/campaign.cpp
   src/isolation.cpp
   src/metrics.cpp
   src/ompl/benchmark.cpp
   src/ompl/swarm_planner.cpp
   src/ompl/swarm_space.cpp
-  src/params.cpp
   src/perception.cpp
   src/planner_config.cpp
   src/plugin_loader.cpp
   src/registry.cpp
-  src/rng.cpp
   src/scenario.cpp
   src/simulator.cpp
-  src/types.cpp
   src/world.cpp
   src/yaml_paths.cpp
 )
@@ -30,7 +43,7 @@ target_include_directories(e2coop_framework
   PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:include>
   PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_link_libraries(e2coop_framework
-  PUBLIC Eigen3::Eigen e2coop_ompl_deps
+  PUBLIC e2coop_core Eigen3::Eigen e2coop_ompl_deps
   PRIVATE fcl yaml-cpp Boost::headers ${CMAKE_DL_LIBS} e2coop_warnings)
 target_compile_definitions(e2coop_framework PRIVATE E2COOP_OMPL_VERSION="${E2COOP_OMPL_VERSION}")
 set_target_properties(e2coop_framework PROPERTIES VERSION ${PROJECT_VERSION} SOVERSION 0)

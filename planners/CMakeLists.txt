@@ -1,4 +1,6 @@
-# Pure algorithm cores: Eigen, the standard library and the framework's plain types only.
+# Pure algorithm cores: Eigen, the standard library and the core library (e2coop_core: plain types,
+# field, parameters, the planner interface) only; no FCL, yaml-cpp, Boost.DLL or OMPL in their link
+# interface (the replanning core links OMPL, privately). Registration lives in plugins/.
 add_library(e2coop_planner_common INTERFACE)
 target_include_directories(e2coop_planner_common INTERFACE
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/common/include> $<INSTALL_INTERFACE:include>)
@@ -7,11 +9,12 @@ add_library(e2coop_core_e2coop
   e2coop/src/e2coop.cpp
   e2coop/src/e2coop_adjustment.cpp
   e2coop/src/e2coop_fitness.cpp
+  e2coop/src/e2coop_planner.cpp
   e2coop/src/e2coop_single.cpp
 )
 target_include_directories(e2coop_core_e2coop PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/e2coop/include> $<INSTALL_INTERFACE:include>)
-target_link_libraries(e2coop_core_e2coop PUBLIC e2coop_framework e2coop_planner_common
+target_link_libraries(e2coop_core_e2coop PUBLIC e2coop_core e2coop_planner_common
   PRIVATE e2coop_warnings)
 
 # Baseline and replanning cores, each in its own folder with its own CMakeLists.txt.

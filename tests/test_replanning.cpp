@@ -12,10 +12,12 @@
 #include <ompl/base/SpaceInformation.h>
 #include <ompl/base/spaces/DubinsStateSpace.h>
 #include <ompl/base/spaces/SE2StateSpace.h>
+#include <ompl/util/Console.h>
 
 #include "e2coop/energy.hpp"
 #include "e2coop/planners/energy_objective.hpp"
 #include "e2coop/planners/replanning.hpp"
+#include "e2coop/plugin_loader.hpp"
 #include "e2coop/registry.hpp"
 #include "e2coop/scenario.hpp"
 #include "e2coop/simulator.hpp"
@@ -23,6 +25,12 @@
 namespace e2coop {
 namespace {
 namespace ob = ompl::base;
+
+// OMPL's log level is the process owner's to set, not the core's: here, this test's.
+[[maybe_unused]] const bool kQuietOmpl = [] {
+  ompl::msg::setLogLevel(ompl::msg::LOG_ERROR);
+  return true;
+}();
 
 // ----- the objective --------------------------------------------------------------------------
 
@@ -180,9 +188,10 @@ TEST(Replanning, UnknownParameterIsRejected) {
   EXPECT_THROW(p.setParam("rewire_factor", 1.0), std::invalid_argument);  // RRTstar's, not ours
 }
 
-TEST(Replanning, RegistersEveryPlannerByName) {
+TEST(Replanning, TheModuleRegistersEveryPlannerByName) {
   PlannerRegistry r;
-  registerReplanningPlanners(r);
+  PluginLoader loader;
+  loader.load("e2coop_ompl", r);
   for (const auto& name : Replanning::supportedPlanners()) {
     ASSERT_TRUE(r.has("ompl/" + name));
     EXPECT_FALSE(r.get("ompl/" + name).create()->paramSpecs().empty());

@@ -82,29 +82,25 @@ void writeFlight(const std::string& dir, const Flight& flight) {
 
 FieldSnapshot fieldSnapshot(const Simulator& simulator, const Scenario& scenario,
                             const LocalPlanner& planner) {
-  FieldParams params;
-  params.d_obs = std::max(scenario.safety.d_obs, 1e-3);
-  auto take = [&planner](const char* name, double& into) {
-    for (const auto& spec : planner.paramSpecs())
-      if (spec.name == name) into = planner.getParam(name);
-  };
-  take("obstacle_range", params.obstacle_range);
-  take("leader_plateau", params.leader_plateau);
-  take("leader_plateau_ratio", params.leader_plateau_ratio);
-  take("leader_advance_factor", params.leader_advance_factor);
-  take("swarm_range_factor", params.swarm_range_factor);
+  // The swarm now: the view the planner will get at the next step (its obstacles are already the
+  // perceived ones of this moment; members and time are set here).
+  SwarmView view = simulator.lastView();
+  view.time = simulator.time();
+  view.members = simulator.members();
+  view.modes = simulator.modes();
   FieldSnapshot snap;
-  snap.t = simulator.time();
-  snap.members = simulator.members();
-  // The field of everything the swarm perceives now (E2Coop's view), not only the threats.
-  for (const auto& o : simulator.obstacles()) {
-    double nearest = std::numeric_limits<double>::infinity();
-    for (const auto& m : snap.members) nearest = std::min(nearest, (m.position - o.position).norm());
-    if (nearest <= scenario.sensing.detection_range) snap.obstacles.push_back(o);
+  snap.t = view.time;
+  snap.members = view.members;
+  snap.obstacles = view.obstacles;
+  snap.d_obs = std::max(scenario.safety.d_obs, 1e-3);
+  if (std::optional<EnvironmentField> own = planner.fieldAt(view)) {
+    snap.field = std::move(*own);
+  } else {
+    FieldParams params;
+    params.d_obs = snap.d_obs;
+    snap.field = EnvironmentField::fromSwarm(view.members, scenario.swarm.destination,
+                                             view.obstacles, params);
   }
-  snap.field = EnvironmentField::fromSwarm(snap.members, scenario.swarm.destination, snap.obstacles,
-                                           params);
-  snap.d_obs = params.d_obs;
   return snap;
 }
 

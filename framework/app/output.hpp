@@ -26,8 +26,10 @@ struct FieldSnapshot {
   double d_obs = 0.0;
 };
 
-/// The field of the swarm's current state, built as E2Coop builds it: the FieldParams that the
-/// planner also declares (leader_plateau_ratio, obstacle_range, ...) are taken from the planner.
+/// The field of the swarm's current state as the planner itself builds it (LocalPlanner::fieldAt:
+/// for E2Coop the field of its next step, every field parameter included). A planner that plans in
+/// no field gets the field of the default FieldParams, for comparison. Obstacles are those in the
+/// swarm's view.
 FieldSnapshot fieldSnapshot(const Simulator& simulator, const Scenario& scenario,
                             const LocalPlanner& planner);
 /// DIR/field_<t>.csv (x,y,phi on a grid around the swarm) and DIR/field_<t>.json (the moment:

@@ -2,8 +2,10 @@
 
 #include <yaml-cpp/yaml.h>
 
+#include <algorithm>
 #include <cerrno>
 #include <cmath>
+#include <cstdio>
 #include <cstring>
 #include <fstream>
 #include <sstream>
@@ -23,6 +25,12 @@ std::string withHint(const std::string& what, const std::string& name,
                      const std::vector<std::string>& valid) {
   const std::string hint = nearestName(name, valid);
   return what + (hint.empty() ? "" : " (did you mean '" + hint + "'?)");
+}
+
+std::string number(double v) {
+  char buf[40];
+  std::snprintf(buf, sizeof buf, "%.10g", v);
+  return buf;
 }
 
 double numberAt(const YAML::Node& node, const std::string& file, const std::string& key) {
@@ -126,29 +134,44 @@ PlannerConfig loadPlannerConfig(const std::string& path) {
   return parsePlannerConfig(text.str(), path);
 }
 
+const PlannerType& PlannerConfig::typeOf(const std::string& name,
+                                         const PlannerRegistry& registry) const {
+  const PlannerConfigEntry& entry = find(name);
+  try {
+    return registry.get(entry.type);
+  } catch (const std::invalid_argument& e) {
+    throw InputError(file, "planner_configs." + name + ".type", e.what());
+  }
+}
+
 std::unique_ptr<LocalPlanner> instantiate(
     const PlannerConfig& config, const std::string& name, const PlannerRegistry& registry,
     const std::vector<std::pair<std::string, double>>& overrides) {
   const PlannerConfigEntry& entry = config.find(name);
-  const std::string base = "planner_configs." + name;
-  if (!registry.has(entry.type)) {
-    try {
-      registry.get(entry.type);
-    } catch (const std::invalid_argument& e) {
-      throw InputError(config.file, base + ".type", e.what());
-    }
-  }
-  auto planner = registry.get(entry.type).create();
-  auto apply = [&](const std::string& file, const std::string& key_prefix, const std::string& key,
+  auto planner = config.typeOf(name, registry).create();
+  const std::vector<ParamSpec>& specs = planner->paramSpecs();
+  auto apply = [&](const std::string& file, const std::string& key, const std::string& param,
                    double value) {
+    const auto spec = std::find_if(specs.begin(), specs.end(),
+                                   [&](const ParamSpec& s) { return s.name == param; });
+    if (spec == specs.end()) {
+      std::vector<std::string> names;
+      for (const ParamSpec& s : specs) names.push_back(s.name);
+      throw InputError(file, key, withHint("unknown parameter", param, names));
+    }
     try {
-      planner->setParam(key, value);
-    } catch (const std::exception& e) {
-      throw InputError(file, key_prefix + key, e.what());
+      checkParamValue(*spec, value);
+      planner->setParam(param, value);
+    } catch (const std::exception&) {
+      throw InputError(file, key,
+                       "value " + number(value) + " rejected (range [" +
+                           spec->format(spec->min) + ", " + spec->format(spec->max) + "]" +
+                           (spec->integer ? ", an integer" : "") + ")");
     }
   };
-  for (const auto& [key, value] : entry.params) apply(config.file, base + ".", key, value);
-  for (const auto& [key, value] : overrides) apply("--set", "planner.", key, value);
+  for (const auto& [key, value] : entry.params)
+    apply(config.file, "planner_configs." + name + "." + key, key, value);
+  for (const auto& [key, value] : overrides) apply("--set", "planner." + key, key, value);
   return planner;
 }
 

@@ -30,6 +30,10 @@ std::vector<std::string> PlannerRegistry::names() const {
   return out;
 }
 
+std::vector<ParamSpec> plannerParameters(const PlannerType& type) {
+  return type.create()->paramSpecs();
+}
+
 PlannerRegistry& PlannerRegistry::global() {
   static PlannerRegistry registry;
   return registry;

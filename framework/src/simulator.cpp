@@ -602,8 +602,4 @@ double Simulator::distanceToGoal() const {
 
 double Simulator::turningEnergy() const { return recorder_->turningEnergy(); }
 
-int LocalPlanner::plannedMembers(const SwarmView& view) const {
-  return int(std::count(view.modes.begin(), view.modes.end(), Mode::Avoiding));
-}
-
 }  // namespace e2coop

@@ -4,5 +4,5 @@ add_library(e2coop_core_ppso
 )
 target_include_directories(e2coop_core_ppso PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:include>)
-target_link_libraries(e2coop_core_ppso PUBLIC e2coop_framework e2coop_planner_common
+target_link_libraries(e2coop_core_ppso PUBLIC e2coop_core e2coop_planner_common
   PRIVATE e2coop_warnings)

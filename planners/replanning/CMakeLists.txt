@@ -5,5 +5,7 @@ add_library(e2coop_core_replanning
 )
 target_include_directories(e2coop_core_replanning PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:include>)
-target_link_libraries(e2coop_core_replanning PUBLIC e2coop_framework e2coop_ompl_deps
-  PRIVATE e2coop_warnings)
+# OMPL is private: replanning.hpp needs no OMPL header (energy_objective.hpp, the objective's own
+# header for tests, does: its users bring OMPL's include directories).
+target_link_libraries(e2coop_core_replanning PUBLIC e2coop_core
+  PRIVATE e2coop_ompl_deps e2coop_warnings)

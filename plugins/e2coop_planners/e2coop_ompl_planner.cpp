@@ -20,28 +20,12 @@ namespace og = ompl::geometric;
 
 namespace {
 
-/// Declares every parameter of `table` on `ps`, stored in `values` (as SwarmPlanner does for the
-/// local planner's): out-of-range values are a failed setParam.
+/// The values of `table`'s parameters as `local` holds them.
 template <class P>
-void declareTable(ob::ParamSet& ps, const ParamTable<P>& table, P& values) {
-  for (const ParamSpec& spec : table.specs()) {
-    auto set = [&table, &values, name = spec.name](double v) {
-      try {
-        table.set(values, name, v);
-      } catch (const std::exception& e) {
-        throw std::invalid_argument(e.what());
-      }
-    };
-    auto get = [&table, &values, name = spec.name] { return table.get(values, name); };
-    if (spec.integer) {
-      ps.declareParam<int>(
-          spec.name, [set](int v) { set(double(v)); },
-          [get] { return static_cast<int>(std::lround(get())); });
-    } else {
-      ps.declareParam<double>(spec.name, set, get);
-    }
-    ps[spec.name].setRangeSuggestion(spec.rangeString());
-  }
+P valuesOf(const ParamTable<P>& table, const LocalPlanner& local) {
+  P values = table.defaults();
+  for (const ParamSpec& spec : table.specs()) table.set(values, spec.name, local.getParam(spec.name));
+  return values;
 }
 
 /// The 2-D position (and SE2 yaw) of states of the two supported spaces.
@@ -75,21 +59,9 @@ struct Planar {
 
 }  // namespace
 
-const ParamTable<E2CoopOmplParams>& E2CoopOmplPlanner::faceParameters() {
-  using P = E2CoopOmplParams;
-  static const ParamTable<P> table = ParamTable<P>().add(
-      "step_fraction", &P::step_fraction, 0.015, 1e-5, 1.0,
-      "single-robot mode: step length L as a fraction of the extent of the space's positions");
-  return table;
-}
-
-E2CoopOmplPlanner::E2CoopOmplPlanner(const ob::SpaceInformationPtr& si, const std::string& name)
-    : omplx::SwarmPlanner(si, std::make_unique<CorePlanner<E2Coop>>(), name, "e2coop/E2Coop"),
-      single_(E2CoopSingle::parameters().defaults()),
-      face_(faceParameters().defaults()) {
-  declareTable(params(), E2CoopSingle::parameters(), single_);
-  declareTable(params(), faceParameters(), face_);
-}
+E2CoopOmplPlanner::E2CoopOmplPlanner(const ob::SpaceInformationPtr& si, const std::string& name,
+                                     std::unique_ptr<LocalPlanner> local)
+    : omplx::SwarmPlanner(si, std::move(local), name, "e2coop/E2Coop") {}
 
 void E2CoopOmplPlanner::clear() {
   omplx::SwarmPlanner::clear();
@@ -181,15 +153,13 @@ ob::PlannerStatus E2CoopOmplPlanner::solveOrdinary(const ob::PlannerTerminationC
       planar.se2 ? yaw0
                  : std::atan2(problem.goal.y() - problem.start.y(), problem.goal.x() - problem.start.x());
   problem.goal_tolerance = region ? std::max(region->getThreshold(), 0.0) : 0.0;
-  problem.step = face_.step_fraction * extent;
+  problem.step = valuesOf(E2CoopPlanner::faceParameters(), localPlanner()).step_fraction * extent;
   problem.lower = Vec2(bounds.low[0], bounds.low[1]);
   problem.upper = Vec2(bounds.high[0], bounds.high[1]);
 
-  E2CoopParams e2coop = E2Coop::parameters().defaults();
-  for (const ParamSpec& spec : E2Coop::parameters().specs())
-    E2Coop::parameters().set(e2coop, spec.name, localPlanner().getParam(spec.name));
   E2CoopSingle core;
-  core.configure(e2coop, single_);
+  core.configure(valuesOf(E2Coop::parameters(), localPlanner()),
+                 valuesOf(E2CoopSingle::parameters(), localPlanner()));
   SingleResult result = core.plan(problem, seed(), [&] { return ptc.eval(); });
   si_->freeState(work);
   if (result.status == SingleStatus::BadProblem) {

@@ -26,21 +26,20 @@
 #include <string>
 
 #include "e2coop/ompl/swarm_planner.hpp"
-#include "e2coop/params.hpp"
+#include "e2coop/planners/e2coop_planner.hpp"
 #include "e2coop/planners/e2coop_single.hpp"
 
 namespace e2coop::plugins {
 
-/// Parameters of the OMPL face of the single-robot mode.
-struct E2CoopOmplParams {
-  double step_fraction;  ///< L as a fraction of the state space's maximum extent
-};
-
+/// Every parameter is the local planner's (E2CoopPlanner, e2coop_planner.hpp: E2Coop's, the
+/// single-robot mode's and step_fraction), declared on params() by SwarmPlanner; the single-robot
+/// mode reads them back from it.
 class E2CoopOmplPlanner : public omplx::SwarmPlanner {
  public:
-  static const ParamTable<E2CoopOmplParams>& faceParameters();
-
-  E2CoopOmplPlanner(const ompl::base::SpaceInformationPtr& si, const std::string& name);
+  /// `local` is the type's planner, already configured (omplx::instantiateOmpl); it must declare
+  /// E2CoopPlanner's parameters.
+  E2CoopOmplPlanner(const ompl::base::SpaceInformationPtr& si, const std::string& name,
+                    std::unique_ptr<LocalPlanner> local);
 
   /// The last single-robot plan (empty before one and after clear()).
   const std::optional<SingleResult>& lastSingle() const { return single_result_; }
@@ -53,8 +52,6 @@ class E2CoopOmplPlanner : public omplx::SwarmPlanner {
       const ompl::base::PlannerTerminationCondition& ptc) override;
 
  private:
-  E2CoopSingleParams single_;
-  E2CoopOmplParams face_;
   std::optional<SingleResult> single_result_;
   bool used_clearance_ = false;
 };

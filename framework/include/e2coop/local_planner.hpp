@@ -1,12 +1,16 @@
 #pragma once
 // The interface every local planner implements (E2Coop, the baselines, OMPL's planners replanning),
-// and the adapter that turns a pure algorithm core into one.
+// and the adapter that turns a pure algorithm core into one. Part of the core library (e2coop::core):
+// plain types only.
 
+#include <algorithm>
 #include <cstdint>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
+#include "e2coop/field.hpp"
 #include "e2coop/params.hpp"
 #include "e2coop/swarm_view.hpp"
 
@@ -29,7 +33,16 @@ class LocalPlanner {
   /// length speed * time_step. Throws PlannerFailure when it cannot plan.
   virtual void plan(const SwarmView& view, std::vector<Arc>& arcs) = 0;
   /// How many members one plan() call planned (the timing metric divides by this).
-  virtual int plannedMembers(const SwarmView& view) const;
+  virtual int plannedMembers(const SwarmView& view) const {
+    return int(std::count(view.modes.begin(), view.modes.end(), Mode::Avoiding));
+  }
+  /// The environment field the planner would plan in for `view` (after reset()), built by the same
+  /// code and parameters as its plan(); for figures (`e2coop run --field-at`). Planners that plan in
+  /// no such field return nullopt (the default).
+  virtual std::optional<EnvironmentField> fieldAt(const SwarmView& view) const {
+    (void)view;
+    return std::nullopt;
+  }
 };
 
 /// Wraps a core with `using Params`, `static const ParamTable<Params>& parameters()`,

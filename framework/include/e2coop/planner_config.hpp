@@ -25,6 +25,8 @@ struct PlannerConfig {
 
   /// Throws InputError naming the file and the known configurations.
   const PlannerConfigEntry& find(const std::string& name) const;
+  /// The registered type of configuration `name`. Throws InputError (unknown name or type).
+  const PlannerType& typeOf(const std::string& name, const PlannerRegistry& registry) const;
 };
 
 /// Loads and checks the file's structure. Types and parameter names are checked by instantiate()
@@ -32,8 +34,17 @@ struct PlannerConfig {
 PlannerConfig loadPlannerConfig(const std::string& path);
 PlannerConfig parsePlannerConfig(const std::string& yaml, const std::string& file);
 
-/// Creates the configuration `name`, applies its parameters then `overrides` (from
-/// `--set planner.KEY=VALUE`). Throws InputError for an unknown type, parameter or bad value.
+/// The one way to build a planner, for every command and for the OMPL face
+/// (omplx::instantiateOmpl wraps the planner this returns): creates the configuration `name`
+/// (PlannerType::create), applies its parameters in file order, then `overrides` (from
+/// `--set planner.KEY=VALUE`). Every parameter the type declares is accepted, whichever face will
+/// fly the planner (the LocalPlanner in the Simulator for `run` and `campaign`, the OMPL planner
+/// for `bench`): the type's paramSpecs() are its whole list (registry.hpp). Throws InputError,
+/// one line each:
+///   FILE: planner_configs.NAME.type: unknown planner type 'x' (did you mean ...)
+///   FILE: planner_configs.NAME.KEY: unknown parameter (did you mean 'k'?)
+///   FILE: planner_configs.NAME.KEY: value V rejected (range [MIN, MAX])
+///   --set: planner.KEY: ... (the same for an override)
 std::unique_ptr<LocalPlanner> instantiate(
     const PlannerConfig& config, const std::string& name, const PlannerRegistry& registry,
     const std::vector<std::pair<std::string, double>>& overrides = {});

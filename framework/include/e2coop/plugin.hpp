@@ -15,7 +15,9 @@ namespace e2coop {
 
 /// Bumped whenever PluginInfo, PlannerRegistry, LocalPlanner or the plain types change in a way a
 /// module built against the old headers could not survive.
-constexpr int kPluginApiVersion = 2;  // 2: PlannerType::ompl and ::deterministic
+// 2: PlannerType::ompl and ::deterministic. 3: PlannerType::ompl takes the configured LocalPlanner,
+// LocalPlanner::fieldAt, PlanningContext::world is a StaticWorldQuery.
+constexpr int kPluginApiVersion = 3;
 
 struct PluginInfo {
   int api_version;                              ///< kPluginApiVersion the module was built with

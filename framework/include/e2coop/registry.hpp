@@ -21,16 +21,27 @@ struct PlannerType {
   std::string name;         ///< "module/Planner"
   std::string description;  ///< one line
   std::string module;       ///< the module that registered it
+  /// A planner with its default parameters. Its paramSpecs() are every parameter the type accepts,
+  /// in every face: what `e2coop planners` lists (plannerParameters()), what a configuration file
+  /// and `--set planner.KEY=VALUE` may set (instantiate(), planner_config.hpp), and what its OMPL
+  /// planner declares on params().
   std::function<std::unique_ptr<LocalPlanner>()> create;
-  /// Optional: the OMPL planner for this type, named `name`. Empty means the framework's
-  /// SwarmPlanner around create() (omplx::plannerAllocator).
+  /// Optional: the OMPL planner for this type, named `name`, around `local` (a planner from
+  /// create(), already configured). It declares no parameter of its own but SwarmPlanner's "seed":
+  /// the parameters are local's. Empty means the framework's SwarmPlanner around `local`
+  /// (omplx::plannerFor).
   std::function<std::shared_ptr<ompl::base::Planner>(
-      const std::shared_ptr<ompl::base::SpaceInformation>&, const std::string& name)>
+      const std::shared_ptr<ompl::base::SpaceInformation>&, const std::string& name,
+      std::unique_ptr<LocalPlanner> local)>
       ompl;
   /// Same seed, same flight, bit for bit. False for planners that work under a wall-clock budget
   /// (OMPL's, replanning): the conformance suite then checks determinism of nothing but the rest.
   bool deterministic = true;
 };
+
+/// Every parameter `type` accepts (name, default, range, meaning), in declaration order: the
+/// listing of `e2coop planners`.
+std::vector<ParamSpec> plannerParameters(const PlannerType& type);
 
 class PlannerRegistry {
  public:

@@ -1,15 +1,15 @@
 #pragma once
 // What a local planner sees: the constant context of a flight and the read-only snapshot of one
-// step. Plain data, so planner cores depend on nothing else of the framework.
+// step. Plain data (and the narrow StaticWorldQuery), so planner cores depend on nothing else of the
+// framework.
 
 #include <cstdint>
 #include <vector>
 
+#include "e2coop/static_world_query.hpp"
 #include "e2coop/types.hpp"
 
 namespace e2coop {
-
-class World;
 
 /// Constant over one flight.
 struct PlanningContext {
@@ -23,8 +23,9 @@ struct PlanningContext {
   double d_v2v = 0.5;           ///< D_v2v, m
   double uav_radius = 0.3;      ///< m
   double max_turn_rate = 0.5;   ///< rad/s, the shared guidance's turning limit
-  /// The FCL world (static obstacles) for planners that check against it; may be null.
-  const World* world = nullptr;
+  /// The world's static obstacles for planners that check against them (the simulator passes its
+  /// FCL World); may be null.
+  const StaticWorldQuery* world = nullptr;
 };
 
 /// One step's snapshot. Every member plans from the same snapshot (two-phase step).

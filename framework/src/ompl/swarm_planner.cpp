@@ -248,40 +248,23 @@ void SwarmPlanner::getPlannerData(ob::PlannerData& data) const {
     data.properties[fields[i].name + " " + fields[i].type] = values[i];
 }
 
+ob::PlannerPtr plannerFor(const PlannerType& type, const std::string& name,
+                          std::unique_ptr<LocalPlanner> local, const ob::SpaceInformationPtr& si) {
+  if (type.ompl) return type.ompl(si, name, std::move(local));
+  return std::make_shared<SwarmPlanner>(si, std::move(local), name, type.name);
+}
+
 ob::PlannerAllocator plannerAllocator(const PlannerType& type, const std::string& name) {
-  if (type.ompl) return [alloc = type.ompl, name](const ob::SpaceInformationPtr& si) { return alloc(si, name); };
-  return [create = type.create, type_name = type.name, name](const ob::SpaceInformationPtr& si) {
-    return std::make_shared<SwarmPlanner>(si, create(), name, type_name);
+  return [type, name](const ob::SpaceInformationPtr& si) {
+    return plannerFor(type, name, type.create(), si);
   };
 }
 
 ob::PlannerPtr instantiateOmpl(const PlannerConfig& config, const std::string& name,
-                               const PlannerRegistry& registry, const ob::SpaceInformationPtr& si) {
-  const PlannerConfigEntry& entry = config.find(name);
-  const std::string base = "planner_configs." + name;
-  if (!registry.has(entry.type)) {
-    try {
-      registry.get(entry.type);
-    } catch (const std::invalid_argument& e) {
-      throw InputError(config.file, base + ".type", e.what());
-    }
-  }
-  ob::PlannerPtr planner = plannerAllocator(registry.get(entry.type), name)(si);
-  for (const auto& [key, value] : entry.params) {
-    if (!planner->params().hasParam(key)) {
-      std::vector<std::string> names;
-      planner->params().getParamNames(names);
-      const std::string hint = nearestName(key, names);
-      throw InputError(config.file, base + "." + key,
-                       "unknown parameter" + (hint.empty() ? "" : " (did you mean '" + hint + "'?)"));
-    }
-    if (!planner->params().setParam(key, number(value))) {
-      throw InputError(config.file, base + "." + key,
-                       "value " + number(value) + " rejected (range " +
-                           planner->params()[key].getRangeSuggestion() + ")");
-    }
-  }
-  return planner;
+                               const PlannerRegistry& registry, const ob::SpaceInformationPtr& si,
+                               const std::vector<std::pair<std::string, double>>& overrides) {
+  auto local = instantiate(config, name, registry, overrides);
+  return plannerFor(config.typeOf(name, registry), name, std::move(local), si);
 }
 
 }  // namespace e2coop::omplx

@@ -5,7 +5,6 @@
 #include <limits>
 
 #include "e2coop/arc.hpp"
-#include "e2coop/world.hpp"
 #include "e2coop/planners/e2coop_adjustment.hpp"
 #include "e2coop/planners/e2coop_fitness.hpp"
 #include "e2coop/planners/pso.hpp"
@@ -193,10 +192,14 @@ Arc E2Coop::planMember(const EnvironmentField& field, const UavState& member, co
   return {member.position, wrapAngle(best.best[0]), best.best[1], length};
 }
 
+EnvironmentField E2Coop::fieldFor(const SwarmView& view) const {
+  return EnvironmentField::fromSwarm(view.members, context_.destination, view.obstacles,
+                                     fieldParams());
+}
+
 void E2Coop::plan(const SwarmView& view, std::vector<Arc>& arcs) {
   const std::size_t n = view.members.size();
-  const EnvironmentField field = EnvironmentField::fromSwarm(view.members, context_.destination,
-                                                             view.obstacles, fieldParams());
+  const EnvironmentField field = fieldFor(view);
   std::vector<ObstacleState> threats;
   for (int j : view.threats) threats.push_back(view.obstacles[std::size_t(j)]);
   const auto& avoided = threats.empty() ? view.obstacles : threats;

@@ -48,13 +48,10 @@
 #include <ompl/geometric/planners/sbl/SBL.h>
 #include <ompl/geometric/planners/stride/STRIDE.h>
 #include <ompl/geometric/planners/pdst/PDST.h>
-#include <ompl/util/Console.h>
 
 #include "e2coop/arc.hpp"
 #include "e2coop/energy.hpp"
 #include "e2coop/planners/energy_objective.hpp"
-#include "e2coop/registry.hpp"
-#include "e2coop/world.hpp"
 
 namespace e2coop {
 namespace ob = ompl::base;
@@ -245,7 +242,7 @@ class SnapshotValidityChecker final : public ob::StateValidityChecker {
   Vec2 origin{0, 0};
   double speed = 10.0;
   std::vector<Region> regions;
-  const World* world = nullptr;
+  const StaticWorldQuery* world = nullptr;
   double static_radius = 0.3, static_margin = 1.0;
 
   double worldClearance(const Vec2& q) const {
@@ -414,7 +411,6 @@ Replanning::Replanning(std::string ompl_planner)
     throw std::invalid_argument("unsupported OMPL planner '" + name_ + "'; supported: " +
                                 joinNames(names));
   }
-  ompl::msg::setLogLevel(ompl::msg::LOG_ERROR);
   // Enumerate the planner's ParamSet on a probe space.
   auto si = std::make_shared<ob::SpaceInformation>(makeSpace(1, 10.0, 60.0));
   const ob::PlannerPtr probe = makeOmplPlanner(name_, si);
@@ -804,17 +800,6 @@ double ReplanningPlanner::getParam(const std::string& name) const {
 void ReplanningPlanner::reset(const PlanningContext& context, std::uint64_t seed) {
   core_.configure(params_);
   core_.reset(context, seed);
-}
-
-void registerReplanningPlanners(PlannerRegistry& registry, const std::string& module) {
-  for (const std::string& name : Replanning::supportedPlanners()) {
-    // A solve under a wall-clock budget runs as many iterations as the machine manages: not
-    // bit-reproducible (replanning.hpp, "Determinism").
-    registry.add({"ompl/" + name,
-                  "OMPL's " + name + ", receding-horizon replanning in a local Dubins/SE2 window",
-                  module, [name] { return std::make_unique<ReplanningPlanner>(name); }, {},
-                  /*deterministic=*/false});
-  }
 }
 
 }  // namespace e2coop

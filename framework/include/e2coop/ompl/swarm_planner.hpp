@@ -13,6 +13,8 @@
 #include <memory>
 #include <optional>
 #include <string>
+#include <utility>
+#include <vector>
 
 #include "e2coop/local_planner.hpp"
 #include "e2coop/metrics.hpp"
@@ -62,14 +64,24 @@ class SwarmPlanner : public ompl::base::Planner {
   std::atomic<double> progress_energy_{0.0}, progress_distance_{0.0};  ///< read by OMPL's progress thread
 };
 
-/// An OMPL allocator for a registered planner type: PlannerPtr(const SpaceInformationPtr&).
+/// The OMPL planner of `type` around `local` (a planner from type.create(), configured or not),
+/// named `name`: the type's own OMPL face when it has one (PlannerType::ompl), else a SwarmPlanner.
+/// Either way its params() are local's paramSpecs() plus "seed".
+ompl::base::PlannerPtr plannerFor(const PlannerType& type, const std::string& name,
+                                  std::unique_ptr<LocalPlanner> local,
+                                  const ompl::base::SpaceInformationPtr& si);
+
+/// An OMPL allocator for a registered planner type with its default parameters:
+/// PlannerPtr(const SpaceInformationPtr&).
 ompl::base::PlannerAllocator plannerAllocator(const PlannerType& type, const std::string& name);
 
-/// The configuration `name` of `config` as an OMPL planner on `si`, named after it, with the
-/// configuration's parameters set through the planner's params(). Throws InputError naming the
-/// configuration file and key for an unknown type, an unknown parameter or a rejected value.
-ompl::base::PlannerPtr instantiateOmpl(const PlannerConfig& config, const std::string& name,
-                                       const PlannerRegistry& registry,
-                                       const ompl::base::SpaceInformationPtr& si);
+/// The configuration `name` of `config` as an OMPL planner on `si`, named after it: the planner
+/// instantiate() builds (the same parameters, the same checks and messages, planner_config.hpp)
+/// inside plannerFor(). Throws InputError naming the configuration file (or "--set") and key for an
+/// unknown type, an unknown parameter or a rejected value.
+ompl::base::PlannerPtr instantiateOmpl(
+    const PlannerConfig& config, const std::string& name, const PlannerRegistry& registry,
+    const ompl::base::SpaceInformationPtr& si,
+    const std::vector<std::pair<std::string, double>>& overrides = {});
 
 }  // namespace e2coop::omplx

@@ -73,6 +73,9 @@ class E2Coop {
   double ownLevel(const EnvironmentField& field, const UavState& member,
                   const std::vector<ObstacleState>& obstacles) const;
   FieldParams fieldParams() const;
+  /// The environment field plan() plans in for `view` (after reset(): the context's destination and
+  /// D_obs, the configured field parameters): the swarm's virtual leader and the perceived obstacles.
+  EnvironmentField fieldFor(const SwarmView& view) const;
 
   /// Levels used in the last plan() (NaN for members not planned), for plots and tests.
   const std::vector<double>& lastLevels() const { return levels_; }

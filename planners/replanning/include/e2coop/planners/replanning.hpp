@@ -25,7 +25,7 @@
 //    conservative capsule (model 1) kept 7-9 m and 1-3 m: it makes escapes feasible that the
 //    capsule forbids.
 //    Other members are discs of radius d_v2v + member_margin at their current positions. Static
-//    obstacles through World::staticClearance (context.world may be null) with `static_margin`.
+//    obstacles through StaticWorldQuery::staticClearance (context.world may be null) with `static_margin`.
 //    A disc or capsule that already contains the member is shrunk to the member's current
 //    distance to it (less 5 cm), so the start is valid and the planner looks for paths that do not
 //    get closer; the step is counted in stats().start_inside. When no path exists (the front
@@ -69,16 +69,17 @@
 #include <string>
 #include <vector>
 
-#include <ompl/base/Planner.h>
-
 #include "e2coop/local_planner.hpp"
 #include "e2coop/params.hpp"
 #include "e2coop/rng.hpp"
 #include "e2coop/swarm_view.hpp"
 
-namespace e2coop {
+namespace ompl::base {
+class Planner;
+class SpaceInformation;
+}  // namespace ompl::base
 
-class PlannerRegistry;
+namespace e2coop {
 
 struct ReplanningParams {
   double time_budget_ms;
@@ -122,8 +123,8 @@ struct ReplanningStats {
 };
 
 /// Builds the named OMPL planner on `si`. Throws std::invalid_argument listing the supported names.
-ompl::base::PlannerPtr makeOmplPlanner(const std::string& name,
-                                       const ompl::base::SpaceInformationPtr& si);
+std::shared_ptr<ompl::base::Planner> makeOmplPlanner(
+    const std::string& name, const std::shared_ptr<ompl::base::SpaceInformation>& si);
 
 class Replanning {
  public:
@@ -213,9 +214,5 @@ using ReplanningRRTstar = ReplanningAs<kRRTstarName>;
 using ReplanningInformedRRTstar = ReplanningAs<kInformedRRTstarName>;
 using ReplanningBITstar = ReplanningAs<kBITstarName>;
 using ReplanningPRMstar = ReplanningAs<kPRMstarName>;
-
-/// Registers "ompl/<Name>" for every supported planner (module `module`).
-void registerReplanningPlanners(PlannerRegistry& registry,
-                                const std::string& module = "e2coop_ompl");
 
 }  // namespace e2coop
