@@ -38,7 +38,8 @@ TEST_P(DemoFlight, ReachesTheDestinationKeepingMembersApartAndOutOfTheForbiddenA
   EXPECT_TRUE(m.reached_goal);
   EXPECT_EQ(m.collisions, 0);
   EXPECT_EQ(m.uav_violations, 0) << "closest members " << m.min_uav_distance << " m";
-  EXPECT_LE(m.longestEpisode("obstacle"), 1) << "closest approach " << m.min_obstacle_distance;
+  EXPECT_LE(m.longestEpisode(EpisodeKind::ObstacleViolation), 1)
+      << "closest approach " << m.min_obstacle_distance;
   EXPECT_EQ(m.rejected_arcs, 0);
   // It did avoid: some member left the nominal guidance.
   int avoiding = 0;
@@ -222,7 +223,8 @@ obstacles: [{position: [150, 0], speed: 0, heading_deg: 0, radius: 0.5}]
   EXPECT_GE(f.metrics.collisions, 1);
   EXPECT_GT(f.metrics.obstacle_violations, f.metrics.collisions);  // d_obs 5 >> bodies' 0.8
   EXPECT_LT(f.metrics.min_obstacle_distance, 0.8);
-  EXPECT_GE(f.metrics.longestEpisode("obstacle"), 4);  // 10 m inside d_obs at 2 m per step
+  // 10 m inside d_obs at 2 m per step
+  EXPECT_GE(f.metrics.longestEpisode(EpisodeKind::ObstacleViolation), 4);
 }
 
 }  // namespace

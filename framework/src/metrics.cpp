@@ -4,8 +4,10 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
-#include <stdexcept>
+#include <ostream>
 #include <sstream>
+#include <stdexcept>
+#include <type_traits>
 
 namespace e2coop {
 namespace {
@@ -60,108 +62,374 @@ class ObjectWriter {
 
 }  // namespace
 
-int FlightMetrics::longestEpisode(const std::string& kind) const {
+// ---------------------------------------------------------------------------------------------
+// Episode kinds
+// ---------------------------------------------------------------------------------------------
+
+const std::vector<EpisodeKindDecl>& episodeKindDecls() {
+  static const std::vector<EpisodeKindDecl> kinds = {
+      {EpisodeKind::CollisionObstacle, "collision_obstacle",
+       "the member's body touched a dynamic obstacle's body (`other`: the obstacle)"},
+      {EpisodeKind::CollisionStatic, "collision_static",
+       "the member's body touched a building (`other`: the building, `static_obstacles[other]`)"},
+      {EpisodeKind::CollisionUav, "collision_uav",
+       "the member's body touched another member's body (`other`: that member)"},
+      {EpisodeKind::ObstacleViolation, "obstacle",
+       "the member was closer than `safety.d_obs` to an obstacle, centre to centre (`other`: the "
+       "obstacle)"},
+      {EpisodeKind::UavViolation, "uav",
+       "two members were closer than `safety.d_v2v`, centre to centre (`uav` < `other`)"},
+  };
+  return kinds;
+}
+
+const char* episodeKindName(EpisodeKind kind) {
+  for (const auto& k : episodeKindDecls())
+    if (k.kind == kind) return k.name;
+  return "?";
+}
+
+std::optional<EpisodeKind> episodeKindFromName(std::string_view name) {
+  for (const auto& k : episodeKindDecls())
+    if (name == k.name) return k.kind;
+  return std::nullopt;
+}
+
+bool isCollision(EpisodeKind kind) {
+  return kind == EpisodeKind::CollisionObstacle || kind == EpisodeKind::CollisionStatic ||
+         kind == EpisodeKind::CollisionUav;
+}
+
+std::ostream& operator<<(std::ostream& os, EpisodeKind kind) {
+  return os << episodeKindName(kind);
+}
+
+bool operator==(EpisodeKind kind, std::string_view name) {
+  return name == episodeKindName(kind);
+}
+bool operator!=(EpisodeKind kind, std::string_view name) {
+  return !(kind == name);
+}
+
+SafetyEpisode::SafetyEpisode(std::string_view kind_name, int uav_, int other_, double start_,
+                             int steps_, double min_distance_)
+    : uav(uav_), other(other_), start(start_), steps(steps_), min_distance(min_distance_) {
+  const auto k = episodeKindFromName(kind_name);
+  if (!k)
+    throw std::invalid_argument("safety episode: '" + std::string(kind_name) + "' is not a kind");
+  kind = *k;
+}
+
+int FlightMetrics::longestEpisode(EpisodeKind kind) const {
   int longest = 0;
   for (const auto& e : episodes)
     if (e.kind == kind && e.steps > longest) longest = e.steps;
   return longest;
 }
 
+int FlightMetrics::longestEpisode(std::string_view kind_name) const {
+  const auto k = episodeKindFromName(kind_name);
+  return k ? longestEpisode(*k) : 0;
+}
+
+// ---------------------------------------------------------------------------------------------
+// The declaration
+// ---------------------------------------------------------------------------------------------
+
+const char* omplTypeName(MetricType type) {
+  switch (type) {
+    case MetricType::Boolean:
+      return "BOOLEAN";
+    case MetricType::Integer:
+      return "INTEGER";
+    case MetricType::Real:
+      return "REAL";
+    case MetricType::String:
+      return "STRING";
+  }
+  return "?";
+}
+
+const std::vector<MetricDecl>& flightMetricDecls() {
+  using M = FlightMetrics;
+  constexpr unsigned logged = kMetricOmplLog, timing = kMetricTiming;
+  static const std::vector<MetricDecl> decls = {
+      {"scenario", "", "the scenario's `name`", &M::scenario},
+      {"planner", "", "the configured planner's name", &M::planner},
+      {"planner_type", "", "the planner's type, `module/Type`", &M::planner_type},
+      {"seed", "", "the flight's random seed", &M::seed},
+      {"reached_goal", "",
+       "the swarm centre came within `guidance.goal_tolerance` of the destination before "
+       "`max_time`",
+       &M::reached_goal, logged},
+      {"collisions", "count", "(member, body) contacts, summed over steps", &M::collisions, logged},
+      {"obstacle_violations", "count",
+       "(member, obstacle) pairs closer than `safety.d_obs`, summed over steps",
+       &M::obstacle_violations, logged},
+      {"uav_violations", "count", "member pairs closer than `safety.d_v2v`, summed over steps",
+       &M::uav_violations, logged},
+      {"min_obstacle_distance", "m",
+       "closest approach of a member to an obstacle, centre to centre", &M::min_obstacle_distance,
+       logged},
+      {"min_uav_distance", "m", "closest approach of two members, centre to centre",
+       &M::min_uav_distance, logged},
+      {"min_static_distance", "m", "closest approach of a member's centre to a building's surface",
+       &M::min_static_distance},
+      {"turning_energy", "J",
+       "the paper's turning energy E_n (centripetal force, eq. 15-1), summed over the members",
+       &M::turning_energy, logged},
+      {"flight_energy", "J",
+       "electrical energy of the flight (momentum-theory rotor model), summed over the members",
+       &M::flight_energy, logged},
+      {"total_turning", "rad",
+       "\\|heading jumps\\| + \\|curvature\\| * length, summed over the members", &M::total_turning,
+       logged},
+      {"path_length", "m", "distance flown, summed over the members", &M::path_length, logged},
+      {"flight_time", "s", "simulated time at the end of the flight", &M::flight_time, logged},
+      {"steps", "steps", "planning steps flown", &M::steps, logged},
+      {"rejected_arcs", "count",
+       "planner arcs the simulator refused (the member held its course), summed over the members",
+       &M::rejected_arcs, logged},
+      {"longest_obstacle_violation_steps", "steps", "the longest `obstacle` episode (0: none)",
+       +[](const M& m) { return m.longestEpisode(EpisodeKind::ObstacleViolation); }},
+      {"longest_uav_violation_steps", "steps", "the longest `uav` episode (0: none)",
+       +[](const M& m) { return m.longestEpisode(EpisodeKind::UavViolation); }},
+      {"plan_time_mean_us", "us",
+       "mean wall-clock time of the local planner per avoiding member and step",
+       &M::plan_time_mean_us, logged | timing},
+      {"plan_time_p99_us", "us", "99th percentile of the same", &M::plan_time_p99_us,
+       logged | timing},
+      {"wall_time_s", "s", "wall-clock time of the whole flight", &M::wall_time_s, logged | timing},
+  };
+  return decls;
+}
+
+const std::vector<UavMetricDecl>& uavMetricDecls() {
+  using U = UavMetrics;
+  static const std::vector<UavMetricDecl> decls = {
+      {"id", "", "the member's index", &U::id},
+      {"collisions", "steps", "steps in which this member's body touched another body",
+       &U::collisions},
+      {"obstacle_violations", "steps",
+       "steps in which it was closer than `safety.d_obs` to an obstacle", &U::obstacle_violations},
+      {"uav_violations", "steps",
+       "steps in which it was closer than `safety.d_v2v` to another member", &U::uav_violations},
+      {"min_obstacle_distance", "m", "closest approach to an obstacle, centre to centre",
+       &U::min_obstacle_distance},
+      {"min_uav_distance", "m", "closest approach to another member, centre to centre",
+       &U::min_uav_distance},
+      {"min_static_distance", "m", "closest approach of its centre to a building's surface",
+       &U::min_static_distance},
+      {"turning_energy", "J", "the paper's turning energy E_n", &U::turning_energy},
+      {"flight_energy", "J", "electrical energy of its flight", &U::flight_energy},
+      {"total_turning", "rad", "\\|heading jumps\\| + \\|curvature\\| * length", &U::total_turning},
+      {"path_length", "m", "distance flown", &U::path_length},
+      {"avoiding_steps", "steps", "steps in which the local planner decided its arc",
+       &U::avoiding_steps},
+      {"rejected_arcs", "count", "planner arcs the simulator refused (it held its course)",
+       &U::rejected_arcs},
+  };
+  return decls;
+}
+
+const std::vector<EpisodeFieldDecl>& episodeFieldDecls() {
+  using E = SafetyEpisode;
+  static const std::vector<EpisodeFieldDecl> decls = {
+      {"kind", "", "what happened (the kinds below)", &E::kind},
+      {"uav", "", "the member", &E::uav},
+      {"other", "", "the obstacle's, the building's or the other member's index", &E::other},
+      {"start", "s", "time of the episode's first step", &E::start},
+      {"steps", "steps", "duration in planning steps", &E::steps},
+      {"min_distance", "m", "closest approach within the episode (0 for a collision)",
+       &E::min_distance},
+  };
+  return decls;
+}
+
+namespace {
+
+template <class Record>
+using DerivedOf = typename MetricDeclOf<Record>::Derived;
+
+/// Calls `fn` with the declared value of `r`: its field, or the derived figure.
+template <class Record, class Fn>
+auto withValue(const MetricDeclOf<Record>& d, const Record& r, Fn fn) {
+  return std::visit(
+      [&](auto p) {
+        if constexpr (std::is_same_v<decltype(p), DerivedOf<Record>>)
+          return fn(p(r));
+        else
+          return fn(r.*p);
+      },
+      d.field);
+}
+
+/// Calls `fn` with the declared field of `r` to change it; nothing for a derived figure.
+template <class Record, class Fn>
+void withField(const MetricDeclOf<Record>& d, Record& r, Fn fn) {
+  std::visit(
+      [&](auto p) {
+        if constexpr (!std::is_same_v<decltype(p), DerivedOf<Record>>) fn(r.*p);
+      },
+      d.field);
+}
+
+// A value as toJson writes it (the seed as a signed 64-bit number, as it always was).
+std::string jsonText(bool v) {
+  return v ? "true" : "false";
+}
+std::string jsonText(int v) {
+  return std::to_string(v);
+}
+std::string jsonText(std::uint64_t v) {
+  return std::to_string(static_cast<long long>(v));
+}
+std::string jsonText(double v) {
+  return real(v);
+}
+std::string jsonText(const std::string& v) {
+  return quoted(v);
+}
+std::string jsonText(EpisodeKind v) {
+  return quoted(episodeKindName(v));
+}
+
+// A value as an OMPL log property: a flag 1/0, an absent distance empty (OMPL's log reader stores
+// it as SQL NULL; a made-up large number would be averaged into the statistics).
+std::string logText(bool v) {
+  return v ? "1" : "0";
+}
+std::string logText(int v) {
+  return std::to_string(v);
+}
+std::string logText(std::uint64_t v) {
+  return std::to_string(v);
+}
+std::string logText(double v) {
+  return std::isfinite(v) ? real(v) : "";
+}
+std::string logText(const std::string& v) {
+  return v;
+}
+std::string logText(EpisodeKind v) {
+  return episodeKindName(v);
+}
+
+/// One JSON object of the declared fields (without the timings unless `include_timing`).
+template <class Record>
+void writeObject(ObjectWriter& w, const std::vector<MetricDeclOf<Record>>& decls, const Record& r,
+                 bool include_timing = true) {
+  for (const auto& d : decls)
+    if (include_timing || !d.timing())
+      w.raw(d.name, withValue(d, r, [](const auto& v) { return jsonText(v); }));
+}
+
+/// A JSON array of objects of the declared fields.
+template <class Record>
+std::string jsonArray(const std::vector<MetricDeclOf<Record>>& decls,
+                      const std::vector<Record>& records) {
+  std::ostringstream os;
+  os << "[";
+  for (std::size_t i = 0; i < records.size(); ++i) {
+    os << (i ? ", " : "");
+    ObjectWriter w(os);
+    writeObject(w, decls, records[i]);
+    w.close();
+  }
+  os << "]";
+  return os.str();
+}
+
+}  // namespace
+
 std::string toJson(const FlightMetrics& m, bool include_timing) {
   std::ostringstream os;
   ObjectWriter w(os);
-  w.str("scenario", m.scenario).str("planner", m.planner).str("planner_type", m.planner_type);
-  w.integer("seed", static_cast<long long>(m.seed));
-  w.boolean("reached_goal", m.reached_goal);
-  w.integer("collisions", m.collisions);
-  w.integer("obstacle_violations", m.obstacle_violations);
-  w.integer("uav_violations", m.uav_violations);
-  w.num("min_obstacle_distance", m.min_obstacle_distance);
-  w.num("min_uav_distance", m.min_uav_distance);
-  w.num("min_static_distance", m.min_static_distance);
-  w.num("turning_energy", m.turning_energy);
-  w.num("flight_energy", m.flight_energy);
-  w.num("total_turning", m.total_turning);
-  w.num("path_length", m.path_length);
-  w.num("flight_time", m.flight_time);
-  w.integer("steps", m.steps);
-  w.integer("rejected_arcs", m.rejected_arcs);
-  w.integer("longest_obstacle_violation_steps", m.longestEpisode("obstacle"));
-  w.integer("longest_uav_violation_steps", m.longestEpisode("uav"));
-  if (include_timing) {
-    w.num("plan_time_mean_us", m.plan_time_mean_us);
-    w.num("plan_time_p99_us", m.plan_time_p99_us);
-    w.num("wall_time_s", m.wall_time_s);
-  }
-  std::ostringstream uavs;
-  uavs << "[";
-  for (std::size_t i = 0; i < m.uavs.size(); ++i) {
-    const UavMetrics& u = m.uavs[i];
-    uavs << (i ? ", " : "");
-    ObjectWriter uw(uavs);
-    uw.integer("id", u.id)
-        .integer("collisions", u.collisions)
-        .integer("obstacle_violations", u.obstacle_violations)
-        .integer("uav_violations", u.uav_violations)
-        .num("min_obstacle_distance", u.min_obstacle_distance)
-        .num("min_uav_distance", u.min_uav_distance)
-        .num("min_static_distance", u.min_static_distance)
-        .num("turning_energy", u.turning_energy)
-        .num("flight_energy", u.flight_energy)
-        .num("total_turning", u.total_turning)
-        .num("path_length", u.path_length)
-        .integer("avoiding_steps", u.avoiding_steps)
-        .integer("rejected_arcs", u.rejected_arcs);
-    uw.close();
-  }
-  uavs << "]";
-  w.raw("uavs", uavs.str());
-  std::ostringstream episodes;
-  episodes << "[";
-  for (std::size_t i = 0; i < m.episodes.size(); ++i) {
-    const SafetyEpisode& e = m.episodes[i];
-    episodes << (i ? ", " : "");
-    ObjectWriter ew(episodes);
-    ew.str("kind", e.kind)
-        .integer("uav", e.uav)
-        .integer("other", e.other)
-        .num("start", e.start)
-        .integer("steps", e.steps)
-        .num("min_distance", e.min_distance);
-    ew.close();
-  }
-  episodes << "]";
-  w.raw("episodes", episodes.str());
+  writeObject(w, flightMetricDecls(), m, include_timing);
+  w.raw("uavs", jsonArray(uavMetricDecls(), m.uavs));
+  w.raw("episodes", jsonArray(episodeFieldDecls(), m.episodes));
   w.close();
   return os.str();
 }
 
 const std::vector<MetricField>& scalarMetricFields() {
-  static const std::vector<MetricField> fields = {
-      {"reached_goal", "BOOLEAN"},         {"collisions", "INTEGER"},
-      {"obstacle_violations", "INTEGER"},  {"uav_violations", "INTEGER"},
-      {"min_obstacle_distance", "REAL"},   {"min_uav_distance", "REAL"},
-      {"turning_energy", "REAL"},          {"flight_energy", "REAL"},
-      {"total_turning", "REAL"},           {"path_length", "REAL"},
-      {"flight_time", "REAL"},             {"steps", "INTEGER"},
-      {"rejected_arcs", "INTEGER"},        {"plan_time_mean_us", "REAL"},
-      {"plan_time_p99_us", "REAL"},        {"wall_time_s", "REAL"},
-  };
+  static const std::vector<MetricField> fields = [] {
+    std::vector<MetricField> out;
+    for (const auto& d : flightMetricDecls())
+      if (d.omplLog()) out.push_back({d.name, omplTypeName(d.type())});
+    return out;
+  }();
   return fields;
 }
 
 std::vector<std::string> scalarMetricValues(const FlightMetrics& m) {
-  // An absent distance (a flight without obstacles) is left empty, which OMPL's log reader stores
-  // as SQL NULL; a made-up large number would be averaged into the statistics.
-  auto r = [](double v) { return std::isfinite(v) ? real(v) : std::string(); };
-  return {m.reached_goal ? "1" : "0",       std::to_string(m.collisions),
-          std::to_string(m.obstacle_violations), std::to_string(m.uav_violations),
-          r(m.min_obstacle_distance),       r(m.min_uav_distance),
-          r(m.turning_energy),              r(m.flight_energy),
-          r(m.total_turning),               r(m.path_length),
-          r(m.flight_time),                 std::to_string(m.steps),
-          std::to_string(m.rejected_arcs),  r(m.plan_time_mean_us),
-          r(m.plan_time_p99_us),            r(m.wall_time_s)};
+  std::vector<std::string> out;
+  for (const auto& d : flightMetricDecls())
+    if (d.omplLog()) out.push_back(withValue(d, m, [](const auto& v) { return logText(v); }));
+  return out;
+}
+
+namespace {
+
+template <class Record>
+void markdownTable(std::ostringstream& os, const std::vector<MetricDeclOf<Record>>& decls) {
+  os << "| name | unit | type | notes | meaning |\n|---|---|---|---|---|\n";
+  for (const auto& d : decls) {
+    std::string notes;
+    auto note = [&notes](const char* n) { notes += (notes.empty() ? "" : ", ") + std::string(n); };
+    if (d.omplLog()) note("OMPL log");
+    if (d.timing()) note("timing");
+    if (d.derived()) note("derived");
+    auto cell = [&os](const std::string& text) { os << (text.empty() ? " |" : " " + text + " |"); };
+    os << "|";
+    cell("`" + std::string(d.name) + "`");
+    cell(d.unit);
+    cell(omplTypeName(d.type()));
+    cell(notes);
+    cell(d.meaning);
+    os << "\n";
+  }
+}
+
+}  // namespace
+
+std::string metricsMarkdown() {
+  std::ostringstream os;
+  os << "# Flight metrics\n\n"
+        "<!-- Generated from the one declaration of the metrics (flightMetricDecls(), "
+        "uavMetricDecls(),\n"
+        "     episodeFieldDecls(), episodeKindDecls() in framework/src/metrics.cpp) by "
+        "metricsMarkdown(); do not\n"
+        "     edit. tests/test_metrics.cpp fails when it differs; regenerate with\n"
+        "     E2COOP_WRITE_METRICS_DOC=1 build/bin/test_metrics --gtest_filter='MetricsDoc.*' "
+        "-->\n\n"
+        "What every flight reports. `e2coop run --json` prints it and `e2coop run --out DIR` "
+        "writes it to\n"
+        "`DIR/metrics.json`: one JSON object with the figures of the flight below, in this order, "
+        "then\n"
+        "`uavs` (one object per member) and `episodes` (one object per safety episode, by start, "
+        "kind,\n"
+        "member and other). A distance never measured (no obstacle, no building, a single member) "
+        "is\n"
+        "`null`. Notes: *OMPL log*, a property of every run in an `e2coop bench` log (`name TYPE`; "
+        "a\n"
+        "distance never measured is empty there, NULL in `results.db`); *timing*, a wall-clock "
+        "measurement\n"
+        "that differs between equal flights and is left out when flights are compared; *derived*, "
+        "computed\n"
+        "from the episodes.\n\n"
+        "## The flight\n\n";
+  markdownTable(os, flightMetricDecls());
+  os << "\n## Each member (`uavs[i]`)\n\n";
+  markdownTable(os, uavMetricDecls());
+  os << "\n## Each safety episode (`episodes[i]`)\n\n"
+        "A stretch of consecutive planning steps in which a safeguard distance was entered or a "
+        "body\n"
+        "touched, per member and obstacle, building or other member.\n\n";
+  markdownTable(os, episodeFieldDecls());
+  os << "\n### Kinds\n\n| kind | meaning |\n|---|---|\n";
+  for (const auto& k : episodeKindDecls()) os << "| `" << k.name << "` | " << k.meaning << " |\n";
+  return os.str();
 }
 
 namespace {
@@ -256,24 +524,71 @@ class TokenReader {
 
 }  // namespace
 
+namespace {
+
+// A value as a token and back.
+void put(TokenWriter& w, bool v) {
+  w.integer(v ? 1 : 0);
+}
+void put(TokenWriter& w, int v) {
+  w.integer(v);
+}
+void put(TokenWriter& w, std::uint64_t v) {
+  w.integer(static_cast<long long>(v));
+}
+void put(TokenWriter& w, double v) {
+  w.num(v);
+}
+void put(TokenWriter& w, const std::string& v) {
+  w.str(v);
+}
+void put(TokenWriter& w, EpisodeKind v) {
+  w.str(episodeKindName(v));
+}
+void get(TokenReader& in, bool& v) {
+  v = in.integer() != 0;
+}
+void get(TokenReader& in, int& v) {
+  v = int(in.integer());
+}
+void get(TokenReader& in, std::uint64_t& v) {
+  v = static_cast<std::uint64_t>(in.integer());
+}
+void get(TokenReader& in, double& v) {
+  v = in.num();
+}
+void get(TokenReader& in, std::string& v) {
+  v = in.str();
+}
+void get(TokenReader& in, EpisodeKind& v) {
+  const std::string name = in.str();
+  const auto kind = episodeKindFromName(name);
+  if (!kind)
+    throw std::invalid_argument("flight metrics: expected an episode kind, got '" + name + "'");
+  v = *kind;
+}
+
+/// The declared fields, in order, as tokens (the derived ones are not written).
+template <class Record>
+void encodeFields(TokenWriter& w, const std::vector<MetricDeclOf<Record>>& decls, const Record& r) {
+  for (const auto& d : decls)
+    if (!d.derived()) withValue(d, r, [&w](const auto& v) { put(w, v); });
+}
+
+template <class Record>
+void decodeFields(TokenReader& in, const std::vector<MetricDeclOf<Record>>& decls, Record& r) {
+  for (const auto& d : decls) withField(d, r, [&in](auto& v) { get(in, v); });
+}
+
+}  // namespace
+
 std::string encodeMetrics(const FlightMetrics& m) {
   TokenWriter w;
-  w.str(m.scenario).str(m.planner).str(m.planner_type).integer(static_cast<long long>(m.seed));
-  w.integer(m.reached_goal).integer(m.collisions).integer(m.obstacle_violations).integer(m.uav_violations);
-  w.num(m.min_obstacle_distance).num(m.min_uav_distance).num(m.min_static_distance);
-  w.num(m.turning_energy).num(m.flight_energy).num(m.total_turning).num(m.path_length);
-  w.num(m.flight_time).integer(m.steps).integer(m.rejected_arcs);
-  w.num(m.plan_time_mean_us).num(m.plan_time_p99_us).num(m.wall_time_s);
+  encodeFields(w, flightMetricDecls(), m);
   w.integer(static_cast<long long>(m.uavs.size()));
-  for (const UavMetrics& u : m.uavs) {
-    w.integer(u.id).integer(u.collisions).integer(u.obstacle_violations).integer(u.uav_violations);
-    w.num(u.min_obstacle_distance).num(u.min_uav_distance).num(u.min_static_distance);
-    w.num(u.turning_energy).num(u.flight_energy).num(u.total_turning).num(u.path_length);
-    w.integer(u.avoiding_steps).integer(u.rejected_arcs);
-  }
+  for (const UavMetrics& u : m.uavs) encodeFields(w, uavMetricDecls(), u);
   w.integer(static_cast<long long>(m.episodes.size()));
-  for (const SafetyEpisode& e : m.episodes)
-    w.str(e.kind).integer(e.uav).integer(e.other).num(e.start).integer(e.steps).num(e.min_distance);
+  for (const SafetyEpisode& e : m.episodes) encodeFields(w, episodeFieldDecls(), e);
   return w.text();
 }
 
@@ -285,52 +600,11 @@ FlightMetrics decodeMetrics(const std::string& line) {
     if (n < 0 || n > 1000000) throw std::invalid_argument("flight metrics: a bad count");
     return static_cast<std::size_t>(n);
   };
-  m.scenario = r.str();
-  m.planner = r.str();
-  m.planner_type = r.str();
-  m.seed = static_cast<std::uint64_t>(r.integer());
-  m.reached_goal = r.integer() != 0;
-  m.collisions = int(r.integer());
-  m.obstacle_violations = int(r.integer());
-  m.uav_violations = int(r.integer());
-  m.min_obstacle_distance = r.num();
-  m.min_uav_distance = r.num();
-  m.min_static_distance = r.num();
-  m.turning_energy = r.num();
-  m.flight_energy = r.num();
-  m.total_turning = r.num();
-  m.path_length = r.num();
-  m.flight_time = r.num();
-  m.steps = int(r.integer());
-  m.rejected_arcs = int(r.integer());
-  m.plan_time_mean_us = r.num();
-  m.plan_time_p99_us = r.num();
-  m.wall_time_s = r.num();
+  decodeFields(r, flightMetricDecls(), m);
   m.uavs.resize(count());
-  for (UavMetrics& u : m.uavs) {
-    u.id = int(r.integer());
-    u.collisions = int(r.integer());
-    u.obstacle_violations = int(r.integer());
-    u.uav_violations = int(r.integer());
-    u.min_obstacle_distance = r.num();
-    u.min_uav_distance = r.num();
-    u.min_static_distance = r.num();
-    u.turning_energy = r.num();
-    u.flight_energy = r.num();
-    u.total_turning = r.num();
-    u.path_length = r.num();
-    u.avoiding_steps = int(r.integer());
-    u.rejected_arcs = int(r.integer());
-  }
+  for (UavMetrics& u : m.uavs) decodeFields(r, uavMetricDecls(), u);
   m.episodes.resize(count());
-  for (SafetyEpisode& e : m.episodes) {
-    e.kind = r.str();
-    e.uav = int(r.integer());
-    e.other = int(r.integer());
-    e.start = r.num();
-    e.steps = int(r.integer());
-    e.min_distance = r.num();
-  }
+  for (SafetyEpisode& e : m.episodes) decodeFields(r, episodeFieldDecls(), e);
   r.end();
   return m;
 }

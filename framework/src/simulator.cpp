@@ -237,7 +237,7 @@ class Simulator::Recorder {
         if (d < d_obs) {
           obs_violation[i] = true;
           ++flight_.metrics.obstacle_violations;
-          episode("obstacle", int(i), int(j), t, d);
+          episode(EpisodeKind::ObstacleViolation, int(i), int(j), t, d);
         }
       }
       for (std::size_t k = 0; k < n; ++k) {
@@ -248,7 +248,7 @@ class Simulator::Recorder {
           uav_violation[i] = true;
           if (i < k) {
             ++flight_.metrics.uav_violations;
-            episode("uav", int(i), int(k), t, d);
+            episode(EpisodeKind::UavViolation, int(i), int(k), t, d);
           }
         }
       }
@@ -265,9 +265,9 @@ class Simulator::Recorder {
       const Contact::Kind other_kind = a_member ? c.kind_b : c.kind_a;
       collided[std::size_t(uav)] = true;
       if (other_kind == Contact::Kind::Member) collided[std::size_t(other)] = true;
-      const std::string kind = other_kind == Contact::Kind::Member     ? "collision_uav"
-                               : other_kind == Contact::Kind::Obstacle ? "collision_obstacle"
-                                                                       : "collision_static";
+      EpisodeKind kind = EpisodeKind::CollisionStatic;
+      if (other_kind == Contact::Kind::Member) kind = EpisodeKind::CollisionUav;
+      if (other_kind == Contact::Kind::Obstacle) kind = EpisodeKind::CollisionObstacle;
       episode(kind, uav, other, t, 0.0);
     }
     for (std::size_t i = 0; i < n; ++i) {
@@ -300,6 +300,7 @@ class Simulator::Recorder {
     m.plan_time_p99_us = percentile(plan_times_us_, 0.99);
     for (auto& [key, e] : open_) m.episodes.push_back(e);
     open_.clear();
+    // EpisodeKind is declared in the order of the kinds' names: the order of metrics.json.
     std::sort(m.episodes.begin(), m.episodes.end(), [](const auto& a, const auto& b) {
       return std::tie(a.start, a.kind, a.uav, a.other) < std::tie(b.start, b.kind, b.uav, b.other);
     });
@@ -307,9 +308,9 @@ class Simulator::Recorder {
   }
 
  private:
-  using Key = std::tuple<std::string, int, int>;
+  using Key = std::tuple<EpisodeKind, int, int>;
 
-  void episode(const std::string& kind, int uav, int other, double t, double d) {
+  void episode(EpisodeKind kind, int uav, int other, double t, double d) {
     const Key key{kind, uav, other};
     touched_.push_back(key);
     auto it = open_.find(key);

@@ -4,8 +4,13 @@
 // with its duration, none is hidden by redefining the metric).
 
 #include <cstdint>
+#include <iosfwd>
 #include <limits>
+#include <optional>
 #include <string>
+#include <string_view>
+#include <type_traits>
+#include <variant>
 #include <vector>
 
 namespace e2coop {
@@ -28,14 +33,60 @@ struct UavMetrics {
   int rejected_arcs = 0;        ///< planner arcs the simulator refused (member held its course)
 };
 
-/// A stretch of consecutive steps in which a safeguard distance was entered.
+/// What a safety episode is: a safeguard distance entered, or a body touched. Declared in the
+/// order of the names, so that ordering episodes by kind orders them as by name (metrics.json lists
+/// episodes by start, kind, uav, other); tests/test_metrics.cpp checks it.
+enum class EpisodeKind {
+  CollisionObstacle,  ///< "collision_obstacle": the member's body touched a dynamic obstacle
+  CollisionStatic,    ///< "collision_static": the member's body touched a building
+  CollisionUav,       ///< "collision_uav": the member's body touched another member's
+  ObstacleViolation,  ///< "obstacle": the member was closer than d_obs to an obstacle
+  UavViolation,       ///< "uav": the member was closer than d_v2v to another member
+};
+
+/// One kind with its name in metrics.json and on the wire, and its meaning (docs/metrics.md).
+struct EpisodeKindDecl {
+  EpisodeKind kind;
+  const char* name;
+  const char* meaning;
+};
+/// Every kind, in the enum's order.
+const std::vector<EpisodeKindDecl>& episodeKindDecls();
+/// The kind's name ("obstacle", "uav", "collision_obstacle", "collision_uav", "collision_static").
+const char* episodeKindName(EpisodeKind kind);
+/// The kind of that name; nullopt for any other text.
+std::optional<EpisodeKind> episodeKindFromName(std::string_view name);
+/// A contact (collision_*) rather than a safeguard violation.
+bool isCollision(EpisodeKind kind);
+/// Writes the kind's name.
+std::ostream& operator<<(std::ostream& os, EpisodeKind kind);
+/// Transitional, for code that still compares a kind with its name (`e.kind == "collision_uav"`):
+/// true when `name` is the kind's name. New code compares with EpisodeKind values.
+bool operator==(EpisodeKind kind, std::string_view name);
+bool operator!=(EpisodeKind kind, std::string_view name);
+
+/// A stretch of consecutive steps in which a safeguard distance was entered or a body touched.
 struct SafetyEpisode {
-  std::string kind;   ///< "obstacle" (d_obs), "uav" (d_v2v) or "collision"
+  EpisodeKind kind = EpisodeKind::ObstacleViolation;
   int uav = 0;        ///< the member
-  int other = 0;      ///< the obstacle's or the other member's index
+  int other = 0;      ///< the obstacle's, the building's or the other member's index
   double start = 0;   ///< s
   int steps = 0;      ///< duration in planning steps
-  double min_distance = kInfinity;  ///< m, closest approach within the episode
+  double min_distance = kInfinity;  ///< m, closest approach within the episode (0: a collision)
+
+  SafetyEpisode() = default;
+  SafetyEpisode(EpisodeKind kind_, int uav_, int other_, double start_, int steps_,
+                double min_distance_)
+      : kind(kind_),
+        uav(uav_),
+        other(other_),
+        start(start_),
+        steps(steps_),
+        min_distance(min_distance_) {}
+  /// Transitional, for code that still builds an episode from the kind's name
+  /// (`SafetyEpisode{"uav", ...}`); throws std::invalid_argument on a name that is not a kind's.
+  SafetyEpisode(std::string_view kind_name, int uav_, int other_, double start_, int steps_,
+                double min_distance_);
 };
 
 struct FlightMetrics {
@@ -58,8 +109,73 @@ struct FlightMetrics {
   std::vector<SafetyEpisode> episodes;
 
   /// Longest episode of `kind`, in steps (0 when none).
-  int longestEpisode(const std::string& kind) const;
+  int longestEpisode(EpisodeKind kind) const;
+  /// Transitional: the same by the kind's name (0 for a name that is not a kind's).
+  int longestEpisode(std::string_view kind_name) const;
 };
+
+/// The one declaration of the flight metrics: every field of FlightMetrics, UavMetrics and
+/// SafetyEpisode that is written out, and the derived figures, in the order of metrics.json.
+/// toJson, scalarMetricFields/scalarMetricValues (the OMPL log properties), encodeMetrics/
+/// decodeMetrics (the wire format) and docs/metrics.md (metricsMarkdown) are all made from it.
+enum class MetricType { Boolean, Integer, Real, String };
+/// The type's name in an OMPL benchmark log property ("BOOLEAN", "INTEGER", "REAL", "STRING").
+const char* omplTypeName(MetricType type);
+
+/// Flags of a declared metric.
+enum MetricFlag : unsigned {
+  kMetricOmplLog = 1u,  ///< one of the OMPL benchmark log's run properties (scalarMetricFields)
+  kMetricTiming = 2u,   ///< wall-clock: differs between equal flights, left out by toJson(m, false)
+};
+
+template <class Record>
+struct MetricDeclOf {
+  /// A figure computed from the record (not stored, not on the wire).
+  using Derived = int (*)(const Record&);
+  using Field =
+      std::variant<bool Record::*, int Record::*, std::uint64_t Record::*, double Record::*,
+                   std::string Record::*, EpisodeKind Record::*, Derived>;
+
+  const char* name;     ///< the JSON key and the OMPL property name
+  const char* unit;     ///< "" for a name or a flag
+  const char* meaning;  ///< one line, for docs/metrics.md
+  Field field;          ///< where the value is
+  unsigned flags = 0;   ///< MetricFlag bits
+
+  bool derived() const { return std::holds_alternative<Derived>(field); }
+  bool timing() const { return (flags & kMetricTiming) != 0; }
+  bool omplLog() const { return (flags & kMetricOmplLog) != 0; }
+  /// From the field: bool BOOLEAN; int, uint64 and derived INTEGER; double REAL; text and
+  /// EpisodeKind (by name) STRING.
+  MetricType type() const {
+    return std::visit(
+        [](auto p) {
+          using P = decltype(p);
+          if constexpr (std::is_same_v<P, bool Record::*>)
+            return MetricType::Boolean;
+          else if constexpr (std::is_same_v<P, double Record::*>)
+            return MetricType::Real;
+          else if constexpr (std::is_same_v<P, std::string Record::*> ||
+                             std::is_same_v<P, EpisodeKind Record::*>)
+            return MetricType::String;
+          else
+            return MetricType::Integer;
+        },
+        field);
+  }
+};
+using MetricDecl = MetricDeclOf<FlightMetrics>;        ///< a figure of the whole flight
+using UavMetricDecl = MetricDeclOf<UavMetrics>;        ///< a figure of one member ("uavs")
+using EpisodeFieldDecl = MetricDeclOf<SafetyEpisode>;  ///< a field of an episode ("episodes")
+
+/// In the order of toJson; after them toJson writes "uavs" and "episodes".
+const std::vector<MetricDecl>& flightMetricDecls();
+const std::vector<UavMetricDecl>& uavMetricDecls();
+const std::vector<EpisodeFieldDecl>& episodeFieldDecls();
+
+/// docs/metrics.md: the tables of the declaration (name, unit, type, notes, meaning) and the
+/// episode kinds.
+std::string metricsMarkdown();
 
 /// The metrics as one JSON object (keys of INTERFACES.md; infinite distances are null). Numbers are
 /// printed with round-trip precision so equal flights give equal bytes. Without timing, the
@@ -67,7 +183,8 @@ struct FlightMetrics {
 std::string toJson(const FlightMetrics& metrics, bool include_timing = true);
 
 /// Names of the scalar metrics, in the order of toJson, with their OMPL type suffix
-/// ("BOOLEAN", "INTEGER", "REAL"), and their values as strings for a given flight.
+/// ("BOOLEAN", "INTEGER", "REAL"), and their values as strings for a given flight: the declared
+/// metrics flagged kMetricOmplLog.
 struct MetricField {
   std::string name;
   std::string type;
@@ -76,7 +193,8 @@ const std::vector<MetricField>& scalarMetricFields();
 std::vector<std::string> scalarMetricValues(const FlightMetrics& metrics);
 
 /// The metrics as one line of text and back, exactly (numbers as hexadecimal floating point): how a
-/// flight flown in a child process (isolation.hpp) reports to its parent. decodeMetrics throws
+/// flight flown in a child process (exec/process_pool.hpp) reports to its parent. Every declared
+/// field but the derived ones, in the declaration's order. decodeMetrics throws
 /// std::invalid_argument on text that encodeMetrics did not write.
 std::string encodeMetrics(const FlightMetrics& metrics);
 FlightMetrics decodeMetrics(const std::string& line);
