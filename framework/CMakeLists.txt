@@ -33,6 +33,7 @@ add_library(e2coop_framework SHARED
   src/plugin_loader.cpp
   src/registry.cpp
   src/scenario.cpp
+  src/scenario_schema.cpp
   src/simulator.cpp
   src/world.cpp
   src/yaml_paths.cpp

@@ -62,6 +62,7 @@ std::string parseError(const std::string& yaml, const std::vector<std::string>& 
   return errorOf([&] { parseScenario(yaml, "test.yaml", overrides); });
 }
 
+// (The table is generated from the schema; test_scenario_schema checks it is the generated one.)
 TEST(ScenarioKeys, DocsScenarioMdNamesEveryKeyTheLoaderAccepts) {
   std::ifstream in(std::string(E2COOP_SOURCE_DIR) + "/docs/scenario.md");
   ASSERT_TRUE(in) << "docs/scenario.md";
@@ -341,6 +342,9 @@ TEST(ScenarioValidation, MessagesSayWhatWasExpected) {
             "test.yaml: swarm.speed: expected a finite number > 0, got '.nan'");
   EXPECT_EQ(parseError("swarm: {center: [1, 2, 3]}"),
             "test.yaml: swarm.center: expected [x, y] (2 numbers), got a list of 3");
+  // The presets are the schema's choices (the energy model's vehiclePresets()).
+  EXPECT_EQ(parseError("swarm: {vehicle: quad}"),
+            "test.yaml: swarm.vehicle: expected one of quad_consumer, quad_industrial, got 'quad'");
 }
 
 TEST(ScenarioValidation, UnknownKeySuggestsNearest) {

@@ -1,10 +1,10 @@
 // The scenario file (INTERFACES.md, "Scenario file"): YAML text -> tree -> `--set` overrides
 // applied to the tree -> every key checked and converted. Validating the tree after the overrides
-// means an override is held to exactly the rules of the file.
+// means an override is held to exactly the rules of the file. The keys, their types, defaults and
+// ranges come from the scenario schema (scenario_schema.cpp); this file holds the order in which
+// the sections are read and the rules that relate one key to another.
 
 #include "e2coop/scenario.hpp"
-
-#include "e2coop/energy.hpp"
 
 #include <yaml-cpp/yaml.h>
 
@@ -14,11 +14,16 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <functional>
 #include <iterator>
-#include <sstream>
+#include <limits>
+#include <stdexcept>
+#include <type_traits>
 #include <utility>
+#include <variant>
 
 #include "e2coop/errors.hpp"
+#include "e2coop/scenario_schema.hpp"
 #include "yaml_paths.hpp"
 
 namespace e2coop {
@@ -38,101 +43,77 @@ double radToDeg(double rad) {
   return rad * 180.0 / kPi;
 }
 
-// ---- Tables of valid keys, one per map level ------------------------------------------------
+// ---- Key tables, from the schema ----------------------------------------------------------------
 
-const std::vector<std::string> kTopKeys = {"name",    "time_step", "max_time",
-                                           "swarm",   "obstacles", "static_obstacles",
-                                           "sensing", "safety",    "guidance",
-                                           "communication"};
-const std::vector<std::string> kSwarmKeys = {
-    "count", "formation",   "radius",     "center",  "heading_deg",
-    "speed", "destination", "uav_radius", "vehicle", "members"};
-const std::vector<std::string> kObstacleKeys = {"position", "velocity", "speed", "heading_deg",
-                                                "radius",   "intercept_distance"};
-const std::vector<std::string> kSensingKeys = {"detection_range", "avoid_distance",
-                                               "avoid_lead_time", "range_noise",
-                                               "bearing_noise_deg", "dropout",
-                                               "process_noise",   "track_timeout"};
-const std::vector<std::string> kCommunicationKeys = {"loss", "latency"};
-const std::vector<std::string> kSafetyKeys = {"d_obs", "d_v2v"};
-const std::vector<std::string> kGuidanceKeys = {
-    "lookahead",         "goal_tolerance",     "speed_gain",     "max_speed_ratio",
-    "max_turn_rate_deg", "separation_margin", "separation_horizon", "separation_gain"};
+// The declared key at `path`; every path the loader names is declared (a test parses each).
+const ScenarioKeySpec& declared(const std::string& path) {
+  const ScenarioKeySpec* key = findScenarioKey(path);
+  if (key == nullptr) throw std::logic_error("scenario key not declared: " + path);
+  return *key;
+}
 
-// A static obstacle's keys depend on its type; every optional field is read unconditionally,
-// and the per-type key table is what keeps, say, `radius` off a box.
-struct ShapeKeys {
-  const char* type;
-  StaticObstacleSpec::Shape shape;
+// The valid keys of one map level ("" the top level, "swarm", "obstacles[i]"); with `only` set,
+// the keys valid when the sibling only.first has the value only.second (a static obstacle's type).
+std::vector<std::string> levelKeys(const std::string& level,
+                                   const std::pair<std::string, std::string>& only = {}) {
   std::vector<std::string> keys;
-};
-const std::vector<ShapeKeys> kShapes = {
-    {"box", StaticObstacleSpec::Shape::Box, {"type", "center", "size", "yaw_deg"}},
-    {"cylinder", StaticObstacleSpec::Shape::Cylinder, {"type", "center", "radius", "height"}},
-    {"sphere", StaticObstacleSpec::Shape::Sphere, {"type", "center", "radius"}},
-};
+  for (const ScenarioKeySpec* k : scenarioSectionKeys(level)) {
+    const bool valid =
+        only.first.empty() || k->onlyKey.empty() ||
+        (k->onlyKey == only.first && std::find(k->onlyValues.begin(), k->onlyValues.end(),
+                                               only.second) != k->onlyValues.end());
+    if (valid) keys.push_back(k->name());
+  }
+  return keys;
+}
 
-// The largest swarm a scenario may describe: the loader and every simulation step allocate in
-// proportion to it (and the steps are quadratic in it), so a mistyped count must not be taken.
-constexpr int kMaxSwarmCount = 1000;
-
-const std::vector<std::string> kFormations = {"circle", "members"};
-// Swarm keys that only mean something in one formation, with that formation.
-const std::vector<std::pair<std::string, std::string>> kFormationOnlyKeys = {
-    {"radius", "circle"}, {"center", "circle"}, {"members", "members"}};
-
-// The same tables by level path, for `--set` to reject unknown keys before touching the tree.
-const detail::Schema& scenarioSchema() {
+// The same tables by level path with list indices written "[]", for `--set` to reject unknown
+// keys before touching the tree.
+const detail::Schema& overrideSchema() {
   static const detail::Schema schema = [] {
-    std::vector<std::string> staticKeys;
-    for (const ShapeKeys& s : kShapes) {
-      for (const std::string& k : s.keys) {
-        if (std::find(staticKeys.begin(), staticKeys.end(), k) == staticKeys.end()) {
-          staticKeys.push_back(k);
-        }
-      }
+    detail::Schema levels{{"", levelKeys("")}};
+    for (const ScenarioKeySpec& k : scenarioSchema()) {
+      if (!k.isSection()) continue;
+      const std::string level = k.type == ScenarioKeyType::List ? k.path + "[i]" : k.path;
+      levels[k.type == ScenarioKeyType::List ? k.path + "[]" : k.path] = levelKeys(level);
     }
-    return detail::Schema{{"", kTopKeys},
-                          {"swarm", kSwarmKeys},
-                          {"obstacles[]", kObstacleKeys},
-                          {"static_obstacles[]", staticKeys},
-                          {"sensing", kSensingKeys},
-                          {"communication", kCommunicationKeys},
-                          {"safety", kSafetyKeys},
-                          {"guidance", kGuidanceKeys}};
+    return levels;
   }();
   return schema;
 }
 
 // ---- Converting one value -------------------------------------------------------------------
 
-enum class Bound { Any, NonNegative, Positive };
+using detail::formatNumber;
 
-std::string boundText(Bound bound) {
-  switch (bound) {
-    case Bound::NonNegative:
-      return "a finite number >= 0";
-    case Bound::Positive:
-      return "a finite number > 0";
-    case Bound::Any:
-      break;
-  }
-  return "a finite number";
+// A lower bound of a number: none, >= min or > min.
+struct Bound {
+  double min = -std::numeric_limits<double>::infinity();
+  bool open = false;
+  bool holds(double v) const { return open ? v > min : v >= min; }
+};
+const Bound kUnbounded{};
+Bound lowerBound(const ScenarioKeySpec& k) {
+  return {k.min, k.minOpen};
 }
 
-std::string fmt(double value) {
-  std::ostringstream out;
-  out << value;
-  return out.str();
+std::string boundText(Bound bound) {
+  if (!std::isfinite(bound.min)) return "a finite number";
+  return std::string("a finite number ") + (bound.open ? "> " : ">= ") + formatNumber(bound.min);
+}
+
+// "[0, 1)", the interval of a key with both bounds.
+std::string intervalText(const ScenarioKeySpec& k) {
+  return std::string(k.minOpen ? "(" : "[") + formatNumber(k.min) + ", " + formatNumber(k.max) +
+         (k.maxOpen ? ")" : "]");
 }
 
 // YAML's .nan and .inf convert to doubles; no quantity of a scenario may be either.
 double toNumber(const YAML::Node& node, const std::string& path, const std::string& file,
                 Bound bound) {
   double value = 0.0;
-  const bool ok = YAML::convert<double>::decode(node, value) && std::isfinite(value) &&
-                  (bound != Bound::Positive || value > 0.0) &&
-                  (bound != Bound::NonNegative || value >= 0.0);
+  const bool ok =
+      YAML::convert<double>::decode(node, value) && std::isfinite(value) && bound.holds(value);
   if (!ok)
     throw InputError(file, path,
                      "expected " + boundText(bound) + ", got " + detail::describe(node));
@@ -155,12 +136,33 @@ Eigen::Matrix<double, N, 1> toVector(const YAML::Node& node, const std::string& 
 
 // "expected one of a, b, got 'x' (did you mean 'a'?)" for a text that must be one of `choices`.
 std::string notOneOf(const YAML::Node& node, const std::vector<std::string>& choices) {
-  std::string list;
-  for (const std::string& c : choices) list += (list.empty() ? "" : ", ") + c;
   const std::string nearest =
       node.IsDefined() && node.IsScalar() ? detail::nearestKey(node.Scalar(), choices) : "";
-  return "expected one of " + list + ", got " + detail::describe(node) +
+  return "expected one of " + detail::joinList(choices) + ", got " + detail::describe(node) +
          (nearest.empty() ? "" : " (did you mean '" + nearest + "'?)");
+}
+
+// A key's default into its field (angles are declared in degrees and kept in radians).
+void assignDefault(const ScenarioKeySpec& k, Scenario& sc, std::size_t index) {
+  if (!k.field || std::holds_alternative<std::monostate>(k.value)) return;
+  std::visit(
+      [&](auto* field) {
+        using T = std::remove_pointer_t<decltype(field)>;
+        *field = std::get<T>(k.value);
+        if constexpr (std::is_same_v<T, double>) {
+          if (k.type == ScenarioKeyType::Angle) *field = degToRad(*field);
+        }
+      },
+      k.field(sc, index));
+}
+
+// Every declared default of one level ("" with every section that is not a list entry).
+void assignDefaults(const std::string& level, Scenario& sc, std::size_t index) {
+  for (const ScenarioKeySpec& k : scenarioSchema()) {
+    const std::string parent = k.parent();
+    const bool inLevel = level.empty() ? parent.find('[') == std::string::npos : parent == level;
+    if (inLevel) assignDefault(k, sc, index);
+  }
 }
 
 // Reads the values of one map level: its keys are checked against the level's table on
@@ -186,53 +188,79 @@ class MapReader {
     throw InputError(file_, key.empty() ? path_ : path(key), expected);
   }
 
-  void read(const std::string& key, double& out, Bound bound) const {
-    if (has(key)) out = toNumber(at(key), path(key), file_, bound);
-  }
-  void readDeg(const std::string& key, double& outRad, Bound bound = Bound::Any) const {
-    if (has(key)) outRad = degToRad(toNumber(at(key), path(key), file_, bound));
-  }
-  /// A probability in [0, 1) (1 would mean "never", which is no setting of a sensor or a link).
-  void readProbability(const std::string& key, double& out) const {
-    if (!has(key)) return;
-    double value = 0.0;
-    if (!YAML::convert<double>::decode(at(key), value) || !(value >= 0.0 && value < 1.0)) {
-      fail(key, "expected a probability in [0, 1), got " + detail::describe(at(key)));
+  /// The declared key `k` into its field in `sc` (list entry `index`), checked by its type and
+  /// range. A PointList is read by its section (swarm.members).
+  void read(const ScenarioKeySpec& k, Scenario& sc, std::size_t index = 0) const {
+    const std::string key = k.name();
+    if (!has(key) || !k.field) return;
+    const ScenarioField field = k.field(sc, index);
+    const YAML::Node node = at(key);
+    switch (k.type) {
+      case ScenarioKeyType::Text:
+      case ScenarioKeyType::Choice: {
+        if (!node.IsScalar() || node.Scalar().empty()) {
+          fail(key, "expected a non-empty text, got " + detail::describe(node));
+        }
+        if (k.type == ScenarioKeyType::Choice &&
+            std::find(k.choices.begin(), k.choices.end(), node.Scalar()) == k.choices.end()) {
+          fail(key, notOneOf(node, k.choices));
+        }
+        *std::get<std::string*>(field) = node.Scalar();
+        return;
+      }
+      case ScenarioKeyType::Integer: {
+        int value = 0;
+        if (!YAML::convert<int>::decode(node, value) || value < k.min || value > k.max) {
+          fail(key, "expected an integer in [" + std::to_string(static_cast<int>(k.min)) + ", " +
+                        std::to_string(static_cast<int>(k.max)) + "], got " +
+                        detail::describe(node));
+        }
+        *std::get<int*>(field) = value;
+        return;
+      }
+      case ScenarioKeyType::Number:
+      case ScenarioKeyType::Angle: {
+        const double value = toNumber(node, path(key), file_, lowerBound(k));
+        if (k.hasMax() && !(k.maxOpen ? value < k.max : value <= k.max)) {
+          fail(key, "expected a number in " + intervalText(k) + ", got " + formatNumber(value));
+        }
+        *std::get<double*>(field) = k.type == ScenarioKeyType::Angle ? degToRad(value) : value;
+        return;
+      }
+      case ScenarioKeyType::Probability: {
+        // In [0, 1) (1 would mean "never", which is no setting of a sensor or a link).
+        double value = 0.0;
+        if (!YAML::convert<double>::decode(node, value) || !(value >= k.min && value < k.max)) {
+          fail(key, "expected a probability in " + intervalText(k) + ", got " +
+                        detail::describe(node));
+        }
+        *std::get<double*>(field) = value;
+        return;
+      }
+      case ScenarioKeyType::Point:
+        *std::get<Vec2*>(field) = toVector<2>(node, path(key), file_, "[x, y]", lowerBound(k));
+        return;
+      case ScenarioKeyType::Vector3:
+        *std::get<Eigen::Vector3d*>(field) =
+            toVector<3>(node, path(key), file_, "[x, y, z]", lowerBound(k));
+        return;
+      case ScenarioKeyType::PointList:
+      case ScenarioKeyType::Section:
+      case ScenarioKeyType::List:
+        return;
     }
-    out = value;
   }
-  void read(const std::string& key, int& out, int min, int max) const {
-    if (!has(key)) return;
-    int value = 0;
-    if (!YAML::convert<int>::decode(at(key), value) || value < min || value > max) {
-      fail(key, "expected an integer in [" + std::to_string(min) + ", " + std::to_string(max) +
-                    "], got " + detail::describe(at(key)));
+
+  /// Every declared key of level `level` in declaration order, except those in `skip`; `after`
+  /// (when given) runs after each key, for the rules that relate it to the keys read before.
+  void readAll(const std::string& level, Scenario& sc, std::size_t index,
+               const std::vector<std::string>& skip = {},
+               const std::function<void(const std::string& key)>& after = {}) const {
+    for (const ScenarioKeySpec* k : scenarioSectionKeys(level)) {
+      if (std::find(skip.begin(), skip.end(), k->name()) != skip.end()) continue;
+      read(*k, sc, index);
+      if (after) after(k->name());
     }
-    out = value;
-  }
-  void read(const std::string& key, std::string& out) const {
-    if (!has(key)) return;
-    if (!at(key).IsScalar() || at(key).Scalar().empty()) {
-      fail(key, "expected a non-empty text, got " + detail::describe(at(key)));
-    }
-    out = at(key).Scalar();
-  }
-  void read(const std::string& key, Vec2& out) const {
-    if (has(key)) out = toVector<2>(at(key), path(key), file_, "[x, y]", Bound::Any);
-  }
-  void read(const std::string& key, Eigen::Vector3d& out, Bound bound) const {
-    if (has(key)) out = toVector<3>(at(key), path(key), file_, "[x, y, z]", bound);
-  }
-  /// A text that must be one of `choices`.
-  void read(const std::string& key, std::string& out,
-            const std::vector<std::string>& choices) const {
-    if (!has(key)) return;
-    std::string value;
-    read(key, value);
-    if (std::find(choices.begin(), choices.end(), value) == choices.end()) {
-      fail(key, notOneOf(at(key), choices));
-    }
-    out = value;
   }
 
   /// A list-valued key: its entries, or none when absent or null (`obstacles:` with every entry
@@ -256,18 +284,18 @@ void requireMap(const YAML::Node& node, const std::string& path, const std::stri
 
 // ---- The sections ---------------------------------------------------------------------------
 
-ObstacleSpec readObstacle(const YAML::Node& node, const std::string& path,
-                          const std::string& file) {
+void readObstacle(const YAML::Node& node, const std::string& path, const std::string& file,
+                  Scenario& sc, std::size_t i) {
   requireMap(node, path, file);
-  const MapReader r(node, path, file, kObstacleKeys);
-  ObstacleSpec o;
+  const MapReader r(node, path, file, levelKeys("obstacles[i]"));
+  ObstacleSpec& o = sc.obstacles[i];
   if (r.has("intercept_distance")) {
     // The start is derived from the swarm (see placeInterceptors); a position would be ignored.
     if (r.has("position")) r.fail("position", "expected no position with intercept_distance");
-    r.read("intercept_distance", o.intercept_distance, Bound::Positive);
+    r.read(declared("obstacles[i].intercept_distance"), sc, i);
   }
-  r.read("position", o.position);
-  r.read("radius", o.radius, Bound::Positive);
+  r.read(declared("obstacles[i].position"), sc, i);
+  r.read(declared("obstacles[i].radius"), sc, i);
   // Exactly one form of the motion; a direction is required even for speed 0 so that
   // `--set obstacles[i].speed=V` has a direction to keep.
   const bool velocityForm = r.has("velocity");
@@ -280,78 +308,72 @@ ObstacleSpec readObstacle(const YAML::Node& node, const std::string& path,
            "expected velocity: [vx, vy] or speed: with heading_deg: (the motion of the obstacle)");
   }
   if (velocityForm) {
-    Vec2 v;
-    r.read("velocity", v);
+    const Vec2 v = toVector<2>(r.at("velocity"), r.path("velocity"), file, "[x, y]",
+                               lowerBound(declared("obstacles[i].velocity")));
     o.speed = v.norm();
     o.heading = o.speed > 0.0 ? std::atan2(v.y(), v.x()) : 0.0;
-    return o;
+    return;
   }
   if (!r.has("speed")) r.fail("speed", "missing: heading_deg needs a speed (m/s, >= 0)");
   if (!r.has("heading_deg")) {
     r.fail("heading_deg",
            "missing: speed needs a direction of motion in degrees (also for speed 0)");
   }
-  r.read("speed", o.speed, Bound::NonNegative);
-  r.readDeg("heading_deg", o.heading);
-  return o;
+  r.read(declared("obstacles[i].speed"), sc, i);
+  r.read(declared("obstacles[i].heading_deg"), sc, i);
 }
 
-StaticObstacleSpec readStaticObstacle(const YAML::Node& node, const std::string& path,
-                                      const std::string& file) {
+StaticObstacleSpec::Shape shapeOf(const std::string& type) {
+  if (type == "box") return StaticObstacleSpec::Shape::Box;
+  if (type == "cylinder") return StaticObstacleSpec::Shape::Cylinder;
+  if (type == "sphere") return StaticObstacleSpec::Shape::Sphere;
+  throw std::logic_error("static obstacle type without a shape: " + type);
+}
+
+void readStaticObstacle(const YAML::Node& node, const std::string& path, const std::string& file,
+                        Scenario& sc, std::size_t i) {
   requireMap(node, path, file);
+  const ScenarioKeySpec& typeKey = declared("static_obstacles[i].type");
   const YAML::Node typeNode = node["type"];
-  const auto shape = std::find_if(kShapes.begin(), kShapes.end(), [&](const ShapeKeys& s) {
-    return typeNode.IsDefined() && typeNode.IsScalar() && typeNode.Scalar() == s.type;
-  });
-  if (shape == kShapes.end()) {
-    std::vector<std::string> types;
-    for (const ShapeKeys& s : kShapes) types.emplace_back(s.type);
-    throw InputError(file, childPath(path, "type"), notOneOf(typeNode, types));
-  }
-  const MapReader r(node, path, file, shape->keys);
-  StaticObstacleSpec s;
-  s.shape = shape->shape;
-  r.read("center", s.center);
-  r.read("size", s.size, Bound::Positive);
-  r.readDeg("yaw_deg", s.yaw);
-  r.read("radius", s.radius, Bound::Positive);
-  r.read("height", s.height, Bound::Positive);
-  return s;
+  const bool known = typeNode.IsDefined() && typeNode.IsScalar() &&
+                     std::find(typeKey.choices.begin(), typeKey.choices.end(),
+                               typeNode.Scalar()) != typeKey.choices.end();
+  if (!known) throw InputError(file, childPath(path, "type"), notOneOf(typeNode, typeKey.choices));
+  // A shape's keys are the declared keys valid with its type: `radius` on a box is unknown.
+  const MapReader r(node, path, file,
+                    levelKeys("static_obstacles[i]", {"type", typeNode.Scalar()}));
+  sc.static_obstacles[i].shape = shapeOf(typeNode.Scalar());
+  r.readAll("static_obstacles[i]", sc, i);
 }
 
-void readSwarm(const MapReader& r, const GuidanceSpec& guidance, SwarmSpec& s) {
-  r.read("formation", s.formation, kFormations);
-  for (const auto& [key, formation] : kFormationOnlyKeys) {
-    if (r.has(key) && s.formation != formation) {
-      r.fail(key, "only with formation: " + formation + " (formation is " + s.formation + ")");
+void readSwarm(const MapReader& r, Scenario& sc) {
+  SwarmSpec& s = sc.swarm;
+  r.read(declared("swarm.formation"), sc);
+  // Keys that only mean something in one formation.
+  for (const ScenarioKeySpec* k : scenarioSectionKeys("swarm")) {
+    if (k->onlyKey != "formation" || !r.has(k->name())) continue;
+    if (std::find(k->onlyValues.begin(), k->onlyValues.end(), s.formation) ==
+        k->onlyValues.end()) {
+      r.fail(k->name(), "only with formation: " + detail::joinList(k->onlyValues) +
+                            " (formation is " + s.formation + ")");
     }
   }
-  r.read("count", s.count, 1, kMaxSwarmCount);
-  r.read("radius", s.radius, Bound::NonNegative);
-  r.read("center", s.center);
-  r.readDeg("heading_deg", s.heading);
-  r.read("speed", s.speed, Bound::Positive);
-  r.read("destination", s.destination);
-  r.read("uav_radius", s.uav_radius, Bound::Positive);
-  r.read("vehicle", s.vehicle);
-  try {
-    vehiclePreset(s.vehicle);
-  } catch (const std::invalid_argument& e) {
-    r.fail("vehicle", e.what());
-  }
+  r.readAll("swarm", sc, 0, {"formation"});
 
   const double minGap = 2.0 * s.uav_radius;  // closer than this, two members' bodies overlap
   if (s.formation == "members") {
+    const auto maxCount = static_cast<std::size_t>(declared("swarm.count").max);
     const std::vector<YAML::Node> members = r.list("members");
-    if (members.empty() || members.size() > std::size_t(kMaxSwarmCount)) {
-      r.fail("members", "expected a non-empty list of at most " + std::to_string(kMaxSwarmCount) +
+    if (members.empty() || members.size() > maxCount) {
+      r.fail("members", "expected a non-empty list of at most " + std::to_string(maxCount) +
                             " [x, y] with formation: members, got " +
                             std::to_string(members.size()));
     }
+    const Bound bound = lowerBound(declared("swarm.members"));
     s.members.clear();
     for (std::size_t i = 0; i < members.size(); ++i) {
       s.members.push_back(
-          toVector<2>(members[i], childPath(r.path("members"), i), r.file(), "[x, y]", Bound::Any));
+          toVector<2>(members[i], childPath(r.path("members"), i), r.file(), "[x, y]", bound));
     }
     if (r.has("count") && static_cast<std::size_t>(s.count) != s.members.size()) {
       r.fail("count", "expected the number of swarm.members (" + std::to_string(s.members.size()) +
@@ -367,8 +389,8 @@ void readSwarm(const MapReader& r, const GuidanceSpec& guidance, SwarmSpec& s) {
         const double gap = (s.members[j] - s.members[i]).norm();
         if (gap < minGap) {
           throw InputError(r.file(), childPath(r.path("members"), j),
-                           "expected members at least 2 * uav_radius (" + fmt(minGap) +
-                               " m) apart, got " + fmt(gap) + " m from " +
+                           "expected members at least 2 * uav_radius (" + formatNumber(minGap) +
+                               " m) apart, got " + formatNumber(gap) + " m from " +
                                childPath(r.path("members"), i));
         }
       }
@@ -378,16 +400,17 @@ void readSwarm(const MapReader& r, const GuidanceSpec& guidance, SwarmSpec& s) {
     const double chord = 2.0 * s.radius * std::sin(kPi / s.count);
     if (chord < minGap) {
       r.fail("radius", "expected a radius of at least " +
-                           fmt(s.uav_radius / std::sin(kPi / s.count)) + " m so that " +
-                           std::to_string(s.count) + " members of uav_radius " + fmt(s.uav_radius) +
-                           " m do not overlap, got " + fmt(s.radius));
+                           formatNumber(s.uav_radius / std::sin(kPi / s.count)) + " m so that " +
+                           std::to_string(s.count) + " members of uav_radius " +
+                           formatNumber(s.uav_radius) + " m do not overlap, got " +
+                           formatNumber(s.radius));
     }
   }
   const double toGo = (s.destination - s.center).norm();
-  if (!(toGo > guidance.goal_tolerance)) {
+  if (!(toGo > sc.guidance.goal_tolerance)) {
     r.fail("destination", "expected a destination farther than guidance.goal_tolerance (" +
-                              fmt(guidance.goal_tolerance) + " m) from the swarm centre, got " +
-                              fmt(toGo) + " m");
+                              formatNumber(sc.guidance.goal_tolerance) +
+                              " m) from the swarm centre, got " + formatNumber(toGo) + " m");
   }
 }
 
@@ -414,81 +437,64 @@ void placeInterceptors(Scenario& sc, const std::string& file) {
   }
 }
 
+// The sections in the order they are read (guidance before swarm: the swarm's destination is
+// checked against the goal tolerance); the schema's `rule` texts state the checks made here.
 Scenario buildScenario(const YAML::Node& root, const std::string& file) {
   Scenario sc;
+  assignDefaults("", sc, 0);
   sc.file = file;
   sc.name = std::filesystem::path(file).stem().string();
-  const MapReader top(root, "", file, kTopKeys);
-  top.read("name", sc.name);
-  top.read("time_step", sc.time_step, Bound::Positive);
-  top.read("max_time", sc.max_time, Bound::Positive);
+  const MapReader top(root, "", file, levelKeys(""));
+  top.readAll("", sc, 0);
   if (!(sc.max_time > sc.time_step)) {
-    top.fail("max_time", "expected a duration > time_step (" + fmt(sc.time_step) + " s), got " +
-                             fmt(sc.max_time));
+    top.fail("max_time", "expected a duration > time_step (" + formatNumber(sc.time_step) +
+                             " s), got " + formatNumber(sc.max_time));
   }
   // A flight is at most kMaxSteps planning steps: more would run for days and overflow the step
   // counters derived from the ratio (latency in steps, ...).
   constexpr double kMaxSteps = 1e7;
   if (sc.max_time / sc.time_step > kMaxSteps) {
-    top.fail("time_step", "expected at most " + fmt(kMaxSteps) + " steps in max_time (" +
-                              fmt(sc.max_time) + " s), got a step of " + fmt(sc.time_step) + " s");
+    top.fail("time_step", "expected at most " + formatNumber(kMaxSteps) + " steps in max_time (" +
+                              formatNumber(sc.max_time) + " s), got a step of " +
+                              formatNumber(sc.time_step) + " s");
   }
 
-  // Guidance first: the swarm's destination is checked against its goal tolerance.
-  const MapReader guidance(top.at("guidance"), "guidance", file, kGuidanceKeys);
-  GuidanceSpec& g = sc.guidance;
-  guidance.read("lookahead", g.lookahead, Bound::Positive);
-  guidance.read("goal_tolerance", g.goal_tolerance, Bound::Positive);
-  guidance.read("speed_gain", g.speed_gain, Bound::NonNegative);
-  guidance.read("max_speed_ratio", g.max_speed_ratio, Bound::NonNegative);
-  // At a ratio of 1 the nominal speed could reach 0 and the member would stop.
-  if (!(g.max_speed_ratio < 1.0))
-    guidance.fail("max_speed_ratio", "expected a number in [0, 1), got " + fmt(g.max_speed_ratio));
-  guidance.read("max_turn_rate_deg", g.max_turn_rate_deg, Bound::Positive);
-  guidance.read("separation_margin", g.separation_margin, Bound::NonNegative);
-  guidance.read("separation_horizon", g.separation_horizon, Bound::NonNegative);
-  guidance.read("separation_gain", g.separation_gain, Bound::NonNegative);
+  MapReader(top.at("guidance"), "guidance", file, levelKeys("guidance")).readAll("guidance", sc, 0);
 
-  readSwarm(MapReader(top.at("swarm"), "swarm", file, kSwarmKeys), sc.guidance, sc.swarm);
+  readSwarm(MapReader(top.at("swarm"), "swarm", file, levelKeys("swarm")), sc);
 
   const std::vector<YAML::Node> obstacles = top.list("obstacles");
   for (std::size_t i = 0; i < obstacles.size(); ++i) {
-    sc.obstacles.push_back(readObstacle(obstacles[i], childPath("obstacles", i), file));
+    sc.obstacles.emplace_back();
+    assignDefaults("obstacles[i]", sc, i);
+    readObstacle(obstacles[i], childPath("obstacles", i), file, sc, i);
   }
   const std::vector<YAML::Node> statics = top.list("static_obstacles");
   for (std::size_t i = 0; i < statics.size(); ++i) {
-    sc.static_obstacles.push_back(
-        readStaticObstacle(statics[i], childPath("static_obstacles", i), file));
+    sc.static_obstacles.emplace_back();
+    assignDefaults("static_obstacles[i]", sc, i);
+    readStaticObstacle(statics[i], childPath("static_obstacles", i), file, sc, i);
   }
 
-  const MapReader sensing(top.at("sensing"), "sensing", file, kSensingKeys);
-  sensing.read("detection_range", sc.sensing.detection_range, Bound::Positive);
-  sensing.read("avoid_distance", sc.sensing.avoid_distance, Bound::Positive);
-  if (sc.sensing.avoid_distance > sc.sensing.detection_range) {
-    sensing.fail("avoid_distance", "expected at most detection_range (" +
-                                       fmt(sc.sensing.detection_range) + " m), got " +
-                                       fmt(sc.sensing.avoid_distance));
-  }
-  sensing.read("avoid_lead_time", sc.sensing.avoid_lead_time, Bound::NonNegative);
-  sensing.read("range_noise", sc.sensing.range_noise, Bound::NonNegative);
-  sensing.readDeg("bearing_noise_deg", sc.sensing.bearing_noise, Bound::NonNegative);
-  sensing.readProbability("dropout", sc.sensing.dropout);
-  sensing.read("process_noise", sc.sensing.process_noise, Bound::NonNegative);
-  sensing.read("track_timeout", sc.sensing.track_timeout, Bound::Positive);
+  const MapReader sensing(top.at("sensing"), "sensing", file, levelKeys("sensing"));
+  sensing.readAll("sensing", sc, 0, {}, [&](const std::string& key) {
+    if (key == "avoid_distance" && sc.sensing.avoid_distance > sc.sensing.detection_range) {
+      sensing.fail("avoid_distance", "expected at most detection_range (" +
+                                         formatNumber(sc.sensing.detection_range) + " m), got " +
+                                         formatNumber(sc.sensing.avoid_distance));
+    }
+  });
 
   const MapReader communication(top.at("communication"), "communication", file,
-                                kCommunicationKeys);
-  communication.readProbability("loss", sc.communication.loss);
-  communication.read("latency", sc.communication.latency, Bound::NonNegative);
+                                levelKeys("communication"));
+  communication.readAll("communication", sc, 0);
   // A latency beyond the flight delivers nothing; bounding it keeps its step count an int.
   if (!(sc.communication.latency < sc.max_time)) {
-    communication.fail("latency", "expected a latency < max_time (" + fmt(sc.max_time) +
-                                      " s), got " + fmt(sc.communication.latency));
+    communication.fail("latency", "expected a latency < max_time (" + formatNumber(sc.max_time) +
+                                      " s), got " + formatNumber(sc.communication.latency));
   }
 
-  const MapReader safety(top.at("safety"), "safety", file, kSafetyKeys);
-  safety.read("d_obs", sc.safety.d_obs, Bound::NonNegative);
-  safety.read("d_v2v", sc.safety.d_v2v, Bound::NonNegative);
+  MapReader(top.at("safety"), "safety", file, levelKeys("safety")).readAll("safety", sc, 0);
   placeInterceptors(sc, file);
   return sc;
 }
@@ -513,7 +519,7 @@ void prepareObstacleOverride(YAML::Node& root, const detail::Assignment& a,
     obstacle.remove("heading_deg");
   } else if ((key == "speed" || key == "heading_deg") && constObstacle["velocity"].IsDefined()) {
     const std::string path = childPath(childPath("obstacles", p[1].index), "velocity");
-    const Vec2 v = toVector<2>(constObstacle["velocity"], path, file, "[vx, vy]", Bound::Any);
+    const Vec2 v = toVector<2>(constObstacle["velocity"], path, file, "[vx, vy]", kUnbounded);
     obstacle.remove("velocity");
     obstacle["speed"] = v.norm();
     obstacle["heading_deg"] = v.norm() > 0.0 ? radToDeg(std::atan2(v.y(), v.x())) : 0.0;
@@ -576,7 +582,7 @@ Scenario parseScenario(const std::string& yaml, const std::string& file,
   for (const std::string& text : overrides) {
     const detail::Assignment a = detail::parseAssignment(text, kSetFile);
     prepareObstacleOverride(root, a, file);
-    detail::applyOverride(root, a, kSetFile, &scenarioSchema());
+    detail::applyOverride(root, a, kSetFile, &overrideSchema());
     overridden.push_back(a.key);
   }
 
@@ -606,31 +612,6 @@ Scenario loadScenario(const std::string& path, const std::vector<std::string>& o
         std::string("cannot be read (") + std::strerror(openError != 0 ? openError : EIO) + ")");
   }
   return parseScenario(text, path, overrides);
-}
-
-std::vector<std::string> scenarioKeys() {
-  std::vector<std::string> keys;
-  auto add = [&keys](const std::string& prefix, const std::vector<std::string>& table) {
-    for (const auto& key : table) keys.push_back(prefix + key);
-  };
-  for (const auto& key : kTopKeys) {
-    if (key == "swarm") add("swarm.", kSwarmKeys);
-    else if (key == "obstacles") add("obstacles[i].", kObstacleKeys);
-    else if (key == "sensing") add("sensing.", kSensingKeys);
-    else if (key == "communication") add("communication.", kCommunicationKeys);
-    else if (key == "safety") add("safety.", kSafetyKeys);
-    else if (key == "guidance") add("guidance.", kGuidanceKeys);
-    else if (key == "static_obstacles") {
-      std::vector<std::string> shape_keys;
-      for (const auto& shape : kShapes)
-        for (const auto& k : shape.keys)
-          if (std::find(shape_keys.begin(), shape_keys.end(), k) == shape_keys.end()) shape_keys.push_back(k);
-      add("static_obstacles[i].", shape_keys);
-    } else {
-      keys.push_back(key);
-    }
-  }
-  return keys;
 }
 
 }  // namespace e2coop

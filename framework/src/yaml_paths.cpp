@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cctype>
 #include <set>
+#include <sstream>
 
 #include "e2coop/errors.hpp"
 #include "e2coop/params.hpp"
@@ -176,9 +177,7 @@ std::string nearestKey(const std::string& key, const std::vector<std::string>& v
 std::string unknownKeyMessage(const std::string& key, const std::vector<std::string>& valid) {
   const std::string nearest = nearestKey(key, valid);
   if (!nearest.empty()) return "unknown key (did you mean '" + nearest + "'?)";
-  std::string list;
-  for (const std::string& k : valid) list += (list.empty() ? "" : ", ") + k;
-  return "unknown key (valid keys: " + list + ")";
+  return "unknown key (valid keys: " + joinList(valid) + ")";
 }
 
 void checkKeys(const YAML::Node& map, const std::vector<std::string>& valid,
@@ -213,6 +212,18 @@ std::string describe(const YAML::Node& node) {
       break;
   }
   return "nothing";
+}
+
+std::string formatNumber(double value) {
+  std::ostringstream out;
+  out << value;
+  return out.str();
+}
+
+std::string joinList(const std::vector<std::string>& items, const std::string& separator) {
+  std::string text;
+  for (const std::string& item : items) text += (text.empty() ? "" : separator) + item;
+  return text;
 }
 
 }  // namespace e2coop::detail

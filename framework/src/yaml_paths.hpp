@@ -75,4 +75,10 @@ void checkKeys(const YAML::Node& map, const std::vector<std::string>& valid,
 /// A node as an error message quotes it: "'abc'" for a scalar, "a list", "a map", "nothing".
 std::string describe(const YAML::Node& node);
 
+/// A number as messages and docs write it ("0.3", "20", "1e+07": ostream's default format).
+std::string formatNumber(double value);
+
+/// "a, b, c" (with `separator` ", ").
+std::string joinList(const std::vector<std::string>& items, const std::string& separator = ", ");
+
 }  // namespace e2coop::detail

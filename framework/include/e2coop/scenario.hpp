@@ -2,6 +2,11 @@
 // The scenario file (INTERFACES.md, "Scenario file"): loaded, overridden by path, validated in full
 // before anything runs. Every invalid input raises InputError naming the file, the key and what was
 // expected.
+//
+// Every key's type, default, valid range, unit and meaning is declared once, in the scenario schema
+// (e2coop/scenario_schema.hpp, framework/src/scenario_schema.cpp); the comments below only say how
+// a field holds its key's value. The initial values here are the schema's defaults (a test checks
+// that they agree).
 
 #include <Eigen/Core>
 #include <string>
@@ -15,11 +20,10 @@ namespace e2coop {
 /// `--set obstacles[0].speed=V` changes the speed and keeps the direction.
 struct ObstacleSpec {
   Vec2 position{0, 0};   ///< m
-  double speed = 0.0;    ///< m/s, >= 0
-  double heading = 0.0;  ///< rad, direction of motion (meaningful even when speed is 0)
-  double radius = 0.5;   ///< m, body radius for collision checking, > 0
-  /// m, > 0 when the start is derived instead of given: this far from the swarm centre, placed so
-  /// that the obstacle meets the centre's straight path when the centre gets there (0: `position`).
+  double speed = 0.0;    ///< m/s
+  double heading = 0.0;  ///< rad (the file's heading_deg), meaningful even when speed is 0
+  double radius = 0.5;   ///< m
+  /// m; 0 when the start is `position`, else the start was derived from it (placeInterceptors).
   double intercept_distance = 0.0;
   Vec2 velocity() const;
 };
@@ -29,49 +33,46 @@ struct StaticObstacleSpec {
   enum class Shape { Box, Cylinder, Sphere };
   Shape shape = Shape::Box;
   Vec2 center{0, 0};                 ///< m
-  Eigen::Vector3d size{1, 1, 1};     ///< m, box edge lengths (x, y, z); boxes only
-  double yaw = 0.0;                  ///< rad, boxes only
+  Eigen::Vector3d size{1, 1, 1};     ///< m, boxes only
+  double yaw = 0.0;                  ///< rad (the file's yaw_deg), boxes only
   double radius = 1.0;               ///< m, cylinders and spheres
   double height = 10.0;              ///< m, cylinders
 };
 
 struct SwarmSpec {
-  int count = 5;                       ///< N, >= 1
+  int count = 5;                       ///< N (with formation: members, the number of members)
   std::string formation = "circle";    ///< "circle" or "members" (explicit positions)
-  double radius = 20.0;                ///< tau, m, > 0 for circle with count > 1
-  Vec2 center{0, 0};                   ///< m
-  double heading = 0.0;                ///< rad, initial heading of every member
-  double speed = 10.0;                 ///< v_s, m/s, > 0
-  Vec2 destination{400, 0};            ///< m, destination of the swarm centre
-  double uav_radius = 0.3;             ///< m, > 0, body radius for collision checking
+  double radius = 20.0;                ///< tau, m
+  Vec2 center{0, 0};                   ///< m (with formation: members, the members' centroid)
+  double heading = 0.0;                ///< rad (the file's heading_deg)
+  double speed = 10.0;                 ///< v_s, m/s
+  Vec2 destination{400, 0};            ///< m
+  double uav_radius = 0.3;             ///< m
   std::string vehicle = "quad_industrial";  ///< energy-model preset name
-  std::vector<Vec2> members;           ///< explicit initial positions (formation: members)
+  std::vector<Vec2> members;           ///< m (formation: members)
 };
 
 /// What each member's Lidar measures and how the measurements are tracked (docs/e2coop.md,
 /// "Perception"). With every noise, dropout and the communication's loss and latency at 0 (the
 /// defaults) sensing is perfect and shared, the paper's assumption, and the tracking keys are unused.
 struct SensingSpec {
-  double detection_range = 50.0;  ///< R_d, m: an obstacle is seen when any member is this close
-  double avoid_distance = 30.0;   ///< D_a, m: the swarm starts avoiding when any member is this close
-  /// s, >= 0: D_a grows by this times the obstacle's (perceived) speed, so that a faster obstacle
-  /// is avoided earlier (the paper's prototype: D_a = 60 m + v_obs x 1 s; E2COOP-SPEC section 8).
-  /// The obstacle must still be detected (within R_d).
+  double detection_range = 50.0;  ///< R_d, m
+  double avoid_distance = 30.0;   ///< D_a, m
+  /// s: D_a grows by this times the obstacle's (perceived) speed (the paper's prototype: D_a =
+  /// 60 m + v_obs x 1 s; E2COOP-SPEC section 8).
   double avoid_lead_time = 0.0;
-  double range_noise = 0.0;       ///< m, >= 0: standard deviation of a measured range
-  double bearing_noise = 0.0;     ///< rad, >= 0: standard deviation of a measured bearing
-  double dropout = 0.0;           ///< [0, 1): probability that one measurement is missed
-  /// m/s^2, >= 0: standard deviation of the obstacles' unmodelled acceleration, the Kalman filter's
-  /// process noise (discrete white-noise acceleration per time_step).
+  double range_noise = 0.0;       ///< m, standard deviation
+  double bearing_noise = 0.0;     ///< rad (the file's bearing_noise_deg), standard deviation
+  double dropout = 0.0;           ///< probability
+  /// m/s^2: the Kalman filter's process noise (discrete white-noise acceleration per time_step).
   double process_noise = 1.0;
-  double track_timeout = 1.0;     ///< s, > 0: a track not updated for longer is dropped
+  double track_timeout = 1.0;     ///< s
 };
 
 /// The members' broadcasts of their state and measurements (WiFi in the paper).
 struct CommunicationSpec {
-  double loss = 0.0;     ///< [0, 1): probability that one message is lost, per receiver
-  /// s, >= 0: delay of every message; delivered at the first step at or after sending + latency
-  /// (rounded up to a whole number of time steps).
+  double loss = 0.0;     ///< probability, per receiver
+  /// s: delivered at the first step at or after sending + latency (latencySteps()).
   double latency = 0.0;
 };
 
@@ -90,16 +91,16 @@ struct GuidanceSpec {
   /// Members following the guidance steer apart (turn and speed, separatedArc in simulator.hpp)
   /// when, continuing their arcs, they would come closer than max(d_v2v, 2 uav_radius) +
   /// separation_margin within separation_horizon.
-  double separation_margin = 2.0;   ///< m, >= 0
-  double separation_horizon = 3.0;  ///< s, >= 0
-  double separation_gain = 1.0;     ///< >= 0, weight of the crowding cost; 0 turns it off
+  double separation_margin = 2.0;   ///< m
+  double separation_horizon = 3.0;  ///< s
+  double separation_gain = 1.0;     ///< weight of the crowding cost; 0 turns it off
 };
 
 struct Scenario {
   std::string name;
   std::string file;          ///< where it was loaded from ("<string>" when parsed from text)
-  double time_step = 0.2;    ///< s, > 0
-  double max_time = 120.0;   ///< s, > time_step
+  double time_step = 0.2;    ///< s
+  double max_time = 120.0;   ///< s
   SwarmSpec swarm;
   std::vector<ObstacleSpec> obstacles;
   std::vector<StaticObstacleSpec> static_obstacles;
@@ -118,9 +119,13 @@ struct Scenario {
 };
 
 /// Every key a scenario file may hold, as the paths `--set` takes ("swarm.count",
-/// "obstacles[i].speed", "static_obstacles[i].radius", ...), from the loader's own key tables
-/// (docs/scenario.md documents each).
+/// "obstacles[i].speed", "static_obstacles[i].radius", ...), in the schema's order (sections such
+/// as "swarm" themselves are not listed).
 std::vector<std::string> scenarioKeys();
+
+/// The key table of docs/scenario.md (a Markdown table: key, type, default, valid, unit, meaning),
+/// generated from the schema.
+std::string scenarioKeysMarkdown();
 
 /// Loads `path`, applies `overrides` ("key.path=value", e.g. "swarm.count=8",
 /// "obstacles[0].speed=3") and validates. Throws InputError.

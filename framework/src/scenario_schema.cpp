@@ -1,0 +1,393 @@
+// The one declaration of the scenario file's keys (scenario_schema.hpp), and the texts derived from
+// it: scenarioKeys() and the key table of docs/scenario.md (scenarioKeysMarkdown()).
+
+#include "e2coop/scenario_schema.hpp"
+
+#include <algorithm>
+
+#include "e2coop/energy.hpp"
+#include "yaml_paths.hpp"
+
+namespace e2coop {
+
+namespace {
+
+using Type = ScenarioKeyType;
+
+constexpr double kInf = std::numeric_limits<double>::infinity();
+
+// The largest swarm a scenario may describe: the loader and every simulation step allocate in
+// proportion to it (and the steps are quadratic in it), so a mistyped count must not be taken.
+constexpr int kMaxSwarmCount = 1000;
+
+// ---- Where each section's fields live ----------------------------------------------------------
+
+// A field of the scenario itself, of one of its sections, or of entry i of one of its lists.
+template <auto M>
+ScenarioField top(Scenario& s, std::size_t) {
+  return &(s.*M);
+}
+template <auto Section, auto M>
+ScenarioField in(Scenario& s, std::size_t) {
+  return &((s.*Section).*M);
+}
+template <auto List, auto M>
+ScenarioField entry(Scenario& s, std::size_t i) {
+  return &((s.*List).at(i).*M);
+}
+
+// ---- Ranges ----------------------------------------------------------------------------------
+
+struct Range {
+  double min = -kInf;
+  bool minOpen = false;
+  double max = kInf;
+  bool maxOpen = false;
+};
+const Range kAny{};
+const Range kNonNegative{0.0, false, kInf, false};
+const Range kPositive{0.0, true, kInf, false};
+const Range kUnitInterval{0.0, false, 1.0, true};  // [0, 1)
+
+// ---- Entry builders ----------------------------------------------------------------------------
+
+using Field = std::function<ScenarioField(Scenario&, std::size_t)>;
+
+ScenarioKeySpec key(std::string path, Type type, Field field, ScenarioValue value, Range range,
+                    std::string unit, std::string meaning) {
+  ScenarioKeySpec k;
+  k.path = std::move(path);
+  k.type = type;
+  k.field = std::move(field);
+  k.value = std::move(value);
+  k.min = range.min;
+  k.minOpen = range.minOpen;
+  k.max = range.max;
+  k.maxOpen = range.maxOpen;
+  k.unit = std::move(unit);
+  k.meaning = std::move(meaning);
+  return k;
+}
+
+ScenarioKeySpec section(std::string path, Type type, std::string meaning) {
+  return key(std::move(path), type, nullptr, {}, kAny, "", std::move(meaning));
+}
+
+ScenarioKeySpec choice(std::string path, Field field, ScenarioValue value,
+                       std::vector<std::string> choices, std::string meaning) {
+  ScenarioKeySpec k = key(std::move(path), Type::Choice, std::move(field), std::move(value), kAny,
+                          "", std::move(meaning));
+  k.choices = std::move(choices);
+  return k;
+}
+
+ScenarioKeySpec withDefaultText(ScenarioKeySpec k, std::string text) {
+  k.defaultText = std::move(text);
+  return k;
+}
+ScenarioKeySpec withRule(ScenarioKeySpec k, std::string rule) {
+  k.rule = std::move(rule);
+  return k;
+}
+ScenarioKeySpec onlyWith(ScenarioKeySpec k, std::string sibling, std::vector<std::string> values) {
+  k.onlyKey = std::move(sibling);
+  k.onlyValues = std::move(values);
+  return k;
+}
+
+std::vector<std::string> vehicleNames() {
+  std::vector<std::string> names;
+  for (const VehicleParams& p : vehiclePresets()) names.push_back(p.name);
+  return names;
+}
+
+// ---- The declaration -------------------------------------------------------------------------
+// Order: the top level's keys, each section's keys right after it. Within a level it is the
+// order of the loader's "valid keys" list and of the docs.
+
+std::vector<ScenarioKeySpec> declare() {
+  using S = Scenario;
+  using W = SwarmSpec;
+  using O = ObstacleSpec;
+  using B = StaticObstacleSpec;
+  using R = SensingSpec;
+  using C = CommunicationSpec;
+  using F = SafetySpec;
+  using G = GuidanceSpec;
+  const std::vector<std::string> box{"box"}, round{"cylinder", "sphere"}, cylinder{"cylinder"};
+  return {
+      withDefaultText(key("name", Type::Text, top<&S::name>, {}, kAny, "",
+                          "the scenario's name in the metrics and logs"),
+                      "the file's name without extension"),
+      key("time_step", Type::Number, top<&S::time_step>, 0.2, kPositive, "s",
+          "the planning period dt"),
+      withRule(key("max_time", Type::Number, top<&S::max_time>, 120.0, kPositive, "s",
+                   "the flight ends here if the goal was not reached"),
+               "> time_step, at most 10^7 time steps"),
+
+      section("swarm", Type::Section, "the swarm and its initial formation"),
+      withRule(key("swarm.count", Type::Integer, in<&S::swarm, &W::count>, 5,
+                   Range{1, false, double(kMaxSwarmCount), false}, "", "N, the number of members"),
+               "with formation: members, the number of members if given"),
+      choice("swarm.formation", in<&S::swarm, &W::formation>, std::string("circle"),
+             {"circle", "members"}, "slots on a circle, or the explicit `members`"),
+      withRule(onlyWith(key("swarm.radius", Type::Number, in<&S::swarm, &W::radius>, 20.0,
+                            kNonNegative, "m", "tau, the circle's radius"),
+                        "formation", {"circle"}),
+               "neighbours at least 2 uav_radius apart"),
+      onlyWith(key("swarm.center", Type::Point, in<&S::swarm, &W::center>, Vec2(0, 0), kAny, "m",
+                   "the initial swarm centre (with formation: members, the members' centroid)"),
+               "formation", {"circle"}),
+      key("swarm.heading_deg", Type::Angle, in<&S::swarm, &W::heading>, 0.0, kAny, "deg",
+          "every member's initial heading"),
+      key("swarm.speed", Type::Number, in<&S::swarm, &W::speed>, 10.0, kPositive, "m/s",
+          "v_s, the cruise speed"),
+      withRule(key("swarm.destination", Type::Point, in<&S::swarm, &W::destination>, Vec2(400, 0),
+                   kAny, "m", "the destination of the swarm centre"),
+               "farther than guidance.goal_tolerance from the swarm centre"),
+      key("swarm.uav_radius", Type::Number, in<&S::swarm, &W::uav_radius>, 0.3, kPositive, "m",
+          "a member's body radius (collision checking)"),
+      choice("swarm.vehicle", in<&S::swarm, &W::vehicle>, std::string("quad_industrial"),
+             vehicleNames(), "the energy model's preset"),
+      withRule(onlyWith(key("swarm.members", Type::PointList, in<&S::swarm, &W::members>,
+                            std::vector<Vec2>{}, kAny, "m", "explicit initial positions"),
+                        "formation", {"members"}),
+               "1..1000 members, at least 2 uav_radius apart"),
+
+      section("obstacles", Type::List, "dynamic obstacles, point-like with a body radius"),
+      withRule(key("obstacles[i].position", Type::Point, entry<&S::obstacles, &O::position>,
+                   Vec2(0, 0), kAny, "m", "the start"),
+               "not with intercept_distance"),
+      withDefaultText(withRule(key("obstacles[i].velocity", Type::Point, nullptr, {}, kAny, "m/s",
+                                   "[vx, vy], instead of `speed` and `heading_deg`"),
+                               "either velocity or speed with heading_deg"),
+                      "none"),
+      withDefaultText(
+          withRule(key("obstacles[i].speed", Type::Number, entry<&S::obstacles, &O::speed>, {},
+                       kNonNegative, "m/s", "the speed along `heading_deg`"),
+                   "required with heading_deg"),
+          "none"),
+      withDefaultText(withRule(key("obstacles[i].heading_deg", Type::Angle,
+                                   entry<&S::obstacles, &O::heading>, {}, kAny, "deg",
+                                   "the direction of motion (also for speed 0, so that `--set "
+                                   "obstacles[i].speed=V` keeps it)"),
+                               "required with speed"),
+                      "none"),
+      key("obstacles[i].radius", Type::Number, entry<&S::obstacles, &O::radius>, 0.5, kPositive,
+          "m", "the body radius (collision checking)"),
+      withDefaultText(
+          withRule(key("obstacles[i].intercept_distance", Type::Number,
+                       entry<&S::obstacles, &O::intercept_distance>, 0.0, kPositive, "m",
+                       "start this far from the swarm centre, placed to meet the centre's "
+                       "straight path when the centre gets there"),
+                   "not with position"),
+          "none (position)"),
+
+      section("static_obstacles", Type::List, "buildings in the FCL world"),
+      withDefaultText(choice("static_obstacles[i].type", nullptr, {}, {"box", "cylinder", "sphere"},
+                             "the shape"),
+                      "required"),
+      key("static_obstacles[i].center", Type::Point, entry<&S::static_obstacles, &B::center>,
+          Vec2(0, 0), kAny, "m", "the footprint's centre"),
+      onlyWith(key("static_obstacles[i].size", Type::Vector3, entry<&S::static_obstacles, &B::size>,
+                   Eigen::Vector3d(1, 1, 1), kPositive, "m", "a box's edge lengths (x, y, z)"),
+               "type", box),
+      onlyWith(key("static_obstacles[i].yaw_deg", Type::Angle, entry<&S::static_obstacles, &B::yaw>,
+                   0.0, kAny, "deg", "a box's rotation"),
+               "type", box),
+      onlyWith(
+          key("static_obstacles[i].radius", Type::Number, entry<&S::static_obstacles, &B::radius>,
+              1.0, kPositive, "m", "a cylinder's or a sphere's radius"),
+          "type", round),
+      onlyWith(
+          key("static_obstacles[i].height", Type::Number, entry<&S::static_obstacles, &B::height>,
+              10.0, kPositive, "m", "a cylinder's height"),
+          "type", cylinder),
+
+      section("sensing", Type::Section, "what each member's Lidar measures (perfect by default)"),
+      key("sensing.detection_range", Type::Number, in<&S::sensing, &R::detection_range>, 50.0,
+          kPositive, "m", "R_d: an obstacle is seen when a member is this close"),
+      withRule(
+          key("sensing.avoid_distance", Type::Number, in<&S::sensing, &R::avoid_distance>, 30.0,
+              kPositive, "m", "D_a: the swarm starts avoiding when a member is this close"),
+          "<= sensing.detection_range"),
+      key("sensing.avoid_lead_time", Type::Number, in<&S::sensing, &R::avoid_lead_time>, 0.0,
+          kNonNegative, "s",
+          "D_a grows by this times the obstacle's perceived speed (a faster obstacle is avoided "
+          "earlier; the paper's prototype: D_a = 60 m, 1 s); the obstacle must still be within "
+          "R_d"),
+      key("sensing.range_noise", Type::Number, in<&S::sensing, &R::range_noise>, 0.0, kNonNegative,
+          "m", "standard deviation of a measured range"),
+      key("sensing.bearing_noise_deg", Type::Angle, in<&S::sensing, &R::bearing_noise>, 0.0,
+          kNonNegative, "deg", "standard deviation of a measured bearing"),
+      key("sensing.dropout", Type::Probability, in<&S::sensing, &R::dropout>, 0.0, kUnitInterval,
+          "", "probability that one measurement is missed"),
+      key("sensing.process_noise", Type::Number, in<&S::sensing, &R::process_noise>, 1.0,
+          kNonNegative, "m/s²", "the Kalman filter's process noise (unmodelled acceleration)"),
+      key("sensing.track_timeout", Type::Number, in<&S::sensing, &R::track_timeout>, 1.0, kPositive,
+          "s", "a track not updated for longer is dropped"),
+
+      section("safety", Type::Section,
+              "safeguard distances (violations are counted, not collisions)"),
+      key("safety.d_obs", Type::Number, in<&S::safety, &F::d_obs>, 16.0, kNonNegative, "m",
+          "D_obs, to obstacles (centre to centre)"),
+      key("safety.d_v2v", Type::Number, in<&S::safety, &F::d_v2v>, 0.5, kNonNegative, "m",
+          "D_v2v, between members (centre to centre)"),
+
+      section("guidance", Type::Section, "the shared NOMINAL guidance (docs/e2coop.md)"),
+      key("guidance.lookahead", Type::Number, in<&S::guidance, &G::lookahead>, 20.0, kPositive, "m",
+          "how far ahead of its slot a member steers"),
+      key("guidance.goal_tolerance", Type::Number, in<&S::guidance, &G::goal_tolerance>, 5.0,
+          kPositive, "m", "the flight ends when the swarm centre is this close to the destination"),
+      key("guidance.speed_gain", Type::Number, in<&S::guidance, &G::speed_gain>, 0.1, kNonNegative,
+          "1/s", "along-track slot error to speed correction"),
+      key("guidance.max_speed_ratio", Type::Number, in<&S::guidance, &G::max_speed_ratio>, 0.2,
+          kUnitInterval, "", "the nominal speed stays within v_s (1 ± this)"),
+      key("guidance.max_turn_rate_deg", Type::Number, in<&S::guidance, &G::max_turn_rate_deg>, 30.0,
+          kPositive, "deg/s", "the nominal turn-rate limit"),
+      key("guidance.separation_margin", Type::Number, in<&S::guidance, &G::separation_margin>, 2.0,
+          kNonNegative, "m",
+          "members keep max(D_v2v, 2 uav_radius) + this apart, and this from buildings' "
+          "surfaces"),
+      key("guidance.separation_horizon", Type::Number, in<&S::guidance, &G::separation_horizon>,
+          3.0, kNonNegative, "s", "how far ahead the guidance looks for crowding"),
+      key("guidance.separation_gain", Type::Number, in<&S::guidance, &G::separation_gain>, 1.0,
+          kNonNegative, "", "weight of the crowding cost; 0 turns the separation off"),
+
+      section("communication", Type::Section, "the members' broadcasts of state and measurements"),
+      key("communication.loss", Type::Probability, in<&S::communication, &C::loss>, 0.0,
+          kUnitInterval, "", "probability that one message is lost, per receiver"),
+      withRule(key("communication.latency", Type::Number, in<&S::communication, &C::latency>, 0.0,
+                   kNonNegative, "s", "delay of every message (rounded up to whole steps)"),
+               "< max_time"),
+  };
+}
+
+// ---- Texts -------------------------------------------------------------------------------------
+
+using detail::formatNumber;
+using detail::joinList;
+
+// "> 0", ">= 0", "[0, 1)", "1..1000", "" (no bound).
+std::string rangeText(const ScenarioKeySpec& k) {
+  if (k.type == Type::Integer) return formatNumber(k.min) + ".." + formatNumber(k.max);
+  if (k.hasMin() && k.hasMax()) {
+    return std::string(k.minOpen ? "(" : "[") + formatNumber(k.min) + ", " + formatNumber(k.max) +
+           (k.maxOpen ? ")" : "]");
+  }
+  if (k.hasMin()) return (k.minOpen ? "> " : ">= ") + formatNumber(k.min);
+  if (k.hasMax()) return (k.maxOpen ? "< " : "<= ") + formatNumber(k.max);
+  return "";
+}
+
+std::string vectorText(const double* v, int n) {
+  std::string text = "[";
+  for (int i = 0; i < n; ++i) text += (i ? ", " : "") + formatNumber(v[i]);
+  return text + "]";
+}
+
+}  // namespace
+
+std::string ScenarioKeySpec::parent() const {
+  const auto dot = path.rfind('.');
+  return dot == std::string::npos ? "" : path.substr(0, dot);
+}
+
+std::string ScenarioKeySpec::name() const {
+  const auto dot = path.rfind('.');
+  return dot == std::string::npos ? path : path.substr(dot + 1);
+}
+
+const std::vector<ScenarioKeySpec>& scenarioSchema() {
+  static const std::vector<ScenarioKeySpec> schema = declare();
+  return schema;
+}
+
+const ScenarioKeySpec* findScenarioKey(const std::string& path) {
+  for (const ScenarioKeySpec& k : scenarioSchema()) {
+    if (k.path == path) return &k;
+  }
+  return nullptr;
+}
+
+std::vector<const ScenarioKeySpec*> scenarioSectionKeys(const std::string& parent) {
+  std::vector<const ScenarioKeySpec*> keys;
+  for (const ScenarioKeySpec& k : scenarioSchema()) {
+    if (k.parent() == parent) keys.push_back(&k);
+  }
+  return keys;
+}
+
+std::string scenarioKeyTypeText(const ScenarioKeySpec& k) {
+  switch (k.type) {
+    case Type::Text:
+      return "text";
+    case Type::Choice:
+      return "choice";
+    case Type::Integer:
+      return "integer";
+    case Type::Number:
+    case Type::Angle:
+      return "number";
+    case Type::Probability:
+      return "probability";
+    case Type::Point:
+      return "[x, y]";
+    case Type::Vector3:
+      return "[x, y, z]";
+    case Type::PointList:
+      return "list of [x, y]";
+    case Type::Section:
+      return "map";
+    case Type::List:
+      return "list of maps";
+  }
+  return "";
+}
+
+std::string scenarioKeyDefaultText(const ScenarioKeySpec& k) {
+  if (!k.defaultText.empty()) return k.defaultText;
+  struct Text {
+    std::string operator()(std::monostate) const { return ""; }
+    std::string operator()(const std::string& s) const { return s; }
+    std::string operator()(int i) const { return std::to_string(i); }
+    std::string operator()(double d) const { return formatNumber(d); }
+    std::string operator()(const Vec2& v) const { return vectorText(v.data(), 2); }
+    std::string operator()(const Eigen::Vector3d& v) const { return vectorText(v.data(), 3); }
+    std::string operator()(const std::vector<Vec2>& v) const { return v.empty() ? "none" : "…"; }
+  };
+  return std::visit(Text{}, k.value);
+}
+
+std::string scenarioKeyValidText(const ScenarioKeySpec& k) {
+  std::vector<std::string> parts;
+  if (k.type == Type::Choice) parts.push_back(joinList(k.choices, ", "));
+  const std::string range = rangeText(k);
+  if (!range.empty()) parts.push_back(k.type == Type::Vector3 ? "each " + range : range);
+  if (!k.rule.empty()) parts.push_back(k.rule);
+  if (!k.onlyKey.empty())
+    parts.push_back("only with " + k.onlyKey + ": " + joinList(k.onlyValues, ", "));
+  return joinList(parts, "; ");
+}
+
+std::vector<std::string> scenarioKeys() {
+  std::vector<std::string> keys;
+  for (const ScenarioKeySpec& k : scenarioSchema()) {
+    if (!k.isSection()) keys.push_back(k.path);
+  }
+  return keys;
+}
+
+std::string scenarioKeysMarkdown() {
+  std::string table =
+      "| key | type | default | valid | unit | meaning |\n|---|---|---|---|---|---|\n";
+  for (const ScenarioKeySpec& k : scenarioSchema()) {
+    const std::string path = k.type == Type::List ? k.path + "[i]" : k.path;
+    const std::string cell = k.isSection() ? "**`" + path + "`**" : "`" + path + "`";
+    table += "| " + cell + " | " + scenarioKeyTypeText(k) + " | " + scenarioKeyDefaultText(k) +
+             " | " + scenarioKeyValidText(k) + " | " + k.unit + " | " + k.meaning + " |\n";
+  }
+  return table;
+}
+
+}  // namespace e2coop
