@@ -9,6 +9,9 @@ set(E2COOP_INSTALL_CMAKEDIR ${CMAKE_INSTALL_LIBDIR}/cmake/e2coop)
 
 # Installed binaries find the framework library relative to themselves.
 set_target_properties(e2coop PROPERTIES INSTALL_RPATH "$ORIGIN/../${CMAKE_INSTALL_LIBDIR}")
+# ... and the framework finds the core library next to itself (a user's executable that links
+# e2coop::framework alone, with --as-needed, does not list libe2coop_core itself).
+set_target_properties(e2coop_framework PROPERTIES INSTALL_RPATH "$ORIGIN")
 get_property(e2coop_modules GLOBAL PROPERTY E2COOP_MODULES)
 set_target_properties(${e2coop_modules} PROPERTIES INSTALL_RPATH "$ORIGIN/../..")
 
