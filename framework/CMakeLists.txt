@@ -22,10 +22,14 @@ set_target_properties(e2coop_core PROPERTIES VERSION ${PROJECT_VERSION} SOVERSIO
 # on the core library. Installed as e2coop::framework.
 add_library(e2coop_framework SHARED
   src/bench.cpp
+  src/bench_runner.cpp
   src/campaign.cpp
-  src/isolation.cpp
+  src/campaign_runner.cpp
+  src/exec/process_pool.cpp
+  src/files.cpp
   src/metrics.cpp
   src/ompl/benchmark.cpp
+  src/ompl/benchmark_log.cpp
   src/ompl/swarm_planner.cpp
   src/ompl/swarm_space.cpp
   src/perception.cpp

@@ -2,8 +2,14 @@
 // The `e2coop` command's subcommands. Each returns the process exit status:
 // 0 success, 2 bad input, 3 plugin not loadable, 1 anything else.
 
+#include <exception>
 #include <string>
 #include <vector>
+
+namespace e2coop {
+class PluginLoader;
+struct PlannerConfig;
+}  // namespace e2coop
 
 namespace e2coop::cli {
 
@@ -15,5 +21,18 @@ int main(int argc, char** argv);
 
 /// Where the default planner configuration lives (next to the executable's prefix).
 std::string defaultPlannerConfig();
+
+/// Exit statuses.
+constexpr int kOk = 0, kFailure = 1, kBadInput = 2, kPluginError = 3;
+
+/// Command-line mistakes are bad input too: "e2coop run: --seed: expected ...".
+[[noreturn]] void badArgument(const std::string& command, const std::string& option,
+                              const std::string& expected);
+/// The command's exit status for an error (an exception in flight), after its one-line message.
+int reportError(const std::exception_ptr& error);
+
+/// Loads the modules the configuration names (all found when it names none) into the global
+/// registry, through the process's one loader.
+PluginLoader& loadPlugins(const PlannerConfig& config);
 
 }  // namespace e2coop::cli

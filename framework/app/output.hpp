@@ -5,12 +5,12 @@
 #include <string>
 
 #include "e2coop/field.hpp"
+#include "e2coop/files.hpp"
 #include "e2coop/simulator.hpp"
 
 namespace e2coop::cli {
 
-/// Writes `content` to `path` atomically (temporary file in the same directory, then rename).
-void writeFileAtomically(const std::string& path, const std::string& content);
+using e2coop::writeFileAtomically;
 
 /// DIR/metrics.json, DIR/trajectory.csv, DIR/obstacles.csv (DIR is created if missing).
 void writeFlight(const std::string& dir, const Flight& flight);

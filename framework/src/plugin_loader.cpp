@@ -47,6 +47,11 @@ struct PluginLoader::Libraries {
   }
 };
 
+PluginLoader& PluginLoader::process() {
+  static PluginLoader loader;
+  return loader;
+}
+
 PluginLoader::PluginLoader() {
   for (const auto& dir : splitPath(std::getenv("E2COOP_PLUGIN_PATH"))) addUnique(search_path_, dir);
   std::error_code ec;

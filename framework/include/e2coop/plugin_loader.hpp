@@ -39,6 +39,10 @@ class PluginLoader {
 
   const std::vector<LoadedModule>& loaded() const { return loaded_; }
 
+  /// The process's loader, which loads into PlannerRegistry::global(): every command uses this
+  /// one, so a module is mapped once however many commands or flights ask for it.
+  static PluginLoader& process();
+
  private:
   std::string find(const std::string& name) const;
   struct Libraries;

@@ -8,6 +8,7 @@
 #include <sstream>
 
 #include "e2coop/errors.hpp"
+#include "e2coop/exec/process_pool.hpp"
 #include "e2coop/ompl/swarm_planner.hpp"
 #include "e2coop/ompl/swarm_space.hpp"
 #include "e2coop/scenario.hpp"
@@ -22,7 +23,7 @@ namespace ob = ompl::base;
 namespace {
 
 #if defined(__SANITIZE_ADDRESS__)
-// GCC 12's AddressSanitizer runtime does not keep its allocator consistent across fork() while
+// GCC 12's AddressSanitizer runtime does not keep its allocator consistent across a fork while
 // another thread allocates, and OMPL's Benchmark runs its termination-condition and progress
 // threads during solve(): flights forked there can deadlock in the child. Sanitizer builds fly
 // in process (the containment tests are skipped there; the release suite runs them).
@@ -104,7 +105,7 @@ std::string benchmarkPoint(const BenchSpec& spec, const BenchPoint& point,
     // Each flight in its own process: a module that crashes or never returns costs one failed run
     // (Crash, Timeout), not the sweep.
     if (auto* swarm = dynamic_cast<SwarmPlanner*>(planner.get()))
-      swarm->setIsolated(kIsolateFlights, std::max(2.0, 0.25 * spec.time_limit));
+      swarm->setIsolated(kIsolateFlights, exec::graceFor(spec.time_limit));
     benchmark.addPlanner(planner);
   }
   // Run r of every planner flies with seed spec.seed + r: reruns and shards give the same rows.

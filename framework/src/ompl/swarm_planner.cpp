@@ -10,7 +10,7 @@
 #include <sstream>
 
 #include "e2coop/errors.hpp"
-#include "e2coop/isolation.hpp"
+#include "e2coop/exec/process_pool.hpp"
 #include "e2coop/ompl/swarm_space.hpp"
 #include "e2coop/simulator.hpp"
 
@@ -83,9 +83,9 @@ ob::PlannerStatus SwarmPlanner::solveOrdinary(const ob::PlannerTerminationCondit
 
 namespace {
 
-/// One step of the flight on the wire: "p ENERGY DISTANCE x0 y0 h0 x1 y1 h1 ...".
+/// One step of the flight on the wire: "ENERGY DISTANCE x0 y0 h0 x1 y1 h1 ..." (hexadecimal).
 std::string stepLine(const Simulator& sim) {
-  std::string line = "p";
+  std::string line;
   auto add = [&line](double v) {
     char buf[48];
     std::snprintf(buf, sizeof buf, " %a", v);
@@ -98,13 +98,7 @@ std::string stepLine(const Simulator& sim) {
     add(m.position.y());
     add(m.heading);
   }
-  return line + "\n";
-}
-
-std::string oneLine(std::string text) {
-  for (char& c : text)
-    if (c == '\n' || c == '\r') c = ' ';
-  return text;
+  return line.substr(1);
 }
 
 }  // namespace
@@ -165,52 +159,40 @@ ob::PlannerStatus SwarmPlanner::solve(const ob::PlannerTerminationCondition& ptc
       failure = e.what();
     }
   } else {
-    // The child streams every step ("p ..."), then the metrics ("m ...") and the end ("r STOPPED
-    // DISTANCE"), or the local planner's exception ("e MESSAGE").
-    std::string pending;
-    std::vector<double> pose;
+    // The child streams every step (progress "ENERGY DISTANCE x0 y0 h0 ..."), then the metrics
+    // and the end ("1" when the termination condition stopped the flight); an exception of the
+    // local planner is its error message.
     bool ended = false;
-    auto line = [&](const std::string& l) {
-      if (l.rfind("p ", 0) == 0) {
-        std::istringstream in(l.substr(2));
-        std::vector<double> v;
-        for (std::string t; in >> t;) v.push_back(std::strtod(t.c_str(), nullptr));
-        if (v.size() != 2 + 3 * members) return;
-        progress_energy_ = v[0];
-        progress_distance_ = remaining = v[1];
-        record(v.data() + 2);
-      } else if (l.rfind("m ", 0) == 0) {
-        metrics = decodeMetrics(l.substr(2));
-      } else if (l.rfind("r ", 0) == 0) {
-        stopped = l.size() > 2 && l[2] == '1';
-        ended = true;
-      } else if (l.rfind("e ", 0) == 0) {
-        failure = l.substr(2);
-      }
-    };
-    const ChildOutcome outcome = runInChild(
-        [&](int fd) {
-          try {
-            bool child_stopped = false;
-            const Flight flight = fly([] { return childStopRequested(); },
-                                      [fd](const Simulator& sim) { writeAll(fd, stepLine(sim)); },
-                                      child_stopped);
-            writeAll(fd, "m " + encodeMetrics(flight.metrics) + "\n");
-            writeAll(fd, std::string("r ") + (child_stopped ? "1" : "0") + "\n");
-          } catch (const std::exception& e) {
-            writeAll(fd, "e " + oneLine(e.what()) + "\n");
-          }
+    const exec::Outcome outcome = exec::runIsolated(
+        [&](exec::Channel& channel) {
+          bool child_stopped = false;
+          const Flight flight = fly([] { return exec::stopRequested(); },
+                                    [&channel](const Simulator& sim) { channel.progress(stepLine(sim)); },
+                                    child_stopped);
+          channel.metrics(encodeMetrics(flight.metrics));
+          channel.end(child_stopped ? "1" : "0");
           return 0;
         },
-        [&ptc] { return bool(ptc); }, grace_s_,
-        [&](std::string_view chunk) {
-          pending.append(chunk);
-          for (std::size_t nl; (nl = pending.find('\n')) != std::string::npos;) {
-            line(pending.substr(0, nl));
-            pending.erase(0, nl + 1);
+        0.0, [&ptc] { return bool(ptc) || exec::stopRequested(); }, grace_s_,
+        [&](const exec::Message& m) {
+          if (m.kind == exec::MessageKind::Progress) {
+            std::istringstream in(m.payload);
+            std::vector<double> v;
+            for (std::string t; in >> t;) v.push_back(std::strtod(t.c_str(), nullptr));
+            if (v.size() != 2 + 3 * members) return;
+            progress_energy_ = v[0];
+            progress_distance_ = remaining = v[1];
+            record(v.data() + 2);
+          } else if (m.kind == exec::MessageKind::Metrics) {
+            metrics = decodeMetrics(m.payload);
+          } else if (m.kind == exec::MessageKind::End) {
+            stopped = m.payload == "1";
+            ended = true;
+          } else if (m.kind == exec::MessageKind::Error) {
+            failure = m.payload;
           }
         });
-    if (outcome.kind == ChildOutcome::Kind::Killed) {
+    if (outcome.status == exec::Outcome::Status::Stopped) {
       si_->freeState(scratch);
       OMPL_ERROR("%s: the local planner did not stop within %g s of the termination condition; "
                  "its flight was killed",

@@ -38,7 +38,7 @@ class SwarmPlanner : public ompl::base::Planner {
   unsigned long seed() const { return seed_; }
   void setSeed(unsigned long seed) { seed_ = seed; }
 
-  /// Isolation (off by default): each solve() flies in a forked child process (isolation.hpp), so
+  /// Isolation (off by default): each solve() flies in a child process (exec/process_pool.hpp), so
   /// that a local planner that crashes ends the run with CRASH and one that keeps flying past the
   /// termination condition is killed `grace_s` seconds later and ends it with TIMEOUT, instead of
   /// taking the caller down or hanging it. Results are identical to flying in-process, bit for

@@ -6,7 +6,7 @@
 #include <string>
 #include <vector>
 
-namespace e2coop::cli {
+namespace e2coop::omplx {
 
 struct LoggedPlanner {
   std::string name;  ///< as OMPL writes it ("geometric_E2Coop")
@@ -29,4 +29,4 @@ LoggedExperiment parseBenchmarkLog(const std::string& text, const std::string& f
 /// The planner's configured name ("E2Coop" for "geometric_E2Coop").
 std::string plannerName(const std::string& logged);
 
-}  // namespace e2coop::cli
+}  // namespace e2coop::omplx

@@ -1,9 +1,9 @@
-#include "bench_log.hpp"
+#include "e2coop/ompl/benchmark_log.hpp"
 
 #include <sstream>
 #include <stdexcept>
 
-namespace e2coop::cli {
+namespace e2coop::omplx {
 namespace {
 
 class Lines {
@@ -116,4 +116,4 @@ std::string plannerName(const std::string& logged) {
   return logged;
 }
 
-}  // namespace e2coop::cli
+}  // namespace e2coop::omplx

@@ -1,0 +1,207 @@
+// `e2coop run`: one closed-loop flight of a scenario with a configured planner, in a child process
+// (exec/process_pool.hpp), with its metrics, trajectory and field files.
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <iostream>
+#include <stdexcept>
+
+#include "cli.hpp"
+#include "e2coop/errors.hpp"
+#include "e2coop/exec/process_pool.hpp"
+#include "e2coop/planner_config.hpp"
+#include "e2coop/plugin_loader.hpp"
+#include "e2coop/registry.hpp"
+#include "e2coop/scenario.hpp"
+#include "e2coop/simulator.hpp"
+#include "output.hpp"
+
+namespace e2coop::cli {
+namespace {
+
+struct RunOptions {
+  std::string scenario, planner, config, out;
+  std::uint64_t seed = 1;
+  bool json = false;
+  double time_limit = 0.0;  ///< s of wall-clock time for the flight; 0: none
+  std::vector<double> field_at;  ///< s: write the environment field at these times (with --out)
+  std::vector<std::string> scenario_overrides;
+  std::vector<std::pair<std::string, double>> planner_overrides;
+};
+
+RunOptions parseRun(const std::vector<std::string>& args) {
+  RunOptions o;
+  auto value = [&](std::size_t& i) -> const std::string& {
+    if (i + 1 >= args.size()) badArgument("run", args[i], "a value after it");
+    return args[++i];
+  };
+  for (std::size_t i = 0; i < args.size(); ++i) {
+    const std::string& a = args[i];
+    if (a == "--planner") {
+      o.planner = value(i);
+    } else if (a == "--config") {
+      o.config = value(i);
+    } else if (a == "--out") {
+      o.out = value(i);
+    } else if (a == "--json") {
+      o.json = true;
+    } else if (a == "--field-at") {
+      const std::string& v = value(i);
+      try {
+        std::size_t used = 0;
+        const double t = std::stod(v, &used);
+        if (used != v.size() || !(t >= 0) || !std::isfinite(t)) throw std::invalid_argument(v);
+        o.field_at.push_back(t);
+      } catch (const std::exception&) {
+        badArgument("run", "--field-at", "a time in seconds >= 0, got '" + v + "'");
+      }
+    } else if (a == "--time-limit") {
+      const std::string& v = value(i);
+      try {
+        std::size_t used = 0;
+        o.time_limit = std::stod(v, &used);
+        if (used != v.size() || !(o.time_limit > 0) || !std::isfinite(o.time_limit))
+          throw std::invalid_argument(v);
+      } catch (const std::exception&) {
+        badArgument("run", "--time-limit", "a positive number of seconds, got '" + v + "'");
+      }
+    } else if (a == "--seed") {
+      const std::string& v = value(i);
+      try {
+        std::size_t used = 0;
+        if (v.empty() || v[0] == '-') throw std::invalid_argument(v);
+        o.seed = std::stoull(v, &used);
+        if (used != v.size()) throw std::invalid_argument(v);
+      } catch (const std::exception&) {
+        badArgument("run", "--seed", "a non-negative integer, got '" + v + "'");
+      }
+    } else if (a == "--set") {
+      const std::string& kv = value(i);
+      const auto eq = kv.find('=');
+      if (eq == std::string::npos || eq == 0)
+        badArgument("run", "--set", "KEY=VALUE, got '" + kv + "'");
+      const std::string key = kv.substr(0, eq), val = kv.substr(eq + 1);
+      if (key.rfind("planner.", 0) == 0) {
+        try {
+          std::size_t used = 0;
+          const double d = std::stod(val, &used);
+          if (used != val.size() || !std::isfinite(d)) throw std::invalid_argument(val);
+          o.planner_overrides.emplace_back(key.substr(8), d);
+        } catch (const std::exception&) {
+          throw InputError("--set", key, "a finite number, got '" + val + "'");
+        }
+      } else {
+        o.scenario_overrides.push_back(kv);
+      }
+    } else if (!a.empty() && a[0] == '-') {
+      badArgument("run", a,
+                  "one of --planner --config --seed --out --json --set --field-at --time-limit");
+    } else if (o.scenario.empty()) {
+      o.scenario = a;
+    } else {
+      badArgument("run", a, "a single scenario file (already have '" + o.scenario + "')");
+    }
+  }
+  if (o.scenario.empty()) badArgument("run", "SCENARIO", "a scenario file");
+  if (o.planner.empty()) badArgument("run", "--planner", "a planner name from the configuration");
+  if (o.config.empty()) o.config = defaultPlannerConfig();
+  if (!o.field_at.empty() && o.out.empty()) badArgument("run", "--field-at", "--out DIR as well");
+  return o;
+}
+
+/// Thrown in the child when the parent asked it to stop (--time-limit): nothing is written.
+struct Stopped {};
+constexpr int kStoppedStatus = 75;
+
+}  // namespace
+
+int run(const std::vector<std::string>& args) {
+  const RunOptions o = parseRun(args);
+  const Scenario scenario = loadScenario(o.scenario, o.scenario_overrides);
+  const PlannerConfig config = loadPlannerConfig(o.config);
+  loadPlugins(config);
+  const auto& entry = config.find(o.planner);
+  auto planner = instantiate(config, o.planner, PlannerRegistry::global(), o.planner_overrides);
+
+  // The flight, its files and its report, in a child process: a planner module that crashes or
+  // overruns --time-limit ends the command with a message instead of a core dump or a hang, and
+  // leaves no output behind (the files are written, atomically, only after the flight).
+  auto fly = [&]() -> int {
+    Simulator simulator(scenario, *planner, o.seed);
+    // Step by step, keeping the swarm's snapshot at each requested time for the field files.
+    std::vector<FieldSnapshot> snapshots;
+    std::vector<double> pending = o.field_at;
+    std::sort(pending.begin(), pending.end());
+    auto take = [&] {
+      while (!pending.empty() && simulator.time() + 1e-9 >= pending.front()) {
+        snapshots.push_back(fieldSnapshot(simulator, scenario, *planner));
+        pending.erase(pending.begin());
+      }
+    };
+    const auto t0 = std::chrono::steady_clock::now();
+    take();
+    while (simulator.step()) {
+      if (exec::stopRequested()) throw Stopped{};
+      take();
+    }
+    take();
+    Flight flight = simulator.finish(o.planner, entry.type);
+    flight.metrics.wall_time_s =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    if (exec::stopRequested()) throw Stopped{};
+    for (const auto& snap : snapshots) writeFieldSnapshot(o.out, snap);
+    if (!o.out.empty()) writeFlight(o.out, flight);
+    if (o.json) {
+      std::cout << toJson(flight.metrics) << std::endl;
+    } else {
+      std::cout << summary(flight, scenario);
+      if (!o.out.empty())
+        std::cout << "  outputs:  " << o.out << "/{metrics.json,trajectory.csv,obstacles.csv}\n";
+    }
+    return kOk;
+  };
+  const std::string who = "planner '" + o.planner + "' (type " + entry.type + ", module " +
+                          PlannerRegistry::global().get(entry.type).module + ")";
+  char limit[32];
+  std::snprintf(limit, sizeof limit, "%g", o.time_limit);
+  const std::string overran = "e2coop: run: " + who + " did not finish " + o.scenario +
+                              " within --time-limit " + limit +
+                              " s; the flight was stopped and nothing was written\n";
+  const exec::StopSignals stop_signals;  // Ctrl-C stops the flight; nothing is written
+  const exec::Outcome outcome = exec::runIsolated(
+      [&](exec::Channel& channel) {
+        try {
+          const int status = fly();
+          channel.end();
+          return status;
+        } catch (const Stopped&) {
+          return kStoppedStatus;  // the parent says why
+        } catch (const InputError&) {
+          return reportError(std::current_exception());
+        } catch (const std::exception& e) {
+          std::cerr << "e2coop: run: " << who << " failed while flying " << o.scenario << ": "
+                    << e.what() << "; nothing was written\n";
+          return kFailure;
+        }
+      },
+      o.time_limit, exec::stopRequested, 2.0);
+  using Status = exec::Outcome::Status;
+  const bool stopped = (outcome.status == Status::Failed && outcome.exit_code == kStoppedStatus) ||
+                       outcome.status == Status::Stopped || outcome.status == Status::TimedOut;
+  if (stopped && exec::stopRequested()) {
+    std::cerr << "e2coop: run: interrupted; the flight was stopped and nothing was written\n";
+    return 130;
+  }
+  if (stopped) {
+    std::cerr << overran;
+  } else if (outcome.status == Status::Completed || outcome.status == Status::Failed) {
+    return outcome.exit_code;
+  } else {
+    std::cerr << "e2coop: run: " << who << " crashed while flying " << o.scenario << " ("
+              << outcome.describe() << "); nothing was written\n";
+  }
+  return kFailure;
+}
+
+}  // namespace e2coop::cli

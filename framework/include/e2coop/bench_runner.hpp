@@ -1,0 +1,77 @@
+#pragma once
+// Running a benchmark file's experiment matrix (`e2coop bench`): one OMPL benchmark log per matrix
+// point, each point in its own worker process of an exec::ProcessPool, resumable, with results.db
+// from ompl_benchmark_statistics and summary.csv. The command parses and prints; this does the
+// work and is what the tests drive, with fixture planners in a local registry.
+
+#include <cstddef>
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "e2coop/bench.hpp"
+#include "e2coop/ompl/benchmark_log.hpp"
+#include "e2coop/planner_config.hpp"
+#include "e2coop/registry.hpp"
+
+namespace e2coop {
+
+struct BenchRunOptions {
+  std::string out;  ///< the output directory (logs/, results.db, summary.csv)
+  int jobs = 1;     ///< worker processes
+  int shard_k = 1, shard_n = 1;  ///< run every n-th point, starting at k - 1 (1-based)
+  /// Called once before the workers start (points already done when resuming, points in this
+  /// shard), then after each finished point.
+  std::function<void(std::size_t, std::size_t)> on_progress;
+  /// One-line notes while running (a point that failed: the sweep goes on).
+  std::function<void(const std::string&)> on_note;
+  /// Polled while the workers run; true stops the sweep (finished logs are kept). Default: the
+  /// process's stop flag (exec::stopRequested()).
+  std::function<bool()> stop;
+  /// The ompl_benchmark_statistics program; empty: found on the usual paths.
+  std::string statistics_tool;
+};
+
+struct BenchPointResult {
+  BenchPoint point;
+  omplx::LoggedExperiment experiment;
+};
+
+struct BenchRunResult {
+  std::size_t matrix_points = 0;  ///< in the whole matrix
+  std::size_t points = 0;         ///< in this shard
+  std::size_t resumed = 0;        ///< found finished when the run started
+  std::vector<BenchPointResult> results;  ///< every finished point of this shard, in matrix order
+  int failures = 0;   ///< points whose worker failed (crashed, threw, timed out)
+  int bad_input = 0;  ///< of those, bad input (a scenario override or configuration)
+  bool interrupted = false;
+  std::string logs, database, summary;  ///< paths
+  double wall_s = 0.0;
+};
+
+/// The log file of a point inside `logs`.
+std::string benchLogPath(const std::string& logs, const BenchSpec& spec, const BenchPoint& point);
+
+/// Everything that decides the logs of a benchmark as run (after --runs and --set), for the
+/// resume check: the spec, the scenario file's text and the planners' configurations.
+std::string benchIdentity(const BenchSpec& spec, const PlannerConfig& config);
+
+/// The wall-clock limit of one matrix point's worker: every run of every planner at its
+/// time limit and grace, plus set-up.
+double benchPointTimeLimit(const BenchSpec& spec);
+
+/// Runs (or resumes) the sweep. Checks everything it can before anything flies: the planners
+/// (InputError), every point's scenario (InputError), and the output directory (InputError when
+/// it holds another experiment). Without an interruption it then writes results.db and
+/// summary.csv.
+BenchRunResult runBench(const BenchSpec& spec, const PlannerConfig& config,
+                        const PlannerRegistry& registry, const BenchRunOptions& options);
+
+/// summary.csv: per (point, planner), mean/std/min/max of OMPL's time and every flight metric.
+std::string benchSummaryCsv(const BenchSpec& spec, const std::vector<BenchPointResult>& results);
+
+/// The table `e2coop bench` prints: turning energy, closest approaches and collisions per point
+/// and planner, and E2Coop's turning-energy saving against each other planner.
+std::string benchTable(const BenchSpec& spec, const std::vector<BenchPointResult>& results);
+
+}  // namespace e2coop

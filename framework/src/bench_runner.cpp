@@ -1,0 +1,292 @@
+#include "e2coop/bench_runner.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <map>
+#include <sstream>
+
+#include "e2coop/errors.hpp"
+#include "e2coop/exec/process_pool.hpp"
+#include "e2coop/files.hpp"
+#include "e2coop/metrics.hpp"
+#include "e2coop/ompl/benchmark.hpp"
+#include "e2coop/scenario.hpp"
+
+namespace e2coop {
+namespace fs = std::filesystem;
+
+namespace {
+
+constexpr int kBadInputStatus = 2;
+
+struct Statistic {
+  double mean = 0, std = 0, min = 0, max = 0;
+  std::size_t n = 0;
+};
+
+Statistic statistic(const std::vector<double>& v) {
+  Statistic s;
+  s.n = v.size();
+  if (v.empty()) return s;
+  s.min = *std::min_element(v.begin(), v.end());
+  s.max = *std::max_element(v.begin(), v.end());
+  for (double x : v) s.mean += x;
+  s.mean /= double(v.size());
+  for (double x : v) s.std += (x - s.mean) * (x - s.mean);
+  s.std = v.size() > 1 ? std::sqrt(s.std / double(v.size() - 1)) : 0.0;
+  return s;
+}
+
+std::string real(double v) {
+  char buf[40];
+  std::snprintf(buf, sizeof buf, "%.10g", v);
+  return buf;
+}
+
+/// The metrics summarised per (matrix point, planner): OMPL's own time and every flight metric.
+std::vector<std::string> summaryMetrics() {
+  std::vector<std::string> names = {"time REAL"};
+  for (const auto& f : scalarMetricFields()) names.push_back(f.name + " " + f.type);
+  return names;
+}
+
+std::string bareName(const std::string& property) { return property.substr(0, property.find(' ')); }
+
+std::string statisticsTool(const std::string& configured) {
+  if (!configured.empty()) return configured;
+  for (const char* candidate :
+       {"/usr/bin/ompl_benchmark_statistics", "/usr/local/bin/ompl_benchmark_statistics"})
+    if (fs::exists(candidate)) return candidate;
+  return "ompl_benchmark_statistics";
+}
+
+std::string shellQuote(const std::string& s) {
+  std::string out = "'";
+  for (char c : s) out += c == '\'' ? std::string("'\\''") : std::string(1, c);
+  return out + "'";
+}
+
+/// The scenario overrides of a point: the spec's `set:` (without planner.*) and the sweep's.
+std::vector<std::string> scenarioOverrides(const BenchSpec& spec, const BenchPoint& point) {
+  std::vector<std::string> overrides;
+  for (const auto& kv : spec.set)
+    if (kv.rfind("planner.", 0) != 0) overrides.push_back(kv);
+  for (const auto& s : point.scenarioOverrides()) overrides.push_back(s);
+  return overrides;
+}
+
+/// Makes `logs` hold this experiment: refuses one that holds another, stamps a new one.
+void claimOutput(const fs::path& logs, const std::string& out, const std::string& identity) {
+  fs::create_directories(logs);
+  const fs::path stamp = logs / "experiment.txt";
+  if (fs::exists(stamp)) {
+    if (readFile(stamp.string()) != identity)
+      throw InputError(out, "--out",
+                       "a directory for this experiment: it holds results of another "
+                       "configuration (see " + stamp.string() + "); use another --out or remove it");
+  } else {
+    writeFileAtomically(stamp.string(), identity);
+  }
+  for (const auto& entry : fs::directory_iterator(logs))  // leftovers of an interrupted run
+    if (entry.path().string().find(".tmp.") != std::string::npos) fs::remove(entry.path());
+}
+
+}  // namespace
+
+std::string benchLogPath(const std::string& logs, const BenchSpec& spec, const BenchPoint& point) {
+  return (fs::path(logs) / (spec.name + "_" + point.label() + ".log")).string();
+}
+
+std::string benchIdentity(const BenchSpec& spec, const PlannerConfig& config) {
+  std::ostringstream os;
+  os << "name " << spec.name << "\nscenario " << spec.scenario << "\nruns " << spec.runs
+     << "\nseed " << spec.seed << "\ntime_limit " << spec.time_limit << "\n";
+  os << "scenario file:\n" << readFile(spec.scenario) << "\n";
+  for (const auto& kv : spec.set) os << "set " << kv << "\n";
+  for (const auto& s : spec.sweep) {
+    os << "sweep " << s.key;
+    for (const auto& v : s.values) os << " " << v;
+    os << "\n";
+  }
+  for (const auto& name : spec.planners) {
+    const auto& entry = config.find(name);
+    os << "planner " << name << " " << entry.type;
+    for (const auto& [k, v] : entry.params) os << " " << k << "=" << real(v);
+    os << "\n";
+  }
+  return os.str();
+}
+
+double benchPointTimeLimit(const BenchSpec& spec) {
+  const double per_run = spec.time_limit + exec::graceFor(spec.time_limit);
+  return double(spec.planners.size()) * double(spec.runs) * per_run + 60.0;
+}
+
+BenchRunResult runBench(const BenchSpec& spec, const PlannerConfig& config,
+                        const PlannerRegistry& registry, const BenchRunOptions& options) {
+  for (const auto& name : spec.planners) instantiate(config, name, registry);
+  const std::vector<BenchPoint> all = expandMatrix(spec);
+  const std::vector<BenchPoint> points = shard(all, options.shard_k, options.shard_n);
+  for (const auto& p : points) loadScenario(spec.scenario, scenarioOverrides(spec, p));
+
+  BenchRunResult result;
+  result.matrix_points = all.size();
+  result.points = points.size();
+  const fs::path logs = fs::path(options.out) / "logs";
+  result.logs = logs.string();
+  claimOutput(logs, options.out, benchIdentity(spec, config));
+  auto logOf = [&](const BenchPoint& p) { return benchLogPath(result.logs, spec, p); };
+
+  const auto t0 = std::chrono::steady_clock::now();
+  std::size_t done = 0;
+  exec::ProcessPool pool(options.jobs, exec::graceFor(spec.time_limit));
+  for (const auto& p : points) {
+    if (fs::exists(logOf(p))) {
+      ++done;
+      continue;
+    }
+    exec::Task task;
+    task.time_limit_s = benchPointTimeLimit(spec);
+    task.work = [&spec, &config, &registry, p, log = logOf(p)](exec::Channel& channel) {
+      try {
+        const std::string text = omplx::benchmarkPoint(spec, p, config, registry);
+        if (exec::stopRequested()) return 1;  // stopped on the way: no log of a partial point
+        writeFileAtomically(log, text);
+      } catch (const InputError& e) {
+        channel.error(e.what());
+        return kBadInputStatus;
+      }
+      channel.end();
+      return 0;
+    };
+    task.on_done = [&, p](const exec::Outcome& o) {
+      if (o.status == exec::Outcome::Status::NotStarted) return;
+      if (o.ok()) {
+        ++done;
+        if (options.on_progress) options.on_progress(done, points.size());
+        return;
+      }
+      if (o.status == exec::Outcome::Status::Stopped || (o.asked_to_stop && result.interrupted))
+        return;
+      ++result.failures;
+      if (o.status == exec::Outcome::Status::Failed && o.exit_code == kBadInputStatus)
+        ++result.bad_input;
+      if (options.on_note)
+        options.on_note("matrix point " + p.label() + " failed (" + o.describe() +
+                        (o.error.empty() ? "" : ": " + o.error) + "); the sweep goes on");
+    };
+    pool.submit(std::move(task));
+  }
+  result.resumed = done;
+  if (options.on_progress) options.on_progress(done, points.size());
+  const std::function<bool()> stop = options.stop ? options.stop : exec::stopRequested;
+  result.interrupted = !pool.run([&] { return result.interrupted = stop(); });
+  result.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  if (result.interrupted) return result;
+
+  // Results: OMPL's database from every log of this shard, and the summary.
+  std::string log_args;
+  for (const auto& p : points) {
+    if (!fs::exists(logOf(p))) continue;
+    result.results.push_back({p, omplx::parseBenchmarkLog(readFile(logOf(p)), logOf(p))});
+    log_args += " " + shellQuote(logOf(p));
+  }
+  result.database = (fs::path(options.out) / "results.db").string();
+  if (!result.results.empty()) {
+    const std::string tmp = result.database + ".tmp";
+    fs::remove(tmp);
+    const std::string command = shellQuote(statisticsTool(options.statistics_tool)) + log_args +
+                                " -d " + shellQuote(tmp) + " >/dev/null 2>&1";
+    if (std::system(command.c_str()) != 0 || !fs::exists(tmp))
+      throw std::runtime_error("ompl_benchmark_statistics failed: " + command);
+    fs::rename(tmp, result.database);
+  }
+  result.summary = (fs::path(options.out) / "summary.csv").string();
+  writeFileAtomically(result.summary, benchSummaryCsv(spec, result.results));
+  return result;
+}
+
+std::string benchSummaryCsv(const BenchSpec& spec, const std::vector<BenchPointResult>& results) {
+  std::ostringstream os;
+  os << "point";
+  for (const auto& s : spec.sweep) os << "," << s.key;
+  os << ",planner,runs";
+  for (const auto& m : summaryMetrics())
+    for (const char* stat : {"mean", "std", "min", "max"}) os << "," << bareName(m) << "_" << stat;
+  os << "\n";
+  for (const auto& r : results) {
+    for (const auto& planner : r.experiment.planners) {
+      os << r.point.index;
+      for (const auto& [k, v] : r.point.values) os << "," << v;
+      os << "," << omplx::plannerName(planner.name) << "," << planner.runs.size();
+      for (const auto& m : summaryMetrics()) {
+        const Statistic s = statistic(planner.values(m));
+        if (s.n == 0) {
+          os << ",,,,";
+        } else {
+          os << "," << real(s.mean) << "," << real(s.std) << "," << real(s.min) << ","
+             << real(s.max);
+        }
+      }
+      os << "\n";
+    }
+  }
+  return os.str();
+}
+
+std::string benchTable(const BenchSpec& spec, const std::vector<BenchPointResult>& results) {
+  std::map<std::string, std::vector<double>> savings;  // planner -> per-point saving of E2Coop
+  std::ostringstream os;
+  char line[256];
+  std::snprintf(line, sizeof line, "\n%-28s %-16s %5s %14s %9s %9s %6s %9s\n", "point", "planner",
+                "runs", "turning E (J)", "min obs", "min uav", "coll", "saving");
+  os << line;
+  for (const auto& r : results) {
+    std::string where;
+    for (const auto& [k, v] : r.point.values) where += (where.empty() ? "" : " ") + k + "=" + v;
+    if (where.empty()) where = "(single point)";
+    double e2coop = std::nan("");
+    for (const auto& p : r.experiment.planners)
+      if (omplx::plannerName(p.name) == "E2Coop")
+        e2coop = statistic(p.values("turning_energy REAL")).mean;
+    for (const auto& p : r.experiment.planners) {
+      const std::string name = omplx::plannerName(p.name);
+      const auto energy = statistic(p.values("turning_energy REAL"));
+      const auto obs = statistic(p.values("min_obstacle_distance REAL"));
+      const auto uav = statistic(p.values("min_uav_distance REAL"));
+      const auto coll = statistic(p.values("collisions INTEGER"));
+      std::string saving;
+      if (std::isfinite(e2coop) && name != "E2Coop" && energy.mean > 0) {
+        char buf[32];
+        const double percent = 100.0 * (1.0 - e2coop / energy.mean);
+        std::snprintf(buf, sizeof buf, "%+.0f%%", percent);
+        saving = buf;
+        savings[name].push_back(percent);
+      }
+      std::snprintf(line, sizeof line, "%-28s %-16s %5zu %14.1f %9.2f %9.2f %6.1f %9s\n",
+                    where.c_str(), name.c_str(), p.runs.size(), energy.mean, obs.mean, uav.mean,
+                    coll.mean, saving.c_str());
+      os << line;
+    }
+  }
+  if (!savings.empty()) {
+    std::snprintf(line, sizeof line,
+                  "\nE2Coop's turning-energy saving, averaged over the %zu matrix points of %s:",
+                  results.size(), spec.name.c_str());
+    os << line;
+    for (const auto& [planner, v] : savings) {
+      double sum = 0.0;
+      for (double x : v) sum += x;
+      std::snprintf(line, sizeof line, "  vs %s %+.1f%%", planner.c_str(), sum / double(v.size()));
+      os << line;
+    }
+    os << "\n";
+  }
+  return os.str();
+}
+
+}  // namespace e2coop

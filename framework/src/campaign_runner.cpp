@@ -1,0 +1,327 @@
+#include "e2coop/campaign_runner.hpp"
+
+#include <fcntl.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <set>
+#include <sstream>
+
+#include "e2coop/errors.hpp"
+#include "e2coop/exec/process_pool.hpp"
+#include "e2coop/files.hpp"
+#include "e2coop/simulator.hpp"
+
+namespace e2coop {
+namespace fs = std::filesystem;
+
+namespace {
+
+std::string real(double v) {
+  char buf[40];
+  std::snprintf(buf, sizeof buf, "%.17g", v);
+  return buf;
+}
+std::string shortReal(double v) {
+  char buf[40];
+  std::snprintf(buf, sizeof buf, "%g", v);
+  return buf;
+}
+std::string minutes(double seconds) {
+  const long s = std::lround(std::max(0.0, seconds));
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%ld:%02ld", s / 60, s % 60);
+  return buf;
+}
+
+/// Everything that decides the campaign's records, for the resume check.
+std::string campaignIdentity(const CampaignRunOptions& o, const std::vector<std::string>& planners,
+                             const PlannerConfig& config) {
+  std::ostringstream os;
+  os << "campaign seeds " << o.seed << " count " << o.count << (o.degraded ? " degraded" : "")
+     << "\n";
+  for (const auto& name : planners) {
+    const auto& entry = config.find(name);
+    os << "planner " << name << " " << entry.type;
+    for (const auto& [k, v] : entry.params) os << " " << k << "=" << real(v);
+    os << "\n";
+  }
+  return os.str();
+}
+
+/// A journal line: "planner\tseed\tcompleted\tnon_finite\terror\tmetrics" (metrics: encodeMetrics).
+std::string journalLine(const CaseRecord& r) {
+  std::string error = r.error;
+  for (char& c : error)
+    if (c == '\t' || c == '\n' || c == '\r') c = ' ';
+  return r.planner + "\t" + std::to_string(r.seed) + "\t" + (r.completed ? "1" : "0") + "\t" +
+         (r.non_finite ? "1" : "0") + "\t" + error + "\t" +
+         (r.completed ? encodeMetrics(r.metrics) : "") + "\n";
+}
+
+/// Parses a journal line; false for one that is not complete (an interrupted write).
+bool parseJournalLine(const std::string& line, CaseRecord& r) {
+  std::vector<std::string> f;
+  std::size_t from = 0;
+  for (std::size_t tab; (tab = line.find('\t', from)) != std::string::npos; from = tab + 1)
+    f.push_back(line.substr(from, tab - from));
+  f.push_back(line.substr(from));
+  if (f.size() != 6) return false;
+  try {
+    r.planner = f[0];
+    r.seed = std::stoull(f[1]);
+    r.completed = f[2] == "1";
+    r.non_finite = f[3] == "1";
+    r.error = f[4];
+    if (r.completed) r.metrics = decodeMetrics(f[5]);
+  } catch (const std::exception&) {
+    return false;
+  }
+  return true;
+}
+
+/// Appends to the journal, one write per record (O_APPEND), so a record is whole or absent.
+class Journal {
+ public:
+  explicit Journal(const std::string& path) : path_(path) {
+    fd_ = ::open(path.c_str(), O_WRONLY | O_CREAT | O_APPEND | O_CLOEXEC, 0644);
+    if (fd_ < 0) throw std::runtime_error("cannot write " + path);
+  }
+  ~Journal() { ::close(fd_); }
+  Journal(const Journal&) = delete;
+  Journal& operator=(const Journal&) = delete;
+  void append(const std::string& line) {
+    if (::write(fd_, line.data(), line.size()) != ssize_t(line.size()))
+      throw std::runtime_error("cannot write " + path_);
+  }
+
+ private:
+  std::string path_;
+  int fd_ = -1;
+};
+
+}  // namespace
+
+CaseOutcome CaseRecord::outcome() const {
+  CaseOutcome c;
+  c.collided = metrics.collisions > 0;
+  c.obstacle_violation = metrics.obstacle_violations > 0;
+  c.uav_violation = metrics.uav_violations > 0;
+  c.reached_goal = metrics.reached_goal;
+  c.non_finite = non_finite;
+  c.min_obstacle_distance = metrics.min_obstacle_distance;
+  c.min_uav_distance = metrics.min_uav_distance;
+  return c;
+}
+
+int CaseRecord::hits(EpisodeKind kind) const {
+  int n = 0;
+  for (const auto& e : metrics.episodes) n += e.kind == kind ? 1 : 0;
+  return n;
+}
+
+bool CaseRecord::failed() const { return !completed || metrics.collisions > 0 || non_finite; }
+
+Flight flyCase(const Scenario& scenario, const PlannerConfig& config, const std::string& planner,
+               std::uint64_t seed, const PlannerRegistry& registry) {
+  auto local = instantiate(config, planner, registry);
+  Simulator simulator(scenario, *local, seed);
+  return simulator.run(planner, config.find(planner).type);
+}
+
+CampaignResult runCampaign(const CampaignRunOptions& o, const PlannerConfig& config,
+                           const PlannerRegistry& registry) {
+  CampaignResult result;
+  result.planners = o.planners;
+  if (result.planners.empty())
+    for (const auto& p : config.planners) result.planners.push_back(p.name);
+  for (const auto& name : result.planners) instantiate(config, name, registry);
+
+  // The output directory first: a campaign that cannot keep its records does not fly.
+  std::set<std::pair<std::string, std::uint64_t>> done;
+  std::unique_ptr<Journal> journal;
+  std::map<std::pair<std::string, std::uint64_t>, CaseRecord> journaled;
+  if (!o.out.empty()) {
+    fs::create_directories(o.out);
+    const std::string identity = campaignIdentity(o, result.planners, config);
+    const fs::path stamp = fs::path(o.out) / "campaign.txt";
+    if (fs::exists(stamp)) {
+      if (readFile(stamp.string()) != identity)
+        throw InputError(o.out, "--out",
+                         "a directory for this campaign: it holds records of another campaign "
+                         "(see " + stamp.string() + "); use another --out or remove it");
+    } else {
+      writeFileAtomically(stamp.string(), identity);
+    }
+    const fs::path journal_path = fs::path(o.out) / "journal.txt";
+    if (fs::exists(journal_path)) {
+      std::istringstream in(readFile(journal_path.string()));
+      for (std::string line; std::getline(in, line);) {
+        CaseRecord r;
+        if (parseJournalLine(line, r)) journaled[{r.planner, r.seed}] = r;
+      }
+    }
+    journal = std::make_unique<Journal>(journal_path.string());
+  }
+
+  // Every case is generated, parsed and judged for avoidability before anything flies.
+  std::vector<Avoidability> avoidability;
+  for (std::size_t i = 0; i < o.count; ++i)
+    avoidability.push_back(assessAvoidability(randomScenario(o.seed + i, o.degraded)));
+
+  exec::ProcessPool pool(o.jobs);
+  std::size_t finished = 0;
+  for (const auto& name : result.planners) {
+    auto& records = result.cases[name];
+    records.resize(o.count);
+    for (std::size_t i = 0; i < o.count; ++i) {
+      CaseRecord& r = records[i];
+      r.seed = o.seed + i;
+      r.planner = name;
+      if (const auto it = journaled.find({name, r.seed}); it != journaled.end()) {
+        r = it->second;
+        r.avoidable = avoidability[i].avoidable;
+        ++finished;
+        continue;
+      }
+      r.avoidable = avoidability[i].avoidable;
+      exec::Task task;
+      task.time_limit_s = o.case_time_limit_s;
+      task.work = [&config, &registry, name, seed = r.seed, degraded = o.degraded](
+                      exec::Channel& channel) {
+        const Flight flight =
+            flyCase(randomScenario(seed, degraded), config, name, seed, registry);
+        channel.metrics(encodeMetrics(flight.metrics));
+        channel.end(judgeFlight(flight).non_finite ? "non_finite" : "finite");
+        return 0;
+      };
+      task.on_done = [&, i, name](const exec::Outcome& out) {
+        if (out.status == exec::Outcome::Status::NotStarted) return;
+        if (result.interrupted && !out.ok()) return;  // stopped by the interruption: not a record
+        CaseRecord& rec = result.cases[name][i];
+        rec.completed = out.ok() && !out.metrics.empty();
+        if (rec.completed) {
+          rec.metrics = decodeMetrics(out.metrics);
+          rec.non_finite = out.result == "non_finite";
+        } else if (out.status == exec::Outcome::Status::TimedOut) {
+          rec.error = "still flying after " + shortReal(o.case_time_limit_s) + " s";
+        } else {
+          rec.error = out.error.empty() ? out.describe() : out.error;
+        }
+        if (journal) journal->append(journalLine(rec));
+        ++finished;
+        if (o.on_progress) o.on_progress(finished, result.flights);
+      };
+      pool.submit(std::move(task));
+    }
+  }
+  result.flights = o.count * result.planners.size();
+  result.resumed = finished;
+  if (o.on_progress) o.on_progress(finished, result.flights);
+  const auto t0 = std::chrono::steady_clock::now();
+  const std::function<bool()> stop = o.stop ? o.stop : exec::stopRequested;
+  result.interrupted = !pool.run([&] { return result.interrupted = stop(); });
+  result.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  if (result.interrupted || o.out.empty()) return result;
+  writeFileAtomically((fs::path(o.out) / "cases.csv").string(), campaignCasesCsv(result));
+  writeFileAtomically((fs::path(o.out) / "report.md").string(), campaignReport(o, result));
+  return result;
+}
+
+std::string replayCommand(const CaseRecord& r, bool degraded) {
+  return "e2coop campaign --replay " + std::to_string(r.seed) + " --planner " + r.planner +
+         (degraded ? " --degraded" : "") + " --out replay-" + r.planner + "-" +
+         std::to_string(r.seed) + (degraded ? "-degraded" : "");
+}
+
+std::string campaignReport(const CampaignRunOptions& o, const CampaignResult& result) {
+  std::ostringstream os;
+  os << "Campaign: " << o.count << " cases, seeds " << o.seed << ".." << (o.seed + o.count - 1)
+     << (o.degraded ? ", degraded (range_noise " + shortReal(kCampaignRangeNoise) + " m, loss " +
+                          shortReal(kCampaignLoss) + ")"
+                    : ", perfect sensing")
+     << ", " << o.jobs << " jobs, " << minutes(result.wall_s) << " (m:ss)"
+     << (result.resumed > 0 ? ", resumed with " + std::to_string(result.resumed) + " flights done"
+                            : "")
+     << "\n\n";
+  os << "| planner | scenarios | avoidable | collisions (cases) | collisions, avoidable | "
+        "hit obstacle / member / building (cases) | D_obs violated (cases) | "
+        "D_v2v violated (cases) | goal reached | NaN/inf | not completed |\n";
+  os << "|---|---|---|---|---|---|---|---|---|---|---|\n";
+  for (const auto& name : result.planners) {
+    const auto& v = result.cases.at(name);
+    std::size_t avoidable = 0, coll = 0, coll_av = 0, ov = 0, uv = 0, goal = 0, nf = 0, bad = 0;
+    std::size_t h_obs = 0, h_uav = 0, h_static = 0;
+    for (const auto& r : v) {
+      avoidable += r.avoidable;
+      if (!r.completed) {
+        ++bad;
+        continue;
+      }
+      const CaseOutcome c = r.outcome();
+      coll += c.collided;
+      coll_av += c.collided && r.avoidable;
+      h_obs += r.hits(EpisodeKind::CollisionObstacle) > 0;
+      h_uav += r.hits(EpisodeKind::CollisionUav) > 0;
+      h_static += r.hits(EpisodeKind::CollisionStatic) > 0;
+      ov += c.obstacle_violation;
+      uv += c.uav_violation;
+      goal += c.reached_goal;
+      nf += c.non_finite;
+    }
+    os << "| " << name << " | " << v.size() << " | " << avoidable << " | " << coll << " | "
+       << coll_av << " | " << h_obs << " / " << h_uav << " / " << h_static << " | " << ov << " | "
+       << uv << " | " << goal << " | " << nf << " | " << bad << " |\n";
+  }
+  os << "\nFailing cases (collision, NaN/inf or not completed); (A) = avoidable:\n";
+  bool any = false;
+  for (const auto& name : result.planners) {
+    for (const auto& r : result.cases.at(name)) {
+      if (!r.failed()) continue;
+      any = true;
+      std::string hits;
+      auto add = [&](const char* what, int n) {
+        if (n > 0) hits += (hits.empty() ? "" : ", ") + std::string(what) + " x" + std::to_string(n);
+      };
+      add("obstacle", r.hits(EpisodeKind::CollisionObstacle));
+      add("member", r.hits(EpisodeKind::CollisionUav));
+      add("building", r.hits(EpisodeKind::CollisionStatic));
+      os << "- " << name << " seed " << r.seed << (r.avoidable ? " (A)" : "") << ": "
+         << (!r.completed ? "not completed (" + r.error + ")"
+                          : (r.metrics.collisions > 0
+                                 ? std::to_string(r.metrics.collisions) +
+                                       " collision steps (episodes: " + hits + ")"
+                                 : "") +
+                                (r.non_finite ? " NaN/inf" : ""))
+         << "  `" << replayCommand(r, o.degraded) << "`\n";
+    }
+  }
+  if (!any) os << "- none\n";
+  return os.str();
+}
+
+std::string campaignCasesCsv(const CampaignResult& result) {
+  std::ostringstream os;
+  os << "planner,seed,avoidable,completed,collisions,obstacle_violations,uav_violations,"
+        "reached_goal,non_finite,min_obstacle_distance,min_uav_distance,steps,turning_energy,"
+        "hit_obstacle_episodes,hit_uav_episodes,hit_static_episodes\n";
+  for (const auto& name : result.planners) {
+    for (const auto& r : result.cases.at(name)) {
+      const FlightMetrics& m = r.metrics;
+      const CaseOutcome c = r.outcome();
+      os << name << "," << r.seed << "," << r.avoidable << "," << r.completed << ","
+         << m.collisions << "," << m.obstacle_violations << "," << m.uav_violations << ","
+         << c.reached_goal << "," << c.non_finite << "," << real(c.min_obstacle_distance) << ","
+         << real(c.min_uav_distance) << "," << m.steps << "," << real(m.turning_energy) << ","
+         << r.hits(EpisodeKind::CollisionObstacle) << "," << r.hits(EpisodeKind::CollisionUav)
+         << "," << r.hits(EpisodeKind::CollisionStatic) << "\n";
+    }
+  }
+  return os.str();
+}
+
+}  // namespace e2coop
