@@ -247,6 +247,79 @@ TEST(Bench, CtrlCKeepsEveryFinishedLogCompleteAndTheRunResumes) {
   EXPECT_EQ(sql(out + "/results.db", "SELECT COUNT(*) FROM runs"), "80\n");
 }
 
+/// The processes descended from `root` (children, grandchildren, ...), from /proc.
+std::vector<pid_t> descendants(pid_t root) {
+  std::map<pid_t, pid_t> parent;
+  for (const auto& e : fs::directory_iterator("/proc")) {
+    const std::string name = e.path().filename().string();
+    if (name.find_first_not_of("0123456789") != std::string::npos) continue;
+    std::ifstream stat(e.path() / "stat");
+    std::string line;
+    if (!std::getline(stat, line)) continue;
+    const auto close = line.rfind(')');
+    if (close == std::string::npos) continue;
+    std::istringstream rest(line.substr(close + 2));
+    char state = 0;
+    pid_t ppid = 0;
+    rest >> state >> ppid;
+    if (state != 'Z') parent[std::stoi(name)] = ppid;
+  }
+  std::vector<pid_t> out;
+  for (const auto& [pid, ppid] : parent) {
+    for (pid_t p = ppid; p > 1; p = parent.count(p) ? parent[p] : 0) {
+      if (p == root) {
+        out.push_back(pid);
+        break;
+      }
+    }
+  }
+  return out;
+}
+
+bool running(pid_t pid) {
+  std::ifstream stat("/proc/" + std::to_string(pid) + "/stat");
+  std::string line;
+  if (!std::getline(stat, line)) return false;
+  const auto close = line.rfind(')');
+  return close != std::string::npos && line.size() > close + 2 && line[close + 2] != 'Z';
+}
+
+TEST(Bench, KillingTheCommandWithSigkillLeavesNoWorkerRunning) {
+  // Two workers flying a planner that never returns (30 s limit): the command is killed with
+  // SIGKILL, which it cannot catch; its workers and their flights must end with it.
+  const std::string file = benchFile("sigkill", "[Hangs]", "time_limit: 30\n");
+  const std::string out = temp("sigkill");
+  const pid_t pid = ::fork();
+  ASSERT_GE(pid, 0);
+  if (pid == 0) {
+    std::freopen("/dev/null", "w", stderr);
+    std::freopen("/dev/null", "w", stdout);
+    ::setenv("E2COOP_PLUGIN_PATH", kFixtures.c_str(), 1);
+    ::execl(kBinary.c_str(), kBinary.c_str(), "bench", file.c_str(), "--out", out.c_str(), "--jobs",
+            "2", static_cast<char*>(nullptr));
+    ::_exit(127);
+  }
+  // Wait for the workers and their flights (a worker forks its flights where isolation is on).
+  std::vector<pid_t> workers;
+  for (int i = 0; i < 2000 && workers.size() < 2; ++i) {
+    ::usleep(5000);
+    workers = descendants(pid);
+  }
+  ASSERT_GE(workers.size(), 2u);
+  ::usleep(200000);
+  workers = descendants(pid);
+  ::kill(pid, SIGKILL);
+  int status = 0;
+  ASSERT_EQ(::waitpid(pid, &status, 0), pid);
+  for (int i = 0; i < 500; ++i) {
+    bool any = false;
+    for (pid_t w : workers) any = any || running(w);
+    if (!any) break;
+    ::usleep(10000);
+  }
+  for (pid_t w : workers) EXPECT_FALSE(running(w)) << "process " << w << " outlived the command";
+}
+
 TEST(BenchSpec, MatrixIsTheCartesianProductInFileOrder) {
   const BenchSpec spec = parseBenchSpec(
       "scenario: s.yaml\nplanners: [A]\nsweep:\n  swarm.count: [2, 3]\n  planner.lambda1: [0.1, 0.5, 0.9]\n",

@@ -334,19 +334,6 @@ TEST(EpisodeKinds, NamesRoundTripAndOrderAsTheNamesDo) {
   EXPECT_FALSE(isCollision(EpisodeKind::UavViolation));
 }
 
-TEST(EpisodeKinds, TheTransitionalStringFormsStillWork) {
-  // Until every user compares with EpisodeKind (campaign_command.cpp, output.cpp).
-  const SafetyEpisode e("collision_uav", 1, 2, 0.0, 1, 0.0);
-  EXPECT_EQ(e.kind, EpisodeKind::CollisionUav);
-  EXPECT_TRUE(e.kind == "collision_uav");
-  EXPECT_TRUE(e.kind != "collision_obstacle");
-  EXPECT_THROW(SafetyEpisode("collision", 1, 2, 0.0, 1, 0.0), std::invalid_argument);
-  FlightMetrics m;
-  m.episodes = {SafetyEpisode(EpisodeKind::ObstacleViolation, 0, 0, 0.0, 7, 1.0)};
-  EXPECT_EQ(m.longestEpisode("obstacle"), 7);
-  EXPECT_EQ(m.longestEpisode("no such kind"), 0);
-}
-
 TEST(MetricsDoc, TheCommittedDocsAreTheGeneratedTable) {
   const std::string path = std::string(E2COOP_SOURCE_DIR) + "/docs/metrics.md";
   const std::string generated = metricsMarkdown();

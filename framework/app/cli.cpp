@@ -99,8 +99,7 @@ int planners(const std::vector<std::string>& args) {
   std::cout << "Planner types:\n";
   for (const auto& [name, type] : registry.types()) {
     std::cout << "  " << name << "  [module " << type.module << "]  " << type.description << "\n";
-    const auto planner = type.create();
-    for (const auto& spec : planner->paramSpecs()) {
+    for (const auto& spec : plannerParameters(type)) {
       std::cout << "      " << spec.name << " = " << spec.format(spec.default_value) << "  ["
                 << spec.format(spec.min) << ", " << spec.format(spec.max) << "]  " << spec.meaning
                 << "\n";

@@ -134,7 +134,7 @@ std::string summary(const Flight& flight, const Scenario& scenario) {
      << " UAVs): " << (m.reached_goal ? "reached the destination" : "did NOT reach the destination")
      << " after " << fixed(m.flight_time, 1) << " s (" << m.steps << " steps)\n";
   os << "  safety:   " << m.collisions << " collisions, " << m.obstacle_violations
-     << " obstacle violations (longest " << m.longestEpisode("obstacle") << " steps), "
+     << " obstacle violations (longest " << m.longestEpisode(EpisodeKind::ObstacleViolation) << " steps), "
      << m.uav_violations << " member violations\n";
   os << "  distance: closest to an obstacle " << fixed(m.min_obstacle_distance, 2)
      << " m (d_obs " << fixed(scenario.safety.d_obs, 1) << "), between members "

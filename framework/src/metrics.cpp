@@ -104,32 +104,11 @@ std::ostream& operator<<(std::ostream& os, EpisodeKind kind) {
   return os << episodeKindName(kind);
 }
 
-bool operator==(EpisodeKind kind, std::string_view name) {
-  return name == episodeKindName(kind);
-}
-bool operator!=(EpisodeKind kind, std::string_view name) {
-  return !(kind == name);
-}
-
-SafetyEpisode::SafetyEpisode(std::string_view kind_name, int uav_, int other_, double start_,
-                             int steps_, double min_distance_)
-    : uav(uav_), other(other_), start(start_), steps(steps_), min_distance(min_distance_) {
-  const auto k = episodeKindFromName(kind_name);
-  if (!k)
-    throw std::invalid_argument("safety episode: '" + std::string(kind_name) + "' is not a kind");
-  kind = *k;
-}
-
 int FlightMetrics::longestEpisode(EpisodeKind kind) const {
   int longest = 0;
   for (const auto& e : episodes)
     if (e.kind == kind && e.steps > longest) longest = e.steps;
   return longest;
-}
-
-int FlightMetrics::longestEpisode(std::string_view kind_name) const {
-  const auto k = episodeKindFromName(kind_name);
-  return k ? longestEpisode(*k) : 0;
 }
 
 // ---------------------------------------------------------------------------------------------

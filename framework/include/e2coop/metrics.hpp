@@ -60,10 +60,6 @@ std::optional<EpisodeKind> episodeKindFromName(std::string_view name);
 bool isCollision(EpisodeKind kind);
 /// Writes the kind's name.
 std::ostream& operator<<(std::ostream& os, EpisodeKind kind);
-/// Transitional, for code that still compares a kind with its name (`e.kind == "collision_uav"`):
-/// true when `name` is the kind's name. New code compares with EpisodeKind values.
-bool operator==(EpisodeKind kind, std::string_view name);
-bool operator!=(EpisodeKind kind, std::string_view name);
 
 /// A stretch of consecutive steps in which a safeguard distance was entered or a body touched.
 struct SafetyEpisode {
@@ -83,10 +79,6 @@ struct SafetyEpisode {
         start(start_),
         steps(steps_),
         min_distance(min_distance_) {}
-  /// Transitional, for code that still builds an episode from the kind's name
-  /// (`SafetyEpisode{"uav", ...}`); throws std::invalid_argument on a name that is not a kind's.
-  SafetyEpisode(std::string_view kind_name, int uav_, int other_, double start_, int steps_,
-                double min_distance_);
 };
 
 struct FlightMetrics {
@@ -110,8 +102,6 @@ struct FlightMetrics {
 
   /// Longest episode of `kind`, in steps (0 when none).
   int longestEpisode(EpisodeKind kind) const;
-  /// Transitional: the same by the kind's name (0 for a name that is not a kind's).
-  int longestEpisode(std::string_view kind_name) const;
 };
 
 /// The one declaration of the flight metrics: every field of FlightMetrics, UavMetrics and

@@ -1,0 +1,179 @@
+// The bench and campaign runners of the library (bench_runner.hpp, campaign_runner.hpp), in
+// process, with fixture planners in a local registry: a sweep resumes and refuses another
+// experiment's directory; a stopped sweep keeps its finished logs; an interrupted campaign keeps
+// its finished cases and resumes to the records of an uninterrupted one; a crashing planner is a
+// recorded failure of its case.
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <csignal>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include "e2coop/bench_runner.hpp"
+#include "e2coop/campaign_runner.hpp"
+#include "e2coop/errors.hpp"
+#include "e2coop/files.hpp"
+#include "e2coop/local_planner.hpp"
+#include "e2coop/planner_config.hpp"
+#include "e2coop/registry.hpp"
+
+namespace e2coop {
+namespace {
+namespace fs = std::filesystem;
+
+const std::string kSource = E2COOP_SOURCE_DIR;
+
+/// Flies the shared guidance's arcs (plans nothing) or, as "Crash", crashes its process.
+class Fixture final : public LocalPlanner {
+ public:
+  explicit Fixture(bool crash) : crash_(crash) {}
+  const std::vector<ParamSpec>& paramSpecs() const override {
+    static const std::vector<ParamSpec> specs{{"gain", 1.0, 0.0, 2.0, false, "unused"}};
+    return specs;
+  }
+  void setParam(const std::string& name, double value) override {
+    if (name != "gain") throw std::invalid_argument("unknown parameter '" + name + "'");
+    checkParamValue(paramSpecs()[0], value);
+    gain_ = value;
+  }
+  double getParam(const std::string&) const override { return gain_; }
+  void reset(const PlanningContext&, std::uint64_t) override {
+    if (crash_) std::raise(SIGSEGV);
+  }
+  void plan(const SwarmView&, std::vector<Arc>&) override {}
+
+ private:
+  bool crash_;
+  double gain_ = 1.0;
+};
+
+const PlannerRegistry& localRegistry() {
+  static const PlannerRegistry r = [] {
+    PlannerRegistry reg;
+    reg.add({"local/Straight", "the guidance's arcs", "test", [] { return std::make_unique<Fixture>(false); }, {}});
+    reg.add({"local/Crash", "crashes", "test", [] { return std::make_unique<Fixture>(true); }, {}});
+    return reg;
+  }();
+  return r;
+}
+
+const PlannerConfig& config() {
+  static const PlannerConfig c = parsePlannerConfig(
+      "planner_configs:\n  Straight: {type: local/Straight}\n  Crash: {type: local/Crash}\n",
+      "local.yaml");
+  return c;
+}
+
+std::string temp(const std::string& name) {
+  const fs::path dir =
+      fs::path(testing::TempDir()) / ("e2coop_runners_" + std::to_string(::getpid())) / name;
+  fs::remove_all(dir);
+  fs::create_directories(dir.parent_path());
+  return dir.string();
+}
+
+BenchSpec spec(int runs = 1) {
+  return parseBenchSpec("name: local\nscenario: " + kSource +
+                            "/benchmarks/scenarios/demo_single.yaml\nplanners: [Straight]\nruns: " +
+                            std::to_string(runs) + "\nsweep:\n  obstacles[0].speed: [2, 4, 6]\n",
+                        "local_bench.yaml");
+}
+
+TEST(BenchRunner, RunsTheMatrixWithALocalRegistryAndResumes) {
+  BenchRunOptions o;
+  o.out = temp("bench");
+  o.jobs = 2;
+  std::size_t calls = 0;
+  o.on_progress = [&](std::size_t, std::size_t) { ++calls; };
+  const BenchRunResult r = runBench(spec(), config(), localRegistry(), o);
+  EXPECT_FALSE(r.interrupted);
+  EXPECT_EQ(r.failures, 0);
+  EXPECT_EQ(r.points, 3u);
+  ASSERT_EQ(r.results.size(), 3u);
+  EXPECT_EQ(calls, 4u);  // once at the start, once per point
+  EXPECT_TRUE(fs::exists(r.database));
+  const std::string csv = readFile(r.summary);
+  EXPECT_NE(csv.find("turning_energy_mean"), std::string::npos);
+  EXPECT_EQ(r.results[0].experiment.planners.at(0).runs.size(), 1u);
+
+  const BenchRunResult again = runBench(spec(), config(), localRegistry(), o);
+  EXPECT_EQ(again.resumed, 3u);
+  EXPECT_EQ(readFile(again.summary), csv);
+  EXPECT_THROW(runBench(spec(2), config(), localRegistry(), o), InputError);
+}
+
+TEST(BenchRunner, AStoppedSweepKeepsItsFinishedLogsAndTheSameCallFinishesIt) {
+  BenchRunOptions o;
+  o.out = temp("bench_stop");
+  o.jobs = 1;
+  std::size_t done = 0;
+  o.on_progress = [&](std::size_t d, std::size_t) { done = d; };
+  o.stop = [&] { return done >= 1; };
+  const BenchRunResult r = runBench(spec(), config(), localRegistry(), o);
+  EXPECT_TRUE(r.interrupted);
+  std::size_t logs = 0;
+  for (const auto& e : fs::directory_iterator(r.logs)) logs += e.path().extension() == ".log";
+  EXPECT_EQ(logs, 1u);
+  o.stop = [] { return false; };
+  const BenchRunResult rest = runBench(spec(), config(), localRegistry(), o);
+  EXPECT_EQ(rest.resumed, 1u);
+  EXPECT_EQ(rest.results.size(), 3u);
+}
+
+CampaignRunOptions campaign(const std::string& out, std::vector<std::string> planners) {
+  CampaignRunOptions o;
+  o.count = 4;
+  o.seed = 11;
+  o.planners = std::move(planners);
+  o.jobs = 1;
+  o.out = out;
+  return o;
+}
+
+TEST(CampaignRunner, AnInterruptedCampaignKeepsItsCasesAndResumesToTheSameRecords) {
+  const std::string whole = temp("campaign_whole");
+  const CampaignResult reference = runCampaign(campaign(whole, {"Straight"}), config(), localRegistry());
+  ASSERT_FALSE(reference.interrupted);
+
+  const std::string out = temp("campaign_cut");
+  CampaignRunOptions o = campaign(out, {"Straight"});
+  std::size_t done = 0;
+  o.on_progress = [&](std::size_t d, std::size_t) { done = d; };
+  o.stop = [&] { return done >= 2; };
+  const CampaignResult cut = runCampaign(o, config(), localRegistry());
+  ASSERT_TRUE(cut.interrupted);
+  EXPECT_FALSE(fs::exists(out + "/cases.csv"));
+  std::istringstream journal(readFile(out + "/journal.txt"));
+  std::size_t lines = 0;
+  for (std::string line; std::getline(journal, line);) ++lines;
+  EXPECT_EQ(lines, 2u);
+
+  o.stop = [] { return false; };
+  const CampaignResult resumed = runCampaign(o, config(), localRegistry());
+  EXPECT_FALSE(resumed.interrupted);
+  EXPECT_EQ(resumed.resumed, 2u);
+  EXPECT_EQ(readFile(out + "/cases.csv"), readFile(whole + "/cases.csv"));
+  // Another campaign into the same directory is refused before anything flies.
+  CampaignRunOptions other = campaign(out, {"Straight"});
+  other.count = 5;
+  EXPECT_THROW(runCampaign(other, config(), localRegistry()), InputError);
+}
+
+TEST(CampaignRunner, ACrashingPlannerIsARecordedFailureOfItsCase) {
+  CampaignRunOptions o = campaign("", {"Crash", "Straight"});
+  o.count = 2;
+  const CampaignResult r = runCampaign(o, config(), localRegistry());
+  ASSERT_EQ(r.cases.at("Crash").size(), 2u);
+  for (const auto& c : r.cases.at("Crash")) {
+    EXPECT_FALSE(c.completed);
+    EXPECT_TRUE(c.failed());
+    EXPECT_NE(c.error.find("signal"), std::string::npos) << c.error;
+  }
+  for (const auto& c : r.cases.at("Straight")) EXPECT_TRUE(c.completed) << c.error;
+  EXPECT_NE(campaignReport(o, r).find("not completed (signal"), std::string::npos);
+}
+
+}  // namespace
+}  // namespace e2coop
