@@ -1,0 +1,229 @@
+#!/usr/bin/env python3
+"""The generalization suite's tables: one Markdown table per family from RESULTS_DIR/<family>/summary.csv
+(as `e2coop bench FILE --out RESULTS_DIR/<family>` writes it), into RESULTS_DIR/tables.md.
+
+usage: tables.py RESULTS_DIR
+
+Per matrix point and planner: turning energy, avoidance energy, E2Coop's saving against the better
+(lower-energy) of the baselines FFPSO and PPSO at that point, for each energy separately, collisions,
+D_obs violation steps (all, and those in encounters where holding D_obs was feasible), arrivals (the
+fraction of runs that reached the goal) and the closest approach to an obstacle. A metric the
+summary lacks (avoidance_energy, feasible_obstacle_violations before the build that adds them) is
+"n/a". Under each table, one line says where E2Coop loses: a negative saving for either energy, any
+collision, or fewer arrivals than the better baseline. Standard library only.
+"""
+import csv
+import os
+import re
+import sys
+from collections import OrderedDict
+
+# The order of run.sh; a family directory not named here comes after, alphabetically.
+FAMILIES = ["speed_angle", "overtaking", "formation_radius", "cruise_speed", "swarm_size", "d_obs",
+            "obstacle_radius", "several_obstacles", "buildings", "vehicle"]
+OURS = "E2Coop"
+BASELINES = ["FFPSO", "PPSO"]
+STATS = ("mean", "std", "min", "max")
+
+
+def split_fields(line):
+    """CSV fields, keeping a bracketed value ("[{type: box, center: [1, 2]}]") in one field: bench
+    writes sweep values as they are, unquoted, and a list value holds commas."""
+    fields, cur, depth, quoted = [], [], 0, False
+    for ch in line:
+        if quoted:
+            if ch == '"':
+                quoted = False
+            else:
+                cur.append(ch)
+            continue
+        if ch == '"':
+            quoted = True
+        elif ch in "[{":
+            depth += 1
+            cur.append(ch)
+        elif ch in "]}":
+            depth -= 1
+            cur.append(ch)
+        elif ch == "," and depth <= 0:
+            fields.append("".join(cur))
+            cur = []
+        else:
+            cur.append(ch)
+    fields.append("".join(cur))
+    return fields
+
+
+def read_summary(path):
+    with open(path, newline="") as f:
+        text = f.read().splitlines()
+    header = next(csv.reader([text[0]]))
+    rows = []
+    for line in text[1:]:
+        if not line.strip():
+            continue
+        fields = next(csv.reader([line]))
+        if len(fields) != len(header):
+            fields = split_fields(line)
+        if len(fields) != len(header):
+            raise SystemExit(f"{path}: a row with {len(fields)} fields, the header has {len(header)}")
+        rows.append(dict(zip(header, fields)))
+    metric_columns = {c for c in header if c.rsplit("_", 1)[-1] in STATS}
+    keys = [c for c in header if c not in ("point", "planner", "runs") and c not in metric_columns]
+    return header, keys, rows
+
+
+def number(row, column):
+    """The float in row[column], None when the column is absent or empty."""
+    if row is None or column not in row or row[column] in ("", "nan", "null"):
+        return None
+    try:
+        return float(row[column])
+    except ValueError:
+        return None
+
+
+def fmt(v, digits):
+    return "n/a" if v is None else f"{v:.{digits}f}"
+
+
+def short_value(v):
+    """A sweep value as a table cell: a list of maps (whole `obstacles` or `static_obstacles` lists)
+    by its entries' count and shapes."""
+    v = v.strip()
+    if v == "[]":
+        return "none"
+    if v.startswith("[") and "{" in v:
+        depth, entries = 0, 0
+        for ch in v:
+            if ch in "[{":
+                if ch == "{" and depth == 1:
+                    entries += 1
+                depth += 1
+            elif ch in "]}":
+                depth -= 1
+        types = re.findall(r"type:\s*([A-Za-z_]+)", v)
+        if types:
+            counts = OrderedDict()
+            for t in types:
+                counts[t] = counts.get(t, 0) + 1
+            return ", ".join(f"{n} {t}" for t, n in counts.items())
+        return f"{entries} obstacle{'s' if entries != 1 else ''}"
+    return v
+
+
+def saving(ours, baselines, column):
+    """(percent, baseline name) of E2Coop's saving against the lowest baseline value of column."""
+    values = [(number(r, column), name) for name, r in baselines.items() if number(r, column) is not None]
+    e = number(ours, column)
+    if e is None or not values:
+        return None, None
+    best, name = min(values)
+    if best <= 0:
+        return None, name
+    return 100.0 * (best - e) / best, name
+
+
+def pct(s, name):
+    return "n/a" if s is None else f"{s:+.0f}% ({name})"
+
+
+def family_table(name, path):
+    header, keys, rows = read_summary(path)
+    points = OrderedDict()
+    for r in rows:
+        points.setdefault(r["point"], OrderedDict())[r["planner"]] = r
+    has_avoid = "avoidance_energy_mean" in header
+    has_feasible = "feasible_obstacle_violations_mean" in header
+    out = [f"### {name}", ""]
+    cols = [f"`{k}`" for k in keys] + [
+        "planner", "runs", "turning E (J)", "avoidance E (J)", "turning saving", "avoidance saving",
+        "collisions", "D_obs viol.", "feasible viol.", "arrivals", "min obs (m)"]
+    out.append("| " + " | ".join(cols) + " |")
+    out.append("|" + "---|" * len(cols))
+    losses = {"turning energy": [], "avoidance energy": [], "collides": [], "arrives less": []}
+    turning_savings, avoid_savings = [], []
+    for point, by_planner in points.items():
+        first = next(iter(by_planner.values()))
+        cells_point = [short_value(first[k]) for k in keys]
+        label = ", ".join(f"{k}={short_value(first[k])}" for k in keys) or f"point {point}"
+        ours = by_planner.get(OURS)
+        names = [b for b in BASELINES if b in by_planner] or [p for p in by_planner if p != OURS]
+        baselines = OrderedDict((b, by_planner[b]) for b in names)
+        ts, tname = saving(ours, baselines, "turning_energy_mean")
+        avs, aname = saving(ours, baselines, "avoidance_energy_mean") if has_avoid else (None, None)
+        if ours is not None:
+            if ts is not None:
+                turning_savings.append(ts)
+                if ts < 0:
+                    losses["turning energy"].append(f"{label} ({ts:+.0f}% vs {tname})")
+            if avs is not None:
+                avoid_savings.append(avs)
+                if avs < 0:
+                    losses["avoidance energy"].append(f"{label} ({avs:+.0f}% vs {aname})")
+            c = number(ours, "collisions_mean")
+            if c is not None and c > 0:
+                losses["collides"].append(f"{label} ({c:.2f}/run)")
+            a = number(ours, "reached_goal_mean")
+            best_a = max((number(r, "reached_goal_mean") or 0.0) for r in baselines.values()) if baselines else None
+            if a is not None and best_a is not None and a < best_a - 1e-9:
+                losses["arrives less"].append(f"{label} ({a:.2f} vs {best_a:.2f})")
+        order = ([OURS] if OURS in by_planner else []) + [p for p in by_planner if p != OURS]
+        for p in order:
+            r = by_planner[p]
+            is_ours = p == OURS and baselines
+            cells = cells_point + [
+                p, r.get("runs", ""),
+                fmt(number(r, "turning_energy_mean"), 0),
+                fmt(number(r, "avoidance_energy_mean"), 0) if has_avoid else "n/a",
+                pct(ts, tname) if is_ours else "",
+                (pct(avs, aname) if has_avoid else "n/a") if is_ours else "",
+                fmt(number(r, "collisions_mean"), 2),
+                fmt(number(r, "obstacle_violations_mean"), 1),
+                fmt(number(r, "feasible_obstacle_violations_mean"), 1) if has_feasible else "n/a",
+                fmt(number(r, "reached_goal_mean"), 2),
+                fmt(number(r, "min_obstacle_distance_mean"), 2),
+            ]
+            out.append("| " + " | ".join(cells) + " |")
+    out.append("")
+
+    def mean(xs):
+        return f"{sum(xs) / len(xs):+.1f}%" if xs else "n/a"
+
+    out.append(f"E2Coop's mean saving over the {len(points)} points against the better baseline: "
+               f"turning energy {mean(turning_savings)}, avoidance energy "
+               f"{mean(avoid_savings) if has_avoid else 'n/a (no avoidance_energy column)'}.")
+    out.append("")
+    parts = [f"{what} at {'; '.join(where)}" for what, where in losses.items() if where]
+    out.append("**Where E2Coop loses:** " + (" | ".join(parts) if parts else "nowhere in this family") +
+               ("" if has_avoid else " (avoidance energy not measured by this build)") + ".")
+    out.append("")
+    return "\n".join(out)
+
+
+def main():
+    if len(sys.argv) != 2:
+        raise SystemExit(__doc__.strip().splitlines()[2])
+    root = sys.argv[1]
+    found = sorted(d for d in os.listdir(root) if os.path.isfile(os.path.join(root, d, "summary.csv")))
+    ordered = [f for f in FAMILIES if f in found] + [f for f in found if f not in FAMILIES]
+    if not ordered:
+        raise SystemExit(f"{root}: no <family>/summary.csv")
+    text = ["# Generalization suite", "",
+            "Generated by benchmarks/generalization/tables.py from " + root + "/<family>/summary.csv. "
+            "Energies are means over the runs (J); a saving is E2Coop's against the lower-energy of "
+            "FFPSO and PPSO at that point, named in brackets (positive: E2Coop spends less); collisions "
+            "and D_obs violations are steps per flight (means); arrivals the fraction of runs that "
+            "reached the goal; min obs the mean closest approach to an obstacle.", ""]
+    for f in ordered:
+        text.append(family_table(f, os.path.join(root, f, "summary.csv")))
+    path = os.path.join(root, "tables.md")
+    tmp = path + ".tmp"
+    with open(tmp, "w") as out:
+        out.write("\n".join(text))
+    os.replace(tmp, path)
+    print(f"tables.py: {len(ordered)} families in {path}")
+
+
+if __name__ == "__main__":
+    main()
