@@ -5,13 +5,22 @@ planner_configs:
   E2Coop:
     type: e2coop/E2Coop
     lambda1: 0.5
-  # The baselines with their calibrated defaults (docs/baselines.md: calibrated against the paper's
-  # observations in the front and side scenarios, v_obs 0..10 m/s; FFPSO ~26 m from the obstacle at
-  # low v_obs, PPSO ~16 m).
+  # The baselines held to the scenario's safety requirement, as E2Coop is (docs/baselines.md, "Fair
+  # baselines"): safety.d_obs from the obstacle's surface, no step into a body they can see. Every
+  # comparison outside benchmarks/paper/ is against these.
   FFPSO:
     type: baselines/FFPSO
   PPSO:
     type: baselines/PPSO
+  # The calibrated paper behaviour (docs/baselines.md, "Calibration"): FFPSO ~26 m, PPSO ~16 m from
+  # the obstacle's centre at low v_obs, whatever D_obs and the obstacle's radius. Used by the
+  # reproductions of the paper's figures in benchmarks/paper/.
+  FFPSO-paper:
+    type: baselines/FFPSO
+    fair_safety: 0
+  PPSO-paper:
+    type: baselines/PPSO
+    fair_safety: 0
   # OMPL's planners, receding-horizon (planners/replanning): each avoiding member replans in a local
   # Dubins window every step under a 5 ms budget; the optimising ones use the energy objective.
   RRTConnect:

@@ -4,7 +4,7 @@
 name: fig16_front
 scenario: ../scenarios/obstacle_in_front.yaml
 config: ../planners.yaml
-planners: [E2Coop, FFPSO, PPSO]
+planners: [E2Coop, FFPSO-paper, PPSO-paper]
 runs: 10
 seed: 1
 sweep:

@@ -5,7 +5,7 @@
 name: fig16_side_dobs26
 scenario: ../scenarios/obstacle_on_side.yaml
 config: ../planners.yaml
-planners: [E2Coop, FFPSO]
+planners: [E2Coop, FFPSO-paper]
 runs: 10
 seed: 1
 sweep:

@@ -6,7 +6,7 @@
 name: fig16_side_early
 scenario: ../scenarios/obstacle_on_side.yaml
 config: ../planners.yaml
-planners: [E2Coop, FFPSO, PPSO]
+planners: [E2Coop, FFPSO-paper, PPSO-paper]
 runs: 10
 seed: 1
 set:

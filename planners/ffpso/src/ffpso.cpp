@@ -12,6 +12,7 @@ namespace {
 
 constexpr double kDeg = M_PI / 180.0;
 
+using next_position::Body;
 using next_position::unit;
 
 /// The reach set R_i of one step: step lengths in [l_min, l_max], directions heading + a with
@@ -20,7 +21,9 @@ struct Reach {
   Vec2 origin;
   double heading, l_min, l_max, a_lo, a_hi;
 
-  Vec2 point(double offset, double length) const { return origin + length * unit(heading + offset); }
+  Vec2 point(double offset, double length) const {
+    return origin + length * unit(heading + offset);
+  }
   /// P_R: clamps the step length and the direction of x about the origin.
   Vec2 project(const Vec2& x) const {
     const Vec2 r = x - origin;
@@ -34,7 +37,7 @@ struct Reach {
 
 const ParamTable<FFPSOParams>& FFPSO::parameters() {
   using P = FFPSOParams;
-  static const ParamTable<P> table =
+  static const ParamTable<P> table = next_position::withSafetyRequirement(
       ParamTable<P>()
           .add("particles", &P::particles, 24, 1, 1000, "PSO particles per member and step")
           .add("iterations", &P::iterations, 6, 0, 1000, "PSO iterations per member and step")
@@ -60,7 +63,8 @@ const ParamTable<FFPSOParams>& FFPSO::parameters() {
           .add("max_course_deviation_deg", &P::max_course_deviation_deg, 75.0, 0.0, 180.0,
                "deg: steps point within this of the direction to the goal (180: no limit)")
           .add("min_speed_ratio", &P::min_speed_ratio, 0.8, 0.0, 1.0,
-               "slowest step as a fraction of the cruise speed (fastest: the cruise speed)");
+               "slowest step as a fraction of the cruise speed (fastest: the cruise speed)"),
+      26.0);
   return table;
 }
 
@@ -77,28 +81,30 @@ Vec2 FFPSO::goal(std::size_t member) const {
   return context_.destination + context_.formation_offsets.at(member);
 }
 
-Vec2 FFPSO::force(const Vec2& x, const std::vector<Vec2>& obstacles,
+Vec2 FFPSO::force(const Vec2& x, const std::vector<Body>& obstacles,
                   const std::vector<Vec2>& members) const {
   Vec2 f = Vec2::Zero();
-  auto add = [&](const std::vector<Vec2>& sources, double gain, double range) {
-    if (gain == 0.0) return;
-    for (const Vec2& s : sources) {
-      const Vec2 r = x - s;
-      const double n = r.norm();
-      if (n >= range) continue;
-      const double d = std::max(n, params_.distance_floor);
-      // Direction away from the source; a particle on the source itself is pushed along +x.
-      const Vec2 away = n > 1e-12 ? Vec2(r / n) : Vec2(1.0, 0.0);
-      f += gain * (1.0 / d - 1.0 / range) * away;
-    }
+  // One source at s whose distances enter the law shifted by `shift` (the fair field, see header).
+  auto add = [&](const Vec2& s, double shift, double gain, double range) {
+    const Vec2 r = x - s;
+    const double n = r.norm();
+    if (gain == 0.0 || n - shift >= range) return;
+    const double d = std::max(n - shift, params_.distance_floor);
+    // Direction away from the source; a particle on the source itself is pushed along +x.
+    const Vec2 away = n > 1e-12 ? Vec2(r / n) : Vec2(1.0, 0.0);
+    f += gain * (1.0 / d - 1.0 / range) * away;
   };
-  add(obstacles, params_.obstacle_gain, params_.obstacle_range);
-  add(members, params_.member_gain, params_.member_range);
+  for (const Body& o : obstacles)
+    add(o.position,
+        next_position::fieldShift(context_, o, params_.fair_safety != 0,
+                                  params_.calibrated_clearance),
+        params_.obstacle_gain, params_.obstacle_range);
+  for (const Vec2& m : members) add(m, 0.0, params_.member_gain, params_.member_range);
   return f;
 }
 
 Arc FFPSO::planMember(const UavState& member, const Arc& previous, const Vec2& goal,
-                      const std::vector<Vec2>& obstacles, const std::vector<Vec2>& members,
+                      const std::vector<Body>& obstacles, const std::vector<Vec2>& members,
                       Rng& rng) const {
   const double l_max = context_.cruise_speed * context_.time_step;
   const double jump = params_.max_heading_jump_deg * kDeg;
@@ -118,7 +124,10 @@ Arc FFPSO::planMember(const UavState& member, const Arc& previous, const Vec2& g
   reach.a_hi = std::min(cone, limit - off);
   if (reach.a_lo > reach.a_hi) reach.a_lo = reach.a_hi = off > 0 ? -cone : cone;
 
-  auto fitness = [&](const Vec2& x) { return (x - goal).norm(); };
+  // The fair configuration ranks candidates by the safety requirement first
+  // (safety_requirement.hpp).
+  const next_position::SafetyRequirement safety(context_, obstacles, params_.fair_safety != 0);
+  auto fitness = [&](const Vec2& x) { return safety.rank(x, (x - goal).norm()); };
   const std::size_t n = std::size_t(std::max(1, params_.particles));
   std::vector<Vec2> x(n), v(n), pbest(n);
   std::vector<double> f(n), pbest_f(n, std::numeric_limits<double>::infinity());
@@ -167,20 +176,19 @@ Arc FFPSO::planMember(const UavState& member, const Arc& previous, const Vec2& g
     }
   }
   // The member flies to its best particle as it stands now (see the header: not the memory).
-  const std::size_t chosen =
-      std::size_t(std::min_element(f.begin(), f.end()) - f.begin());
+  const std::size_t chosen = std::size_t(std::min_element(f.begin(), f.end()) - f.begin());
   const Vec2 r = x[chosen] - member.position;
   const double offset =
       std::clamp(wrapAngle(std::atan2(r.y(), r.x()) - reach.heading), reach.a_lo, reach.a_hi);
   const double length = std::clamp(r.norm(), reach.l_min, reach.l_max);
   return next_position::arcToward(member.position, reach.heading, offset, length, jump,
-                                 params_.max_curvature);
+                                  params_.max_curvature);
 }
 
 void FFPSO::plan(const SwarmView& view, std::vector<Arc>& arcs) {
   next_position::forEachAvoiding(
       view, context_.time_step,
-      [&](std::size_t i, const std::vector<Vec2>& obstacles, const std::vector<Vec2>& others) {
+      [&](std::size_t i, const std::vector<Body>& obstacles, const std::vector<Vec2>& others) {
         arcs[i] = planMember(view.members[i], view.previous_arcs[i], goal(i), obstacles, others,
                              rngs_[i]);
       });

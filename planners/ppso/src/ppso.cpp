@@ -12,13 +12,14 @@ namespace {
 
 constexpr double kDeg = M_PI / 180.0;
 
+using next_position::Body;
 using next_position::unit;
 
 }  // namespace
 
 const ParamTable<PPSOParams>& PPSO::parameters() {
   using P = PPSOParams;
-  static const ParamTable<P> table =
+  static const ParamTable<P> table = next_position::withSafetyRequirement(
       ParamTable<P>()
           .add("particles", &P::particles, 24, 1, 1000, "PSO particles per member and step")
           .add("iterations", &P::iterations, 6, 0, 1000, "PSO iterations per member and step")
@@ -38,7 +39,8 @@ const ParamTable<PPSOParams>& PPSO::parameters() {
           .add("member_range", &P::member_range, 20.0, 0.1, 1e4,
                "rho_u, m: another member's repulsive field acts within this distance")
           .add("smoothing_gain", &P::smoothing_gain, 3.0, 0.0, 1e6,
-               "k_s: smoothing field k_s/2 |q - q_ahead|^2 / l_max^2 about the straight continuation")
+               "k_s: smoothing field k_s/2 |q - q_ahead|^2 / l_max^2 about the straight "
+               "continuation")
           .add("distance_floor", &P::distance_floor, 0.1, 1e-6, 100.0,
                "m: distances to repulsive sources are clamped below at this (1/d stays finite)")
           .add("max_heading_jump_deg", &P::max_heading_jump_deg, 45.0, 0.0, 90.0,
@@ -48,42 +50,45 @@ const ParamTable<PPSOParams>& PPSO::parameters() {
           .add("max_course_deviation_deg", &P::max_course_deviation_deg, 75.0, 0.0, 180.0,
                "deg: steps point within this of the direction to the goal (180: no limit)")
           .add("min_speed_ratio", &P::min_speed_ratio, 0.8, 0.0, 1.0,
-               "slowest step as a fraction of the cruise speed (fastest: the cruise speed)");
+               "slowest step as a fraction of the cruise speed (fastest: the cruise speed)"),
+      16.0);
   return table;
 }
 
-PPSOField::PPSOField(const PPSOParams& params, const Vec2& goal,
-                     const std::vector<Vec2>& obstacles, const std::vector<Vec2>& members,
+PPSOField::PPSOField(const PPSOParams& params, const PlanningContext& context, const Vec2& goal,
+                     const std::vector<Body>& obstacles, const std::vector<Vec2>& members,
                      const Vec2& ahead, double step)
     : params_(params),
+      context_(context),
       goal_(goal),
       obstacles_(obstacles),
       members_(members),
       ahead_(ahead),
       inv_step2_(step > 0.0 ? 1.0 / (step * step) : 0.0) {}
 
-double PPSOField::firas(const Vec2& q, const std::vector<Vec2>& sources, double gain,
-                        double range, double floor) {
-  double u = 0.0;
-  if (gain == 0.0) return u;
-  for (const Vec2& s : sources) {
-    const double n = (q - s).norm();
-    if (n >= range) continue;
-    const double e = 1.0 / std::max(n, floor) - 1.0 / range;
-    u += 0.5 * gain * e * e;
-  }
-  return u;
+double PPSOField::firas(double n, double gain, double range) const {
+  if (gain == 0.0 || n >= range) return 0.0;
+  const double e = 1.0 / std::max(n, params_.distance_floor) - 1.0 / range;
+  return 0.5 * gain * e * e;
 }
 
 double PPSOField::attraction(const Vec2& q) const {
   return params_.attraction_gain * (q - goal_).norm();
 }
 double PPSOField::obstacleRepulsion(const Vec2& q) const {
-  return firas(q, obstacles_, params_.obstacle_gain, params_.obstacle_range,
-               params_.distance_floor);
+  double u = 0.0;
+  for (const Body& o : obstacles_) {
+    const double shift = next_position::fieldShift(context_, o, params_.fair_safety != 0,
+                                                   params_.calibrated_clearance);
+    u += firas((q - o.position).norm() - shift, params_.obstacle_gain, params_.obstacle_range);
+  }
+  return u;
 }
 double PPSOField::memberRepulsion(const Vec2& q) const {
-  return firas(q, members_, params_.member_gain, params_.member_range, params_.distance_floor);
+  double u = 0.0;
+  for (const Vec2& m : members_)
+    u += firas((q - m).norm(), params_.member_gain, params_.member_range);
+  return u;
 }
 double PPSOField::smoothing(const Vec2& q) const {
   return 0.5 * params_.smoothing_gain * (q - ahead_).squaredNorm() * inv_step2_;
@@ -106,7 +111,7 @@ Vec2 PPSO::goal(std::size_t member) const {
 }
 
 Arc PPSO::planMember(const UavState& member, const Arc& previous, const Vec2& goal,
-                     const std::vector<Vec2>& obstacles, const std::vector<Vec2>& members,
+                     const std::vector<Body>& obstacles, const std::vector<Vec2>& members,
                      Rng& rng) const {
   const double l_max = context_.cruise_speed * context_.time_step;
   const double l_min = params_.min_speed_ratio * l_max;
@@ -114,7 +119,12 @@ Arc PPSO::planMember(const UavState& member, const Arc& previous, const Vec2& go
   const double cone = jump + params_.max_curvature * l_min / 2.0;
   const double heading = arcEndHeading(previous);
   const Vec2& p = member.position;
-  const PPSOField field(params_, goal, obstacles, members, p + l_max * unit(heading), l_max);
+  const PPSOField field(params_, context_, goal, obstacles, members, p + l_max * unit(heading),
+                        l_max);
+  // The fair configuration ranks candidates by the safety requirement first
+  // (safety_requirement.hpp).
+  const next_position::SafetyRequirement safety(context_, obstacles, params_.fair_safety != 0);
+  auto fitness = [&](const Vec2& q) { return safety.rank(q, field(q)); };
 
   // Directions: within the cone of the heading and, where possible, within the course limit of the
   // direction to the goal; a member already beyond the limit turns back at the cone's rate.
@@ -134,17 +144,17 @@ Arc PPSO::planMember(const UavState& member, const Arc& previous, const Vec2& go
   o.inertia = params_.inertia;
   o.acceleration = params_.acceleration;
   o.initial_velocity = params_.initial_velocity;
-  const auto best = pso::minimise<2>(
-      [&](const V& xi) { return field(p + xi[1] * unit(heading + xi[0])); }, V(a_lo, l_min),
-      V(a_hi, l_max), seeds, o, rng);
+  const auto best =
+      pso::minimise<2>([&](const V& xi) { return fitness(p + xi[1] * unit(heading + xi[0])); },
+                       V(a_lo, l_min), V(a_hi, l_max), seeds, o, rng);
   return next_position::arcToward(p, heading, best.best[0], best.best[1], jump,
-                                 params_.max_curvature);
+                                  params_.max_curvature);
 }
 
 void PPSO::plan(const SwarmView& view, std::vector<Arc>& arcs) {
   next_position::forEachAvoiding(
       view, context_.time_step,
-      [&](std::size_t i, const std::vector<Vec2>& obstacles, const std::vector<Vec2>& others) {
+      [&](std::size_t i, const std::vector<Body>& obstacles, const std::vector<Vec2>& others) {
         arcs[i] = planMember(view.members[i], view.previous_arcs[i], goal(i), obstacles, others,
                              rngs_[i]);
       });

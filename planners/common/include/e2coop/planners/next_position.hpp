@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "e2coop/arc.hpp"
+#include "e2coop/planners/safety_requirement.hpp"
 #include "e2coop/swarm_view.hpp"
 
 namespace e2coop::next_position {
@@ -25,13 +26,13 @@ inline Arc arcToward(const Vec2& start, double heading, double offset, double le
   return {start, wrapAngle(heading + omega), kappa, length};
 }
 
-/// Calls plan(i, obstacles, others) for every avoiding member i, with every obstacle where it will
-/// be after `dt` at its velocity and every other member where it will be after `dt` flying
-/// straight on.
+/// Calls plan(i, obstacles, others) for every avoiding member i, with every perceived obstacle's
+/// body where it will be after `dt` at its velocity and every other member where it will be after
+/// `dt` flying straight on.
 template <class PlanMember>
 void forEachAvoiding(const SwarmView& view, double dt, PlanMember&& plan) {
-  std::vector<Vec2> obstacles;
-  for (const auto& o : view.obstacles) obstacles.push_back(o.position + o.velocity * dt);
+  std::vector<Body> obstacles;
+  for (const auto& o : view.obstacles) obstacles.push_back({o.position + o.velocity * dt, o.radius});
   std::vector<Vec2> ahead;
   for (const auto& m : view.members) ahead.push_back(m.position + m.speed * dt * unit(m.heading));
   std::vector<Vec2> others;

@@ -62,6 +62,13 @@
 //             kappa = 2 (phi_q - omega) / l clamped to +/- kappa_max, so the chord of the arc
 //             points at q (exactly, within Phi) and its end is at distance ~l.
 //
+// Safety requirement (fair_safety = 1, the default; docs/baselines.md "Fair baselines"): the
+// obstacle force field below is the calibrated one moved out to D_j = d_obs + r_j + uav_radius
+// (distances enter it as |x - s_j| - (D_j - calibrated_clearance)), and candidates are ranked by
+// the requirement first (next_position::SafetyRequirement: inside D_j infeasible, a body contact
+// worst). fair_safety = 0 is the calibrated paper behaviour described here, from the obstacle's
+// centre, d_obs and the radius ignored (benchmarks/planners.yaml's -paper configurations).
+//
 // Determinism: one Rng stream per member (Rng::derive(seed, member)); members are planned from the
 // same snapshot, so the flight does not depend on planning order; same seed, same flight.
 //
@@ -96,6 +103,7 @@
 #include <vector>
 
 #include "e2coop/params.hpp"
+#include "e2coop/planners/safety_requirement.hpp"
 #include "e2coop/rng.hpp"
 #include "e2coop/swarm_view.hpp"
 
@@ -116,6 +124,8 @@ struct FFPSOParams {
   double max_curvature;
   double max_course_deviation_deg;
   double min_speed_ratio;
+  int fair_safety;
+  double calibrated_clearance;
 };
 
 class FFPSO {
@@ -130,14 +140,14 @@ class FFPSO {
   void plan(const SwarmView& view, std::vector<Arc>& arcs);
 
   /// The force field F(x) of the given obstacle and member sources (positions one step ahead).
-  Vec2 force(const Vec2& x, const std::vector<Vec2>& obstacles,
+  Vec2 force(const Vec2& x, const std::vector<next_position::Body>& obstacles,
              const std::vector<Vec2>& members) const;
   /// Member i's goal g_i = destination + formation offset.
   Vec2 goal(std::size_t member) const;
   /// Plans one member's arc (exposed for tests): `previous` is the arc it flew last step.
   Arc planMember(const UavState& member, const Arc& previous, const Vec2& goal,
-                 const std::vector<Vec2>& obstacles, const std::vector<Vec2>& members,
-                 Rng& rng) const;
+                 const std::vector<next_position::Body>& obstacles,
+                 const std::vector<Vec2>& members, Rng& rng) const;
 
  private:
   Params params_;

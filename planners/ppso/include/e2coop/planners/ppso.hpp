@@ -35,10 +35,18 @@
 //                   deviation a from the current heading, and speed changes a little)
 //   PSO       pso::minimise<2> (v <- w v + mu1 (pbest - xi) + mu2 (gbest - xi), mu ~ U[0, c],
 //             clamping at the box, personal bests from +inf, initial positions evaluated); seeds:
-//             the straight continuation [0, l_max] and the direction to the goal clamped to the box.
+//             the straight continuation [0, l_max] and the direction to the goal clamped to the
+//             box.
 //   arc       from gbest [a, l]: initial heading omega = h_i + clamp(a, +/- dOmega_max) (a heading
 //             jump, as E2Coop's arcs may have), curvature kappa = 2 (a - (omega - h_i)) / l clamped
 //             to +/- kappa_max, length l: the chord of the arc points at the chosen position.
+//
+// Safety requirement (fair_safety = 1, the default; docs/baselines.md "Fair baselines"): the
+// obstacle U_obs below is the calibrated one moved out to D_j = d_obs + r_j + uav_radius
+// (distances enter it as |x - s_j| - (D_j - calibrated_clearance)), and candidates are ranked by
+// the requirement first (next_position::SafetyRequirement: inside D_j infeasible, a body contact
+// worst). fair_safety = 0 is the calibrated paper behaviour described here, from the obstacle's
+// centre, d_obs and the radius ignored (benchmarks/planners.yaml's -paper configurations).
 //
 // Determinism: one Rng stream per member (Rng::derive(seed, member)); all members plan from the
 // same snapshot; same seed, same flight.
@@ -73,6 +81,7 @@
 #include <vector>
 
 #include "e2coop/params.hpp"
+#include "e2coop/planners/safety_requirement.hpp"
 #include "e2coop/rng.hpp"
 #include "e2coop/swarm_view.hpp"
 
@@ -95,15 +104,18 @@ struct PPSOParams {
   double max_curvature;
   double max_course_deviation_deg;
   double min_speed_ratio;
+  int fair_safety;
+  double calibrated_clearance;
 };
 
 /// The field whose intensity is PPSO's fitness, for one member and step.
 class PPSOField {
  public:
-  /// `obstacles` and `members` are the sources' positions one step ahead; `ahead` is q_ahead and
-  /// `step` is l_max.
-  PPSOField(const PPSOParams& params, const Vec2& goal, const std::vector<Vec2>& obstacles,
-            const std::vector<Vec2>& members, const Vec2& ahead, double step);
+  /// `obstacles` and `members` are the sources one step ahead; `ahead` is q_ahead and `step` is
+  /// l_max; `context` gives the safety requirement the fair configuration moves U_obs out to.
+  PPSOField(const PPSOParams& params, const PlanningContext& context, const Vec2& goal,
+            const std::vector<next_position::Body>& obstacles, const std::vector<Vec2>& members,
+            const Vec2& ahead, double step);
 
   double attraction(const Vec2& q) const;
   double obstacleRepulsion(const Vec2& q) const;
@@ -113,11 +125,12 @@ class PPSOField {
   double operator()(const Vec2& q) const;
 
  private:
-  static double firas(const Vec2& q, const std::vector<Vec2>& sources, double gain, double range,
-                      double floor);
+  /// One FIRAS source at distance n (already shifted, see fieldShift).
+  double firas(double n, double gain, double range) const;
   const PPSOParams& params_;
+  const PlanningContext& context_;
   Vec2 goal_;
-  const std::vector<Vec2>& obstacles_;
+  const std::vector<next_position::Body>& obstacles_;
   const std::vector<Vec2>& members_;
   Vec2 ahead_;
   double inv_step2_;
@@ -138,8 +151,8 @@ class PPSO {
   Vec2 goal(std::size_t member) const;
   /// Plans one member's arc (exposed for tests): `previous` is the arc it flew last step.
   Arc planMember(const UavState& member, const Arc& previous, const Vec2& goal,
-                 const std::vector<Vec2>& obstacles, const std::vector<Vec2>& members,
-                 Rng& rng) const;
+                 const std::vector<next_position::Body>& obstacles,
+                 const std::vector<Vec2>& members, Rng& rng) const;
 
  private:
   Params params_;
