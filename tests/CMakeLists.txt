@@ -25,6 +25,7 @@ e2coop_test(test_e2coop)
 e2coop_test(test_closed_loop)
 e2coop_test(test_cli)
 e2coop_test(test_conformance)
+e2coop_test(test_continuous)
 
 # Tests of the baseline and replanning cores (their folders' CMakeLists.txt define the libraries).
 foreach(t test_baselines test_replanning)

@@ -357,15 +357,18 @@ TEST(E2CoopPlanner, MemberInsideAForbiddenAreaTakesTheLevelOfItsEdge) {
   E2Coop planner;
   planner.configure(E2Coop::parameters().defaults());
   planner.reset(context(1), 1);
+  // D_obs 5 m from the surface of a point obstacle, the member's radius 0.3 m: the forbidden
+  // radius is 5.3 m from the obstacle's centre (it was D_obs = 5 m before D_obs was measured from
+  // the surfaces).
   EnvironmentField field;
-  field.addSource({{0, 0}, {0, 0}, 10.0, 5.0, 100.0, true});
+  field.addSource({{0, 0}, {0, 0}, 10.0, 5.3, 100.0, true});
   ObstacleState o;
   o.position = {0, 0};
   UavState m;
   m.position = {3, 0};
   const double level = planner.ownLevel(field, m, {o});
   EXPECT_LT(level, field.value({3, 0}));
-  EXPECT_NEAR(level, 10.0 / std::pow(5.0 * 1.001, 2), 1e-9);
+  EXPECT_NEAR(level, 10.0 / std::pow(5.3 * 1.001, 2), 1e-9);
 }
 
 TEST(E2CoopPlanner, AdjustmentSendsTheFartherMemberOutward) {

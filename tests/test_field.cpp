@@ -68,6 +68,29 @@ TEST(Field, AnalyticGradientMatchesFiniteDifferences) {
   EXPECT_GT(checked, 1900);
 }
 
+TEST(Field, AnObstaclesForbiddenRadiusKeepsDObsFromItsSurface) {
+  // D_obs is measured between the bodies' surfaces: the forbidden radius (centre to centre) adds
+  // the obstacle's body radius and the members'.
+  const auto members = circle(4, 10, {0, 0}, 8);
+  std::vector<ObstacleState> obstacles(2);
+  obstacles[0].position = {30, 0};
+  obstacles[0].radius = 8.0;
+  obstacles[1].position = {-30, 0};
+  FieldParams params;
+  params.d_obs = 16;
+  params.uav_radius = 0.3;
+  params.obstacle_range = 20;  // less than the large obstacle's forbidden radius
+  EXPECT_DOUBLE_EQ(params.forbiddenRadius(8.0), 24.3);
+  const auto field = EnvironmentField::fromSwarm(members, {400, 0}, obstacles, params);
+  ASSERT_EQ(field.obstacleCount(), 2u);
+  EXPECT_DOUBLE_EQ(field.sources()[1].inner, 24.3);
+  EXPECT_DOUBLE_EQ(field.sources()[1].outer, 24.3);  // the range is at least the forbidden radius
+  EXPECT_DOUBLE_EQ(field.sources()[2].inner, 16.3);
+  EXPECT_DOUBLE_EQ(field.sources()[2].outer, 20.0);
+  // Without a member radius (the default) a point obstacle's forbidden radius is D_obs.
+  EXPECT_DOUBLE_EQ(FieldParams{}.forbiddenRadius(0.0), FieldParams{}.d_obs);
+}
+
 TEST(Field, VirtualLeaderAndStrengths) {
   const auto members = circle(4, 10, {0, 0}, 8);
   std::vector<ObstacleState> obstacles(2);

@@ -41,10 +41,11 @@ EnvironmentField EnvironmentField::fromSwarm(const std::vector<UavState>& member
 
   for (const auto& o : obstacles) {
     const double strength = std::max(o.velocity.norm(), mean_speed);
-    const double outer = std::max(params.obstacle_range, params.d_obs);
+    const double inner = params.forbiddenRadius(o.radius);
+    const double outer = std::max(params.obstacle_range, inner);
     const Vec2 velocity = params.moving_obstacles ? o.velocity : Vec2(Vec2::Zero());
     field.sources_.push_back(
-        {o.position, velocity, strength, params.d_obs, outer, true, params.continuous});
+        {o.position, velocity, strength, inner, outer, true, params.continuous});
   }
   return field;
 }

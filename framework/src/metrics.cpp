@@ -69,16 +69,20 @@ class ObjectWriter {
 const std::vector<EpisodeKindDecl>& episodeKindDecls() {
   static const std::vector<EpisodeKindDecl> kinds = {
       {EpisodeKind::CollisionObstacle, "collision_obstacle",
-       "the member's body touched a dynamic obstacle's body (`other`: the obstacle)"},
+       "the member's body touched a dynamic obstacle's body at some moment of the step "
+       "(`other`: the obstacle)"},
       {EpisodeKind::CollisionStatic, "collision_static",
-       "the member's body touched a building (`other`: the building, `static_obstacles[other]`)"},
+       "the member's body touched a building at some moment of the step (`other`: the "
+       "building, `static_obstacles[other]`)"},
       {EpisodeKind::CollisionUav, "collision_uav",
-       "the member's body touched another member's body (`other`: that member)"},
+       "the member's body touched another member's body at some moment of the step (`other`: "
+       "that member)"},
       {EpisodeKind::ObstacleViolation, "obstacle",
-       "the member was closer than `safety.d_obs` to an obstacle, centre to centre (`other`: the "
-       "obstacle)"},
+       "the member's body came closer than `safety.d_obs` to an obstacle's body, surface to "
+       "surface, at some moment of the step (`other`: the obstacle)"},
       {EpisodeKind::UavViolation, "uav",
-       "two members were closer than `safety.d_v2v`, centre to centre (`uav` < `other`)"},
+       "two members' bodies came closer than `safety.d_v2v`, surface to surface, at some moment "
+       "of the step (`uav` < `other`)"},
   };
   return kinds;
 }
@@ -141,18 +145,29 @@ const std::vector<MetricDecl>& flightMetricDecls() {
        "the swarm centre came within `guidance.goal_tolerance` of the destination before "
        "`max_time`",
        &M::reached_goal, logged},
-      {"collisions", "count", "(member, body) contacts, summed over steps", &M::collisions, logged},
+      {"collisions", "count",
+       "(member, body) pairs whose bodies touched at some moment of a step (checked between the "
+       "samples and at t = 0), summed over steps",
+       &M::collisions, logged},
       {"obstacle_violations", "count",
-       "(member, obstacle) pairs closer than `safety.d_obs`, summed over steps",
+       "(member, obstacle) pairs closer than `safety.d_obs` surface to surface at some moment "
+       "of a step, summed over steps",
        &M::obstacle_violations, logged},
-      {"uav_violations", "count", "member pairs closer than `safety.d_v2v`, summed over steps",
+      {"uav_violations", "count",
+       "member pairs closer than `safety.d_v2v` surface to surface at some moment of a step, "
+       "summed over steps",
        &M::uav_violations, logged},
       {"min_obstacle_distance", "m",
-       "closest approach of a member to an obstacle, centre to centre", &M::min_obstacle_distance,
+       "closest approach of a member to an obstacle over the whole flight, surface to surface "
+       "(centre distance minus both radii; < 0: the bodies overlapped)",
+       &M::min_obstacle_distance,
        logged},
-      {"min_uav_distance", "m", "closest approach of two members, centre to centre",
+      {"min_uav_distance", "m",
+       "closest approach of two members over the whole flight, surface to surface (< 0: overlap)",
        &M::min_uav_distance, logged},
-      {"min_static_distance", "m", "closest approach of a member's centre to a building's surface",
+      {"min_static_distance", "m",
+       "closest approach of a member's body to a building's surface over the whole flight (the "
+       "centre's distance minus the member's radius, found to 1 cm or 1 %; < 0: inside)",
        &M::min_static_distance},
       {"turning_energy", "J",
        "the paper's turning energy E_n (centripetal force, eq. 15-1), summed over the members",
@@ -187,17 +202,20 @@ const std::vector<UavMetricDecl>& uavMetricDecls() {
   using U = UavMetrics;
   static const std::vector<UavMetricDecl> decls = {
       {"id", "", "the member's index", &U::id},
-      {"collisions", "steps", "steps in which this member's body touched another body",
+      {"collisions", "steps",
+       "steps in which this member's body touched another body (at any moment of the step)",
        &U::collisions},
       {"obstacle_violations", "steps",
-       "steps in which it was closer than `safety.d_obs` to an obstacle", &U::obstacle_violations},
+       "steps in which it came closer than `safety.d_obs` to an obstacle, surface to surface",
+       &U::obstacle_violations},
       {"uav_violations", "steps",
-       "steps in which it was closer than `safety.d_v2v` to another member", &U::uav_violations},
-      {"min_obstacle_distance", "m", "closest approach to an obstacle, centre to centre",
+       "steps in which it came closer than `safety.d_v2v` to another member, surface to surface",
+       &U::uav_violations},
+      {"min_obstacle_distance", "m", "closest approach to an obstacle, surface to surface",
        &U::min_obstacle_distance},
-      {"min_uav_distance", "m", "closest approach to another member, centre to centre",
+      {"min_uav_distance", "m", "closest approach to another member, surface to surface",
        &U::min_uav_distance},
-      {"min_static_distance", "m", "closest approach of its centre to a building's surface",
+      {"min_static_distance", "m", "closest approach of its body to a building's surface",
        &U::min_static_distance},
       {"turning_energy", "J", "the paper's turning energy E_n", &U::turning_energy},
       {"flight_energy", "J", "electrical energy of its flight", &U::flight_energy},
@@ -217,9 +235,13 @@ const std::vector<EpisodeFieldDecl>& episodeFieldDecls() {
       {"kind", "", "what happened (the kinds below)", &E::kind},
       {"uav", "", "the member", &E::uav},
       {"other", "", "the obstacle's, the building's or the other member's index", &E::other},
-      {"start", "s", "time of the episode's first step", &E::start},
+      {"start", "s",
+       "the first moment the distance was below the threshold (to 1 mm of flight for buildings)",
+       &E::start},
       {"steps", "steps", "duration in planning steps", &E::steps},
-      {"min_distance", "m", "closest approach within the episode (0 for a collision)",
+      {"min_distance", "m",
+       "closest approach within the episode, surface to surface (<= 0 for a collision: the "
+       "overlap)",
        &E::min_distance},
   };
   return decls;

@@ -37,6 +37,52 @@ bool feasible(const Arc& arc, const UavState& member, const Scenario& s) {
          arc.length >= 0.0 && arc.length <= max_length * (1.0 + 1e-9);
 }
 
+/// The closest approach of r(s) = r0 + s dr over s in [0, 1]: where (s) and r there.
+struct Approach {
+  double s;
+  Vec2 r;
+};
+Approach closestApproach(const Vec2& r0, const Vec2& dr) {
+  const double dd = dr.squaredNorm();
+  const double s = dd > 0.0 ? std::clamp(-r0.dot(dr) / dd, 0.0, 1.0) : 0.0;
+  return {s, r0 + s * dr};
+}
+
+/// The first s in [0, s_min] at which |r0 + s dr| < threshold, given that it is at s_min.
+double entry(const Vec2& r0, const Vec2& dr, double threshold, double s_min) {
+  const double c = r0.squaredNorm() - threshold * threshold;
+  if (c < 0.0) return 0.0;
+  const double a = dr.squaredNorm(), b = r0.dot(dr);
+  return std::clamp((-b - std::sqrt(std::max(b * b - a * c, 0.0))) / a, 0.0, s_min);
+}
+
+/// Two bodies over one step, at common sample times (a[m], b[m]) and moving linearly between
+/// them: their least surface distance (`radii`: the sum of their radii, m) and the first moments,
+/// as fractions of the step, at which it is below `safeguard` and below 0 (infinite: never).
+struct Pass {
+  double surface = kInfinity, violation = kInfinity, contact = kInfinity;
+};
+Pass sweptPair(const std::vector<Vec2>& a, const std::vector<Vec2>& b, double radii,
+               double safeguard) {
+  Pass out;
+  const double pieces = double(a.size() - 1);
+  for (std::size_t m = 0; m + 1 < a.size(); ++m) {
+    const Vec2 r0 = a[m] - b[m], dr = (a[m + 1] - b[m + 1]) - r0;
+    const Approach c = closestApproach(r0, dr);
+    const double d = c.r.norm();
+    out.surface = std::min(out.surface, d - radii);
+    if (out.violation == kInfinity && d < radii + safeguard)
+      out.violation = (double(m) + entry(r0, dr, radii + safeguard, c.s)) / pieces;
+    if (out.contact == kInfinity && d < radii)
+      out.contact = (double(m) + entry(r0, dr, radii, c.s)) / pieces;
+  }
+  return out;
+}
+
+/// sweep(): the largest distance of a chord from its arc, m, and the most chords per step.
+constexpr double kChordError = 1e-3;
+constexpr int kMaxChords = 64;
+
 double percentile(std::vector<double> v, double q) {
   if (v.empty()) return 0.0;
   std::sort(v.begin(), v.end());
@@ -115,10 +161,8 @@ double crowding(const Arc& candidate, const std::vector<Predicted>& others,
     double worst = 0.0, mean = 0.0;
     Vec2 a = candidate.start, b = other.start;
     for (std::size_t k = 0; k < samples; ++k) {
-      const Vec2 r0 = a - b, dr = (path[k] - q[k]) - r0;
-      const double dd = dr.squaredNorm();
-      const double t = dd > 0.0 ? std::clamp(-r0.dot(dr) / dd, 0.0, 1.0) : 0.0;
-      const double closest2 = (r0 + t * dr).squaredNorm();
+      const Vec2 r0 = a - b;
+      const double closest2 = closestApproach(r0, (path[k] - q[k]) - r0).r.squaredNorm();
       if (closest2 < s2) worst = std::max(worst, 1.0 - std::sqrt(closest2) / separation);
       const double d2 = (path[k] - q[k]).squaredNorm();
       if (d2 < s2) {
@@ -222,60 +266,82 @@ class Simulator::Recorder {
     return sum;
   }
 
-  /// Safety figures of the state reached at time t.
-  void safety(double t, const std::vector<UavState>& members,
-              const std::vector<ObstacleState>& obstacles, const std::vector<Contact>& contacts,
-              const World& world) {
+  /// Safety figures of one step, over [t0, t0 + dt] (closed: the first step checks t = 0 too):
+  /// the members flying `arcs` (each at constant speed along its arc), the obstacles moving
+  /// linearly from `obstacles` (their state at t0). Distances are surface to surface (centre
+  /// distance minus both radii; a building's surface minus the member's radius). A pair counts a
+  /// violation (a collision) in the step when its least distance over the step is below the
+  /// safeguard distance (below 0); the episode starts at the first moment it is.
+  void sweep(double t0, const std::vector<Arc>& arcs, const std::vector<ObstacleState>& obstacles,
+             const World& world) {
+    const double dt = scenario_.time_step, r_uav = scenario_.swarm.uav_radius;
     const double d_obs = scenario_.safety.d_obs, d_v2v = scenario_.safety.d_v2v;
-    const std::size_t n = members.size();
+    const std::size_t n = arcs.size();
+    // The arcs as chords between K + 1 sample times common to every body, K such that no chord
+    // is farther than kChordError from its arc (the sagitta, curvature x (length / K)^2 / 8).
+    int chords = 1;
+    for (const Arc& a : arcs)
+      chords = std::max(chords, int(std::ceil(a.length * std::sqrt(std::abs(a.curvature) /
+                                                                    (8.0 * kChordError)))));
+    const std::size_t k_chords = std::size_t(std::min(chords, kMaxChords));
+    paths_.resize(n + obstacles.size());
+    for (std::size_t b = 0; b < paths_.size(); ++b) {
+      paths_[b].resize(k_chords + 1);
+      for (std::size_t m = 0; m <= k_chords; ++m) {
+        const double f = double(m) / double(k_chords);
+        paths_[b][m] = b < n ? arcPoint(arcs[b], arcs[b].length * f)
+                             : Vec2(obstacles[b - n].position + obstacles[b - n].velocity * (f * dt));
+      }
+    }
     std::vector<bool> obs_violation(n, false), uav_violation(n, false), collided(n, false);
     for (std::size_t i = 0; i < n; ++i) {
       UavMetrics& u = uavs_[i];
       for (std::size_t j = 0; j < obstacles.size(); ++j) {
-        const double d = (members[i].position - obstacles[j].position).norm();
-        u.min_obstacle_distance = std::min(u.min_obstacle_distance, d);
-        if (d < d_obs) {
+        const Pass p = sweptPair(paths_[i], paths_[n + j], r_uav + obstacles[j].radius, d_obs);
+        u.min_obstacle_distance = std::min(u.min_obstacle_distance, p.surface);
+        if (p.violation < kInfinity) {
           obs_violation[i] = true;
           ++flight_.metrics.obstacle_violations;
-          episode(EpisodeKind::ObstacleViolation, int(i), int(j), t, d);
+          episode(EpisodeKind::ObstacleViolation, int(i), int(j), t0 + p.violation * dt, p.surface);
+        }
+        if (p.contact < kInfinity) {
+          collided[i] = true;
+          ++flight_.metrics.collisions;
+          episode(EpisodeKind::CollisionObstacle, int(i), int(j), t0 + p.contact * dt, p.surface);
         }
       }
-      for (std::size_t k = 0; k < n; ++k) {
-        if (k == i) continue;
-        const double d = (members[i].position - members[k].position).norm();
-        u.min_uav_distance = std::min(u.min_uav_distance, d);
-        if (d < d_v2v) {
-          uav_violation[i] = true;
-          if (i < k) {
-            ++flight_.metrics.uav_violations;
-            episode(EpisodeKind::UavViolation, int(i), int(k), t, d);
-          }
+      for (std::size_t k = i + 1; k < n; ++k) {
+        const Pass p = sweptPair(paths_[i], paths_[k], 2.0 * r_uav, d_v2v);
+        u.min_uav_distance = std::min(u.min_uav_distance, p.surface);
+        uavs_[k].min_uav_distance = std::min(uavs_[k].min_uav_distance, p.surface);
+        if (p.violation < kInfinity) {
+          uav_violation[i] = uav_violation[k] = true;
+          ++flight_.metrics.uav_violations;
+          episode(EpisodeKind::UavViolation, int(i), int(k), t0 + p.violation * dt, p.surface);
+        }
+        if (p.contact < kInfinity) {
+          collided[i] = collided[k] = true;
+          ++flight_.metrics.collisions;
+          episode(EpisodeKind::CollisionUav, int(i), int(k), t0 + p.contact * dt, p.surface);
         }
       }
       if (world.hasStaticObstacles()) {
-        u.min_static_distance = std::min(
-            u.min_static_distance, world.staticClearance(members[i].position));
+        const World::SweptClearance swept = world.sweptClearance(arcs[i], r_uav, u.min_static_distance);
+        u.min_static_distance = std::min(u.min_static_distance, swept.surface);
+        for (const auto& c : swept.contacts) {
+          collided[i] = true;
+          ++flight_.metrics.collisions;
+          const double f = arcs[i].length > 0.0 ? c.s / arcs[i].length : 0.0;
+          episode(EpisodeKind::CollisionStatic, int(i), c.building, t0 + f * dt, c.surface);
+        }
       }
-    }
-    for (const Contact& c : contacts) {
-      ++flight_.metrics.collisions;
-      const bool a_member = c.kind_a == Contact::Kind::Member;
-      const int uav = a_member ? c.index_a : c.index_b;
-      const int other = a_member ? c.index_b : c.index_a;
-      const Contact::Kind other_kind = a_member ? c.kind_b : c.kind_a;
-      collided[std::size_t(uav)] = true;
-      if (other_kind == Contact::Kind::Member) collided[std::size_t(other)] = true;
-      EpisodeKind kind = EpisodeKind::CollisionStatic;
-      if (other_kind == Contact::Kind::Member) kind = EpisodeKind::CollisionUav;
-      if (other_kind == Contact::Kind::Obstacle) kind = EpisodeKind::CollisionObstacle;
-      episode(kind, uav, other, t, 0.0);
     }
     for (std::size_t i = 0; i < n; ++i) {
       uavs_[i].obstacle_violations += obs_violation[i] ? 1 : 0;
       uavs_[i].uav_violations += uav_violation[i] ? 1 : 0;
       uavs_[i].collisions += collided[i] ? 1 : 0;
     }
-    closeEpisodes(t);
+    closeEpisodes();
   }
 
   Flight finish(int steps, double time, bool reached_goal) {
@@ -322,7 +388,7 @@ class Simulator::Recorder {
   }
 
   /// Episodes not continued in this step are over.
-  void closeEpisodes(double) {
+  void closeEpisodes() {
     for (auto it = open_.begin(); it != open_.end();) {
       if (std::find(touched_.begin(), touched_.end(), it->first) == touched_.end()) {
         flight_.metrics.episodes.push_back(it->second);
@@ -339,6 +405,7 @@ class Simulator::Recorder {
   std::vector<double> plan_times_us_;
   std::map<Key, SafetyEpisode> open_;
   std::vector<Key> touched_;
+  std::vector<std::vector<Vec2>> paths_;  ///< sweep(): every body at the step's sample times
   Flight flight_;
 };
 
@@ -477,11 +544,7 @@ void Simulator::updateThreats() {
   }
 }
 
-void Simulator::record() {
-  world_.update(members_, obstacles_);
-  recorder_->samples(time_, members_, modes_, obstacles_);
-  if (steps_ > 0) recorder_->safety(time_, members_, obstacles_, world_.contacts(), world_);
-}
+void Simulator::record() { recorder_->samples(time_, members_, modes_, obstacles_); }
 
 bool Simulator::step() {
   if (finished_) return false;
@@ -563,6 +626,8 @@ bool Simulator::step() {
     m.speed = speed;
     previous_arcs_[i] = arc;
   }
+  // Safety over the step, from the state at its start: previous_arcs_ are the arcs just flown.
+  recorder_->sweep(time_, previous_arcs_, obstacles_, world_);
   for (auto& o : obstacles_) o.position += o.velocity * dt;
   time_ = double(++steps_) * dt;
 

@@ -1,5 +1,7 @@
 #include "e2coop/world.hpp"
 
+#include "e2coop/arc.hpp"
+
 #include <fcl/broadphase/broadphase_dynamic_AABB_tree.h>
 #include <fcl/geometry/shape/box.h>
 #include <fcl/geometry/shape/cylinder.h>
@@ -183,6 +185,74 @@ std::vector<World::SurfaceHalfPlane> World::nearbySurfaces(const Vec2& point,
     const Vec2 away = point - surface;
     if (!(away.norm() > 1e-9)) continue;
     out.push_back({surface, away.normalized(), clearance});
+  }
+  return out;
+}
+
+World::SweptClearance World::sweptClearance(const Arc& arc, double radius, double known) const {
+  SweptClearance out;
+  if (impl_->statics.empty()) return out;
+  constexpr double kNone = std::numeric_limits<double>::infinity();
+  constexpr double kShortestPiece = 1e-3;  // m
+  constexpr int kMaxSamples = 4096;        // per building and arc: a bound on the work
+  auto probe = probeAt(arc.start, 0.0);
+  for (std::size_t k = 0; k < impl_->statics.size(); ++k) {
+    const Object* building = impl_->statics[k].get();
+    auto clearance = [&](double s) {
+      const Vec2 p = arcPoint(arc, s);
+      probe->setTransform(placement(p));
+      probe->computeAABB();
+      fcl::DistanceRequestd request;
+      fcl::DistanceResultd result;
+      fcl::distance(probe.get(), building, request, result);
+      return std::max(result.min_distance + kPointRadius, 0.0);
+    };
+    struct Piece {
+      double s0, c0, s1, c1;
+    };
+    const double c0 = clearance(0.0), c1 = arc.length > 0.0 ? clearance(arc.length) : c0;
+    double first_contact = c0 < radius ? 0.0 : c1 < radius ? arc.length : kNone;
+    double least = kNone;  // this building's least surface distance found
+    std::vector<Piece> pieces{{0.0, c0, arc.length, c1}};
+    int samples = 2;
+    while (!pieces.empty()) {
+      const Piece p = pieces.back();
+      pieces.pop_back();
+      least = std::min(least, std::min(p.c0, p.c1) - radius);
+      out.surface = std::min(out.surface, least);
+      const double best = std::min(known, out.surface);
+      const double length = p.s1 - p.s0;
+      const double lower = 0.5 * (p.c0 + p.c1 - length) - radius;  // m, surface
+      const bool touched = std::min(p.c0, p.c1) < radius;
+      const bool may_touch = lower < 0.0 && !touched;
+      const bool may_beat = lower < best - std::max(0.01, 0.01 * best);
+      if (!may_touch && !may_beat) continue;
+      if (length < kShortestPiece || samples >= kMaxSamples) {
+        least = std::min(least, lower);  // the bound counts: conservative
+        out.surface = std::min(out.surface, least);
+        if (lower < 0.0) first_contact = std::min(first_contact, p.s0);
+        continue;
+      }
+      const double sm = 0.5 * (p.s0 + p.s1), cm = clearance(sm);
+      ++samples;
+      if (cm < radius) first_contact = std::min(first_contact, sm);
+      // The later half first on the stack, so the earlier half is searched first.
+      pieces.push_back({sm, cm, p.s1, p.c1});
+      pieces.push_back({p.s0, p.c0, sm, cm});
+    }
+    if (first_contact > 0.0 && first_contact < kNone) {
+      // The first contact to 1 mm: from the start (not touching), forward by the clearance left
+      // (nothing nearer than that can touch) up to the first contact found.
+      for (double s = 0.0; s < first_contact && samples < 2 * kMaxSamples; ++samples) {
+        const double c = clearance(s);
+        if (c < radius) {
+          first_contact = s;
+          break;
+        }
+        s += std::max(c - radius, kShortestPiece);
+      }
+    }
+    if (first_contact < kNone) out.contacts.push_back({int(k), first_contact, least});
   }
   return out;
 }

@@ -29,7 +29,10 @@ struct FieldSource {
 
 /// How the field is built from a swarm snapshot.
 struct FieldParams {
-  double d_obs = 16.0;              ///< D_s, m: forbidden radius around an obstacle (> 0)
+  /// D_obs, m (> 0): the distance to keep from an obstacle's body surface. An obstacle's
+  /// forbidden radius (its source's inner radius, centre to centre) is forbiddenRadius(its radius).
+  double d_obs = 16.0;
+  double uav_radius = 0.0;          ///< m: the members' body radius, part of the forbidden radius
   double obstacle_range = 50.0;     ///< R_o, m: influence range of an obstacle's field
   double leader_plateau = 1.0;      ///< m: the swarm field is clamped below this distance to p*...
   /// ...or below this fraction of max_i |pbar p_i|, whichever is larger. The paper's formula is
@@ -45,6 +48,12 @@ struct FieldParams {
   bool moving_leader = true;        ///< the swarm source moves with the swarm (v_s toward d)
   bool moving_obstacles = false;    ///< obstacle sources move with their obstacles' velocity
   bool continuous = false;          ///< every source falls continuously to 0 at its range
+
+  /// D_s of an obstacle of body radius `obstacle_radius`: d_obs + obstacle_radius + uav_radius,
+  /// so that a member's body on the forbidden edge is d_obs from the obstacle's body.
+  double forbiddenRadius(double obstacle_radius) const {
+    return d_obs + obstacle_radius + uav_radius;
+  }
 };
 
 class EnvironmentField {
@@ -52,7 +61,8 @@ class EnvironmentField {
   EnvironmentField() = default;
 
   /// Builds Phi = Phi_s + sum_j Phi_j from the members (virtual leader p* = pbar + u_pd * S_adv,
-  /// S_adv = max_i |pbar p_i|, v_s = mean speed) and the obstacles (strength max(|v_j|, v_s)).
+  /// S_adv = max_i |pbar p_i|, v_s = mean speed) and the obstacles (strength max(|v_j|, v_s),
+  /// forbidden radius params.forbiddenRadius(r_j)).
   static EnvironmentField fromSwarm(const std::vector<UavState>& members, const Vec2& destination,
                                     const std::vector<ObstacleState>& obstacles,
                                     const FieldParams& params);

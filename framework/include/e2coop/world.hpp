@@ -3,6 +3,7 @@
 // obstacles (boxes, cylinders, spheres), with a dynamic AABB tree broadphase. FCL stays behind this
 // interface. Planner cores see it only as a StaticWorldQuery (static_world_query.hpp).
 
+#include <limits>
 #include <memory>
 #include <vector>
 
@@ -39,6 +40,26 @@ class World final : public StaticWorldQuery {
   bool hasStaticObstacles() const override;
   std::vector<SurfaceHalfPlane> nearbySurfaces(const Vec2& point,
                                                double max_clearance) const override;
+
+  /// What a body of `radius` meets flying `arc` (at constant speed along it), building by
+  /// building, checked conservatively: a building's clearance c(p) (the distance of the body's
+  /// centre to its surface, 0 inside) changes by at most the distance flown, so over a piece of
+  /// the arc of length l between samples c_a and c_b it is at least (c_a + c_b - l) / 2. Pieces
+  /// are halved until that bound settles the question: a piece whose bound is below `radius` is
+  /// halved until a sample touches (or the piece is shorter than 1 mm: then the bound counts),
+  /// and one whose bound could beat `known` (the least surface distance found so far, m) by more
+  /// than max(1 cm, 1 % of it) is halved until it cannot. So no contact is missed and the least
+  /// surface distance is found to that tolerance (never above it by more).
+  struct SweptContact {
+    int building;  ///< index in Scenario::static_obstacles
+    double s;      ///< arc length at which the contact was first found, m
+    double surface;  ///< the least c - radius found for this building, m (< 0)
+  };
+  struct SweptClearance {
+    double surface = std::numeric_limits<double>::infinity();  ///< least c - radius found, m
+    std::vector<SweptContact> contacts;  ///< every building the body touched, by index
+  };
+  SweptClearance sweptClearance(const Arc& arc, double radius, double known) const;
 
   std::size_t memberCount() const;
   std::size_t obstacleCount() const;

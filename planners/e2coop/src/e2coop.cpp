@@ -102,6 +102,7 @@ void E2Coop::reset(const PlanningContext& context, std::uint64_t seed) {
 FieldParams E2Coop::fieldParams() const {
   FieldParams f;
   f.d_obs = std::max(context_.d_obs, 1e-3);
+  f.uav_radius = context_.uav_radius;  // D_obs is kept from the obstacle's surface
   f.obstacle_range = params_.obstacle_range;
   f.leader_plateau = params_.leader_plateau;
   f.leader_plateau_ratio = params_.leader_plateau_ratio;
@@ -115,9 +116,10 @@ FieldParams E2Coop::fieldParams() const {
 
 double E2Coop::ownLevel(const EnvironmentField& field, const UavState& member,
                         const std::vector<ObstacleState>& obstacles) const {
-  const double d_s = fieldParams().d_obs;
+  const FieldParams params = fieldParams();
   double level = field.value(member.position);
   for (const auto& o : obstacles) {
+    const double d_s = params.forbiddenRadius(o.radius);
     const Vec2 rel = member.position - o.position;
     const double d = rel.norm();
     if (d >= d_s) continue;
@@ -130,7 +132,8 @@ double E2Coop::ownLevel(const EnvironmentField& field, const UavState& member,
 }
 
 Arc E2Coop::planMember(const EnvironmentField& field, const UavState& member, const Arc& previous,
-                       double level, Rng& rng, const Clearances* clearances) const {
+                       double level, Rng& rng, const Clearances* clearances,
+                       double edge_radius) const {
   const double dt = context_.time_step;
   const double length = member.speed * dt;
   const double jump_max = params_.max_heading_jump_deg * M_PI / 180.0;
@@ -147,7 +150,7 @@ Arc E2Coop::planMember(const EnvironmentField& field, const UavState& member, co
   options.static_margin = params_.static_margin;
   if (params_.edge_in_field_units) {
     // The slope of an obstacle's field at its forbidden edge, at the swarm's speed (its weakest).
-    const double d_s = fieldParams().d_obs;
+    const double d_s = edge_radius > 0.0 ? edge_radius : fieldParams().d_obs;
     options.edge_gradient = 2.0 * std::max(member.speed, 1e-3) / (d_s * d_s * d_s);
   }
   const ArcFitness fitness(field, member.position, heading, level, length, dt, options, clearances);
@@ -205,7 +208,8 @@ void E2Coop::plan(const SwarmView& view, std::vector<Arc>& arcs) {
   const auto& avoided = threats.empty() ? view.obstacles : threats;
 
   std::vector<AdjustmentInput> inputs(n);
-  std::vector<double> base(n);
+  std::vector<double> base(n), edge_radius(n, 0.0);
+  const FieldParams field_params = fieldParams();
   for (std::size_t i = 0; i < n; ++i) {
     const UavState& m = view.members[i];
     Vec2 g;
@@ -215,7 +219,17 @@ void E2Coop::plan(const SwarmView& view, std::vector<Arc>& arcs) {
     inputs[i].level = field.valueAndGradient(m.position, g);
     inputs[i].gradient_norm = g.norm();
     double nearest = std::numeric_limits<double>::infinity();
-    for (const auto& o : avoided) nearest = std::min(nearest, (m.position - o.position).norm());
+    double nearest_edge = std::numeric_limits<double>::infinity();
+    for (const auto& o : avoided) {
+      const double d = (m.position - o.position).norm();
+      nearest = std::min(nearest, d);
+      // The forbidden edge nearest the member sets the edge's slope (planMember).
+      const double d_s = field_params.forbiddenRadius(o.radius);
+      if (std::abs(d - d_s) < nearest_edge) {
+        nearest_edge = std::abs(d - d_s);
+        edge_radius[i] = d_s;
+      }
+    }
     inputs[i].obstacle_distance = nearest;
     base[i] = ownLevel(field, m, view.obstacles);
   }
@@ -323,7 +337,7 @@ void E2Coop::plan(const SwarmView& view, std::vector<Arc>& arcs) {
       adjustments_[i] += delta[i];
       levels_[i] = base[i] + adjustments_[i];
       arcs[i] = planMember(field, view.members[i], view.previous_arcs[i], levels_[i], rngs_[i],
-                           clearing ? &clearances[i] : nullptr);
+                           clearing ? &clearances[i] : nullptr, edge_radius[i]);
     }
     if (clearing)
       for (std::size_t i = 0; i < n; ++i)

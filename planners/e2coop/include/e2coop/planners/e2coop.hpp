@@ -66,8 +66,11 @@ class E2Coop {
   void plan(const SwarmView& view, std::vector<Arc>& arcs);
 
   /// Plans one member's arc at binarisation level `level` (exposed for tests and benchmarks).
+  /// `edge_radius`: the forbidden radius whose edge's slope measures the edge in field units
+  /// (plan() passes that of the obstacle whose edge is nearest the member); 0: D_obs.
   Arc planMember(const EnvironmentField& field, const UavState& member, const Arc& previous,
-                 double level, Rng& rng, const Clearances* clearances = nullptr) const;
+                 double level, Rng& rng, const Clearances* clearances = nullptr,
+                 double edge_radius = 0.0) const;
   /// The member's own level Phi(p) or, inside a forbidden area, the level just outside its edge
   /// (so that a member that entered one is drawn back to the boundary, paper Fig. 9).
   double ownLevel(const EnvironmentField& field, const UavState& member,
