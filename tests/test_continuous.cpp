@@ -108,6 +108,52 @@ TEST(Continuous, TwoBodiesPassingMidStepMeetAtTheirAnalyticClosestApproach) {
   for (const auto& e : f.metrics.episodes) EXPECT_NEAR(e.min_distance, 0.7, 1e-9);
 }
 
+/// Flies every avoiding member on a tight circle (curvature 0.1 rad/m) and records the arcs.
+class Circler : public Blind {
+ public:
+  struct Flown {
+    double t;
+    Arc arc;
+  };
+  std::vector<Flown> flown;
+  void plan(const SwarmView& view, std::vector<Arc>& arcs) override {
+    for (std::size_t i = 0; i < arcs.size(); ++i) {
+      if (view.modes[i] != Mode::Avoiding) continue;
+      arcs[i].curvature = 0.1;
+      flown.push_back({view.time, arcs[i]});
+    }
+  }
+};
+
+TEST(Continuous, OnCurvedArcsTheClosestApproachIsThatOfTheArcsToAMillimetre) {
+  // Avoiding from the start (D_a 30 m), the member circles round (0, 10) at radius 10 toward
+  // (10, 10), where the obstacle drifting at 1 m/s arrives about when it does: the least
+  // distance, checked densely along the arcs flown, is what the chords give to 1 mm.
+  const Scenario s = parseScenario(R"(
+name: curved
+time_step: 0.2
+max_time: 4
+swarm: {count: 1, center: [0, 0], heading_deg: 0, speed: 10, destination: [300, 0], uav_radius: 0.3}
+obstacles: [{position: [11.5, 10], speed: 1, heading_deg: 180, radius: 0.5}]
+sensing: {detection_range: 50, avoid_distance: 30}
+safety: {d_obs: 5, d_v2v: 0.5}
+)", "curved.yaml");
+  Circler planner;
+  Simulator sim(s, planner, 1);
+  const Flight f = sim.run();
+  ASSERT_GT(planner.flown.size(), 5u);
+  double dense = kInfinity;
+  for (const auto& [t0, arc] : planner.flown) {
+    for (int k = 0; k <= 2000; ++k) {
+      const double u = k / 2000.0;
+      const Vec2 obstacle = Vec2(11.5, 10) + Vec2(-1, 0) * (t0 + u * 0.2);
+      dense = std::min(dense, (arcPoint(arc, u * arc.length) - obstacle).norm() - 0.8);
+    }
+  }
+  EXPECT_NEAR(f.metrics.min_obstacle_distance, dense, 1e-3);
+  EXPECT_LT(dense, 1.0);  // it did come close, within a step: the chords matter
+}
+
 TEST(Continuous, AMemberClippingABuildingCornerBetweenSamplesCollides) {
   // A box over x in [150.5, 151.5], y in [0.1, 5]: the member's path (y = 0, radius 0.3) cuts
   // 0.2 m into it, but the samples (x = 150 and 152) are 0.51 m from its corners.
