@@ -134,7 +134,8 @@ obstacles: [{position: [150, 80], speed: 0, heading_deg: 0}]
   Simulator sim(s, planner, 1);
   const Flight f = sim.run();
   EXPECT_EQ(planner.calls, 0);
-  EXPECT_GT(f.metrics.min_obstacle_distance, 50.0);
+  // R_d is centre to centre, the metric surface to surface (the member's radius 0.3 m off).
+  EXPECT_GT(f.metrics.min_obstacle_distance, 50.0 - 0.3);
 }
 
 TEST(Simulator, AvoidanceStartsWithinTheAvoidDistanceAndEveryoneShareOneSnapshot) {
@@ -222,9 +223,11 @@ obstacles: [{position: [150, 0], speed: 0, heading_deg: 0, radius: 0.5}]
   const Flight f = sim.run();
   EXPECT_GE(f.metrics.collisions, 1);
   EXPECT_GT(f.metrics.obstacle_violations, f.metrics.collisions);  // d_obs 5 >> bodies' 0.8
-  EXPECT_LT(f.metrics.min_obstacle_distance, 0.8);
-  // 10 m inside d_obs at 2 m per step
-  EXPECT_GE(f.metrics.longestEpisode(EpisodeKind::ObstacleViolation), 4);
+  // Surface to surface: the bodies overlapped (it was "< 0.8", centre to centre, before the
+  // distances were measured between the surfaces).
+  EXPECT_LT(f.metrics.min_obstacle_distance, 0.0);
+  // 2 x 5.8 m inside d_obs (from the surfaces: centres 5 + 0.8 m apart) at 2 m per step
+  EXPECT_GE(f.metrics.longestEpisode(EpisodeKind::ObstacleViolation), 5);
 }
 
 }  // namespace
