@@ -3,7 +3,7 @@
 
 usage: plot_bench.py OUT_DIR      writes OUT_DIR/figures/*.png
 
-For every sweep key, one figure per metric group: turning energy, minimum distance to an obstacle,
+For every sweep key, one figure per metric group: turning energy, avoidance energy, minimum distance to an obstacle,
 minimum distance between members, planning time, against the swept value, one line per planner,
 error bars one standard deviation. Other sweep keys, if any, split the lines.
 Needs matplotlib (Debian's python3-matplotlib is for /usr/bin/python3).
@@ -20,6 +20,8 @@ import matplotlib.pyplot as plt  # noqa: E402
 
 METRICS = [
     ("turning_energy", "turning energy (J)", "Turning energy"),
+    ("avoidance_energy", "avoidance energy (J): flight energy above the obstacle-free flight",
+     "Avoidance energy"),
     ("min_obstacle_distance", "closest approach to an obstacle (m)", "Minimum obstacle distance"),
     ("min_uav_distance", "closest approach between members (m)", "Minimum member distance"),
     ("plan_time_mean_us", "planning time per member and step (us)", "Planning time"),

@@ -26,6 +26,7 @@ add_library(e2coop_framework SHARED
   src/campaign.cpp
   src/campaign_runner.cpp
   src/exec/process_pool.cpp
+  src/feasibility.cpp
   src/files.cpp
   src/metrics.cpp
   src/ompl/benchmark.cpp
@@ -33,6 +34,7 @@ add_library(e2coop_framework SHARED
   src/ompl/swarm_planner.cpp
   src/ompl/swarm_space.cpp
   src/perception.cpp
+  src/reference_flight.cpp
   src/planner_config.cpp
   src/plugin_loader.cpp
   src/registry.cpp

@@ -337,12 +337,18 @@ TEST(BenchSpec, MatrixIsTheCartesianProductInFileOrder) {
 }
 
 TEST(BenchSpec, EveryShippedBenchmarkFileLoadsAndEveryPointIsAValidScenario) {
-  // benchmarks/paper/ is what reproduce.sh runs: a file that no longer matches the loaders (a key
-  // renamed, a range tightened) fails here rather than in a long sweep.
-  int files = 0;
-  for (const auto& entry : std::filesystem::directory_iterator(kSource + "/benchmarks/paper")) {
-    if (entry.path().extension() != ".yaml") continue;
+  // benchmarks/paper/ is what reproduce.sh runs, benchmarks/generalization/ what its run.sh runs:
+  // a file that no longer matches the loaders (a key renamed, a range tightened) fails here rather
+  // than in a long sweep.
+  int files = 0, generalization = 0;
+  std::vector<std::filesystem::path> paths;
+  for (const char* dir : {"/benchmarks/paper", "/benchmarks/generalization"})
+    for (const auto& entry : std::filesystem::directory_iterator(kSource + dir))
+      if (entry.path().extension() == ".yaml") paths.push_back(entry.path());
+  for (const auto& path : paths) {
+    const std::filesystem::directory_entry entry(path);
     ++files;
+    generalization += path.parent_path().filename() == "generalization";
     SCOPED_TRACE(entry.path().string());
     const BenchSpec spec = loadBenchSpec(entry.path().string());
     const auto config = loadPlannerConfig(spec.config);
@@ -353,7 +359,8 @@ TEST(BenchSpec, EveryShippedBenchmarkFileLoadsAndEveryPointIsAValidScenario) {
       EXPECT_NO_THROW(loadScenario(spec.scenario, overrides)) << point.label();
     }
   }
-  EXPECT_GE(files, 11);
+  EXPECT_GE(files, 11 + 8);
+  EXPECT_GE(generalization, 8);  // at least eight encounter families
 }
 
 TEST(BenchSpec, BadInputNamesTheFileAndKey) {

@@ -186,7 +186,8 @@ TEST(MetricsDecl, ToJsonWritesEveryDeclaredMetricUnderItsName) {
 
 TEST(MetricsDecl, TheOutputFormatsAreUnchanged) {
   // Frozen: metrics.json's keys and the OMPL log's property names are read by scripts and by
-  // existing logs. A change here is a change of format.
+  // existing logs. A change here is a change of format (2026-12-15: reference_flight_energy and
+  // avoidance_energy added).
   std::vector<std::string> json_keys;
   for (const auto& kv : YAML::Load(toJson(filledMetrics())))
     json_keys.push_back(kv.first.as<std::string>());
@@ -203,6 +204,8 @@ TEST(MetricsDecl, TheOutputFormatsAreUnchanged) {
                                                  "min_static_distance",
                                                  "turning_energy",
                                                  "flight_energy",
+                                                 "reference_flight_energy",
+                                                 "avoidance_energy",
                                                  "total_turning",
                                                  "path_length",
                                                  "flight_time",
@@ -221,7 +224,8 @@ TEST(MetricsDecl, TheOutputFormatsAreUnchanged) {
             (std::vector<std::string>{
                 "reached_goal BOOLEAN", "collisions INTEGER", "obstacle_violations INTEGER",
                 "uav_violations INTEGER", "min_obstacle_distance REAL", "min_uav_distance REAL",
-                "turning_energy REAL", "flight_energy REAL", "total_turning REAL",
+                "turning_energy REAL", "flight_energy REAL", "reference_flight_energy REAL",
+                "avoidance_energy REAL", "total_turning REAL",
                 "path_length REAL", "flight_time REAL", "steps INTEGER", "rejected_arcs INTEGER",
                 "plan_time_mean_us REAL", "plan_time_p99_us REAL", "wall_time_s REAL"}));
   FlightMetrics m;
@@ -231,6 +235,7 @@ TEST(MetricsDecl, TheOutputFormatsAreUnchanged) {
             R"("reached_goal": false, "collisions": 0, "obstacle_violations": 0, )"
             R"("uav_violations": 0, "min_obstacle_distance": null, "min_uav_distance": null, )"
             R"("min_static_distance": null, "turning_energy": 0, "flight_energy": 0, )"
+            R"("reference_flight_energy": 0, "avoidance_energy": 0, )"
             R"("total_turning": 0, "path_length": 0, "flight_time": 0, "steps": 0, )"
             R"("rejected_arcs": 0, "longest_obstacle_violation_steps": 0, )"
             R"("longest_uav_violation_steps": 0, "uavs": [], "episodes": [{"kind": )"

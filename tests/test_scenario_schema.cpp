@@ -355,7 +355,8 @@ TEST(ScenarioSchema, DeclaredRangesAreEnforced) {
   EXPECT_GE(checked, 30);
 }
 
-// The disagreement of issue 11: swarm.radius is >= 0 (a single member may have radius 0).
+// The header once said > 0 while the loader and the docs said >= 0: swarm.radius is >= 0 (a
+// single member may have radius 0).
 TEST(ScenarioSchema, SwarmRadiusMayBeZero) {
   const ScenarioKeySpec* radius = findScenarioKey("swarm.radius");
   ASSERT_NE(radius, nullptr);

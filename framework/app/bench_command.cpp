@@ -6,6 +6,7 @@
 #include <filesystem>
 #include <iostream>
 #include <memory>
+#include <optional>
 #include <thread>
 
 #include "cli.hpp"
@@ -27,6 +28,7 @@ struct BenchOptions {
   int jobs = 0;
   int shard_k = 1, shard_n = 1;
   int runs = 0;  ///< 0: the file's
+  std::optional<std::uint64_t> seed;  ///< the first run's seed; empty: the file's
   bool plot = false;
   std::vector<std::string> set;  ///< --set KEY=VALUE, added to the file's `set:`
 };
@@ -66,6 +68,16 @@ BenchOptions parseBench(const std::vector<std::string>& args) {
       if (kv.find('=') == std::string::npos || kv.find('=') == 0)
         badOption("--set", "KEY=VALUE, got '" + kv + "'");
       o.set.push_back(kv);
+    } else if (a == "--seed") {
+      const std::string& v = value(i);
+      try {
+        std::size_t used = 0;
+        if (v.empty() || v[0] == '-') throw std::invalid_argument(v);
+        o.seed = std::stoull(v, &used);
+        if (used != v.size()) throw std::invalid_argument(v);
+      } catch (const std::exception&) {
+        badOption("--seed", "a non-negative integer, got '" + v + "'");
+      }
     } else if (a == "--shard") {
       const std::string v = value(i);
       const auto slash = v.find('/');
@@ -74,7 +86,7 @@ BenchOptions parseBench(const std::vector<std::string>& args) {
       o.shard_n = positive("--shard", v.substr(slash + 1));
       if (o.shard_k > o.shard_n) badOption("--shard", "K <= N, got '" + v + "'");
     } else if (!a.empty() && a[0] == '-') {
-      badOption(a, "one of --out --jobs --shard --runs --plot --set");
+      badOption(a, "one of --out --jobs --shard --runs --seed --plot --set");
     } else if (o.file.empty()) {
       o.file = a;
     } else {
@@ -107,6 +119,7 @@ int bench(const std::vector<std::string>& args) {
   BenchOptions o = parseBench(args);
   BenchSpec spec = loadBenchSpec(o.file);
   if (o.runs > 0) spec.runs = o.runs;
+  if (o.seed) spec.seed = *o.seed;
   for (const auto& kv : o.set) spec.set.push_back(kv);
   if (o.out.empty()) o.out = "results/" + spec.name;
   const PlannerConfig config =

@@ -27,9 +27,10 @@ namespace {
 
 const char* kUsage =
     "usage: e2coop run SCENARIO.yaml --planner NAME [--config PLANNERS.yaml] [--seed N]\n"
-    "                  [--out DIR] [--json] [--set KEY=VALUE]... [--time-limit SECONDS]\n"
-    "       e2coop bench BENCH.yaml [--out DIR] [--jobs N] [--shard K/N] [--runs R] [--plot]\n"
-    "                    [--set KEY=VALUE]...\n"
+    "                  [--out DIR] [--json] [--set KEY=VALUE]... [--field-at T]...\n"
+    "                  [--time-limit SECONDS]\n"
+    "       e2coop bench BENCH.yaml [--out DIR] [--jobs N] [--shard K/N] [--runs R] [--seed S]\n"
+    "                    [--plot] [--set KEY=VALUE]...\n"
     "       e2coop planners [--config PLANNERS.yaml]\n"
     "       e2coop campaign [--count N] [--seed S] [--planners A,B,...] [--config PLANNERS.yaml]\n"
     "                       [--degraded] [--jobs J] [--out DIR] [--strict]\n"

@@ -96,7 +96,9 @@ std::string keyText(const YAML::Node& key, const std::string& file, const std::s
 /// A node as one line of flow YAML ("3", "[1, 2]"), as --set takes it.
 std::string flow(const YAML::Node& node) {
   YAML::Emitter out;
-  out << YAML::Flow << node;
+  out.SetSeqFormat(YAML::Flow);  // at every depth: a list of maps stays on one line
+  out.SetMapFormat(YAML::Flow);
+  out << node;
   return out.c_str();
 }
 

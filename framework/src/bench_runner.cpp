@@ -54,6 +54,14 @@ std::vector<std::string> summaryMetrics() {
   return names;
 }
 
+/// A CSV field: quoted when it holds a comma, a quote or a line break (RFC 4180).
+std::string csvField(const std::string& text) {
+  if (text.find_first_of(",\"\n\r") == std::string::npos) return text;
+  std::string out = "\"";
+  for (char c : text) out += c == '"' ? std::string("\"\"") : std::string(1, c);
+  return out + "\"";
+}
+
 std::string bareName(const std::string& property) { return property.substr(0, property.find(' ')); }
 
 std::string statisticsTool(const std::string& configured) {
@@ -213,7 +221,7 @@ BenchRunResult runBench(const BenchSpec& spec, const PlannerConfig& config,
 std::string benchSummaryCsv(const BenchSpec& spec, const std::vector<BenchPointResult>& results) {
   std::ostringstream os;
   os << "point";
-  for (const auto& s : spec.sweep) os << "," << s.key;
+  for (const auto& s : spec.sweep) os << "," << csvField(s.key);
   os << ",planner,runs";
   for (const auto& m : summaryMetrics())
     for (const char* stat : {"mean", "std", "min", "max"}) os << "," << bareName(m) << "_" << stat;
@@ -221,7 +229,7 @@ std::string benchSummaryCsv(const BenchSpec& spec, const std::vector<BenchPointR
   for (const auto& r : results) {
     for (const auto& planner : r.experiment.planners) {
       os << r.point.index;
-      for (const auto& [k, v] : r.point.values) os << "," << v;
+      for (const auto& [k, v] : r.point.values) os << "," << csvField(v);
       os << "," << omplx::plannerName(planner.name) << "," << planner.runs.size();
       for (const auto& m : summaryMetrics()) {
         const Statistic s = statistic(planner.values(m));
@@ -239,53 +247,67 @@ std::string benchSummaryCsv(const BenchSpec& spec, const std::vector<BenchPointR
 }
 
 std::string benchTable(const BenchSpec& spec, const std::vector<BenchPointResult>& results) {
-  std::map<std::string, std::vector<double>> savings;  // planner -> per-point saving of E2Coop
+  // planner -> per-point saving of E2Coop: turning energy (the paper's proxy), avoidance energy.
+  std::map<std::string, std::vector<double>> turning_savings, avoidance_savings;
+  auto saving = [](double e2coop, double other, std::vector<double>& into) -> std::string {
+    if (!std::isfinite(e2coop) || !(other > 0)) return "";
+    const double percent = 100.0 * (1.0 - e2coop / other);
+    into.push_back(percent);
+    char buf[32];
+    std::snprintf(buf, sizeof buf, "%+.0f%%", percent);
+    return buf;
+  };
   std::ostringstream os;
-  char line[256];
-  std::snprintf(line, sizeof line, "\n%-28s %-16s %5s %14s %9s %9s %6s %9s\n", "point", "planner",
-                "runs", "turning E (J)", "min obs", "min uav", "coll", "saving");
+  char line[320];
+  std::snprintf(line, sizeof line, "\n%-28s %-16s %5s %13s %13s %9s %9s %6s %9s %9s\n", "point",
+                "planner", "runs", "turning E (J)", "avoid. E (J)", "min obs", "min uav", "coll",
+                "saving T", "saving A");
   os << line;
   for (const auto& r : results) {
     std::string where;
     for (const auto& [k, v] : r.point.values) where += (where.empty() ? "" : " ") + k + "=" + v;
     if (where.empty()) where = "(single point)";
-    double e2coop = std::nan("");
-    for (const auto& p : r.experiment.planners)
-      if (omplx::plannerName(p.name) == "E2Coop")
-        e2coop = statistic(p.values("turning_energy REAL")).mean;
+    double e2coop_turning = std::nan(""), e2coop_avoidance = std::nan("");
+    for (const auto& p : r.experiment.planners) {
+      if (omplx::plannerName(p.name) != "E2Coop") continue;
+      e2coop_turning = statistic(p.values("turning_energy REAL")).mean;
+      e2coop_avoidance = statistic(p.values("avoidance_energy REAL")).mean;
+    }
     for (const auto& p : r.experiment.planners) {
       const std::string name = omplx::plannerName(p.name);
-      const auto energy = statistic(p.values("turning_energy REAL"));
+      const auto turning = statistic(p.values("turning_energy REAL"));
+      const auto avoidance = statistic(p.values("avoidance_energy REAL"));
       const auto obs = statistic(p.values("min_obstacle_distance REAL"));
       const auto uav = statistic(p.values("min_uav_distance REAL"));
       const auto coll = statistic(p.values("collisions INTEGER"));
-      std::string saving;
-      if (std::isfinite(e2coop) && name != "E2Coop" && energy.mean > 0) {
-        char buf[32];
-        const double percent = 100.0 * (1.0 - e2coop / energy.mean);
-        std::snprintf(buf, sizeof buf, "%+.0f%%", percent);
-        saving = buf;
-        savings[name].push_back(percent);
+      std::string saving_t, saving_a;
+      if (name != "E2Coop") {
+        saving_t = saving(e2coop_turning, turning.mean, turning_savings[name]);
+        saving_a = saving(e2coop_avoidance, avoidance.mean, avoidance_savings[name]);
       }
-      std::snprintf(line, sizeof line, "%-28s %-16s %5zu %14.1f %9.2f %9.2f %6.1f %9s\n",
-                    where.c_str(), name.c_str(), p.runs.size(), energy.mean, obs.mean, uav.mean,
-                    coll.mean, saving.c_str());
+      std::snprintf(line, sizeof line, "%-28s %-16s %5zu %13.1f %13.1f %9.2f %9.2f %6.1f %9s %9s\n",
+                    where.c_str(), name.c_str(), p.runs.size(), turning.mean, avoidance.mean,
+                    obs.mean, uav.mean, coll.mean, saving_t.c_str(), saving_a.c_str());
       os << line;
     }
   }
-  if (!savings.empty()) {
-    std::snprintf(line, sizeof line,
-                  "\nE2Coop's turning-energy saving, averaged over the %zu matrix points of %s:",
-                  results.size(), spec.name.c_str());
+  auto averages = [&](const char* what, const std::map<std::string, std::vector<double>>& savings) {
+    if (savings.empty()) return;
+    std::snprintf(line, sizeof line, "E2Coop's %s saving, averaged over the %zu matrix points of %s:",
+                  what, results.size(), spec.name.c_str());
     os << line;
     for (const auto& [planner, v] : savings) {
+      if (v.empty()) continue;
       double sum = 0.0;
       for (double x : v) sum += x;
       std::snprintf(line, sizeof line, "  vs %s %+.1f%%", planner.c_str(), sum / double(v.size()));
       os << line;
     }
     os << "\n";
-  }
+  };
+  os << "\n";
+  averages("turning-energy", turning_savings);
+  averages("avoidance-energy", avoidance_savings);
   return os.str();
 }
 

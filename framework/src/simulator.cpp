@@ -1,5 +1,7 @@
 #include "e2coop/simulator.hpp"
 
+#include "e2coop/reference_flight.hpp"
+
 #include <algorithm>
 #include <cstdlib>
 #include <chrono>
@@ -659,6 +661,17 @@ Flight Simulator::finish(const std::string& planner_name, const std::string& pla
   flight.metrics.planner = planner_name;
   flight.metrics.planner_type = planner_type;
   flight.metrics.seed = seed_;
+  if (reference_energy_) {
+    // What avoiding cost: the flight energy above the same swarm's flight with nothing to avoid.
+    const ReferenceFlight& ref = referenceFlight(scenario_, seed_);
+    FlightMetrics& m = flight.metrics;
+    m.reference_flight_energy = ref.flight_energy;
+    m.avoidance_energy = m.flight_energy - ref.flight_energy;
+    for (std::size_t i = 0; i < m.uavs.size() && i < ref.uav_flight_energy.size(); ++i) {
+      m.uavs[i].reference_flight_energy = ref.uav_flight_energy[i];
+      m.uavs[i].avoidance_energy = m.uavs[i].flight_energy - ref.uav_flight_energy[i];
+    }
+  }
   return flight;
 }
 

@@ -70,8 +70,10 @@ BenchRunResult runBench(const BenchSpec& spec, const PlannerConfig& config,
 /// summary.csv: per (point, planner), mean/std/min/max of OMPL's time and every flight metric.
 std::string benchSummaryCsv(const BenchSpec& spec, const std::vector<BenchPointResult>& results);
 
-/// The table `e2coop bench` prints: turning energy, closest approaches and collisions per point
-/// and planner, and E2Coop's turning-energy saving against each other planner.
+/// The table `e2coop bench` prints: turning and avoidance energy, closest approaches and collisions
+/// per point and planner, and E2Coop's saving against each other planner in both energies (1 -
+/// E_E2Coop / E_other; the avoidance saving is left out where the other's avoidance energy is not
+/// positive).
 std::string benchTable(const BenchSpec& spec, const std::vector<BenchPointResult>& results);
 
 }  // namespace e2coop

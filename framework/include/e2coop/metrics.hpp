@@ -27,6 +27,8 @@ struct UavMetrics {
   double min_static_distance = kInfinity;    ///< m, centre to the nearest building's surface
   double turning_energy = 0.0;  ///< J, the paper's E_n
   double flight_energy = 0.0;   ///< J
+  double reference_flight_energy = 0.0;  ///< J, its flight energy with nothing to avoid
+  double avoidance_energy = 0.0;         ///< J, flight_energy - reference_flight_energy
   double total_turning = 0.0;   ///< rad, |heading jumps| + |curvature| * length
   double path_length = 0.0;     ///< m
   int avoiding_steps = 0;       ///< steps the local planner decided
@@ -92,6 +94,9 @@ struct FlightMetrics {
   double min_uav_distance = kInfinity;
   double min_static_distance = kInfinity;
   double turning_energy = 0.0, flight_energy = 0.0, total_turning = 0.0, path_length = 0.0;
+  /// J: the flight energy of the same swarm on the same scenario with no obstacles and no
+  /// buildings (referenceFlight), and what avoiding cost above it.
+  double reference_flight_energy = 0.0, avoidance_energy = 0.0;
   double flight_time = 0.0;  ///< s
   int steps = 0;
   int rejected_arcs = 0;

@@ -75,6 +75,9 @@ class Simulator {
   /// The flight so far (for a flight stopped early, e.g. by a termination condition); the
   /// simulator cannot be stepped afterwards.
   Flight finish(const std::string& planner_name = "", const std::string& planner_type = "");
+  /// Whether finish() fills the reference and avoidance energies (on by default; the reference
+  /// flight itself turns it off).
+  void setReferenceEnergy(bool on) { reference_energy_ = on; }
   /// Distance of the swarm centre to the destination, m.
   double distanceToGoal() const;
   /// Total turning energy so far, J.
@@ -102,6 +105,7 @@ class Simulator {
   void record();
 
   const Scenario& scenario_;
+  bool reference_energy_ = true;
   LocalPlanner& planner_;
   std::uint64_t seed_;
   EnergyModel energy_;

@@ -1,0 +1,36 @@
+#pragma once
+// Whether a member could hold its safeguard distance from an obstacle at all (docs/safety.md,
+// "Feasible and infeasible violations"). Evaluated once per (member, obstacle) encounter, at the
+// step the obstacle first comes within the avoidance distance D_a of the member: from then on the
+// member may react (one planning step later), at its cruise speed, turning no faster than the
+// turn-rate limit; the obstacle keeps its velocity. Holding the safeguard is feasible when some
+// manoeuvre of a simple family keeps the required centre distance over the whole encounter: fly
+// on for one step, turn at a constant rate w (13 rates in [-limit, +limit]) for a time tau (0 up
+// to a half circle, in steps of two planning steps), then fly straight. Other members and other
+// obstacles are ignored. The family is not every possible path, so the test is sufficient, not
+// necessary: "infeasible" means no manoeuvre of the family holds it, and a violation in such an
+// encounter is not counted against the planner's feasible record.
+
+#include "e2coop/types.hpp"
+
+namespace e2coop {
+
+struct Encounter {
+  Vec2 member{0, 0};    ///< m, position when the encounter starts
+  double heading = 0;   ///< rad
+  double speed = 0;     ///< m/s, the member's (constant) speed
+  Vec2 obstacle{0, 0};  ///< m
+  Vec2 obstacle_velocity{0, 0};  ///< m/s
+};
+
+struct EncounterLimits {
+  double required_distance = 16.0;  ///< m, centre to centre (d_obs + both body radii)
+  double max_turn_rate = 0.5;       ///< rad/s
+  double time_step = 0.2;           ///< s, the reaction delay and the family's resolution
+};
+
+/// True when some manoeuvre of the family keeps the centre distance >= required_distance from the
+/// start of the encounter until the obstacle is behind (the horizon covers the pass).
+bool canHoldSafeguard(const Encounter& encounter, const EncounterLimits& limits);
+
+}  // namespace e2coop

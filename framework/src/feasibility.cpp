@@ -1,0 +1,64 @@
+#include "e2coop/feasibility.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace e2coop {
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+constexpr int kRates = 13;
+
+/// The member's position at time t of the manoeuvre (straight for `delay`, turning at `rate` for
+/// `tau`, then straight), from the start of the encounter.
+Vec2 flown(const Encounter& e, double delay, double rate, double tau, double t) {
+  const Vec2 dir0(std::cos(e.heading), std::sin(e.heading));
+  if (t <= delay) return e.member + dir0 * (e.speed * t);
+  Vec2 p = e.member + dir0 * (e.speed * delay);
+  const double turning = std::min(t - delay, tau);
+  double heading = e.heading;
+  if (std::abs(rate) < 1e-12) {
+    p += dir0 * (e.speed * turning);
+  } else {
+    const double r = e.speed / rate;  // signed turning radius
+    const double h1 = heading + rate * turning;
+    p += Vec2(std::sin(h1) - std::sin(heading), std::cos(heading) - std::cos(h1)) * r;
+    heading = h1;
+  }
+  const double straight = t - delay - turning;
+  if (straight > 0) p += Vec2(std::cos(heading), std::sin(heading)) * (e.speed * straight);
+  return p;
+}
+
+}  // namespace
+
+bool canHoldSafeguard(const Encounter& e, const EncounterLimits& l) {
+  const double need = l.required_distance;
+  if ((e.member - e.obstacle).norm() < need) return false;
+  const double dt = std::max(l.time_step, 1e-3);
+  // Long enough for the obstacle to pass whatever the member does: the time to close the present
+  // distance plus the safeguard at the slowest closing speed that still matters, and a half turn.
+  const double relative = std::max(1.0, (e.obstacle_velocity.norm() + e.speed));
+  const double half_turn = l.max_turn_rate > 0 ? kPi / l.max_turn_rate : 0.0;
+  const double horizon =
+      std::min(120.0, 2.0 * ((e.member - e.obstacle).norm() + need) / relative + half_turn + dt);
+  const double sample = dt / 4.0;
+  for (int k = 0; k < kRates; ++k) {
+    // Rates from 0 outwards, alternating sides: the easy manoeuvres are found first.
+    const int side = (k % 2 == 0) ? 1 : -1;
+    const double rate = side * l.max_turn_rate * double((k + 1) / 2) / double(kRates / 2);
+    const double longest = std::abs(rate) > 0 ? kPi / std::abs(rate) : 0.0;
+    for (double tau = 0.0; tau <= longest + 1e-9; tau += 2.0 * dt) {
+      bool holds = true;
+      for (double t = 0.0; t <= horizon && holds; t += sample) {
+        const Vec2 o = e.obstacle + e.obstacle_velocity * t;
+        holds = (flown(e, dt, rate, tau, t) - o).norm() >= need;
+      }
+      if (holds) return true;
+      if (std::abs(rate) < 1e-12) break;  // straight on: tau does not matter
+    }
+  }
+  return false;
+}
+
+}  // namespace e2coop

@@ -1,0 +1,63 @@
+// The feasibility criterion for holding D_obs (feasibility.hpp): cases whose answer is known.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "e2coop/feasibility.hpp"
+
+namespace e2coop {
+namespace {
+
+Encounter headOn(double distance, double obstacle_speed, double lateral = 0.0) {
+  Encounter e;
+  e.member = Vec2(0, 0);
+  e.heading = 0.0;
+  e.speed = 10.0;
+  e.obstacle = Vec2(distance, lateral);
+  e.obstacle_velocity = Vec2(-obstacle_speed, 0);
+  return e;
+}
+
+EncounterLimits limits(double required, double turn_rate = 0.5) {
+  EncounterLimits l;
+  l.required_distance = required;
+  l.max_turn_rate = turn_rate;
+  l.time_step = 0.2;
+  return l;
+}
+
+TEST(Feasibility, AlreadyInsideIsInfeasible) {
+  EXPECT_FALSE(canHoldSafeguard(headOn(10, 0), limits(16)));
+}
+
+TEST(Feasibility, AStandingObstacleFarAheadCanBeAvoided) {
+  EXPECT_TRUE(canHoldSafeguard(headOn(200, 0), limits(16)));
+}
+
+TEST(Feasibility, TheSpecsExampleCannotBeHeld) {
+  // E2COOP-SPEC section 8: D_a = 30 m, head-on at 10 m/s, D_obs = 26 m: about 1.5 s to move 26 m
+  // sideways, at 10 m/s at most 15 m.
+  EXPECT_FALSE(canHoldSafeguard(headOn(30, 10), limits(26)));
+  // The prototype's earlier start (60 m + v_obs) with a small safeguard can.
+  EXPECT_TRUE(canHoldSafeguard(headOn(70, 10), limits(8, 1.0)));
+}
+
+TEST(Feasibility, WithoutTurningOnlyAPathThatAlreadyMissesHolds) {
+  EXPECT_FALSE(canHoldSafeguard(headOn(300, 5, 10.0), limits(16, 0.0)));
+  EXPECT_TRUE(canHoldSafeguard(headOn(300, 5, 20.0), limits(16, 0.0)));
+}
+
+TEST(Feasibility, AnObstacleFlyingAwayNeedsNothing) {
+  Encounter e = headOn(40, 0);
+  e.obstacle_velocity = Vec2(20, 0);  // faster than the member, same direction
+  EXPECT_TRUE(canHoldSafeguard(e, limits(16, 0.0)));
+}
+
+TEST(Feasibility, AFasterTurnMakesACloseCallFeasible) {
+  // From 60 m head-on at a closing speed of 20 m/s: a slow turn cannot clear 16 m, a fast one can.
+  EXPECT_FALSE(canHoldSafeguard(headOn(60, 10), limits(16, 0.1)));
+  EXPECT_TRUE(canHoldSafeguard(headOn(60, 10), limits(16, 1.5)));
+}
+
+}  // namespace
+}  // namespace e2coop
