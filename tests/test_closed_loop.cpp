@@ -150,9 +150,12 @@ obstacles: [{position: [150, 0], speed: 0, heading_deg: 180}]
   }
   ASSERT_FALSE(planner.views.empty());
   const SwarmView& v = planner.views.front();
-  // When the swarm started avoiding, some member was within D_a and none had been before.
+  // When the swarm started avoiding, some member was within D_a and none had been before (D_a is
+  // measured from the obstacle's surface to the member's, as d_obs is).
   double nearest = 1e9;
-  for (const auto& m : v.members) nearest = std::min(nearest, (m.position - Vec2(150, 0)).norm());
+  for (const auto& m : v.members)
+    nearest = std::min(nearest, (m.position - Vec2(150, 0)).norm() - s.obstacles[0].radius -
+                                    s.swarm.uav_radius);
   EXPECT_LT(nearest, 30.0);
   EXPECT_GT(nearest, 30.0 - 2 * 10 * 0.2);
   ASSERT_EQ(v.threats.size(), 1u);
@@ -179,9 +182,10 @@ TEST(Simulator, WithALeadTimeAFasterObstacleIsAvoidedFarther) {
     EXPECT_FALSE(planner.views.empty());
     if (planner.views.empty()) return -1.0;
     const SwarmView& v = planner.views.front();
-    double nearest = 1e9;
+    double nearest = 1e9;  // surface to surface, as D_a is measured
     for (const auto& m : v.members)
-      nearest = std::min(nearest, (m.position - v.obstacles.front().position).norm());
+      nearest = std::min(nearest, (m.position - v.obstacles.front().position).norm() -
+                                      s.obstacles[0].radius - s.swarm.uav_radius);
     return nearest;
   };
   const double fast = nearestAtStart(10.0), standing = nearestAtStart(0.0);

@@ -250,11 +250,13 @@ std::string campaignReport(const CampaignRunOptions& o, const CampaignResult& re
      << "\n\n";
   os << "| planner | scenarios | avoidable | collisions (cases) | collisions, avoidable | "
         "hit obstacle / member / building (cases) | D_obs violated (cases) | "
-        "D_v2v violated (cases) | goal reached | NaN/inf | not completed |\n";
-  os << "|---|---|---|---|---|---|---|---|---|---|---|\n";
+        "D_obs violated where holdable (cases) | D_v2v violated (cases) | goal reached | NaN/inf | "
+        "not completed |\n";
+  os << "|---|---|---|---|---|---|---|---|---|---|---|---|\n";
   for (const auto& name : result.planners) {
     const auto& v = result.cases.at(name);
-    std::size_t avoidable = 0, coll = 0, coll_av = 0, ov = 0, uv = 0, goal = 0, nf = 0, bad = 0;
+    std::size_t avoidable = 0, coll = 0, coll_av = 0, ov = 0, fov = 0, uv = 0, goal = 0, nf = 0;
+    std::size_t bad = 0;
     std::size_t h_obs = 0, h_uav = 0, h_static = 0;
     for (const auto& r : v) {
       avoidable += r.avoidable;
@@ -269,13 +271,14 @@ std::string campaignReport(const CampaignRunOptions& o, const CampaignResult& re
       h_uav += r.hits(EpisodeKind::CollisionUav) > 0;
       h_static += r.hits(EpisodeKind::CollisionStatic) > 0;
       ov += c.obstacle_violation;
+      fov += r.metrics.feasible_obstacle_violations > 0;
       uv += c.uav_violation;
       goal += c.reached_goal;
       nf += c.non_finite;
     }
     os << "| " << name << " | " << v.size() << " | " << avoidable << " | " << coll << " | "
        << coll_av << " | " << h_obs << " / " << h_uav << " / " << h_static << " | " << ov << " | "
-       << uv << " | " << goal << " | " << nf << " | " << bad << " |\n";
+       << fov << " | " << uv << " | " << goal << " | " << nf << " | " << bad << " |\n";
   }
   os << "\nFailing cases (collision, NaN/inf or not completed); (A) = avoidable:\n";
   bool any = false;
@@ -308,7 +311,8 @@ std::string campaignCasesCsv(const CampaignResult& result) {
   std::ostringstream os;
   os << "planner,seed,avoidable,completed,collisions,obstacle_violations,uav_violations,"
         "reached_goal,non_finite,min_obstacle_distance,min_uav_distance,steps,turning_energy,"
-        "hit_obstacle_episodes,hit_uav_episodes,hit_static_episodes\n";
+        "hit_obstacle_episodes,hit_uav_episodes,hit_static_episodes,feasible_obstacle_violations,"
+        "avoidance_energy\n";
   for (const auto& name : result.planners) {
     for (const auto& r : result.cases.at(name)) {
       const FlightMetrics& m = r.metrics;
@@ -318,7 +322,8 @@ std::string campaignCasesCsv(const CampaignResult& result) {
          << c.reached_goal << "," << c.non_finite << "," << real(c.min_obstacle_distance) << ","
          << real(c.min_uav_distance) << "," << m.steps << "," << real(m.turning_energy) << ","
          << r.hits(EpisodeKind::CollisionObstacle) << "," << r.hits(EpisodeKind::CollisionUav)
-         << "," << r.hits(EpisodeKind::CollisionStatic) << "\n";
+         << "," << r.hits(EpisodeKind::CollisionStatic) << "," << m.feasible_obstacle_violations
+         << "," << real(m.avoidance_energy) << "\n";
     }
   }
   return os.str();

@@ -153,6 +153,10 @@ const std::vector<MetricDecl>& flightMetricDecls() {
        "(member, obstacle) pairs closer than `safety.d_obs` surface to surface at some moment "
        "of a step, summed over steps",
        &M::obstacle_violations, logged},
+      {"feasible_obstacle_violations", "count",
+       "of those, the pairs whose encounter could have held `safety.d_obs` when it started "
+       "(feasibility.hpp): the violations a planner is to blame for",
+       &M::feasible_obstacle_violations, logged},
       {"uav_violations", "count",
        "member pairs closer than `safety.d_v2v` surface to surface at some moment of a step, "
        "summed over steps",
@@ -216,6 +220,9 @@ const std::vector<UavMetricDecl>& uavMetricDecls() {
       {"obstacle_violations", "steps",
        "steps in which it came closer than `safety.d_obs` to an obstacle, surface to surface",
        &U::obstacle_violations},
+      {"feasible_obstacle_violations", "steps",
+       "of those, steps with an obstacle whose encounter could have held `safety.d_obs`",
+       &U::feasible_obstacle_violations},
       {"uav_violations", "steps",
        "steps in which it came closer than `safety.d_v2v` to another member, surface to surface",
        &U::uav_violations},

@@ -1,5 +1,6 @@
 #include "e2coop/simulator.hpp"
 
+#include "e2coop/feasibility.hpp"
 #include "e2coop/reference_flight.hpp"
 
 #include <algorithm>
@@ -274,8 +275,10 @@ class Simulator::Recorder {
   /// distance minus both radii; a building's surface minus the member's radius). A pair counts a
   /// violation (a collision) in the step when its least distance over the step is below the
   /// safeguard distance (below 0); the episode starts at the first moment it is.
+  /// `feasible[i][j]`: whether member i could hold d_obs from obstacle j when their encounter
+  /// started (1), could not (0), or the encounter has not started (-1: counted as not feasible).
   void sweep(double t0, const std::vector<Arc>& arcs, const std::vector<ObstacleState>& obstacles,
-             const World& world) {
+             const World& world, const std::vector<std::vector<signed char>>& feasible) {
     const double dt = scenario_.time_step, r_uav = scenario_.swarm.uav_radius;
     const double d_obs = scenario_.safety.d_obs, d_v2v = scenario_.safety.d_v2v;
     const std::size_t n = arcs.size();
@@ -296,6 +299,7 @@ class Simulator::Recorder {
       }
     }
     std::vector<bool> obs_violation(n, false), uav_violation(n, false), collided(n, false);
+    std::vector<bool> feasible_violation(n, false);
     for (std::size_t i = 0; i < n; ++i) {
       UavMetrics& u = uavs_[i];
       for (std::size_t j = 0; j < obstacles.size(); ++j) {
@@ -304,6 +308,10 @@ class Simulator::Recorder {
         if (p.violation < kInfinity) {
           obs_violation[i] = true;
           ++flight_.metrics.obstacle_violations;
+          if (feasible[i][j] == 1) {
+            feasible_violation[i] = true;
+            ++flight_.metrics.feasible_obstacle_violations;
+          }
           episode(EpisodeKind::ObstacleViolation, int(i), int(j), t0 + p.violation * dt, p.surface);
         }
         if (p.contact < kInfinity) {
@@ -340,6 +348,7 @@ class Simulator::Recorder {
     }
     for (std::size_t i = 0; i < n; ++i) {
       uavs_[i].obstacle_violations += obs_violation[i] ? 1 : 0;
+      uavs_[i].feasible_obstacle_violations += feasible_violation[i] ? 1 : 0;
       uavs_[i].uav_violations += uav_violation[i] ? 1 : 0;
       uavs_[i].collisions += collided[i] ? 1 : 0;
     }
@@ -443,6 +452,7 @@ Simulator::Simulator(const Scenario& scenario, LocalPlanner& planner, std::uint6
   if (!scenario.perfectSensing())
     perception_ = std::make_unique<Perception>(scenario, n, obstacles_.size(), seed);
   active_.assign(obstacles_.size(), false);
+  encounters_.assign(n, std::vector<signed char>(obstacles_.size(), -1));
   modes_.assign(n, Mode::Nominal);
 
   const Vec2 centre = centroidOf(members_);
@@ -524,8 +534,10 @@ void Simulator::updateThreats() {
   // Everything here is decided from the perceived obstacles (the tracked view under imperfect
   // sensing).
   for (std::size_t j = 0; j < obstacles_.size(); ++j) {
+    // D_a is measured from the obstacle's surface, as d_obs is (a large body is seen as large).
     const double da = scenario_.sensing.avoid_distance +
-                      scenario_.sensing.avoid_lead_time * perceived_[j].velocity.norm();
+                      scenario_.sensing.avoid_lead_time * perceived_[j].velocity.norm() +
+                      perceived_[j].radius + scenario_.swarm.uav_radius;
     bool triggered = false, anyone_before = false;
     std::vector<bool> passed(members_.size());
     for (std::size_t i = 0; i < members_.size(); ++i) {
@@ -541,6 +553,23 @@ void Simulator::updateThreats() {
     }
     active_[j] = detected_[j] && (triggered || (active_[j] && anyone_before));
     if (!active_[j]) continue;
+    // The encounter starts: could each member still hold d_obs from here (feasibility.hpp)? Judged
+    // on the true states, once per (member, obstacle).
+    for (std::size_t i = 0; i < members_.size(); ++i) {
+      if (encounters_[i][j] >= 0) continue;
+      Encounter e;
+      e.member = members_[i].position;
+      e.heading = members_[i].heading;
+      e.speed = members_[i].speed;
+      e.obstacle = obstacles_[j].position;
+      e.obstacle_velocity = obstacles_[j].velocity;
+      EncounterLimits limits;
+      limits.required_distance =
+          scenario_.safety.d_obs + obstacles_[j].radius + scenario_.swarm.uav_radius;
+      limits.max_turn_rate = context_.max_turn_rate;
+      limits.time_step = scenario_.time_step;
+      encounters_[i][j] = canHoldSafeguard(e, limits) ? 1 : 0;
+    }
     for (std::size_t i = 0; i < members_.size(); ++i)
       if (!passed[i]) modes_[i] = Mode::Avoiding;
   }
@@ -568,7 +597,8 @@ bool Simulator::step() {
   view_.modes = modes_;
   view_.nominal.resize(n);
   const GuidanceSpec& g = scenario_.guidance;
-  const double separation = std::max(scenario_.safety.d_v2v, 2.0 * scenario_.swarm.uav_radius) +
+  // d_v2v is measured between the members' surfaces.
+  const double separation = scenario_.safety.d_v2v + 2.0 * scenario_.swarm.uav_radius +
                             g.separation_margin;
   for (std::size_t i = 0; i < n; ++i) {
     const Vec2 slot = centre + context_.formation_offsets[i];
@@ -629,7 +659,7 @@ bool Simulator::step() {
     previous_arcs_[i] = arc;
   }
   // Safety over the step, from the state at its start: previous_arcs_ are the arcs just flown.
-  recorder_->sweep(time_, previous_arcs_, obstacles_, world_);
+  if (reference_energy_) recorder_->sweep(time_, previous_arcs_, obstacles_, world_, encounters_);
   for (auto& o : obstacles_) o.position += o.velocity * dt;
   time_ = double(++steps_) * dt;
 

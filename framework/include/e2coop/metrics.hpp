@@ -21,6 +21,7 @@ struct UavMetrics {
   int id = 0;
   int collisions = 0;           ///< steps in which this UAV's body touched another body
   int obstacle_violations = 0;  ///< steps in which it was closer than d_obs to an obstacle
+  int feasible_obstacle_violations = 0;  ///< of those, steps where holding d_obs was feasible
   int uav_violations = 0;       ///< steps in which it was closer than d_v2v to another member
   double min_obstacle_distance = kInfinity;  ///< m, centre to obstacle centre
   double min_uav_distance = kInfinity;       ///< m, centre to centre
@@ -89,6 +90,8 @@ struct FlightMetrics {
   bool reached_goal = false;
   int collisions = 0;           ///< (member, body) contacts summed over steps
   int obstacle_violations = 0;  ///< (member, obstacle) pairs inside d_obs, summed over steps
+  /// Of those, the pairs whose encounter could have held d_obs (feasibility.hpp).
+  int feasible_obstacle_violations = 0;
   int uav_violations = 0;       ///< member pairs inside d_v2v, summed over steps
   double min_obstacle_distance = kInfinity;
   double min_uav_distance = kInfinity;

@@ -75,8 +75,9 @@ class Simulator {
   /// The flight so far (for a flight stopped early, e.g. by a termination condition); the
   /// simulator cannot be stepped afterwards.
   Flight finish(const std::string& planner_name = "", const std::string& planner_type = "");
-  /// Whether finish() fills the reference and avoidance energies (on by default; the reference
-  /// flight itself turns it off).
+  /// Whether finish() fills the reference and avoidance energies and the flight's safety figures
+  /// are measured (on by default; the reference flight itself, which needs only its energy, turns
+  /// both off).
   void setReferenceEnergy(bool on) { reference_energy_ = on; }
   /// Distance of the swarm centre to the destination, m.
   double distanceToGoal() const;
@@ -117,6 +118,9 @@ class Simulator {
   std::vector<ObstacleState> perceived_;  ///< what the swarm perceives (see perceivedObstacles())
   std::unique_ptr<Perception> perception_;  ///< null under perfect sensing
   std::vector<bool> detected_, active_;
+  /// Per member and obstacle: could the member hold d_obs when the encounter started (1), not
+  /// (0), not started yet (-1).
+  std::vector<std::vector<signed char>> encounters_;
   std::vector<Mode> modes_;
   SwarmView view_;
   double time_ = 0.0;

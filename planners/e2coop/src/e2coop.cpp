@@ -237,11 +237,10 @@ void E2Coop::plan(const SwarmView& view, std::vector<Arc>& arcs) {
   levels_.assign(n, std::numeric_limits<double>::quiet_NaN());
   adjustments_.assign(n, 0.0);
   const bool scaled = params_.adjust_scaled != 0;
-  // The paper's D_v2v = 0.5 m is less than the bodies' contact distance (2 x 0.3 m in its
-  // scenarios): the adjustment keeps at least contact plus a margin, so honouring it never means
-  // touching.
-  const double separation =
-      std::max(context_.d_v2v, 2.0 * context_.uav_radius + params_.contact_margin);
+  // D_v2v is measured between the bodies' surfaces: the adjustment keeps the centres D_v2v plus
+  // both radii apart, and at least contact plus a margin.
+  const double separation = 2.0 * context_.uav_radius +
+                            std::max(context_.d_v2v, params_.contact_margin);
 
   // Where every member is expected over the clearance horizon: its arc of this step (nominal
   // members their guidance arc, avoiding members their previous curvature at first, then their arc
@@ -358,7 +357,8 @@ void E2Coop::plan(const SwarmView& view, std::vector<Arc>& arcs) {
 }
 
 double E2Coop::separationDistance() const {
-  return std::max(context_.d_v2v, 2.0 * context_.uav_radius) + params_.separation_margin;
+  // D_v2v between the surfaces: the centres keep it plus both radii.
+  return context_.d_v2v + 2.0 * context_.uav_radius + params_.separation_margin;
 }
 
 std::vector<Clearances::Wall> E2Coop::nearbyWalls(const UavState& member) const {
