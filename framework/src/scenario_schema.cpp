@@ -206,10 +206,11 @@ std::vector<ScenarioKeySpec> declare() {
 
       section("sensing", Type::Section, "what each member's Lidar measures (perfect by default)"),
       key("sensing.detection_range", Type::Number, in<&S::sensing, &R::detection_range>, 50.0,
-          kPositive, "m", "R_d: an obstacle is seen when a member is this close"),
+          kPositive, "m", "R_d: an obstacle is seen when a member is this close, centre to centre"),
       withRule(
           key("sensing.avoid_distance", Type::Number, in<&S::sensing, &R::avoid_distance>, 30.0,
-              kPositive, "m", "D_a: the swarm starts avoiding when a member is this close"),
+              kPositive, "m", "D_a: the swarm starts avoiding when a member is this close to an obstacle, surface to "
+              "surface (once the obstacle is seen)"),
           "<= sensing.detection_range"),
       key("sensing.avoid_lead_time", Type::Number, in<&S::sensing, &R::avoid_lead_time>, 0.0,
           kNonNegative, "s",
@@ -230,9 +231,9 @@ std::vector<ScenarioKeySpec> declare() {
       section("safety", Type::Section,
               "safeguard distances (violations are counted, not collisions)"),
       key("safety.d_obs", Type::Number, in<&S::safety, &F::d_obs>, 16.0, kNonNegative, "m",
-          "D_obs, to obstacles (centre to centre)"),
+          "D_obs, to obstacles, surface to surface"),
       key("safety.d_v2v", Type::Number, in<&S::safety, &F::d_v2v>, 0.5, kNonNegative, "m",
-          "D_v2v, between members (centre to centre)"),
+          "D_v2v, between members, surface to surface"),
 
       section("guidance", Type::Section, "the shared NOMINAL guidance (docs/e2coop.md)"),
       key("guidance.lookahead", Type::Number, in<&S::guidance, &G::lookahead>, 20.0, kPositive, "m",
