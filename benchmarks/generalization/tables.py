@@ -10,7 +10,8 @@ D_obs violation steps (all, and those in encounters where holding D_obs was feas
 fraction of runs that reached the goal) and the closest approach to an obstacle. A metric the
 summary lacks (avoidance_energy, feasible_obstacle_violations before the build that adds them) is
 "n/a". Under each table, one line says where E2Coop loses: a negative saving for either energy, any
-collision, or fewer arrivals than the better baseline. Standard library only.
+collision, more D_obs violation steps in encounters where holding D_obs was feasible than the
+baseline that has fewest, or fewer arrivals than the better baseline. Standard library only.
 """
 import csv
 import os
@@ -141,7 +142,8 @@ def family_table(name, path):
         "collisions", "D_obs viol.", "feasible viol.", "arrivals", "min obs (m)"]
     out.append("| " + " | ".join(cols) + " |")
     out.append("|" + "---|" * len(cols))
-    losses = {"turning energy": [], "avoidance energy": [], "collides": [], "arrives less": []}
+    losses = {"turning energy": [], "avoidance energy": [], "collides": [],
+              "violates D_obs more (feasible steps)": [], "arrives less": []}
     turning_savings, avoid_savings = [], []
     for point, by_planner in points.items():
         first = next(iter(by_planner.values()))
@@ -164,6 +166,13 @@ def family_table(name, path):
             c = number(ours, "collisions_mean")
             if c is not None and c > 0:
                 losses["collides"].append(f"{label} ({c:.2f}/run)")
+            # Holding D_obs: more feasible violation steps than the baseline that violates least.
+            fv = number(ours, "feasible_obstacle_violations_mean")
+            best_fv = min((number(r, "feasible_obstacle_violations_mean") or 0.0)
+                          for r in baselines.values()) if baselines else None
+            if fv is not None and best_fv is not None and fv > best_fv + 1e-9:
+                losses["violates D_obs more (feasible steps)"].append(
+                    f"{label} ({fv:.1f} vs {best_fv:.1f})")
             a = number(ours, "reached_goal_mean")
             best_a = max((number(r, "reached_goal_mean") or 0.0) for r in baselines.values()) if baselines else None
             if a is not None and best_a is not None and a < best_a - 1e-9:
