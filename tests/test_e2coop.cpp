@@ -459,11 +459,18 @@ TEST(E2CoopPlanner, OfTwoMembersWhosePlansConflictOnlyTheOneThatGivesWayPlansAga
   };
   const auto first = plan(1, 0);  // the first round only
   const auto yielding = plan(1, 5), both = plan(0, 5);
-  EXPECT_EQ(yielding[0].heading, first[0].heading);  // member 0 keeps its first plan
-  EXPECT_EQ(yielding[0].curvature, first[0].curvature);
-  EXPECT_NE(yielding[1].heading, first[1].heading);  // member 1 plans again
-  EXPECT_NE(both[0].heading, first[0].heading);      // without the rule both do
-  EXPECT_NE(both[1].heading, first[1].heading);
+  // A member that plans again gets a new arc (a fresh swarm search); one that does not keeps its
+  // first arc exactly. Both members fly 88 deg off the course to the destination, so the course
+  // limit (75 deg) leaves their heading a 2 deg window and holds it at its edge: a new plan may
+  // keep the heading and change only the curvature (member 1 does, since D_v2v is kept between
+  // the surfaces), so the whole arc is compared, not the heading alone.
+  auto same = [](const Arc& a, const Arc& b) {
+    return a.heading == b.heading && a.curvature == b.curvature;
+  };
+  EXPECT_TRUE(same(yielding[0], first[0]));   // member 0 keeps its first plan
+  EXPECT_FALSE(same(yielding[1], first[1]));  // member 1 plans again
+  EXPECT_FALSE(same(both[0], first[0]));      // without the rule both do
+  EXPECT_FALSE(same(both[1], first[1]));
 }
 
 TEST(E2CoopPlanner, SameSeedSameArcs) {
