@@ -190,6 +190,7 @@ TEST(FieldSnapshot, IsTheFieldThePlannerPlansInWithItsOwnParameters) {
   // Built here by hand from the same parameters (E2Coop's defaults for the others).
   FieldParams by_hand;
   by_hand.d_obs = scenario.safety.d_obs;
+  by_hand.uav_radius = scenario.swarm.uav_radius;  // part of the forbidden radius d_obs + r + r_uav
   by_hand.obstacle_range = 50;
   by_hand.leader_plateau = 1.0;
   by_hand.leader_plateau_ratio = 0.3;
@@ -198,8 +199,11 @@ TEST(FieldSnapshot, IsTheFieldThePlannerPlansInWithItsOwnParameters) {
   by_hand.continuous = false;
   const EnvironmentField expected =
       EnvironmentField::fromSwarm(view.members, scenario.swarm.destination, view.obstacles, by_hand);
+  // The field a planner without its own gets (run's fallback): the defaults with the scenario's
+  // D_obs and body radius, so what tells them apart is the planner's own parameters.
   FieldParams defaults;
   defaults.d_obs = scenario.safety.d_obs;
+  defaults.uav_radius = scenario.swarm.uav_radius;
   const EnvironmentField default_field =
       EnvironmentField::fromSwarm(view.members, scenario.swarm.destination, view.obstacles, defaults);
 
@@ -225,8 +229,11 @@ TEST(FieldSnapshot, APlannerWithoutAFieldGetsTheDefaultField) {
   Simulator simulator(scenario, *planner, 1);
   EXPECT_FALSE(planner->fieldAt(simulator.lastView()).has_value());
   const cli::FieldSnapshot snap = cli::fieldSnapshot(simulator, scenario, *planner);
+  // The field a planner without its own gets (run's fallback): the defaults with the scenario's
+  // D_obs and body radius, so what tells them apart is the planner's own parameters.
   FieldParams defaults;
   defaults.d_obs = scenario.safety.d_obs;
+  defaults.uav_radius = scenario.swarm.uav_radius;
   const EnvironmentField expected = EnvironmentField::fromSwarm(
       simulator.members(), scenario.swarm.destination, simulator.lastView().obstacles, defaults);
   const Vec2 q = simulator.members().front().position + Vec2(3, 4);

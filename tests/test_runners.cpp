@@ -28,11 +28,9 @@ const std::string kSource = E2COOP_SOURCE_DIR;
 /// Flies the shared guidance's arcs (plans nothing) or, as "Crash", crashes its process.
 class Fixture final : public LocalPlanner {
  public:
-  explicit Fixture(bool crash) : crash_(crash) {}
-  const std::vector<ParamSpec>& paramSpecs() const override {
-    static const std::vector<ParamSpec> specs{{"gain", 1.0, 0.0, 2.0, false, "unused"}};
-    return specs;
-  }
+  explicit Fixture(bool crash, double default_gain = 1.0)
+      : crash_(crash), specs_{{"gain", default_gain, 0.0, 2.0, false, "unused"}} {}
+  const std::vector<ParamSpec>& paramSpecs() const override { return specs_; }
   void setParam(const std::string& name, double value) override {
     if (name != "gain") throw std::invalid_argument("unknown parameter '" + name + "'");
     checkParamValue(paramSpecs()[0], value);
@@ -46,6 +44,7 @@ class Fixture final : public LocalPlanner {
 
  private:
   bool crash_;
+  std::vector<ParamSpec> specs_;
   double gain_ = 1.0;
 };
 
@@ -102,6 +101,122 @@ TEST(BenchRunner, RunsTheMatrixWithALocalRegistryAndResumes) {
   EXPECT_EQ(again.resumed, 3u);
   EXPECT_EQ(readFile(again.summary), csv);
   EXPECT_THROW(runBench(spec(2), config(), localRegistry(), o), InputError);
+}
+
+/// A registry whose local/Straight declares another default for its parameter.
+const PlannerRegistry& otherDefaultRegistry() {
+  static const PlannerRegistry r = [] {
+    PlannerRegistry reg;
+    reg.add({"local/Straight", "the guidance's arcs", "test",
+             [] { return std::make_unique<Fixture>(false, 1.5); }, {}});
+    return reg;
+  }();
+  return r;
+}
+
+const PlannerConfig& twoConfig() {
+  static const PlannerConfig c = parsePlannerConfig(
+      "planner_configs:\n  Straight: {type: local/Straight}\n"
+      "  Other: {type: local/Straight, gain: 0.5}\n",
+      "two.yaml");
+  return c;
+}
+
+BenchSpec specFor(const std::string& scenario, const std::string& planner) {
+  return parseBenchSpec("name: local\nscenario: " + scenario + "\nplanners: [" + planner +
+                            "]\nruns: 1\nsweep:\n  obstacles[0].speed: [2]\n",
+                        "local_bench.yaml");
+}
+
+// Issue 15.1: an output directory holds the results of exactly one experiment, identified by a
+// hash of everything that decides them; another planner, another parameter default or another
+// scenario file is another experiment.
+TEST(BenchRunner, ARerunWithAnotherPlannerIsRefusedNamingTheDirectory) {
+  const std::string scenario = kSource + "/benchmarks/scenarios/demo_single.yaml";
+  BenchRunOptions o;
+  o.out = temp("bench_identity");
+  const BenchRunResult first = runBench(specFor(scenario, "Straight"), twoConfig(), localRegistry(), o);
+  ASSERT_EQ(first.results.size(), 1u);
+  const std::string stamp = readFile(o.out + "/logs/experiment.txt");
+  EXPECT_EQ(stamp.rfind("identity fnv1a64:", 0), 0u) << stamp;
+  EXPECT_NE(stamp.find("planner Straight type local/Straight module test gain="), std::string::npos)
+      << stamp;
+  try {
+    runBench(specFor(scenario, "Other"), twoConfig(), localRegistry(), o);
+    ADD_FAILURE() << "another planner was taken as a resume";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find(o.out), std::string::npos) << e.what();
+  }
+  // The same configuration of a type whose declared default changed.
+  EXPECT_THROW(runBench(specFor(scenario, "Straight"), twoConfig(), otherDefaultRegistry(), o),
+               InputError);
+  // The same experiment resumes.
+  EXPECT_EQ(runBench(specFor(scenario, "Straight"), twoConfig(), localRegistry(), o).resumed, 1u);
+}
+
+TEST(BenchRunner, AnEmptyScenarioFileStillGivesACompleteIdentity) {
+  const std::string dir = temp("bench_empty_scenario");
+  fs::create_directories(dir);
+  const std::string empty = dir + "/empty.yaml";
+  std::ofstream(empty).close();
+  const ExperimentIdentity a = benchIdentity(specFor(empty, "Straight"), twoConfig(), localRegistry());
+  const ExperimentIdentity b = benchIdentity(specFor(empty, "Other"), twoConfig(), localRegistry());
+  EXPECT_NE(a.hash, b.hash);
+  EXPECT_NE(a.description.find("scenario " + empty + " (0 bytes"), std::string::npos) << a.description;
+  EXPECT_NE(a.description.find("sweep obstacles[0].speed 2\n"), std::string::npos) << a.description;
+  EXPECT_NE(a.description.find("planner Straight "), std::string::npos) << a.description;
+  EXPECT_NE(a.description.find("e2coop " + std::string(frameworkVersion())), std::string::npos);
+  // A byte more in the scenario file is another experiment.
+  std::ofstream(empty) << "\n";
+  EXPECT_NE(benchIdentity(specFor(empty, "Straight"), twoConfig(), localRegistry()).hash, a.hash);
+}
+
+/// Whether `dir`/.lock can be locked now (and unlocks it).
+bool lockIsFree(const std::string& dir) {
+  try {
+    const DirectoryLock lock(dir, "test");
+    return true;
+  } catch (const InputError&) {
+    return false;
+  }
+}
+
+// Issue 15.2: a second bench into a directory that a running bench holds is refused with a
+// message naming it; once the first has finished the directory is free again.
+TEST(BenchRunner, ASecondBenchIntoALockedDirectoryIsRefused) {
+  BenchRunOptions o;
+  o.out = temp("bench_lock");
+  bool refused = false;
+  std::string message;
+  o.on_progress = [&](std::size_t, std::size_t) {
+    if (!message.empty() || refused) return;
+    BenchRunOptions second;
+    second.out = o.out;
+    try {
+      runBench(spec(), config(), localRegistry(), second);
+    } catch (const InputError& e) {
+      refused = true;
+      message = e.what();
+    }
+  };
+  const BenchRunResult r = runBench(spec(), config(), localRegistry(), o);
+  EXPECT_TRUE(refused);
+  EXPECT_NE(message.find(o.out), std::string::npos) << message;
+  EXPECT_NE(message.find("another e2coop bench or campaign is using"), std::string::npos) << message;
+  EXPECT_EQ(r.results.size(), 3u);
+  EXPECT_TRUE(lockIsFree(o.out));
+  {
+    const DirectoryLock held(o.out, "test");  // taken by hand: refused too
+    EXPECT_THROW(runBench(spec(), config(), localRegistry(), o), InputError);
+    CampaignRunOptions c;
+    c.count = 1;
+    c.planners = {"Straight"};
+    c.out = o.out;
+    EXPECT_THROW(runCampaign(c, config(), localRegistry()), InputError);
+  }
+  EXPECT_EQ(runBench(spec(), config(), localRegistry(), o).resumed, 3u);
+  for (const auto& e : fs::directory_iterator(o.out))  // results.db's scratch is gone
+    EXPECT_EQ(e.path().filename().string().find(".tmp."), std::string::npos) << e.path();
 }
 
 TEST(BenchRunner, AStoppedSweepKeepsItsFinishedLogsAndTheSameCallFinishesIt) {

@@ -79,6 +79,7 @@ FieldSnapshot fieldSnapshot(const Simulator& simulator, const Scenario& scenario
   } else {
     FieldParams params;
     params.d_obs = snap.d_obs;
+    params.uav_radius = scenario.swarm.uav_radius;  // the forbidden radius is d_obs + r + r_uav
     snap.field = EnvironmentField::fromSwarm(view.members, scenario.swarm.destination,
                                              view.obstacles, params);
   }

@@ -1,10 +1,14 @@
 #include "e2coop/bench_runner.hpp"
 
+#include <stdlib.h>
+
 #include <algorithm>
+#include <cerrno>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <cstring>
 #include <filesystem>
 #include <map>
 #include <sstream>
@@ -44,6 +48,11 @@ Statistic statistic(const std::vector<double>& v) {
 std::string real(double v) {
   char buf[40];
   std::snprintf(buf, sizeof buf, "%.10g", v);
+  return buf;
+}
+std::string exactReal(double v) {
+  char buf[40];
+  std::snprintf(buf, sizeof buf, "%.17g", v);
   return buf;
 }
 
@@ -87,46 +96,92 @@ std::vector<std::string> scenarioOverrides(const BenchSpec& spec, const BenchPoi
   return overrides;
 }
 
-/// Makes `logs` hold this experiment: refuses one that holds another, stamps a new one.
-void claimOutput(const fs::path& logs, const std::string& out, const std::string& identity) {
-  fs::create_directories(logs);
-  const fs::path stamp = logs / "experiment.txt";
-  if (fs::exists(stamp)) {
-    if (readFile(stamp.string()) != identity)
-      throw InputError(out, "--out",
-                       "a directory for this experiment: it holds results of another "
-                       "configuration (see " + stamp.string() + "); use another --out or remove it");
-  } else {
-    writeFileAtomically(stamp.string(), identity);
+/// Removes what an interrupted run left in `dir`: temporaries ("*.tmp.*" files and directories).
+void removeLeftovers(const fs::path& dir) {
+  std::error_code ec;
+  for (const auto& entry : fs::directory_iterator(dir, ec))
+    if (entry.path().filename().string().find(".tmp.") != std::string::npos)
+      fs::remove_all(entry.path(), ec);
+}
+
+/// An identity from (key, value) parts: each a readable line, each hashed with its length.
+ExperimentIdentity identityOf(const std::vector<std::pair<std::string, std::string>>& parts) {
+  ExperimentIdentity id;
+  std::uint64_t h = fnv1a64("e2coop experiment identity 1\n");
+  for (const auto& [key, value] : parts) {
+    h = fnv1a64(std::to_string(key.size()) + ":" + key + std::to_string(value.size()) + ":", h);
+    h = fnv1a64(value, h);
+    id.description += key + " " + value + "\n";
   }
-  for (const auto& entry : fs::directory_iterator(logs))  // leftovers of an interrupted run
-    if (entry.path().string().find(".tmp.") != std::string::npos) fs::remove(entry.path());
+  id.hash = "fnv1a64:" + hex64(h);
+  return id;
 }
 
 }  // namespace
 
-std::string benchLogPath(const std::string& logs, const BenchSpec& spec, const BenchPoint& point) {
-  return (fs::path(logs) / (spec.name + "_" + point.label() + ".log")).string();
+const char* frameworkVersion() {
+#ifdef E2COOP_FRAMEWORK_VERSION
+  return E2COOP_FRAMEWORK_VERSION;
+#else
+  return "0.1.0";  // keep with project(e2coop VERSION ...) in CMakeLists.txt; test_cli checks it
+#endif
 }
 
-std::string benchIdentity(const BenchSpec& spec, const PlannerConfig& config) {
+std::string plannerIdentity(const PlannerConfig& config, const std::string& name,
+                            const PlannerRegistry& registry) {
+  const auto& entry = config.find(name);
+  const PlannerType& type = config.typeOf(name, registry);
   std::ostringstream os;
-  os << "name " << spec.name << "\nscenario " << spec.scenario << "\nruns " << spec.runs
-     << "\nseed " << spec.seed << "\ntime_limit " << spec.time_limit << "\n";
-  os << "scenario file:\n" << readFile(spec.scenario) << "\n";
-  for (const auto& kv : spec.set) os << "set " << kv << "\n";
-  for (const auto& s : spec.sweep) {
-    os << "sweep " << s.key;
-    for (const auto& v : s.values) os << " " << v;
-    os << "\n";
+  os << name << " type " << entry.type << " module " << type.module;
+  for (const auto& spec : plannerParameters(type)) {
+    double value = spec.default_value;
+    for (const auto& [k, v] : entry.params)
+      if (k == spec.name) value = v;
+    os << " " << spec.name << "=" << exactReal(value) << "(default " << exactReal(spec.default_value)
+       << " range " << exactReal(spec.min) << ":" << exactReal(spec.max)
+       << (spec.integer ? " integer" : "") << ")";
   }
-  for (const auto& name : spec.planners) {
-    const auto& entry = config.find(name);
-    os << "planner " << name << " " << entry.type;
-    for (const auto& [k, v] : entry.params) os << " " << k << "=" << real(v);
-    os << "\n";
-  }
+  for (const auto& [k, v] : entry.params) os << " set " << k << "=" << exactReal(v);
   return os.str();
+}
+
+ExperimentIdentity benchIdentity(const BenchSpec& spec, const PlannerConfig& config,
+                                 const PlannerRegistry& registry) {
+  std::vector<std::pair<std::string, std::string>> parts;
+  parts.emplace_back("e2coop", frameworkVersion());
+  parts.emplace_back("name", spec.name);
+  parts.emplace_back("runs", std::to_string(spec.runs));
+  parts.emplace_back("seed", std::to_string(spec.seed));
+  parts.emplace_back("time_limit", exactReal(spec.time_limit));
+  const std::string scenario = readFile(spec.scenario);
+  parts.emplace_back("scenario", spec.scenario + " (" + std::to_string(scenario.size()) +
+                                     " bytes, fnv1a64 " + hex64(fnv1a64(scenario)) + ")");
+  for (const auto& kv : spec.set) parts.emplace_back("set", kv);
+  for (const auto& s : spec.sweep) {
+    std::string values = s.key;
+    for (const auto& v : s.values) values += " " + v;
+    parts.emplace_back("sweep", values);
+  }
+  for (const auto& name : spec.planners)
+    parts.emplace_back("planner", plannerIdentity(config, name, registry));
+  return identityOf(parts);
+}
+
+void claimExperiment(const std::string& stamp, const std::string& out, const std::string& command,
+                     const ExperimentIdentity& identity) {
+  if (fs::exists(stamp)) {
+    const std::string held = readFile(stamp);
+    if (held.substr(0, held.find('\n')) != "identity " + identity.hash)
+      throw InputError(command, "--out " + out,
+                       "a directory of another experiment: it holds results of another "
+                       "configuration (see " + stamp + "); use another --out or remove it");
+  } else {
+    writeFileAtomically(stamp, identity.text());
+  }
+}
+
+std::string benchLogPath(const std::string& logs, const BenchSpec& spec, const BenchPoint& point) {
+  return (fs::path(logs) / (spec.name + "_" + point.label() + ".log")).string();
 }
 
 double benchPointTimeLimit(const BenchSpec& spec) {
@@ -146,7 +201,13 @@ BenchRunResult runBench(const BenchSpec& spec, const PlannerConfig& config,
   result.points = points.size();
   const fs::path logs = fs::path(options.out) / "logs";
   result.logs = logs.string();
-  claimOutput(logs, options.out, benchIdentity(spec, config));
+  // The directory is this run's until it returns: a second bench or campaign into it is refused.
+  const DirectoryLock lock(options.out, "bench");
+  createOutputDirectory(logs.string(), "bench");
+  claimExperiment((logs / "experiment.txt").string(), options.out, "bench",
+                  benchIdentity(spec, config, registry));
+  removeLeftovers(logs);  // of an interrupted run: safe, since nobody else writes here
+  removeLeftovers(options.out);
   auto logOf = [&](const BenchPoint& p) { return benchLogPath(result.logs, spec, p); };
 
   const auto t0 = std::chrono::steady_clock::now();
@@ -205,13 +266,21 @@ BenchRunResult runBench(const BenchSpec& spec, const PlannerConfig& config,
   }
   result.database = (fs::path(options.out) / "results.db").string();
   if (!result.results.empty()) {
-    const std::string tmp = result.database + ".tmp";
-    fs::remove(tmp);
+    // Built in a fresh directory of its own (a unique name), then renamed into place.
+    std::string scratch = (fs::path(options.out) / ".results.db.tmp.XXXXXX").string();
+    if (::mkdtemp(scratch.data()) == nullptr)
+      throw std::runtime_error("cannot write " + result.database + ": " + std::strerror(errno));
+    const std::string tmp = (fs::path(scratch) / "results.db").string();
     const std::string command = shellQuote(statisticsTool(options.statistics_tool)) + log_args +
                                 " -d " + shellQuote(tmp) + " >/dev/null 2>&1";
-    if (std::system(command.c_str()) != 0 || !fs::exists(tmp))
+    std::error_code ec;
+    if (std::system(command.c_str()) != 0 || !fs::exists(tmp)) {
+      fs::remove_all(scratch, ec);
       throw std::runtime_error("ompl_benchmark_statistics failed: " + command);
-    fs::rename(tmp, result.database);
+    }
+    fs::rename(tmp, result.database, ec);
+    fs::remove_all(scratch, ec);
+    if (ec) throw std::runtime_error("cannot write " + result.database + ": " + ec.message());
   }
   result.summary = (fs::path(options.out) / "summary.csv").string();
   writeFileAtomically(result.summary, benchSummaryCsv(spec, result.results));

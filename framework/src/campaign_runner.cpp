@@ -11,6 +11,7 @@
 #include <set>
 #include <sstream>
 
+#include "e2coop/bench_runner.hpp"
 #include "e2coop/errors.hpp"
 #include "e2coop/exec/process_pool.hpp"
 #include "e2coop/files.hpp"
@@ -38,19 +39,19 @@ std::string minutes(double seconds) {
   return buf;
 }
 
-/// Everything that decides the campaign's records, for the resume check.
-std::string campaignIdentity(const CampaignRunOptions& o, const std::vector<std::string>& planners,
-                             const PlannerConfig& config) {
-  std::ostringstream os;
-  os << "campaign seeds " << o.seed << " count " << o.count << (o.degraded ? " degraded" : "")
-     << "\n";
-  for (const auto& name : planners) {
-    const auto& entry = config.find(name);
-    os << "planner " << name << " " << entry.type;
-    for (const auto& [k, v] : entry.params) os << " " << k << "=" << real(v);
-    os << "\n";
-  }
-  return os.str();
+/// Everything that decides the campaign's records, for the resume check: the cases (seeds,
+/// count, sensing), the per-flight time limit, the planners' configurations with their types'
+/// declared parameters, and the framework's version (the case generator is its code).
+ExperimentIdentity campaignIdentity(const CampaignRunOptions& o,
+                                    const std::vector<std::string>& planners,
+                                    const PlannerConfig& config, const PlannerRegistry& registry) {
+  std::string description = "e2coop " + std::string(frameworkVersion()) + "\ncampaign seeds " +
+                            std::to_string(o.seed) + " count " + std::to_string(o.count) +
+                            (o.degraded ? " degraded" : "") + " case_time_limit " +
+                            real(o.case_time_limit_s) + "\n";
+  for (const auto& name : planners)
+    description += "planner " + plannerIdentity(config, name, registry) + "\n";
+  return {"fnv1a64:" + hex64(fnv1a64(description)), description};
 }
 
 /// A journal line: "planner\tseed\tcompleted\tnon_finite\terror\tmetrics" (metrics: encodeMetrics).
@@ -145,18 +146,11 @@ CampaignResult runCampaign(const CampaignRunOptions& o, const PlannerConfig& con
   std::set<std::pair<std::string, std::uint64_t>> done;
   std::unique_ptr<Journal> journal;
   std::map<std::pair<std::string, std::uint64_t>, CaseRecord> journaled;
+  std::unique_ptr<DirectoryLock> lock;  // the directory is this campaign's until it returns
   if (!o.out.empty()) {
-    fs::create_directories(o.out);
-    const std::string identity = campaignIdentity(o, result.planners, config);
-    const fs::path stamp = fs::path(o.out) / "campaign.txt";
-    if (fs::exists(stamp)) {
-      if (readFile(stamp.string()) != identity)
-        throw InputError(o.out, "--out",
-                         "a directory for this campaign: it holds records of another campaign "
-                         "(see " + stamp.string() + "); use another --out or remove it");
-    } else {
-      writeFileAtomically(stamp.string(), identity);
-    }
+    lock = std::make_unique<DirectoryLock>(o.out, "campaign");
+    claimExperiment((fs::path(o.out) / "campaign.txt").string(), o.out, "campaign",
+                    campaignIdentity(o, result.planners, config, registry));
     const fs::path journal_path = fs::path(o.out) / "journal.txt";
     if (fs::exists(journal_path)) {
       std::istringstream in(readFile(journal_path.string()));

@@ -52,9 +52,35 @@ struct BenchRunResult {
 /// The log file of a point inside `logs`.
 std::string benchLogPath(const std::string& logs, const BenchSpec& spec, const BenchPoint& point);
 
+/// The framework's version, part of every experiment's identity (results of another build are
+/// not resumed). The command's `--version` prints the same.
+const char* frameworkVersion();
+
+/// What an output directory of a bench or a campaign holds the results of: a hash of everything
+/// that decides them, and the same in readable lines. Its file (logs/experiment.txt,
+/// campaign.txt) holds text(); a resume compares the hashes.
+struct ExperimentIdentity {
+  std::string hash;         ///< "fnv1a64:" and 16 hexadecimal digits
+  std::string description;  ///< one line per part
+  std::string text() const { return "identity " + hash + "\n" + description; }
+};
+
+/// The readable line of planner configuration `name`: its type and module, and every parameter
+/// the type declares with its declared default, range and the value the configuration gives it
+/// (so a changed default changes the identity too).
+std::string plannerIdentity(const PlannerConfig& config, const std::string& name,
+                            const PlannerRegistry& registry);
+
 /// Everything that decides the logs of a benchmark as run (after --runs and --set), for the
-/// resume check: the spec, the scenario file's text and the planners' configurations.
-std::string benchIdentity(const BenchSpec& spec, const PlannerConfig& config);
+/// resume check: the spec (name, runs, seed, time_limit, set, sweep), the scenario file's bytes,
+/// the planners' configurations with their types' declared parameters, and frameworkVersion().
+ExperimentIdentity benchIdentity(const BenchSpec& spec, const PlannerConfig& config,
+                                 const PlannerRegistry& registry);
+
+/// Makes `stamp` (logs/experiment.txt, campaign.txt) hold `identity`: writes it when missing,
+/// throws InputError(COMMAND, "--out OUT", ...) naming the directory when it holds another.
+void claimExperiment(const std::string& stamp, const std::string& out, const std::string& command,
+                     const ExperimentIdentity& identity);
 
 /// The wall-clock limit of one matrix point's worker: every run of every planner at its
 /// time limit and grace, plus set-up.
@@ -62,7 +88,8 @@ double benchPointTimeLimit(const BenchSpec& spec);
 
 /// Runs (or resumes) the sweep. Checks everything it can before anything flies: the planners
 /// (InputError), every point's scenario (InputError), and the output directory (InputError when
-/// it holds another experiment). Without an interruption it then writes results.db and
+/// it cannot be created, is locked by another bench or campaign (DirectoryLock, held for the
+/// whole run) or holds another experiment). Without an interruption it then writes results.db and
 /// summary.csv.
 BenchRunResult runBench(const BenchSpec& spec, const PlannerConfig& config,
                         const PlannerRegistry& registry, const BenchRunOptions& options);

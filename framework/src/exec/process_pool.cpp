@@ -199,6 +199,9 @@ bool Channel::send(MessageKind kind, std::string_view payload) {
   return ok_;
 }
 
+void closeInChildren(int fd) { remember(fd); }
+void keepInChildren(int fd) { forget(fd); }
+
 bool stopRequested() { return g_signal_stop != 0 || g_parent_stop != 0; }
 void requestStop() { g_signal_stop = 1; }
 void clearStopRequest() {

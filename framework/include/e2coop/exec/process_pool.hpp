@@ -81,6 +81,12 @@ class StopSignals {
   std::unique_ptr<Saved> saved_;
 };
 
+/// Every child this process forks from now on (pools, runIsolated, at any depth) closes `fd`
+/// first: for descriptors only the parent may hold, such as an output directory's lock (an flock
+/// belongs to the open file description, which a forked child shares). Until keepInChildren(fd).
+void closeInChildren(int fd);
+void keepInChildren(int fd);
+
 /// The grace a task gets between the stop request at its time limit and SIGKILL:
 /// max(2 s, limit / 4).
 double graceFor(double limit_s);

@@ -1,0 +1,208 @@
+// Output files (files.hpp), issue 15.3: the temporary of an atomic write cannot be hijacked by a
+// planted file or symlink, the content is right, and a failing write (a full disk: a file size
+// limit in a child) leaves no temporary behind and names the file; files written together appear
+// together or not at all; the output directory's lock is held by this process only.
+#include <gtest/gtest.h>
+#include <fcntl.h>
+#include <sys/resource.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <csignal>
+#include <filesystem>
+#include <fstream>
+
+#include "e2coop/errors.hpp"
+#include "e2coop/exec/process_pool.hpp"
+#include "e2coop/files.hpp"
+
+namespace e2coop {
+namespace {
+namespace fs = std::filesystem;
+
+std::string temp(const std::string& name) {
+  const fs::path dir =
+      fs::path(testing::TempDir()) / ("e2coop_files_" + std::to_string(::getpid())) / name;
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  return dir.string();
+}
+
+std::size_t entries(const std::string& dir) {
+  std::size_t n = 0;
+  for (const auto& e : fs::directory_iterator(dir)) n += e.path().filename() != "victim" ? 1 : 0;
+  return n;
+}
+
+TEST(WriteFileAtomically, APlantedSymlinkIsNeverWrittenThrough) {
+  const std::string dir = temp("symlink");
+  const std::string victim = dir + "/victim", target = dir + "/out.txt";
+  std::ofstream(victim) << "precious";
+  // The names a writer could be tricked into: the old predictable one and temporaries' shapes.
+  for (const std::string& planted :
+       {target + ".tmp." + std::to_string(::getpid()), dir + "/.out.txt.tmp.XXXXXX",
+        dir + "/.out.txt.tmp.", target + ".tmp"})
+    fs::create_symlink(victim, planted);
+  writeFileAtomically(target, "fresh content\n");
+  EXPECT_EQ(readFile(victim), "precious");
+  EXPECT_EQ(readFile(target), "fresh content\n");
+  EXPECT_FALSE(fs::is_symlink(target));
+  // The target itself a symlink: replaced, not written through.
+  const std::string link = dir + "/link.txt";
+  fs::create_symlink(victim, link);
+  writeFileAtomically(link, "x");
+  EXPECT_EQ(readFile(victim), "precious");
+  EXPECT_FALSE(fs::is_symlink(link));
+  EXPECT_EQ(readFile(link), "x");
+  // Nothing else was created: the target, the link and the planted four.
+  EXPECT_EQ(entries(dir), 6u);
+}
+
+TEST(WriteFileAtomically, WritesEmptyAndLargeContentExactly) {
+  const std::string dir = temp("content");
+  writeFileAtomically(dir + "/empty", "");
+  EXPECT_EQ(readFile(dir + "/empty"), "");
+  std::string big(3 << 20, '\0');
+  for (std::size_t i = 0; i < big.size(); ++i) big[i] = char(i * 7919 % 251);
+  writeFileAtomically(dir + "/big", big);
+  EXPECT_EQ(readFile(dir + "/big"), big);
+  writeFileAtomically(dir + "/big", "replaced");
+  EXPECT_EQ(readFile(dir + "/big"), "replaced");
+  EXPECT_EQ(entries(dir), 2u);
+}
+
+/// Runs `body` in a forked child whose files may not grow beyond `limit` bytes (the write fails
+/// with EFBIG as on a full disk); the child's exit status.
+int withFileSizeLimit(rlim_t limit, const std::function<int()>& body) {
+  const pid_t pid = ::fork();
+  if (pid == 0) {
+    ::signal(SIGXFSZ, SIG_IGN);
+    const rlimit r{limit, limit};
+    ::setrlimit(RLIMIT_FSIZE, &r);
+    int status = 99;
+    try {
+      status = body();
+    } catch (...) {
+      status = 98;
+    }
+    ::_exit(status);
+  }
+  int status = 0;
+  ::waitpid(pid, &status, 0);
+  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+}
+
+TEST(WriteFileAtomically, AFullDiskLeavesNoTemporaryAndNamesTheFile) {
+  const std::string dir = temp("full");
+  const std::string target = dir + "/metrics.json";
+  EXPECT_EQ(withFileSizeLimit(100,
+                              [&] {
+                                try {
+                                  writeFileAtomically(target, std::string(1000, 'x'));
+                                } catch (const std::runtime_error& e) {
+                                  return std::string(e.what()).find(target) != std::string::npos
+                                             ? 0
+                                             : 1;
+                                }
+                                return 2;
+                              }),
+            0);
+  EXPECT_EQ(entries(dir), 0u);
+  // A directory that is a file: nothing is written, the message names the file.
+  const std::string file = dir + "/plain";
+  std::ofstream(file) << "a file";
+  try {
+    writeFileAtomically(file + "/x.csv", "x");
+    ADD_FAILURE() << "wrote below a regular file";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find(file + "/x.csv"), std::string::npos) << e.what();
+  }
+  EXPECT_EQ(entries(dir), 1u);
+}
+
+TEST(WriteFilesTogether, AllOrNothing) {
+  const std::string dir = temp("together");
+  const std::vector<std::pair<std::string, std::string>> files = {
+      {dir + "/a.csv", "small"}, {dir + "/b.csv", std::string(1000, 'y')}, {dir + "/c.json", "{}"}};
+  EXPECT_EQ(withFileSizeLimit(100,
+                              [&] {
+                                try {
+                                  writeFilesTogether(files);
+                                } catch (const std::runtime_error& e) {
+                                  return std::string(e.what()).find("b.csv") != std::string::npos
+                                             ? 0
+                                             : 1;
+                                }
+                                return 2;
+                              }),
+            0);
+  EXPECT_EQ(entries(dir), 0u);
+  writeFilesTogether(files);
+  EXPECT_EQ(entries(dir), 3u);
+  EXPECT_EQ(readFile(dir + "/b.csv"), files[1].second);
+}
+
+TEST(ReadFile, AnEmptyFileIsEmptyAndAMissingOneIsNamed) {
+  const std::string dir = temp("read");
+  std::ofstream(dir + "/empty").close();
+  EXPECT_EQ(readFile(dir + "/empty"), "");
+  try {
+    readFile(dir + "/missing");
+    ADD_FAILURE();
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find(dir + "/missing"), std::string::npos);
+  }
+}
+
+TEST(Fnv1a64, KnownValues) {
+  EXPECT_EQ(hex64(fnv1a64("")), "cbf29ce484222325");
+  EXPECT_EQ(hex64(fnv1a64("a")), "af63dc4c8601ec8c");
+  EXPECT_EQ(fnv1a64("bar", fnv1a64("foo")), fnv1a64("foobar"));
+}
+
+// Issue 15.2: the lock is exclusive, names the directory, and no forked worker holds it.
+TEST(DirectoryLock, IsExclusiveAndNotHeldByWorkers) {
+  const std::string dir = temp("lock") + "/out";
+  {
+    const DirectoryLock lock(dir, "bench");
+    try {
+      const DirectoryLock second(dir, "campaign");
+      ADD_FAILURE() << "locked twice";
+    } catch (const InputError& e) {
+      const std::string what = e.what();
+      EXPECT_NE(what.find(dir), std::string::npos) << what;
+      EXPECT_NE(what.find("another e2coop bench or campaign is using"), std::string::npos) << what;
+      EXPECT_EQ(what.find('\n'), std::string::npos);
+    }
+    // A worker has no descriptor of DIR/.lock open (it closed the one it was forked with).
+    const std::string lock_path = fs::canonical(dir + "/.lock").string();
+    const exec::Outcome o = exec::runIsolated(
+        [&](exec::Channel& channel) {
+          for (const auto& e : fs::directory_iterator("/proc/self/fd")) {
+            std::error_code ec;
+            if (fs::read_symlink(e.path(), ec).string() == lock_path) return 1;
+          }
+          channel.end();
+          return 0;
+        },
+        10.0, [] { return false; }, 2.0);
+    EXPECT_TRUE(o.ok()) << o.describe();
+  }
+  const DirectoryLock again(dir, "bench");  // free once released
+}
+
+TEST(DirectoryLock, AnOutputThatIsAFileIsBadOutput) {
+  const std::string dir = temp("lock_file");
+  std::ofstream(dir + "/plain") << "x";
+  try {
+    const DirectoryLock lock(dir + "/plain", "bench");
+    ADD_FAILURE();
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("cannot create directory " + dir + "/plain: Not a directory"),
+              std::string::npos)
+        << e.what();
+  }
+}
+
+}  // namespace
+}  // namespace e2coop
