@@ -229,8 +229,8 @@ TEST(FieldSnapshot, APlannerWithoutAFieldGetsTheDefaultField) {
   Simulator simulator(scenario, *planner, 1);
   EXPECT_FALSE(planner->fieldAt(simulator.lastView()).has_value());
   const cli::FieldSnapshot snap = cli::fieldSnapshot(simulator, scenario, *planner);
-  // The field a planner without its own gets (run's fallback): the defaults with the scenario's
-  // D_obs and body radius, so what tells them apart is the planner's own parameters.
+  // The fallback: the defaults with the scenario's D_obs and body radius (the forbidden radius is
+  // d_obs + obstacle radius + uav radius).
   FieldParams defaults;
   defaults.d_obs = scenario.safety.d_obs;
   defaults.uav_radius = scenario.swarm.uav_radius;
