@@ -134,10 +134,12 @@ TEST(PPSO, KeepsDObsFromTheSurfaceOfARadius20Obstacle) {
   expectKeepsDObsFromTheSurfaceOfALargeBody<PPSO>();
 }
 
-// With the scenario's own sensing (D_a = 30 m between centres, 9.7 m from the surface of a 20 m
-// body) D_obs cannot be held, but no member flies into the standing body. (Against the same body
-// coming head-on at 5 m/s, 9.7 m at a closing speed of 15 m/s leave no room to get out of its way:
-// the avoidance starts too late for anyone.)
+// With the scenario's own sensing the body is seen late: D_a = 30 m is measured from its surface,
+// but it is detected only within R_d = 50 m of its centre, 29.7 m from its surface. No member
+// flies into the standing body. (With D_a measured between centres, 9.7 m from this body's
+// surface, D_obs could not be held; now both fair baselines keep about 16.5 m, which this test
+// does not assert. Against the same body coming head-on at 5 m/s a late start leaves little room
+// at a closing speed of 15 m/s.)
 template <class Core>
 void expectNeverFliesIntoALargeBody() {
   const Flight f =
@@ -155,13 +157,21 @@ TEST(PPSO, NeverFliesIntoARadius20ObstacleSeenLate) {
 }
 
 // The fair configuration's flight depends on the obstacle's radius (its energy) and on D_obs (its
-// clearance); the paper configuration's on neither (it is calibrated from the obstacle's centre).
+// clearance); the paper configuration's planning on neither (it is calibrated from the obstacle's
+// centre). The framework's avoidance trigger D_a is measured from the obstacle's surface, though
+// (D_a + obstacle radius + uav radius from the centre), so a larger body starts every planner's
+// avoidance earlier, the paper's too: the honest assertion for the paper flight is that the radius
+// reaches it only through that trigger. Its flight round a 20 m body is the flight round a 0.5 m
+// body whose D_a is 19.5 m larger (the same trigger distance from the centre), and it differs from
+// the 0.5 m body's flight at the same D_a. D_obs reaches it nowhere: the flight at D_obs 26 is the
+// flight at 16.
 template <class Core>
 void expectTheSafetyRequirementDecidesTheFlight(const std::string& paper, const std::string& type) {
-  auto fly = [](const Params& params, double radius, double d_obs) {
+  auto fly = [](const Params& params, double radius, double d_obs, double avoid_distance = 30) {
     return flight<Core>("obstacle_in_front",
                         {"obstacles[0].speed=0", "obstacles[0].radius=" + std::to_string(radius),
-                         "safety.d_obs=" + std::to_string(d_obs)},
+                         "safety.d_obs=" + std::to_string(d_obs),
+                         "sensing.avoid_distance=" + std::to_string(avoid_distance)},
                         params);
   };
   const Flight small = fly({}, 0.5, 16), large = fly({}, 20, 16), wide = fly({}, 0.5, 26);
@@ -171,13 +181,18 @@ void expectTheSafetyRequirementDecidesTheFlight(const std::string& paper, const 
   EXPECT_GT(closestApproach(wide), closestApproach(small) + 5.0)
       << closestApproach(small) << " m at D_obs 16, " << closestApproach(wide) << " m at 26";
   // The same flight (the metrics' violation threshold and body sizes aside).
+  auto expectSameFlight = [](const Flight& f, const Flight& reference, const char* what) {
+    EXPECT_EQ(f.metrics.turning_energy, reference.metrics.turning_energy) << what;
+    EXPECT_EQ(f.metrics.path_length, reference.metrics.path_length) << what;
+    EXPECT_EQ(closestApproach(f), closestApproach(reference)) << what;
+  };
   const Params p = configured(paper, type);
   const Flight reference = fly(p, 0.5, 16);
-  for (const Flight& f : {fly(p, 0.5, 26), fly(p, 20, 16)}) {
-    EXPECT_EQ(f.metrics.turning_energy, reference.metrics.turning_energy);
-    EXPECT_EQ(f.metrics.path_length, reference.metrics.path_length);
-    EXPECT_EQ(closestApproach(f), closestApproach(reference));
-  }
+  expectSameFlight(fly(p, 0.5, 26), reference, "D_obs 26 against 16");
+  const Flight big = fly(p, 20, 16);
+  expectSameFlight(big, fly(p, 0.5, 16, 30 + 19.5), "radius 20 against 0.5 with D_a + 19.5 m");
+  EXPECT_NE(big.metrics.turning_energy, reference.metrics.turning_energy)
+      << "the 20 m body no longer starts the avoidance earlier (D_a from its surface)";
 }
 
 TEST(FFPSO, TheFairFlightDependsOnDObsAndTheRadiusThePaperFlightOnNeither) {
