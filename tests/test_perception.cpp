@@ -4,9 +4,11 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <map>
 #include <string>
 #include <vector>
 
+#include "e2coop/arc.hpp"
 #include "e2coop/perception.hpp"
 #include "e2coop/planner_config.hpp"
 #include "e2coop/plugin_loader.hpp"
@@ -303,15 +305,59 @@ Checked flyChecked(const Scenario& s, std::uint64_t seed) {
   return c;
 }
 
-/// Metrics are ground truth: recompute the closest approach from the recorded true positions.
-double trueMinObstacleDistance(const Flight& f) {
+/// Metrics are ground truth: recompute the closest approach from the recorded true positions,
+/// surface to surface (centre distance minus the obstacle's and the member's radii), over the
+/// samples (every step's end, and t = 0: the safety figures cover every step from its start).
+double sampledMinObstacleDistance(const Flight& f, const Scenario& s) {
   double best = 1e300;
   std::size_t o = 0;
   for (const TrajectorySample& t : f.trajectory) {
-    if (t.t == 0.0) continue;  // the safety figures start after the first step
     while (o < f.obstacles.size() && f.obstacles[o].t < t.t - 1e-9) ++o;
-    for (std::size_t k = o; k < f.obstacles.size() && f.obstacles[k].t < t.t + 1e-9; ++k)
-      best = std::min(best, (t.state.position - f.obstacles[k].position).norm());
+    for (std::size_t k = o; k < f.obstacles.size() && f.obstacles[k].t < t.t + 1e-9; ++k) {
+      const double radii =
+          s.obstacles[std::size_t(f.obstacles[k].obstacle)].radius + s.swarm.uav_radius;
+      best = std::min(best, (t.state.position - f.obstacles[k].position).norm() - radii);
+    }
+  }
+  return best;
+}
+
+/// The same closest approach over continuous time, rebuilt from the recorded true states: each
+/// member flies one circular arc per step (its start and end positions and its end heading fix it:
+/// an arc may start with a heading jump, so the start heading is not the previous end heading),
+/// each obstacle a straight line; both are sampled densely along the steps that come near the
+/// sampled minimum.
+double denseMinObstacleDistance(const Flight& f, const Scenario& s) {
+  const double sampled = sampledMinObstacleDistance(f, s);
+  std::map<std::pair<int, double>, Vec2> obstacle;  // (obstacle, t) -> position
+  for (const ObstacleSample& o : f.obstacles) obstacle[{o.obstacle, o.t}] = o.position;
+  std::map<int, std::vector<const TrajectorySample*>> members;
+  for (const TrajectorySample& t : f.trajectory) members[t.uav].push_back(&t);
+  double best = sampled;
+  for (const auto& [uav, samples] : members) {
+    for (std::size_t k = 0; k + 1 < samples.size(); ++k) {
+      const UavState &a = samples[k]->state, &b = samples[k + 1]->state;
+      const double t0 = samples[k]->t, t1 = samples[k + 1]->t;
+      const Vec2 d = b.position - a.position;
+      const double chord = d.norm();
+      if (chord < 1e-12) continue;
+      const double turn = 2.0 * wrapAngle(b.heading - std::atan2(d.y(), d.x()));
+      const double length = std::abs(turn) < 1e-12 ? chord : chord * (turn / 2) / std::sin(turn / 2);
+      const Arc arc{a.position, wrapAngle(b.heading - turn), turn / length, length};
+      EXPECT_LT((arcEnd(arc) - b.position).norm(), 1e-6) << "not one arc per step";
+      for (std::size_t j = 0; j < s.obstacles.size(); ++j) {
+        const auto o0 = obstacle.find({int(j), t0}), o1 = obstacle.find({int(j), t1});
+        if (o0 == obstacle.end() || o1 == obstacle.end()) continue;
+        const double radii = s.obstacles[j].radius + s.swarm.uav_radius;
+        if ((a.position - o0->second).norm() - radii > sampled + 10.0) continue;  // far away
+        const int n = 2000;
+        for (int q = 0; q <= n; ++q) {
+          const double u = double(q) / n;
+          const Vec2 o = o0->second + u * (o1->second - o0->second);
+          best = std::min(best, (arcPoint(arc, u * length) - o).norm() - radii);
+        }
+      }
+    }
   }
   return best;
 }
@@ -349,8 +395,17 @@ TEST(PerceptionClosedLoop, NoisySensingChangesTheFlightButMetricsStayGroundTruth
   // The obstacles themselves fly the same (ground truth), and the metrics are measured on them.
   ASSERT_GE(n.flight.obstacles.size(), 2u);
   EXPECT_EQ(n.flight.obstacles[1].position, p.flight.obstacles[1].position);
-  EXPECT_NEAR(n.flight.metrics.min_obstacle_distance, trueMinObstacleDistance(n.flight), 1e-9);
-  EXPECT_NEAR(p.flight.metrics.min_obstacle_distance, trueMinObstacleDistance(p.flight), 1e-9);
+  // The metric is the true minimum over the whole flight, surface to surface (between samples
+  // too): at most the sampled minimum, and close to it (a closest approach half a step's 3 m of
+  // relative motion from the nearest sample, about 15 m off, is (1.5 m)^2 / (2 x 15 m) = 0.075 m
+  // below it); and it is the true flight's continuous minimum, to the recorder's 1 mm chords.
+  for (const auto& [c, s] : {std::pair<const Checked&, const Scenario&>{n, noisy}, {p, perfect}}) {
+    const double metric = c.flight.metrics.min_obstacle_distance;
+    const double sampled = sampledMinObstacleDistance(c.flight, s);
+    EXPECT_LE(metric, sampled + 1e-9);
+    EXPECT_GT(metric, sampled - 0.1);
+    EXPECT_NEAR(metric, denseMinObstacleDistance(c.flight, s), 2e-3);
+  }
 }
 
 TEST(PerceptionClosedLoop, AvoidanceIsTriggeredByTheTrackedView) {
@@ -365,10 +420,16 @@ TEST(PerceptionClosedLoop, AvoidanceIsTriggeredByTheTrackedView) {
   while (!triggered && sim.step()) {
     for (Mode m : sim.modes()) triggered = triggered || m == Mode::Avoiding;
     if (!triggered) continue;
+    // D_a is measured from the (perceived) obstacle's surface: from its centre it is D_a plus
+    // both bodies' radii (plus the lead time's share of its perceived speed).
+    const ObstacleState& seen = sim.perceivedObstacles()[0];
+    const double da = s.sensing.avoid_distance +
+                      s.sensing.avoid_lead_time * seen.velocity.norm() + seen.radius +
+                      s.swarm.uav_radius;
     double nearest = 1e300;
     for (const auto& m : sim.members())
-      nearest = std::min(nearest, (m.position - sim.perceivedObstacles()[0].position).norm());
-    EXPECT_LT(nearest, s.sensing.avoid_distance);
+      nearest = std::min(nearest, (m.position - seen.position).norm());
+    EXPECT_LT(nearest, da);
   }
   EXPECT_TRUE(triggered);
 }
