@@ -15,6 +15,8 @@
 #include <string>
 #include <vector>
 
+#include "e2coop/bench_runner.hpp"
+
 namespace {
 
 namespace fs = std::filesystem;
@@ -440,6 +442,97 @@ TEST(CliFaults, ABadTimeLimitIsBadInput) {
   EXPECT_NE(r.err.find("--time-limit: expected a positive number of seconds, got '-3'"),
             std::string::npos)
       << r.err;
+}
+
+// --- output errors (issue 15.6) ------------------------------------------------------------------
+
+// Runs the binary through `sh -c` with `prefix` (shell commands before it) and stdout to `out`.
+Result runCliShell(const std::string& prefix, const std::vector<std::string>& args,
+                   const std::string& out) {
+  const std::string err = tempPath("stderr");
+  std::string inner = prefix + "cd " + quote(kSource) + " && exec " + quote(kBinary);
+  for (const auto& a : args) inner += " " + quote(a);
+  inner += " >" + quote(out) + " 2>" + quote(err) + " </dev/null";
+  const int raw = std::system(("sh -c " + quote(inner)).c_str());
+  Result r;
+  r.status = (raw != -1 && WIFEXITED(raw)) ? WEXITSTATUS(raw) : -1;
+  r.err = readFile(err);
+  fs::remove(err);
+  return r;
+}
+
+TEST(CliOutput, AFullStandardOutputIsAFailureWithAOneLineMessage) {
+  for (const std::vector<std::string>& args :
+       {std::vector<std::string>{"run", kDemo, "--planner", "E2Coop", "--json"},
+        std::vector<std::string>{"run", kDemo, "--planner", "E2Coop"},
+        std::vector<std::string>{"planners"}, std::vector<std::string>{"--version"},
+        std::vector<std::string>{"--help"}}) {
+    const Result r = runCliShell("", args, "/dev/full");
+    EXPECT_EQ(r.status, 1) << args[0] << ": " << r.err;
+    std::size_t ours = 0;
+    for (const auto& line : lines(r.err)) ours += line.rfind("e2coop:", 0) == 0;
+    EXPECT_EQ(ours, 1u) << r.err;
+    EXPECT_NE(r.err.find("cannot write to standard output"), std::string::npos) << r.err;
+  }
+}
+
+TEST(CliOutput, AnOutThatIsAFileIsBadOutputBeforeFlying) {
+  const std::string file = writeTemp("a_file", "not a directory\n");
+  for (const std::string& out : {file, file + "/sub"}) {
+    const Result r = runCli({"run", kDemo, "--planner", "E2Coop", "--out", out});
+    EXPECT_EQ(r.status, 2) << r.err;
+    EXPECT_EQ(r.err, "e2coop: run: --out " + out + ": cannot create directory " + out +
+                         ": Not a directory\n");
+    EXPECT_TRUE(r.out.empty()) << r.out;
+  }
+  EXPECT_EQ(readFile(file), "not a directory\n");
+  fs::remove(file);
+}
+
+std::size_t entryCount(const std::string& dir) {
+  std::size_t n = 0;
+  for (const auto& e : fs::directory_iterator(dir)) n += e.path().filename() != "lost+found";
+  return n;
+}
+
+// A full disk while the flight's files are written leaves none of them (nor a temporary): a small
+// tmpfs that holds trajectory.csv but not the rest, or, where no tmpfs can be mounted, a file size
+// limit.
+TEST(CliOutput, AFullDiskLeavesNoFlightFileBehind) {
+  const std::string reference = tempPath("full_reference");
+  ASSERT_EQ(runCli({"run", kDemo, "--planner", "E2Coop", "--out", reference}).status, 0);
+  const auto pages = [](std::uintmax_t bytes) { return (bytes + 4095) / 4096; };
+  const std::uintmax_t trajectory = pages(fs::file_size(reference + "/trajectory.csv"));
+  fs::remove_all(reference);
+
+  const std::string mount = tempPath("tmpfs");
+  fs::create_directories(mount);
+  const std::string size = std::to_string((trajectory + 1) * 4096);
+  const bool mounted =
+      std::system(("mount -t tmpfs -o size=" + size + " tmpfs " + quote(mount) + " 2>/dev/null")
+                      .c_str()) == 0;
+  for (const bool field : {false, true}) {
+    const std::string out = mount + (field ? "/with_field" : "/plain");
+    std::vector<std::string> args = {"run", kDemo, "--planner", "E2Coop", "--out", out};
+    if (field) args.insert(args.end(), {"--field-at", "1"});
+    const Result r = runCliShell(mounted ? "" : "trap '' XFSZ; ulimit -f 8; ", args, "/dev/null");
+    EXPECT_EQ(r.status, 1) << r.err;
+    EXPECT_NE(r.err.find("e2coop: run: --out " + out + ": cannot write " + out + "/"),
+              std::string::npos)
+        << r.err;
+    EXPECT_NE(r.err.find("nothing was written"), std::string::npos) << r.err;
+    EXPECT_EQ(lineCount(r.err), 1u) << r.err;
+    ASSERT_TRUE(fs::is_directory(out));
+    EXPECT_EQ(entryCount(out), 0u) << "files left in " << out;
+  }
+  if (mounted) std::system(("umount " + quote(mount)).c_str());
+  fs::remove_all(mount);
+}
+
+TEST(CliRun, VersionIsTheFrameworkVersion) {
+  const Result r = runCli({"--version"});
+  EXPECT_EQ(r.status, 0);
+  EXPECT_EQ(r.out, "e2coop " + std::string(e2coop::frameworkVersion()) + "\n");
 }
 
 TEST(CliPlugins, NamedModulesAreLoaded) {

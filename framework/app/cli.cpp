@@ -5,9 +5,11 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <cerrno>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <cstring>
 #include <filesystem>
 #include <iostream>
 #include <optional>
@@ -45,6 +47,8 @@ std::string executableDir() {
 
 }  // namespace
 
+int dispatch(int argc, char** argv);
+
 [[noreturn]] void badArgument(const std::string& command, const std::string& option,
                               const std::string& expected) {
   throw InputError(command, option, "expected " + expected);
@@ -66,6 +70,18 @@ int reportError(const std::exception_ptr& error) {
     std::cerr << "e2coop: error: unknown exception\n";
     return kFailure;
   }
+}
+
+bool flushStandardOutput(const std::string& command) {
+  errno = 0;
+  std::cout.flush();
+  int err = errno;
+  const bool failed = !std::cout || std::fflush(stdout) != 0 || std::ferror(stdout);
+  if (!failed) return true;
+  if (errno != 0) err = errno;
+  std::cerr << "e2coop: " << command << ": cannot write to standard output: "
+            << (err != 0 ? std::strerror(err) : "write error") << "\n";
+  return false;
 }
 
 /// Loads the modules the configuration names (all found when it names none) into the registry.
@@ -116,6 +132,14 @@ int planners(const std::vector<std::string>& args) {
 }
 
 int main(int argc, char** argv) {
+  const int status = dispatch(argc, argv);
+  // Whatever the command printed must have reached standard output.
+  const std::string command = argc > 1 ? argv[1] : "e2coop";
+  if (!flushStandardOutput(command) && status == kOk) return kFailure;
+  return status;
+}
+
+int dispatch(int argc, char** argv) {
   std::vector<std::string> args(argv + 1, argv + argc);
   if (args.empty()) {
     std::cerr << "e2coop: expected a command (run, bench, campaign or planners); see e2coop --help\n";

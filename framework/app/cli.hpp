@@ -31,6 +31,11 @@ constexpr int kOk = 0, kFailure = 1, kBadInput = 2, kPluginError = 3;
 /// The command's exit status for an error (an exception in flight), after its one-line message.
 int reportError(const std::exception_ptr& error);
 
+/// Flushes standard output; false, after a one-line message "e2coop: COMMAND: cannot write to
+/// standard output: WHY" on standard error, when it could not be written (a full disk, a closed
+/// pipe): a report that did not reach its reader is a failure.
+bool flushStandardOutput(const std::string& command);
+
 /// Loads the modules the configuration names (all found when it names none) into the global
 /// registry, through the process's one loader.
 PluginLoader& loadPlugins(const PlannerConfig& config);

@@ -51,14 +51,19 @@ std::string obstaclesCsv(const Flight& flight) {
   return os.str();
 }
 
-void writeFlight(const std::string& dir, const Flight& flight) {
+void writeFlight(const std::string& dir, const Flight& flight,
+                 const std::vector<FieldSnapshot>& snapshots) {
   std::error_code ec;
   std::filesystem::create_directories(dir, ec);
   if (ec) throw std::runtime_error("cannot create directory " + dir + ": " + ec.message());
-  writeFileAtomically(dir + "/trajectory.csv", trajectoryCsv(flight));
-  writeFileAtomically(dir + "/obstacles.csv", obstaclesCsv(flight));
+  std::vector<std::pair<std::string, std::string>> files;
+  for (const auto& snap : snapshots)
+    for (auto& file : fieldSnapshotFiles(dir, snap)) files.push_back(std::move(file));
+  files.emplace_back(dir + "/trajectory.csv", trajectoryCsv(flight));
+  files.emplace_back(dir + "/obstacles.csv", obstaclesCsv(flight));
   // metrics.json last: its presence says the flight's outputs are complete.
-  writeFileAtomically(dir + "/metrics.json", toJson(flight.metrics) + "\n");
+  files.emplace_back(dir + "/metrics.json", toJson(flight.metrics) + "\n");
+  writeFilesTogether(files);  // all of them or none
 }
 
 FieldSnapshot fieldSnapshot(const Simulator& simulator, const Scenario& scenario,
@@ -89,6 +94,11 @@ FieldSnapshot fieldSnapshot(const Simulator& simulator, const Scenario& scenario
 void writeFieldSnapshot(const std::string& dir, const FieldSnapshot& snap) {
   std::error_code ec;
   std::filesystem::create_directories(dir, ec);
+  writeFilesTogether(fieldSnapshotFiles(dir, snap));
+}
+
+std::vector<std::pair<std::string, std::string>> fieldSnapshotFiles(const std::string& dir,
+                                                                    const FieldSnapshot& snap) {
   Vec2 lo = snap.field.leader(), hi = snap.field.leader();
   for (const auto& m : snap.members) {
     lo = lo.cwiseMin(m.position);
@@ -112,7 +122,6 @@ void writeFieldSnapshot(const std::string& dir, const FieldSnapshot& snap) {
   }
   char stem[64];
   std::snprintf(stem, sizeof stem, "/field_%.1f", snap.t);
-  writeFileAtomically(dir + stem + ".csv", csv.str());
   std::ostringstream json;
   json << "{\"t\": " << real(snap.t) << ", \"leader\": [" << real(snap.field.leader().x()) << ", "
        << real(snap.field.leader().y()) << "], \"d_obs\": " << real(snap.d_obs)
@@ -125,7 +134,7 @@ void writeFieldSnapshot(const std::string& dir, const FieldSnapshot& snap) {
     json << (i ? ", " : "") << "[" << real(snap.obstacles[i].position.x()) << ", "
          << real(snap.obstacles[i].position.y()) << "]";
   json << "]}\n";
-  writeFileAtomically(dir + stem + ".json", json.str());
+  return {{dir + stem + ".csv", csv.str()}, {dir + stem + ".json", json.str()}};
 }
 
 std::string summary(const Flight& flight, const Scenario& scenario) {

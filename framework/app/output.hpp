@@ -3,6 +3,8 @@
 // run never leaves a half-written file.
 
 #include <string>
+#include <utility>
+#include <vector>
 
 #include "e2coop/field.hpp"
 #include "e2coop/files.hpp"
@@ -11,9 +13,6 @@
 namespace e2coop::cli {
 
 using e2coop::writeFileAtomically;
-
-/// DIR/metrics.json, DIR/trajectory.csv, DIR/obstacles.csv (DIR is created if missing).
-void writeFlight(const std::string& dir, const Flight& flight);
 
 std::string trajectoryCsv(const Flight& flight);
 std::string obstaclesCsv(const Flight& flight);
@@ -35,6 +34,14 @@ FieldSnapshot fieldSnapshot(const Simulator& simulator, const Scenario& scenario
 /// DIR/field_<t>.csv (x,y,phi on a grid around the swarm) and DIR/field_<t>.json (the moment:
 /// t, virtual leader, members, obstacles, d_obs).
 void writeFieldSnapshot(const std::string& dir, const FieldSnapshot& snapshot);
+/// The (path, content) of those two files.
+std::vector<std::pair<std::string, std::string>> fieldSnapshotFiles(const std::string& dir,
+                                                                    const FieldSnapshot& snapshot);
+
+/// DIR/metrics.json, DIR/trajectory.csv, DIR/obstacles.csv and the field files of `snapshots`
+/// (DIR is created if missing), all together or none (writeFilesTogether).
+void writeFlight(const std::string& dir, const Flight& flight,
+                 const std::vector<FieldSnapshot>& snapshots = {});
 
 /// The short human summary printed by `e2coop run`.
 std::string summary(const Flight& flight, const Scenario& scenario);

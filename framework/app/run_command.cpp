@@ -10,6 +10,7 @@
 #include "cli.hpp"
 #include "e2coop/errors.hpp"
 #include "e2coop/exec/process_pool.hpp"
+#include "e2coop/files.hpp"
 #include "e2coop/planner_config.hpp"
 #include "e2coop/plugin_loader.hpp"
 #include "e2coop/registry.hpp"
@@ -123,6 +124,8 @@ int run(const std::vector<std::string>& args) {
   loadPlugins(config);
   const auto& entry = config.find(o.planner);
   auto planner = instantiate(config, o.planner, PlannerRegistry::global(), o.planner_overrides);
+  // An output directory that cannot be made is bad input, found before anything flies.
+  if (!o.out.empty()) createOutputDirectory(o.out, "run");
 
   // The flight, its files and its report, in a child process: a planner module that crashes or
   // overruns --time-limit ends the command with a message instead of a core dump or a hang, and
@@ -150,16 +153,23 @@ int run(const std::vector<std::string>& args) {
     flight.metrics.wall_time_s =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     if (exec::stopRequested()) throw Stopped{};
-    for (const auto& snap : snapshots) writeFieldSnapshot(o.out, snap);
-    if (!o.out.empty()) writeFlight(o.out, flight);
+    if (!o.out.empty()) {
+      try {
+        writeFlight(o.out, flight, snapshots);  // all files or none
+      } catch (const std::exception& e) {
+        std::cerr << "e2coop: run: --out " << o.out << ": " << e.what()
+                  << "; nothing was written\n";
+        return kFailure;
+      }
+    }
     if (o.json) {
-      std::cout << toJson(flight.metrics) << std::endl;
+      std::cout << toJson(flight.metrics) << "\n";
     } else {
       std::cout << summary(flight, scenario);
       if (!o.out.empty())
         std::cout << "  outputs:  " << o.out << "/{metrics.json,trajectory.csv,obstacles.csv}\n";
     }
-    return kOk;
+    return flushStandardOutput("run") ? kOk : kFailure;
   };
   const std::string who = "planner '" + o.planner + "' (type " + entry.type + ", module " +
                           PlannerRegistry::global().get(entry.type).module + ")";
