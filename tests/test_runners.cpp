@@ -205,9 +205,13 @@ TEST(BenchRunner, ASecondBenchIntoALockedDirectoryIsRefused) {
   EXPECT_NE(message.find("another e2coop bench or campaign is using"), std::string::npos) << message;
   EXPECT_EQ(r.results.size(), 3u);
   EXPECT_TRUE(lockIsFree(o.out));
+  // Another run's temporary (as if it were writing now) is left alone while it holds the lock.
+  const std::string in_flight = r.logs + "/.local_x.log.tmp.abcdef";
+  std::ofstream(in_flight) << "partial";
   {
     const DirectoryLock held(o.out, "test");  // taken by hand: refused too
     EXPECT_THROW(runBench(spec(), config(), localRegistry(), o), InputError);
+    EXPECT_TRUE(fs::exists(in_flight));
     CampaignRunOptions c;
     c.count = 1;
     c.planners = {"Straight"};
@@ -215,6 +219,7 @@ TEST(BenchRunner, ASecondBenchIntoALockedDirectoryIsRefused) {
     EXPECT_THROW(runCampaign(c, config(), localRegistry()), InputError);
   }
   EXPECT_EQ(runBench(spec(), config(), localRegistry(), o).resumed, 3u);
+  EXPECT_FALSE(fs::exists(in_flight));  // a leftover, once the directory is ours
   for (const auto& e : fs::directory_iterator(o.out))  // results.db's scratch is gone
     EXPECT_EQ(e.path().filename().string().find(".tmp."), std::string::npos) << e.path();
 }

@@ -96,14 +96,6 @@ std::vector<std::string> scenarioOverrides(const BenchSpec& spec, const BenchPoi
   return overrides;
 }
 
-/// Removes what an interrupted run left in `dir`: temporaries ("*.tmp.*" files and directories).
-void removeLeftovers(const fs::path& dir) {
-  std::error_code ec;
-  for (const auto& entry : fs::directory_iterator(dir, ec))
-    if (entry.path().filename().string().find(".tmp.") != std::string::npos)
-      fs::remove_all(entry.path(), ec);
-}
-
 /// An identity from (key, value) parts: each a readable line, each hashed with its length.
 ExperimentIdentity identityOf(const std::vector<std::pair<std::string, std::string>>& parts) {
   ExperimentIdentity id;
@@ -206,8 +198,8 @@ BenchRunResult runBench(const BenchSpec& spec, const PlannerConfig& config,
   createOutputDirectory(logs.string(), "bench");
   claimExperiment((logs / "experiment.txt").string(), options.out, "bench",
                   benchIdentity(spec, config, registry));
-  removeLeftovers(logs);  // of an interrupted run: safe, since nobody else writes here
-  removeLeftovers(options.out);
+  removeTemporaries(logs.string());  // of an interrupted run: safe, nobody else writes here
+  removeTemporaries(options.out);
   auto logOf = [&](const BenchPoint& p) { return benchLogPath(result.logs, spec, p); };
 
   const auto t0 = std::chrono::steady_clock::now();

@@ -151,6 +151,7 @@ CampaignResult runCampaign(const CampaignRunOptions& o, const PlannerConfig& con
     lock = std::make_unique<DirectoryLock>(o.out, "campaign");
     claimExperiment((fs::path(o.out) / "campaign.txt").string(), o.out, "campaign",
                     campaignIdentity(o, result.planners, config, registry));
+    removeTemporaries(o.out);  // of an interrupted run: safe under the lock
     const fs::path journal_path = fs::path(o.out) / "journal.txt";
     if (fs::exists(journal_path)) {
       std::istringstream in(readFile(journal_path.string()));

@@ -137,6 +137,13 @@ std::string readFile(const std::string& path) {
   return text;
 }
 
+void removeTemporaries(const std::string& dir) {
+  std::error_code ec;
+  for (const auto& entry : fs::directory_iterator(dir, ec))
+    if (entry.path().filename().string().find(".tmp.") != std::string::npos)
+      fs::remove_all(entry.path(), ec);
+}
+
 std::uint64_t fnv1a64(std::string_view data, std::uint64_t hash) {
   for (unsigned char c : data) {
     hash ^= c;

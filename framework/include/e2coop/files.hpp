@@ -26,6 +26,10 @@ void writeFilesTogether(const std::vector<std::pair<std::string, std::string>>& 
 /// cannot be read.
 std::string readFile(const std::string& path);
 
+/// Removes what an interrupted writer left in `dir`: every entry whose name holds ".tmp.". Safe
+/// only while holding the directory's DirectoryLock (nobody else is writing there).
+void removeTemporaries(const std::string& dir);
+
 /// FNV-1a, 64 bits, of `data`, continuing from `hash`.
 std::uint64_t fnv1a64(std::string_view data, std::uint64_t hash = 0xcbf29ce484222325ULL);
 /// 16 lowercase hexadecimal digits.
