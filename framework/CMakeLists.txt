@@ -52,5 +52,6 @@ target_include_directories(e2coop_framework
 target_link_libraries(e2coop_framework
   PUBLIC e2coop_core Eigen3::Eigen e2coop_ompl_deps
   PRIVATE fcl yaml-cpp Boost::headers ${CMAKE_DL_LIBS} e2coop_warnings)
-target_compile_definitions(e2coop_framework PRIVATE E2COOP_OMPL_VERSION="${E2COOP_OMPL_VERSION}")
+target_compile_definitions(e2coop_framework PRIVATE E2COOP_OMPL_VERSION="${E2COOP_OMPL_VERSION}"
+                                                   E2COOP_FRAMEWORK_VERSION="${PROJECT_VERSION}")
 set_target_properties(e2coop_framework PROPERTIES VERSION ${PROJECT_VERSION} SOVERSION 0)
