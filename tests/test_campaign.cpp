@@ -12,6 +12,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <set>
 #include <sstream>
 #include <string>
@@ -230,29 +231,40 @@ TEST(CampaignCommand, ReplayReproducesTheCampaignsRecord) {
                             "--config " + kConfig + " --out " + out + " >/dev/null 2>&1"),
             0);
   std::istringstream csv(readFile(out + "/cases.csv"));
+  auto split = [](const std::string& line) {
+    std::vector<std::string> cells;
+    std::stringstream cs(line);
+    for (std::string cell; std::getline(cs, cell, ',');) cells.push_back(cell);
+    return cells;
+  };
   std::string header, row;
   std::getline(csv, header);
   ASSERT_TRUE(std::getline(csv, row));  // seed 7
-  std::vector<std::string> cells;
-  std::stringstream cs(row);
-  for (std::string cell; std::getline(cs, cell, ',');) cells.push_back(cell);
-  ASSERT_EQ(cells.size(), 16u);
-  ASSERT_EQ(cells[1], "7");
+  // The cells by column name (columns are added at the end of the header as metrics are added).
+  const std::vector<std::string> names = split(header), values = split(row);
+  ASSERT_EQ(values.size(), names.size()) << header << "\n" << row;
+  std::map<std::string, std::string> cell;
+  for (std::size_t k = 0; k < names.size(); ++k) cell[names[k]] = values[k];
+  for (const char* name : {"seed", "collisions", "obstacle_violations", "uav_violations", "steps",
+                           "min_obstacle_distance", "turning_energy",
+                           "feasible_obstacle_violations", "avoidance_energy"})
+    ASSERT_EQ(cell.count(name), 1u) << "no column " << name << " in " << header;
+  ASSERT_EQ(cell["seed"], "7");
   ASSERT_EQ(shell(kBinary + " campaign --replay 7 --planner E2Coop --degraded --config " + kConfig +
                   " --out " + replay + " >/dev/null 2>&1"),
             0);
   EXPECT_EQ(readFile(replay + "/scenario.yaml"), randomScenarioYaml(7, true));
   const YAML::Node m = YAML::LoadFile(replay + "/metrics.json");
-  EXPECT_EQ(m["collisions"].as<std::string>(), cells[4]);
-  EXPECT_EQ(m["obstacle_violations"].as<std::string>(), cells[5]);
-  EXPECT_EQ(m["uav_violations"].as<std::string>(), cells[6]);
-  EXPECT_EQ(m["steps"].as<std::string>(), cells[11]);
-  EXPECT_DOUBLE_EQ(m["min_obstacle_distance"].as<double>(), std::stod(cells[9]));
-  EXPECT_DOUBLE_EQ(m["turning_energy"].as<double>(), std::stod(cells[12]));
+  for (const char* count : {"collisions", "obstacle_violations", "feasible_obstacle_violations",
+                            "uav_violations", "steps"})
+    EXPECT_EQ(m[count].as<std::string>(), cell[count]) << count;
+  for (const char* real : {"min_obstacle_distance", "turning_energy", "avoidance_energy"})
+    EXPECT_DOUBLE_EQ(m[real].as<double>(), std::stod(cell[real])) << real;
   // In process, the same flight again.
   const Flight f = fly(randomScenario(7, true), 7);
-  EXPECT_EQ(std::to_string(f.metrics.steps), cells[11]);
-  EXPECT_DOUBLE_EQ(f.metrics.turning_energy, std::stod(cells[12]));
+  EXPECT_EQ(std::to_string(f.metrics.steps), cell["steps"]);
+  EXPECT_DOUBLE_EQ(f.metrics.turning_energy, std::stod(cell["turning_energy"]));
+  EXPECT_DOUBLE_EQ(f.metrics.avoidance_energy, std::stod(cell["avoidance_energy"]));
   // --write-scenario writes the same file.
   const std::string file = replay + "/written.yaml";
   ASSERT_EQ(shell(kBinary + " campaign --write-scenario 7 " + file + " --degraded"), 0);
