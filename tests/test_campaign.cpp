@@ -208,19 +208,23 @@ INSTANTIATE_TEST_SUITE_P(PerfectAndDegraded, CampaignE2Coop, ::testing::Values(f
 // members turning side by side, each predicting the other to fly straight on, touched (seed 522
 // came to 0.68 m); seed 451 with degraded sensing, two members head-on in a dense swarm, both
 // planning again against the other's previous plan, swerved to the same side and touched. With the
-// turning prediction and the yield rule all keep well clear. Without the yield rule 451 collides
-// again (if a later change makes that flight miss, the case no longer shows the failure and wants
-// another seed from a campaign run with yield_rule: 0).
+// turning prediction and the yield rule all keep well clear. The control: without the yield rule,
+// seed 374 (degraded) brings two members within D_v2v of each other (0.38 m surface to surface,
+// found by a 500-case degraded campaign with yield_rule: 0, which had no member collision since
+// D_v2v is kept between the surfaces); if a later change makes that flight keep clear, the case
+// no longer shows the failure and wants another seed from such a campaign.
 TEST(CampaignE2CoopRegression, MembersTurningSideBySideOrHeadOnKeepApart) {
-  for (const auto& [seed, degraded] : {std::pair{195u, false}, {522u, false}, {451u, true}}) {
+  for (const auto& [seed, degraded] :
+       {std::pair{195u, false}, {522u, false}, {451u, true}, {374u, true}}) {
     const Scenario s = randomScenario(seed, degraded);
     ASSERT_TRUE(assessAvoidability(s).avoidable) << seed;
     const Flight f = fly(s, seed);
     EXPECT_FALSE(judgeFlight(f).collided) << "seed " << seed;
     EXPECT_GT(f.metrics.min_uav_distance, 1.0) << "seed " << seed;
   }
-  const Flight both = fly(randomScenario(451, true), 451, {{"yield_rule", 0.0}});
-  EXPECT_TRUE(judgeFlight(both).collided);
+  const Flight without = fly(randomScenario(374, true), 374, {{"yield_rule", 0.0}});
+  EXPECT_LT(without.metrics.min_uav_distance, randomScenario(374, true).safety.d_v2v);
+  EXPECT_GT(without.metrics.uav_violations, 0);
 }
 
 TEST(CampaignCommand, ReplayReproducesTheCampaignsRecord) {
