@@ -1,9 +1,10 @@
 #pragma once
 // Whether a member could hold its safeguard distance from an obstacle at all (docs/safety.md,
 // "Feasible and infeasible violations"). Evaluated once per (member, obstacle) encounter, at the
-// step the obstacle first comes within the avoidance distance D_a of the member: from then on the
-// member may react (one planning step later), at its cruise speed, turning no faster than the
-// turn-rate limit; the obstacle keeps its velocity. Holding the safeguard is feasible when some
+// step the swarm starts avoiding the obstacle (it came within the avoidance distance D_a of some
+// member; Simulator::updateThreats): from then on the member may react (one planning step later),
+// at its present speed, turning no faster than the guidance's turn-rate limit; the obstacle keeps
+// its velocity. Holding the safeguard is feasible when some
 // manoeuvre of a simple family keeps the required centre distance over the whole encounter: fly
 // on for one step, turn at a constant rate w (13 rates in [-limit, +limit]) for a time tau (0 up
 // to a half circle, in steps of two planning steps), then fly straight. Other members and other
