@@ -44,7 +44,7 @@ double numberAt(const YAML::Node& node, const std::string& file, const std::stri
     if (used != text.size() || !std::isfinite(v)) throw std::invalid_argument(text);
     return v;
   } catch (const std::exception&) {
-    throw InputError(file, key, "expected a finite number, got '" + text + "'");
+    throw InputError(file, key, "expected a finite number, got '" + quoteInput(text) + "'");
   }
 }
 
@@ -68,7 +68,7 @@ const PlannerConfigEntry& PlannerConfig::find(const std::string& name) const {
     names.push_back(p.name);
   }
   throw InputError(file, "planner_configs",
-                   withHint("unknown planner '" + name + "'", name, names) +
+                   withHint("unknown planner '" + quoteInput(name) + "'", name, names) +
                        "; configured: " + joined(names));
 }
 
@@ -124,14 +124,7 @@ PlannerConfig parsePlannerConfig(const std::string& yaml, const std::string& fil
 }
 
 PlannerConfig loadPlannerConfig(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) {
-    throw InputError(path, "(file)",
-                     std::string("cannot be read (") + std::strerror(errno) + ")");
-  }
-  std::stringstream text;
-  text << in.rdbuf();
-  return parsePlannerConfig(text.str(), path);
+  return parsePlannerConfig(readInputFile(path), path);
 }
 
 const PlannerType& PlannerConfig::typeOf(const std::string& name,

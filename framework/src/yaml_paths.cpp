@@ -102,7 +102,7 @@ Assignment parseAssignment(const std::string& assignment, const std::string& fil
   } catch (const YAML::Exception& e) {
     throw InputError(
         file, a.key,
-        "expected a YAML value such as 3 or [1, 2], got '" + text + "' (" + e.msg + ")");
+        "expected a YAML value such as 3 or [1, 2], got '" + quoteInput(text) + "' (" + e.msg + ")");
   }
   return a;
 }
@@ -202,7 +202,7 @@ std::string describe(const YAML::Node& node) {
   if (!node.IsDefined()) return "nothing";  // also an invalid node, whose Type() would throw
   switch (node.Type()) {
     case YAML::NodeType::Scalar:
-      return "'" + node.Scalar() + "'";
+      return "'" + quoteInput(node.Scalar()) + "'";
     case YAML::NodeType::Sequence:
       return "a list of " + std::to_string(node.size());
     case YAML::NodeType::Map:

@@ -30,7 +30,11 @@ struct ParamSpec {
 /// Throws std::out_of_range with a one-line message when `value` is not valid for `spec`.
 void checkParamValue(const ParamSpec& spec, double value);
 
-/// Closest name by edit distance, for "did you mean" hints ("" when nothing is close).
+/// The longest name nearestName looks a hint up for.
+constexpr std::size_t kMaxHintedNameLength = 200;
+
+/// Closest name by edit distance, for "did you mean" hints ("" when nothing is close, and for a
+/// name longer than kMaxHintedNameLength). Memory is linear in the shorter name.
 std::string nearestName(const std::string& name, const std::vector<std::string>& candidates);
 
 template <class P>
