@@ -4,6 +4,7 @@
 // interrupted run resumes without redoing or duplicating points.
 #include <gtest/gtest.h>
 #include <signal.h>
+#include <sys/stat.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -16,6 +17,8 @@
 #include <sstream>
 
 #include "e2coop/bench.hpp"
+#include "e2coop/bench_runner.hpp"
+#include "e2coop/ompl/benchmark_log.hpp"
 #include "e2coop/errors.hpp"
 #include "e2coop/planner_config.hpp"
 #include "e2coop/scenario.hpp"
@@ -378,6 +381,99 @@ TEST(BenchSpec, BadInputNamesTheFileAndKey) {
   EXPECT_NE(message("scenario: s.yaml\nplanners: [A]\nruns: 0\n").find("b.yaml: runs:"), std::string::npos);
   EXPECT_NE(message("scenario: s.yaml\nplanners: [A]\nsweep: {planner.lambda1: [x]}\n").find("sweep.planner.lambda1"), std::string::npos);
   EXPECT_NE(message("scenario: [s\n").find("b.yaml: (yaml):"), std::string::npos);
+}
+
+// Issue 15 item 5: a time_limit of 1e300 made every run time out at once; `set:
+// {planner.lambda1: abc}` failed every point with exit 1 where `run` gives exit 2. Issue 15 item 4:
+// list lengths are capped before anything grows with them.
+TEST(BenchSpec, BadValuesAreRefusedAtLoadTime) {
+  auto message = [](const std::string& yaml) {
+    try {
+      parseBenchSpec(yaml, "b.yaml");
+    } catch (const InputError& e) {
+      return std::string(e.what());
+    }
+    return std::string("no error");
+  };
+  const std::string head = "scenario: s.yaml\nplanners: [A]\n";
+  EXPECT_EQ(message(head + "time_limit: 1e300\n"),
+            "b.yaml: time_limit: expected a number of seconds in (0, 86400], got '1e300'");
+  EXPECT_EQ(message(head + "time_limit: 0\n"),
+            "b.yaml: time_limit: expected a number of seconds in (0, 86400], got '0'");
+  EXPECT_EQ(parseBenchSpec(head + "time_limit: 86400\n", "b.yaml").time_limit, 86400.0);
+  EXPECT_EQ(message(head + "set: {planner.lambda1: abc}\n"),
+            "b.yaml: set.planner.lambda1: expected a number for a planner parameter, got 'abc'");
+  EXPECT_EQ(message(head + "set: {planner.lambda1: [1, 2]}\n"),
+            "b.yaml: set.planner.lambda1: expected a number for a planner parameter, got '[1, 2]'");
+  EXPECT_EQ(parseBenchSpec(head + "set: {planner.lambda1: 0.3, swarm.count: 4}\n", "b.yaml").set,
+            (std::vector<std::string>{"planner.lambda1=0.3", "swarm.count=4"}));
+  std::string values = "[0";
+  for (int i = 1; i < 10001; ++i) values += ", " + std::to_string(i);
+  EXPECT_EQ(message(head + "sweep: {swarm.count: " + values + "]}\n"),
+            "b.yaml: sweep.swarm.count: expected at most 10000 values, got 10001");
+  EXPECT_EQ(message("scenario: s.yaml\nplanners: " + values + "]\n"),
+            "b.yaml: planners: expected at most 10000 planners, got 10001");
+}
+
+TEST(BenchSpec, LoaderRefusesNonRegularAndOversizedFiles) {
+  auto message = [](const std::string& path) {
+    try {
+      loadBenchSpec(path);
+    } catch (const InputError& e) {
+      return std::string(e.what());
+    }
+    return std::string("no error");
+  };
+  EXPECT_EQ(message("/dev/zero"), "/dev/zero: (file): expected a regular file, got a device");
+  const std::string fifo = temp("bench_fifo");
+  fs::remove(fifo);
+  ASSERT_EQ(::mkfifo(fifo.c_str(), 0600), 0);
+  EXPECT_EQ(message(fifo), fifo + ": (file): expected a regular file, got a FIFO");
+  fs::remove(fifo);
+  const std::string big = temp("bench_big.yaml");
+  write(big, std::string(kMaxInputFileBytes + 1, '#'));
+  EXPECT_EQ(message(big), big + ": (file): expected at most 16 MiB, got " +
+                              std::to_string(kMaxInputFileBytes + 1) + " bytes");
+  fs::remove(big);
+  try {
+    loadPlannerConfig("/dev/zero");
+    ADD_FAILURE() << "accepted /dev/zero";
+  } catch (const InputError& e) {
+    EXPECT_STREQ(e.what(), "/dev/zero: (file): expected a regular file, got a device");
+  }
+}
+
+// Issue 15 item 5: with every run timed out, the table showed 0.0 J and 0.00 m (the mean of no
+// values); it shows "-".
+TEST(BenchSpec, TableShowsMissingMeansAsDashes) {
+  BenchSpec spec;
+  spec.name = "t";
+  BenchPointResult result;
+  omplx::LoggedPlanner e2coop, ppso;
+  e2coop.name = "geometric_E2Coop";
+  ppso.name = "geometric_PPSO";
+  for (auto* p : {&e2coop, &ppso}) {
+    p->properties = {"turning_energy REAL", "avoidance_energy REAL", "min_obstacle_distance REAL",
+                     "min_uav_distance REAL", "collisions INTEGER"};
+    p->runs = {{"", "", "", "", ""}, {"", "", "", "", ""}};
+  }
+  result.experiment.planners = {e2coop, ppso};
+  const std::string table = benchTable(spec, {result});
+  EXPECT_EQ(table.find("0.0"), std::string::npos) << table;
+  EXPECT_EQ(table.find('%'), std::string::npos) << table;  // no saving against a missing mean
+  std::istringstream lines(table);
+  int rows = 0;
+  for (std::string line; std::getline(lines, line);) {
+    if (line.rfind("(single point)", 0) != 0) continue;
+    ++rows;
+    std::istringstream fields(line);
+    std::vector<std::string> f;
+    for (std::string w; fields >> w;) f.push_back(w);
+    // "(single", "point)", the planner, the runs, five means; no savings.
+    ASSERT_EQ(f.size(), 9u) << line;
+    for (std::size_t i = 4; i < 9; ++i) EXPECT_EQ(f[i], "-") << line;
+  }
+  EXPECT_EQ(rows, 2) << table;
 }
 
 }  // namespace

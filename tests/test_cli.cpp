@@ -2,6 +2,7 @@
 // status, standard output and standard error kept apart, and the files it writes with --out.
 
 #include <gtest/gtest.h>
+#include <sys/stat.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -344,6 +345,61 @@ TEST(CliBadInput, MissingPlanner) {
 TEST(CliBadInput, UnreadablePlannerConfig) {
   const std::string config = tempPath("no_such_planners.yaml");
   expectBadInput(runDemo({"--config", config}), {config});
+}
+
+// Issue 15 item 4: /dev/zero as a scenario grew until the kernel killed the process, a FIFO
+// blocked for ever, a 5 MB unknown key took a minute and was echoed whole.
+TEST(CliBadInput, ScenarioThatIsNotARegularFile) {
+  expectBadInput({"run", "/dev/zero", "--planner", "E2Coop"},
+                 {"/dev/zero: (file): expected a regular file, got a device"});
+  const std::string fifo = tempPath("scenario_fifo.yaml");
+  ASSERT_EQ(::mkfifo(fifo.c_str(), 0600), 0);
+  expectBadInput({"run", fifo, "--planner", "E2Coop"},
+                 {fifo + ": (file): expected a regular file, got a FIFO"});
+  fs::remove(fifo);
+}
+
+TEST(CliBadInput, HugeUnknownKeyGivesAShortMessage) {
+  const std::string file = writeTemp("huge_key.yaml", "? " + std::string(5 << 20, 'k') + "\n: 1\n");
+  const std::string out = tempPath("huge_out");
+  const Result r = runCli({"run", file, "--planner", "E2Coop", "--out", out});
+  EXPECT_EQ(r.status, 2) << r.err.substr(0, 500);
+  EXPECT_LT(r.err.size(), 1000u);
+  EXPECT_NE(r.err.find(std::string(80, 'k') + "... (5242880 bytes): unknown key"),
+            std::string::npos)
+      << r.err.substr(0, 500);
+  fs::remove(file);
+}
+
+// Issue 15 item 5: these passed the loader and failed in flight with exit 1.
+TEST(CliBadInput, OutOfRangeSpeedAndCentreBySet) {
+  expectBadInput(runDemo({"--set", "swarm.speed=1e308"}), {"--set: swarm.speed: expected"});
+  expectBadInput(runDemo({"--set", "swarm.center=[-1e308, 0]"}), {"--set: swarm.center[0]:"});
+  expectBadInput(runDemo({"--set", "obstacles[0].speed=1e308"}),
+                 {"--set: obstacles[0].speed: expected"});
+}
+
+// Issue 15 item 5: --seed 18446744073709551615 wrapped silently; --count was unbounded.
+TEST(CliBadInput, CampaignSeedOverflowAndCountCap) {
+  expectBadInput({"campaign", "--seed", "18446744073709551615", "--count", "2"},
+                 {"campaign: --seed: expected"});
+  expectBadInput({"campaign", "--seed", "18446744073709551614", "--count", "3"},
+                 {"campaign: --seed: expected"});
+  expectBadInput({"campaign", "--count", "10000001"},
+                 {"campaign: --count: expected at most 10000000 cases, got 10000001"});
+}
+
+// Issue 15 item 5: a text planner value in `set:` failed every point with exit 1; a huge
+// time_limit timed every run out.
+TEST(CliBadInput, BenchFileValuesCheckedAtLoadTime) {
+  const std::string head =
+      "scenario: " + kDemo + "\nplanners: [E2Coop]\nruns: 1\n";
+  const std::string text = writeTemp("bench_set.yaml", head + "set: {planner.lambda1: abc}\n");
+  expectBadInput({"bench", text}, {text + ": set.planner.lambda1: expected a number"});
+  const std::string limit = writeTemp("bench_limit.yaml", head + "time_limit: 1e300\n");
+  expectBadInput({"bench", limit}, {limit + ": time_limit: expected"});
+  fs::remove(text);
+  fs::remove(limit);
 }
 
 TEST(CliBadInput, PlannersCommandChecksTheConfig) {

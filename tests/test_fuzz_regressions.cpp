@@ -95,6 +95,36 @@ TEST(FuzzContract, RefusesAnyOtherException) {
   EXPECT_NE(fuzz::checkContract([] { throw 3; }), "");
 }
 
+// Issue 15 item 4: a huge key or value was echoed whole (a 5 MB message) and control characters
+// went to the terminal as they were. Every loader's message stays short and printable.
+TEST(FuzzContract, HostileInputsGiveShortPrintableMessages) {
+  // An explicit key: yaml-cpp refuses an implicit one over 1024 characters.
+  const std::string key = "? \"\\x1b[2J" + std::string(1 << 20, 'k') + "\"\n";
+  const std::string value = "\"\\x1b[2J" + std::string(1 << 20, 'v') + "\"";
+  const std::vector<std::pair<std::string, std::string>> inputs = {
+      {"scenario", key + ": 1\n"},
+      {"scenario", "swarm: {formation: " + value + "}\n"},
+      {"scenario", "swarm: {count: " + value + "}\n"},
+      {"scenario", "name: x\n#set\nswarm.count=" + std::string(1 << 20, 'z') + "\n"},
+      {"planner_config", "planner_configs: {A: {type: e2coop/E2Coop, lambda1: " + value + "}}\n"},
+      {"planner_config", key + ": 1\n"},
+      {"bench_spec", "scenario: s.yaml\nplanners: [A]\ntime_limit: " + value + "\n"},
+      {"bench_spec", key + ": 1\n"},
+  };
+  for (const auto& [target, data] : inputs) {
+    std::string message = "no error";
+    try {
+      loaders().at(target)(data);
+    } catch (const InputError& e) {
+      message = e.what();
+    }
+    SCOPED_TRACE(target + ": " + message.substr(0, 200));
+    EXPECT_LT(message.size(), 2500u);
+    EXPECT_NE(message, "no error");
+    for (const char c : message) EXPECT_GE(static_cast<unsigned char>(c), 0x20);
+  }
+}
+
 TEST(FuzzContract, SplitsTheScenarioInputAtTheSetLine) {
   const auto [yaml, overrides] = fuzz::splitScenarioInput("swarm: {count: 2}\n#set\na=1\n\nb=2");
   EXPECT_EQ(yaml, "swarm: {count: 2}\n");

@@ -5,6 +5,8 @@
 
 #include <cmath>
 #include <cstdio>
+#include <sys/stat.h>
+#include <unistd.h>
 #include <fstream>
 #include <set>
 #include <string>
@@ -245,7 +247,101 @@ TEST(ScenarioLoad, UnreadableFile) {
             "no/such.yaml: (file): cannot be read (No such file or directory)");
   const std::string dir = testing::TempDir();
   const std::string msg = errorOf([&] { loadScenario(dir); });
-  EXPECT_NE(msg.find(dir + ": (file): cannot be read"), std::string::npos) << msg;
+  EXPECT_NE(msg.find(dir + ": (file): expected a regular file, got a directory"),
+            std::string::npos)
+      << msg;
+}
+
+// Issue 15 item 4: /dev/zero grew until the kernel killed the process and a FIFO blocked for
+// ever; a file over the cap was read whole.
+TEST(ScenarioLoad, RefusesDevicesFifosAndOversizedFiles) {
+  EXPECT_EQ(errorOf([] { loadScenario("/dev/zero"); }),
+            "/dev/zero: (file): expected a regular file, got a device");
+  const std::string fifo = testing::TempDir() + "e2coop_fifo_" + std::to_string(::getpid());
+  std::remove(fifo.c_str());
+  ASSERT_EQ(::mkfifo(fifo.c_str(), 0600), 0);
+  EXPECT_EQ(errorOf([&] { loadScenario(fifo); }),
+            fifo + ": (file): expected a regular file, got a FIFO");
+  std::remove(fifo.c_str());
+  const std::string big = testing::TempDir() + "e2coop_big_" + std::to_string(::getpid()) + ".yaml";
+  {
+    std::ofstream out(big, std::ios::binary);
+    out << "name: x\n";
+    out << std::string(kMaxInputFileBytes, '#');
+  }
+  EXPECT_EQ(errorOf([&] { loadScenario(big); }),
+            big + ": (file): expected at most 16 MiB, got " +
+                std::to_string(kMaxInputFileBytes + 8) + " bytes");
+  std::remove(big.c_str());
+}
+
+// Issue 15 item 4: a 5 MB unknown key took 57 s and 858 MB (a full edit-distance matrix per
+// candidate) and was echoed whole; control characters went to the terminal as they were.
+TEST(ScenarioLoad, HugeUnknownKeyIsFastAndItsMessageShort) {
+  const std::string key(5 << 20, 'k');
+  // An explicit key: yaml-cpp refuses an implicit one over 1024 characters.
+  const std::string msg = parseError("? " + key + "\n: 1\n");
+  EXPECT_EQ(msg, "test.yaml: " + std::string(80, 'k') + "... (" + std::to_string(key.size()) +
+                     " bytes): unknown key (valid keys: name, time_step, max_time, swarm, "
+                     "obstacles, static_obstacles, sensing, safety, guidance, communication)");
+  const std::string value(300, 'v');
+  EXPECT_EQ(parseError("swarm: {formation: \"" + value + "\"}"),
+            "test.yaml: swarm.formation: expected one of circle, members, got '" +
+                std::string(80, 'v') + "... (300 bytes)'");
+  const std::string escaped = parseError("swarm: {formation: \"a\\x1b[31mred\\u0007\"}\n");
+  EXPECT_EQ(escaped.find('\x1b'), std::string::npos) << escaped;
+  EXPECT_EQ(escaped.find('\x07'), std::string::npos) << escaped;
+  EXPECT_NE(escaped.find("a\\x1b[31mred\\x07"), std::string::npos) << escaped;
+  EXPECT_EQ(detail::nearestKey(std::string(300, 'c'), {"count"}), "");
+  EXPECT_EQ(detail::nearestKey("cuont", {"count", std::string(100000, 'x')}), "count");
+}
+
+TEST(InputErrorFormat, QuotedInputIsCutAndEscaped) {
+  EXPECT_EQ(quoteInput("abc"), "abc");
+  EXPECT_EQ(quoteInput("a\tb\x7f"), "a\\x09b\\x7f");
+  EXPECT_EQ(quoteInput(std::string(200, 'x')), std::string(200, 'x'));
+  EXPECT_EQ(quoteInput(std::string(201, 'x')), std::string(80, 'x') + "... (201 bytes)");
+  const InputError e(std::string(1000, 'f'), std::string(1000, 'k'), std::string(100000, 'e'));
+  EXPECT_LT(std::string(e.what()).size(), 2500u);
+}
+
+// Issue 15 item 4: 3.7 M static obstacles ended in std::bad_alloc (exit 1, no file named).
+TEST(ScenarioValidation, ListLengthsAreCapped) {
+  std::string many = "static_obstacles:\n";
+  for (int i = 0; i < 10001; ++i) many += "  - {type: sphere}\n";
+  EXPECT_EQ(parseError(many),
+            "test.yaml: static_obstacles: expected a list of at most 10000 entries, got 10001");
+  std::string moving = "obstacles:\n";
+  for (int i = 0; i < 10001; ++i) moving += "  - {speed: 0, heading_deg: 0}\n";
+  EXPECT_EQ(parseError(moving),
+            "test.yaml: obstacles: expected a list of at most 10000 entries, got 10001");
+}
+
+// Issue 15 item 5: swarm.speed=1e308 or a centre at -1e308 passed the loader and failed in flight
+// (exit 1); obstacles[0].speed=1e308 gave a null distance.
+TEST(ScenarioValidation, PhysicalRangesAreCheckedAtLoadTime) {
+  EXPECT_EQ(parseError(kExample, {"swarm.speed=1e308"}),
+            "--set: swarm.speed: expected a number in (0, 1000], got 1e+308");
+  EXPECT_EQ(parseError(kExample, {"swarm.center=[-1e308, 0]"}),
+            "--set: swarm.center[0]: expected a finite number >= -1e+07, got '-1e308'");
+  EXPECT_EQ(parseError(kExample, {"obstacles[0].speed=1e308"}),
+            "--set: obstacles[0].speed: expected a number in [0, 1000], got 1e+308");
+  EXPECT_EQ(parseError(kExample, {"swarm.destination=[1e8, 0]"}),
+            "--set: swarm.destination[0]: expected a number in [-1e+07, 1e+07], got 1e+08");
+  EXPECT_EQ(parseError(kExample, {"swarm.radius=1e300"}),
+            "--set: swarm.radius: expected a number in [0, 1e+07], got 1e+300");
+  EXPECT_EQ(parseError(kExample, {"max_time=1e300"}),
+            "--set: max_time: expected a number in (0, 864000], got 1e+300");
+  EXPECT_EQ(parseError("obstacles: [{velocity: [1e308, 0]}]"),
+            "test.yaml: obstacles[0].velocity[0]: expected a number in [-1000, 1000], got 1e+308");
+  EXPECT_EQ(parseError("static_obstacles: [{type: box, size: [1, 1, 1e9]}]"),
+            "test.yaml: static_obstacles[0].size[2]: expected a number in (0, 100000], got 1e+09");
+  EXPECT_EQ(parseError("swarm: {formation: members, members: [[0, 0], [2e7, 0]]}"),
+            "test.yaml: swarm.members[1][0]: expected a number in [-1e+07, 1e+07], got 2e+07");
+  EXPECT_EQ(parseError("swarm: {formation: members, members: [[0, 0], [-2e7, 0]]}"),
+            "test.yaml: swarm.members[1][0]: expected a finite number >= -1e+07, got '-2e7'");
+  // The bounds themselves are valid.
+  EXPECT_DOUBLE_EQ(parseScenario(kExample, "t.yaml", {"swarm.speed=1000"}).swarm.speed, 1000.0);
 }
 
 TEST(ScenarioLoad, YamlSyntaxErrorNamesLineAndColumn) {

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <filesystem>
 #include <iostream>
+#include <limits>
 #include <memory>
 #include <sstream>
 #include <thread>
@@ -24,6 +25,10 @@ namespace e2coop::cli {
 namespace fs = std::filesystem;
 
 namespace {
+
+// The most cases one campaign may run (about a month of flights on one core); a larger --count is
+// a typo, not a plan.
+constexpr std::size_t kMaxCount = 10000000;
 
 struct CampaignOptions {
   std::size_t count = 1000;
@@ -49,7 +54,7 @@ std::uint64_t unsignedValue(const std::string& option, const std::string& v) {
     if (used == v.size()) return n;
   } catch (const std::exception&) {
   }
-  badOption(option, "a non-negative integer, got '" + v + "'");
+  badOption(option, "a non-negative integer, got '" + quoteInput(v) + "'");
 }
 
 CampaignOptions parseCampaign(const std::vector<std::string>& args) {
@@ -63,6 +68,10 @@ CampaignOptions parseCampaign(const std::vector<std::string>& args) {
     if (a == "--count") {
       o.count = unsignedValue("--count", value(i));
       if (o.count == 0) badOption("--count", "a positive integer, got 0");
+      if (o.count > kMaxCount) {
+        badOption("--count", "at most " + std::to_string(kMaxCount) + " cases, got " +
+                                 std::to_string(o.count));
+      }
     } else if (a == "--seed") {
       o.seed = unsignedValue("--seed", value(i));
     } else if (a == "--planners") {
@@ -95,6 +104,12 @@ CampaignOptions parseCampaign(const std::vector<std::string>& args) {
       badOption(a, "one of --count --seed --planners --config --degraded --strict --jobs "
                    "--replay --planner --out --write-scenario");
     }
+  }
+  // Case k flies seed + k: the last seed must not wrap around to 0.
+  if (o.count - 1 > std::numeric_limits<std::uint64_t>::max() - o.seed) {
+    badOption("--seed", "a seed whose " + std::to_string(o.count) +
+                            " cases (seeds SEED to SEED + count - 1) stay below 2^64, got " +
+                            std::to_string(o.seed));
   }
   if (o.replay && o.write) badOption("--replay", "either --replay or --write-scenario, not both");
   if (o.replay && o.planner.empty()) badOption("--planner", "a planner name with --replay");

@@ -36,7 +36,7 @@ long long integer(const YAML::Node& n, const std::string& file, const std::strin
   }
   throw InputError(file, key,
                    "expected an integer in [" + std::to_string(min) + ", " + std::to_string(max) +
-                       "], got '" + text + "'");
+                       "], got '" + quoteInput(text) + "'");
 }
 
 // The matrix is built in memory, each point holding its own copy of its keys and values, so what a
@@ -47,6 +47,22 @@ long long integer(const YAML::Node& n, const std::string& file, const std::strin
 constexpr std::size_t kMaxMatrixPoints = 10000;
 constexpr std::size_t kMaxMatrixCells = 100000;
 constexpr std::size_t kMaxMatrixText = std::size_t(16) << 20;
+
+// The longest list a benchmark file may give (planners, the values of one sweep key), and the
+// longest time limit of one run (a day).
+constexpr std::size_t kMaxListLength = 10000;
+constexpr double kMaxTimeLimit = 86400.0;
+
+// A planner parameter's value as the file writes it: a finite number and nothing else.
+bool isNumber(const std::string& text) {
+  try {
+    std::size_t used = 0;
+    const double v = std::stod(text, &used);
+    return used == text.size() && std::isfinite(v);
+  } catch (const std::exception&) {
+    return false;
+  }
+}
 
 void checkMatrixSize(const std::vector<BenchSweep>& sweep, const std::string& file) {
   double points = 1;  // doubles: the product of many lists overflows any integer
@@ -159,6 +175,11 @@ BenchSpec parseBenchSpec(const std::string& yaml, const std::string& file,
   const YAML::Node planners = root["planners"];
   if (!planners || !planners.IsSequence() || planners.size() == 0)
     throw InputError(file, "planners", "expected a non-empty list of configured planner names");
+  if (planners.size() > kMaxListLength) {
+    throw InputError(file, "planners",
+                     "expected at most " + std::to_string(kMaxListLength) + " planners, got " +
+                         std::to_string(planners.size()));
+  }
   for (std::size_t i = 0; i < planners.size(); ++i)
     spec.planners.push_back(scalar(planners[i], file, "planners[" + std::to_string(i) + "]", "a planner name"));
   if (root["runs"]) spec.runs = int(integer(root["runs"], file, "runs", 1, 100000));
@@ -170,14 +191,26 @@ BenchSpec parseBenchSpec(const std::string& yaml, const std::string& file,
     } catch (const std::exception&) {
       spec.time_limit = -1;
     }
-    if (!(spec.time_limit > 0) || !std::isfinite(spec.time_limit))
-      throw InputError(file, "time_limit", "expected a positive number of seconds, got '" + t + "'");
+    // A run longer than a day is no benchmark; 1e300 seconds would overflow the clock's deadline
+    // and time every run out at once.
+    if (!(spec.time_limit > 0) || !(spec.time_limit <= kMaxTimeLimit))
+      throw InputError(file, "time_limit",
+                       "expected a number of seconds in (0, " + std::to_string(int(kMaxTimeLimit)) +
+                           "], got '" + quoteInput(t) + "'");
   }
   if (const YAML::Node set = root["set"]) {
     if (!set.IsMap()) throw InputError(file, "set", "expected a mapping KEY: VALUE");
     for (const auto& kv : set) {
       const std::string key = keyText(kv.first, file, "set");
-      spec.set.push_back(key + "=" + flow(kv.second));
+      const std::string value = flow(kv.second);
+      // planner.* values go to the planner as numbers (BenchPoint::plannerOverrides): checked
+      // here, so that a text is this file's error and not a failure of every point.
+      if (key.rfind("planner.", 0) == 0 && !isNumber(value)) {
+        throw InputError(file, "set." + key,
+                         "expected a number for a planner parameter, got '" + quoteInput(value) +
+                             "'");
+      }
+      spec.set.push_back(key + "=" + value);
     }
   }
   if (const YAML::Node sweep = root["sweep"]) {
@@ -188,17 +221,19 @@ BenchSpec parseBenchSpec(const std::string& yaml, const std::string& file,
       const std::string where = "sweep." + s.key;
       if (!kv.second.IsSequence() || kv.second.size() == 0)
         throw InputError(file, where, "expected a non-empty list of values");
+      if (kv.second.size() > kMaxListLength) {
+        throw InputError(file, where,
+                         "expected at most " + std::to_string(kMaxListLength) + " values, got " +
+                             std::to_string(kv.second.size()));
+      }
       for (std::size_t i = 0; i < kv.second.size(); ++i) {
         s.values.push_back(flow(kv.second[i]));
       }
       if (s.key.rfind("planner.", 0) == 0) {
         for (const auto& v : s.values) {
-          try {
-            std::size_t used = 0;
-            (void)std::stod(v, &used);
-            if (used != v.size()) throw std::invalid_argument(v);
-          } catch (const std::exception&) {
-            throw InputError(file, where, "expected numbers for a planner parameter, got '" + v + "'");
+          if (!isNumber(v)) {
+            throw InputError(file, where,
+                             "expected numbers for a planner parameter, got '" + quoteInput(v) + "'");
           }
         }
       }
@@ -210,11 +245,7 @@ BenchSpec parseBenchSpec(const std::string& yaml, const std::string& file,
 }
 
 BenchSpec loadBenchSpec(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) throw InputError(path, "(file)", "cannot be read");
-  std::stringstream text;
-  text << in.rdbuf();
-  return parseBenchSpec(text.str(), path, fs::path(path).parent_path().string());
+  return parseBenchSpec(readInputFile(path), path, fs::path(path).parent_path().string());
 }
 
 std::vector<BenchPoint> expandMatrix(const BenchSpec& spec) {

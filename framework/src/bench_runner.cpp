@@ -331,8 +331,11 @@ std::string benchTable(const BenchSpec& spec, const std::vector<BenchPointResult
     double e2coop_turning = std::nan(""), e2coop_avoidance = std::nan("");
     for (const auto& p : r.experiment.planners) {
       if (omplx::plannerName(p.name) != "E2Coop") continue;
-      e2coop_turning = statistic(p.values("turning_energy REAL")).mean;
-      e2coop_avoidance = statistic(p.values("avoidance_energy REAL")).mean;
+      // No value (every run timed out or failed): no mean, and no saving against it.
+      const auto t = statistic(p.values("turning_energy REAL"));
+      const auto a = statistic(p.values("avoidance_energy REAL"));
+      if (t.n > 0) e2coop_turning = t.mean;
+      if (a.n > 0) e2coop_avoidance = a.mean;
     }
     for (const auto& p : r.experiment.planners) {
       const std::string name = omplx::plannerName(p.name);
@@ -343,12 +346,21 @@ std::string benchTable(const BenchSpec& spec, const std::vector<BenchPointResult
       const auto coll = statistic(p.values("collisions INTEGER"));
       std::string saving_t, saving_a;
       if (name != "E2Coop") {
-        saving_t = saving(e2coop_turning, turning.mean, turning_savings[name]);
-        saving_a = saving(e2coop_avoidance, avoidance.mean, avoidance_savings[name]);
+        if (turning.n > 0) saving_t = saving(e2coop_turning, turning.mean, turning_savings[name]);
+        if (avoidance.n > 0)
+          saving_a = saving(e2coop_avoidance, avoidance.mean, avoidance_savings[name]);
       }
-      std::snprintf(line, sizeof line, "%-28s %-16s %5zu %13.1f %13.1f %9.2f %9.2f %6.1f %9s %9s\n",
-                    where.c_str(), name.c_str(), p.runs.size(), turning.mean, avoidance.mean,
-                    obs.mean, uav.mean, coll.mean, saving_t.c_str(), saving_a.c_str());
+      // The mean of no values is missing ("-"), not 0.
+      auto mean = [](const auto& stat, int digits) -> std::string {
+        if (stat.n == 0) return "-";
+        char buf[64];
+        std::snprintf(buf, sizeof buf, "%.*f", digits, stat.mean);
+        return buf;
+      };
+      std::snprintf(line, sizeof line, "%-28s %-16s %5zu %13s %13s %9s %9s %6s %9s %9s\n",
+                    where.c_str(), name.c_str(), p.runs.size(), mean(turning, 1).c_str(),
+                    mean(avoidance, 1).c_str(), mean(obs, 2).c_str(), mean(uav, 2).c_str(),
+                    mean(coll, 1).c_str(), saving_t.c_str(), saving_a.c_str());
       os << line;
     }
   }

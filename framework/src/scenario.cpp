@@ -82,19 +82,34 @@ const detail::Schema& overrideSchema() {
   return schema;
 }
 
+// The most entries of a list (obstacles, static_obstacles): the world and every simulation step
+// allocate in proportion to them.
+constexpr std::size_t kMaxScenarioListLength = 10000;
+
 // ---- Converting one value -------------------------------------------------------------------
 
 using detail::formatNumber;
 
-// A lower bound of a number: none, >= min or > min.
+// The bounds of a number: a lower one (none, >= min or > min) and an upper one (none, <= max or
+// < max).
 struct Bound {
   double min = -std::numeric_limits<double>::infinity();
   bool open = false;
+  double max = std::numeric_limits<double>::infinity();
+  bool maxOpen = false;
   bool holds(double v) const { return open ? v > min : v >= min; }
+  bool holdsMax(double v) const { return maxOpen ? v < max : v <= max; }
 };
 const Bound kUnbounded{};
 Bound lowerBound(const ScenarioKeySpec& k) {
-  return {k.min, k.minOpen};
+  return {k.min, k.minOpen, k.max, k.maxOpen};
+}
+
+// "[0, 1)", the interval of a number with both bounds ("<= 1000" with an upper one only).
+std::string intervalText(Bound b) {
+  if (!std::isfinite(b.min)) return (b.maxOpen ? "< " : "<= ") + formatNumber(b.max);
+  return std::string(b.open ? "(" : "[") + formatNumber(b.min) + ", " + formatNumber(b.max) +
+         (b.maxOpen ? ")" : "]");
 }
 
 std::string boundText(Bound bound) {
@@ -117,6 +132,10 @@ double toNumber(const YAML::Node& node, const std::string& path, const std::stri
   if (!ok)
     throw InputError(file, path,
                      "expected " + boundText(bound) + ", got " + detail::describe(node));
+  // The physical range (speeds, positions, sizes): a value beyond it would overflow in flight.
+  if (!bound.holdsMax(value))
+    throw InputError(file, path,
+                     "expected a number in " + intervalText(bound) + ", got " + formatNumber(value));
   return value;
 }
 
@@ -264,10 +283,15 @@ class MapReader {
   }
 
   /// A list-valued key: its entries, or none when absent or null (`obstacles:` with every entry
-  /// commented out is a common way to write "none").
-  std::vector<YAML::Node> list(const std::string& key) const {
+  /// commented out is a common way to write "none"); at most `max` of them.
+  std::vector<YAML::Node> list(const std::string& key,
+                               std::size_t max = kMaxScenarioListLength) const {
     if (!has(key) || at(key).IsNull()) return {};
     if (!at(key).IsSequence()) fail(key, "expected a list, got " + detail::describe(at(key)));
+    if (at(key).size() > max) {
+      fail(key, "expected a list of at most " + std::to_string(max) + " entries, got " +
+                    std::to_string(at(key).size()));
+    }
     return {at(key).begin(), at(key).end()};
   }
 
@@ -369,7 +393,8 @@ void readSwarm(const MapReader& r, Scenario& sc) {
                             " [x, y] with formation: members, got " +
                             std::to_string(members.size()));
     }
-    const Bound bound = lowerBound(declared("swarm.members"));
+    // The positions' range (declared without a range: the schema's range is one number's).
+    const Bound bound{-kMaxScenarioPosition, false, kMaxScenarioPosition, false};
     s.members.clear();
     for (std::size_t i = 0; i < members.size(); ++i) {
       s.members.push_back(
@@ -395,6 +420,10 @@ void readSwarm(const MapReader& r, Scenario& sc) {
         }
       }
     }
+  } else if (!(s.radius <= kMaxScenarioPosition)) {
+    // Declared >= 0 only (a single member may have 0); the members' positions must stay in range.
+    r.fail("radius", "expected a number in [0, " + formatNumber(kMaxScenarioPosition) + "], got " +
+                         formatNumber(s.radius));
   } else if (s.count > 1) {
     // Neighbours on the circle are a chord 2 r sin(pi / N) apart: the closest pair.
     const double chord = 2.0 * s.radius * std::sin(kPi / s.count);
@@ -598,20 +627,7 @@ Scenario parseScenario(const std::string& yaml, const std::string& file,
 }
 
 Scenario loadScenario(const std::string& path, const std::vector<std::string>& overrides) {
-  std::error_code ec;
-  if (std::filesystem::is_directory(path, ec)) {
-    throw InputError(path, "(file)", std::string("cannot be read (") + std::strerror(EISDIR) + ")");
-  }
-  errno = 0;
-  std::ifstream in(path, std::ios::binary);
-  const int openError = errno;
-  std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-  if (!in.is_open() || in.bad()) {
-    throw InputError(
-        path, "(file)",
-        std::string("cannot be read (") + std::strerror(openError != 0 ? openError : EIO) + ")");
-  }
-  return parseScenario(text, path, overrides);
+  return parseScenario(readInputFile(path), path, overrides);
 }
 
 }  // namespace e2coop

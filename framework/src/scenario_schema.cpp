@@ -48,6 +48,26 @@ const Range kAny{};
 const Range kNonNegative{0.0, false, kInf, false};
 const Range kPositive{0.0, true, kInf, false};
 const Range kUnitInterval{0.0, false, 1.0, true};  // [0, 1)
+// Physical ranges: beyond them a flight overflows (1e308 m/s, a centre at -1e308 m) long after
+// the file was read, so the loader refuses such values (exit 2, the key named).
+constexpr double kMaxSpeed = 1000.0;     // m/s, about Mach 3
+constexpr double kMaxPosition = kMaxScenarioPosition;  // m, more than the Earth's radius
+constexpr double kMaxSize = 1e5;         // m, a body's radius or a building's edge
+constexpr double kMaxDistance = 1e5;     // m, a sensor's range, a tolerance, a margin
+constexpr double kMaxDuration = 864000;  // s, ten days
+constexpr double kMaxGain = 1e5;         // a gain or a noise density
+const Range kPosition{-kMaxPosition, false, kMaxPosition, false};
+const Range kVelocity{-kMaxSpeed, false, kMaxSpeed, false};
+const Range kSpeed{0.0, true, kMaxSpeed, false};
+const Range kSpeedOrZero{0.0, false, kMaxSpeed, false};
+const Range kSize{0.0, true, kMaxSize, false};
+const Range kDistance{0.0, true, kMaxDistance, false};
+const Range kDistanceOrZero{0.0, false, kMaxDistance, false};
+const Range kDuration{0.0, true, kMaxDuration, false};
+const Range kDurationOrZero{0.0, false, kMaxDuration, false};
+const Range kGain{0.0, false, kMaxGain, false};
+const Range kNoiseAngle{0.0, false, 180.0, false};  // deg
+const Range kTurnRate{0.0, true, 36000.0, false};   // deg/s, 100 turns a second
 
 // ---- Entry builders ----------------------------------------------------------------------------
 
@@ -119,9 +139,9 @@ std::vector<ScenarioKeySpec> declare() {
       withDefaultText(key("name", Type::Text, top<&S::name>, {}, kAny, "",
                           "the scenario's name in the metrics and logs"),
                       "the file's name without extension"),
-      key("time_step", Type::Number, top<&S::time_step>, 0.2, kPositive, "s",
+      key("time_step", Type::Number, top<&S::time_step>, 0.2, kDuration, "s",
           "the planning period dt"),
-      withRule(key("max_time", Type::Number, top<&S::max_time>, 120.0, kPositive, "s",
+      withRule(key("max_time", Type::Number, top<&S::max_time>, 120.0, kDuration, "s",
                    "the flight ends here if the goal was not reached"),
                "> time_step, at most 10^7 time steps"),
 
@@ -134,37 +154,38 @@ std::vector<ScenarioKeySpec> declare() {
       withRule(onlyWith(key("swarm.radius", Type::Number, in<&S::swarm, &W::radius>, 20.0,
                             kNonNegative, "m", "tau, the circle's radius"),
                         "formation", {"circle"}),
-               "neighbours at least 2 uav_radius apart"),
-      onlyWith(key("swarm.center", Type::Point, in<&S::swarm, &W::center>, Vec2(0, 0), kAny, "m",
+               "neighbours at least 2 uav_radius apart; at most 1e+07 (the positions' range)"),
+      onlyWith(key("swarm.center", Type::Point, in<&S::swarm, &W::center>, Vec2(0, 0), kPosition, "m",
                    "the initial swarm centre (with formation: members, the members' centroid)"),
                "formation", {"circle"}),
       key("swarm.heading_deg", Type::Angle, in<&S::swarm, &W::heading>, 0.0, kAny, "deg",
           "every member's initial heading"),
-      key("swarm.speed", Type::Number, in<&S::swarm, &W::speed>, 10.0, kPositive, "m/s",
+      key("swarm.speed", Type::Number, in<&S::swarm, &W::speed>, 10.0, kSpeed, "m/s",
           "v_s, the cruise speed"),
       withRule(key("swarm.destination", Type::Point, in<&S::swarm, &W::destination>, Vec2(400, 0),
-                   kAny, "m", "the destination of the swarm centre"),
+                   kPosition, "m", "the destination of the swarm centre"),
                "farther than guidance.goal_tolerance from the swarm centre"),
-      key("swarm.uav_radius", Type::Number, in<&S::swarm, &W::uav_radius>, 0.3, kPositive, "m",
+      key("swarm.uav_radius", Type::Number, in<&S::swarm, &W::uav_radius>, 0.3, kSize, "m",
           "a member's body radius (collision checking)"),
       choice("swarm.vehicle", in<&S::swarm, &W::vehicle>, std::string("quad_industrial"),
              vehicleNames(), "the energy model's preset"),
       withRule(onlyWith(key("swarm.members", Type::PointList, in<&S::swarm, &W::members>,
                             std::vector<Vec2>{}, kAny, "m", "explicit initial positions"),
                         "formation", {"members"}),
-               "1..1000 members, at least 2 uav_radius apart"),
+               "1..1000 members, at least 2 uav_radius apart, each coordinate in [-1e+07, 1e+07]"),
 
-      section("obstacles", Type::List, "dynamic obstacles, point-like with a body radius"),
+      withRule(section("obstacles", Type::List, "dynamic obstacles, point-like with a body radius"),
+               "at most 10000 entries"),
       withRule(key("obstacles[i].position", Type::Point, entry<&S::obstacles, &O::position>,
-                   Vec2(0, 0), kAny, "m", "the start"),
+                   Vec2(0, 0), kPosition, "m", "the start"),
                "not with intercept_distance"),
-      withDefaultText(withRule(key("obstacles[i].velocity", Type::Point, nullptr, {}, kAny, "m/s",
+      withDefaultText(withRule(key("obstacles[i].velocity", Type::Point, nullptr, {}, kVelocity, "m/s",
                                    "[vx, vy], instead of `speed` and `heading_deg`"),
                                "either velocity or speed with heading_deg"),
                       "none"),
       withDefaultText(
           withRule(key("obstacles[i].speed", Type::Number, entry<&S::obstacles, &O::speed>, {},
-                       kNonNegative, "m/s", "the speed along `heading_deg`"),
+                       kSpeedOrZero, "m/s", "the speed along `heading_deg`"),
                    "required with heading_deg"),
           "none"),
       withDefaultText(withRule(key("obstacles[i].heading_deg", Type::Angle,
@@ -173,93 +194,94 @@ std::vector<ScenarioKeySpec> declare() {
                                    "obstacles[i].speed=V` keeps it)"),
                                "required with speed"),
                       "none"),
-      key("obstacles[i].radius", Type::Number, entry<&S::obstacles, &O::radius>, 0.5, kPositive,
+      key("obstacles[i].radius", Type::Number, entry<&S::obstacles, &O::radius>, 0.5, kSize,
           "m", "the body radius (collision checking)"),
       withDefaultText(
           withRule(key("obstacles[i].intercept_distance", Type::Number,
-                       entry<&S::obstacles, &O::intercept_distance>, 0.0, kPositive, "m",
+                       entry<&S::obstacles, &O::intercept_distance>, 0.0, kDistance, "m",
                        "start this far from the swarm centre, placed to meet the centre's "
                        "straight path when the centre gets there"),
                    "not with position"),
           "none (position)"),
 
-      section("static_obstacles", Type::List, "buildings in the FCL world"),
+      withRule(section("static_obstacles", Type::List, "buildings in the FCL world"),
+               "at most 10000 entries"),
       withDefaultText(choice("static_obstacles[i].type", nullptr, {}, {"box", "cylinder", "sphere"},
                              "the shape"),
                       "required"),
       key("static_obstacles[i].center", Type::Point, entry<&S::static_obstacles, &B::center>,
-          Vec2(0, 0), kAny, "m", "the footprint's centre"),
+          Vec2(0, 0), kPosition, "m", "the footprint's centre"),
       onlyWith(key("static_obstacles[i].size", Type::Vector3, entry<&S::static_obstacles, &B::size>,
-                   Eigen::Vector3d(1, 1, 1), kPositive, "m", "a box's edge lengths (x, y, z)"),
+                   Eigen::Vector3d(1, 1, 1), kSize, "m", "a box's edge lengths (x, y, z)"),
                "type", box),
       onlyWith(key("static_obstacles[i].yaw_deg", Type::Angle, entry<&S::static_obstacles, &B::yaw>,
                    0.0, kAny, "deg", "a box's rotation"),
                "type", box),
       onlyWith(
           key("static_obstacles[i].radius", Type::Number, entry<&S::static_obstacles, &B::radius>,
-              1.0, kPositive, "m", "a cylinder's or a sphere's radius"),
+              1.0, kSize, "m", "a cylinder's or a sphere's radius"),
           "type", round),
       onlyWith(
           key("static_obstacles[i].height", Type::Number, entry<&S::static_obstacles, &B::height>,
-              10.0, kPositive, "m", "a cylinder's height"),
+              10.0, kSize, "m", "a cylinder's height"),
           "type", cylinder),
 
       section("sensing", Type::Section, "what each member's Lidar measures (perfect by default)"),
       key("sensing.detection_range", Type::Number, in<&S::sensing, &R::detection_range>, 50.0,
-          kPositive, "m", "R_d: an obstacle is seen when a member is this close, centre to centre"),
+          kDistance, "m", "R_d: an obstacle is seen when a member is this close, centre to centre"),
       withRule(
           key("sensing.avoid_distance", Type::Number, in<&S::sensing, &R::avoid_distance>, 30.0,
-              kPositive, "m", "D_a: the swarm starts avoiding when a member is this close to an obstacle, surface to "
+              kDistance, "m", "D_a: the swarm starts avoiding when a member is this close to an obstacle, surface to "
               "surface (once the obstacle is seen)"),
           "<= sensing.detection_range"),
       key("sensing.avoid_lead_time", Type::Number, in<&S::sensing, &R::avoid_lead_time>, 0.0,
-          kNonNegative, "s",
+          kDurationOrZero, "s",
           "D_a grows by this times the obstacle's perceived speed (a faster obstacle is avoided "
           "earlier; the paper's prototype: D_a = 60 m, 1 s); the obstacle must still be within "
           "R_d"),
-      key("sensing.range_noise", Type::Number, in<&S::sensing, &R::range_noise>, 0.0, kNonNegative,
+      key("sensing.range_noise", Type::Number, in<&S::sensing, &R::range_noise>, 0.0, kDistanceOrZero,
           "m", "standard deviation of a measured range"),
       key("sensing.bearing_noise_deg", Type::Angle, in<&S::sensing, &R::bearing_noise>, 0.0,
-          kNonNegative, "deg", "standard deviation of a measured bearing"),
+          kNoiseAngle, "deg", "standard deviation of a measured bearing"),
       key("sensing.dropout", Type::Probability, in<&S::sensing, &R::dropout>, 0.0, kUnitInterval,
           "", "probability that one measurement is missed"),
       key("sensing.process_noise", Type::Number, in<&S::sensing, &R::process_noise>, 1.0,
-          kNonNegative, "m/s²", "the Kalman filter's process noise (unmodelled acceleration)"),
-      key("sensing.track_timeout", Type::Number, in<&S::sensing, &R::track_timeout>, 1.0, kPositive,
+          kGain, "m/s²", "the Kalman filter's process noise (unmodelled acceleration)"),
+      key("sensing.track_timeout", Type::Number, in<&S::sensing, &R::track_timeout>, 1.0, kDuration,
           "s", "a track not updated for longer is dropped"),
 
       section("safety", Type::Section,
               "safeguard distances (violations are counted, not collisions)"),
-      key("safety.d_obs", Type::Number, in<&S::safety, &F::d_obs>, 16.0, kNonNegative, "m",
+      key("safety.d_obs", Type::Number, in<&S::safety, &F::d_obs>, 16.0, kDistanceOrZero, "m",
           "D_obs, to obstacles, surface to surface"),
-      key("safety.d_v2v", Type::Number, in<&S::safety, &F::d_v2v>, 0.5, kNonNegative, "m",
+      key("safety.d_v2v", Type::Number, in<&S::safety, &F::d_v2v>, 0.5, kDistanceOrZero, "m",
           "D_v2v, between members, surface to surface"),
 
       section("guidance", Type::Section, "the shared NOMINAL guidance (docs/e2coop.md)"),
-      key("guidance.lookahead", Type::Number, in<&S::guidance, &G::lookahead>, 20.0, kPositive, "m",
+      key("guidance.lookahead", Type::Number, in<&S::guidance, &G::lookahead>, 20.0, kDistance, "m",
           "how far ahead of its slot a member steers"),
       key("guidance.goal_tolerance", Type::Number, in<&S::guidance, &G::goal_tolerance>, 5.0,
-          kPositive, "m", "the flight ends when the swarm centre is this close to the destination"),
-      key("guidance.speed_gain", Type::Number, in<&S::guidance, &G::speed_gain>, 0.1, kNonNegative,
+          kDistance, "m", "the flight ends when the swarm centre is this close to the destination"),
+      key("guidance.speed_gain", Type::Number, in<&S::guidance, &G::speed_gain>, 0.1, kGain,
           "1/s", "along-track slot error to speed correction"),
       key("guidance.max_speed_ratio", Type::Number, in<&S::guidance, &G::max_speed_ratio>, 0.2,
           kUnitInterval, "", "the nominal speed stays within v_s (1 ± this)"),
       key("guidance.max_turn_rate_deg", Type::Number, in<&S::guidance, &G::max_turn_rate_deg>, 30.0,
-          kPositive, "deg/s", "the nominal turn-rate limit"),
+          kTurnRate, "deg/s", "the nominal turn-rate limit"),
       key("guidance.separation_margin", Type::Number, in<&S::guidance, &G::separation_margin>, 2.0,
-          kNonNegative, "m",
+          kDistanceOrZero, "m",
           "members keep max(D_v2v, 2 uav_radius) + this apart, and this from buildings' "
           "surfaces"),
       key("guidance.separation_horizon", Type::Number, in<&S::guidance, &G::separation_horizon>,
-          3.0, kNonNegative, "s", "how far ahead the guidance looks for crowding"),
+          3.0, kDurationOrZero, "s", "how far ahead the guidance looks for crowding"),
       key("guidance.separation_gain", Type::Number, in<&S::guidance, &G::separation_gain>, 1.0,
-          kNonNegative, "", "weight of the crowding cost; 0 turns the separation off"),
+          kGain, "", "weight of the crowding cost; 0 turns the separation off"),
 
       section("communication", Type::Section, "the members' broadcasts of state and measurements"),
       key("communication.loss", Type::Probability, in<&S::communication, &C::loss>, 0.0,
           kUnitInterval, "", "probability that one message is lost, per receiver"),
       withRule(key("communication.latency", Type::Number, in<&S::communication, &C::latency>, 0.0,
-                   kNonNegative, "s", "delay of every message (rounded up to whole steps)"),
+                   kDurationOrZero, "s", "delay of every message (rounded up to whole steps)"),
                "< max_time"),
   };
 }
@@ -364,7 +386,9 @@ std::string scenarioKeyValidText(const ScenarioKeySpec& k) {
   std::vector<std::string> parts;
   if (k.type == Type::Choice) parts.push_back(joinList(k.choices, ", "));
   const std::string range = rangeText(k);
-  if (!range.empty()) parts.push_back(k.type == Type::Vector3 ? "each " + range : range);
+  const bool vector =
+      k.type == Type::Vector3 || k.type == Type::Point || k.type == Type::PointList;
+  if (!range.empty()) parts.push_back(vector ? "each " + range : range);
   if (!k.rule.empty()) parts.push_back(k.rule);
   if (!k.onlyKey.empty())
     parts.push_back("only with " + k.onlyKey + ": " + joinList(k.onlyValues, ", "));

@@ -20,6 +20,9 @@
 
 namespace e2coop {
 
+/// The range of every position of a scenario (each coordinate, m): [-this, this].
+constexpr double kMaxScenarioPosition = 1e7;
+
 enum class ScenarioKeyType {
   Text,         ///< a non-empty text
   Choice,       ///< one text of `choices`
