@@ -26,6 +26,16 @@ install(TARGETS e2coop_core e2coop_framework e2coop_ompl_deps e2coop_planner_com
 set_target_properties(e2coop_planner_common PROPERTIES EXPORT_NAME planner_common)
 install(TARGETS e2coop RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 install(TARGETS ${e2coop_modules} LIBRARY DESTINATION ${E2COOP_INSTALL_PLUGIN_DIR})
+# Each module's manifest next to it: the loader finds modules through their manifests only.
+foreach(module ${e2coop_modules})
+  install(FILES ${E2COOP_PLUGIN_OUTPUT_DIRECTORY}/${module}.e2coop-plugin
+          DESTINATION ${E2COOP_INSTALL_PLUGIN_DIR})
+endforeach()
+# The manifest writer, for users' own modules (e2coop_add_plugin_manifest in the package).
+set_target_properties(e2coop_plugin_manifest PROPERTIES
+  EXPORT_NAME plugin_manifest INSTALL_RPATH "$ORIGIN/../${CMAKE_INSTALL_LIBDIR}")
+install(TARGETS e2coop_plugin_manifest EXPORT e2coopTargets RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+install(FILES cmake/E2CoopPlugin.cmake DESTINATION ${E2COOP_INSTALL_CMAKEDIR})
 
 install(DIRECTORY framework/include/ planners/common/include/ planners/e2coop/include/
         DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})

@@ -1,12 +1,21 @@
 # Planner modules: thin shared libraries that register planner cores by name when loaded.
 #
 # e2coop_add_module(NAME SOURCES... LIBRARIES...) builds lib<NAME>.so into the plugin directory,
-# linking the cores statically and the framework dynamically (one registry, one copy of its code).
+# linking the cores statically and the framework dynamically (one registry, one copy of its code),
+# and its manifest <NAME>.e2coop-plugin next to it (e2coop_add_plugin_manifest, written by running
+# e2coop_plugin_manifest on the built library: the loader finds modules by their manifests and
+# opens a library only when one of its types is needed).
+include(${PROJECT_SOURCE_DIR}/cmake/E2CoopPlugin.cmake)
+
+add_executable(e2coop_plugin_manifest manifest_tool/main.cpp)
+target_link_libraries(e2coop_plugin_manifest PRIVATE e2coop_framework e2coop_warnings)
+
 function(e2coop_add_module name)
   cmake_parse_arguments(M "" "" "SOURCES;LIBRARIES" ${ARGN})
   add_library(${name} MODULE ${M_SOURCES})
   target_link_libraries(${name} PRIVATE e2coop_framework ${M_LIBRARIES} e2coop_warnings)
   set_target_properties(${name} PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${E2COOP_PLUGIN_OUTPUT_DIRECTORY})
+  e2coop_add_plugin_manifest(${name})
   set_property(GLOBAL APPEND PROPERTY E2COOP_MODULES ${name})
 endfunction()
 

@@ -41,7 +41,7 @@ if(TARGET e2coop_core_replanning AND TARGET test_replanning)
 endif()
 
 # Broken modules for the loader tests, kept out of the real plugin directory.
-foreach(variant CLASH THROWS OLD_API NO_ENTRY FAULTY_PLANNERS)
+foreach(variant CLASH THROWS OLD_API NO_ENTRY FAULTY_PLANNERS MARKER)
   string(TOLOWER ${variant} lower)
   add_library(fixture_${lower} MODULE plugins/fixtures.cpp)
   target_compile_definitions(fixture_${lower} PRIVATE FIXTURE_${variant})
@@ -50,11 +50,17 @@ foreach(variant CLASH THROWS OLD_API NO_ENTRY FAULTY_PLANNERS)
     LIBRARY_OUTPUT_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/plugins)
   list(APPEND fixture_modules fixture_${lower})
 endforeach()
+# Manifests for the fixtures the loader finds by name (fixture_marker has none: it must never run).
+foreach(fixture fixture_clash fixture_old_api fixture_faulty_planners)
+  e2coop_add_plugin_manifest(${fixture})
+endforeach()
 e2coop_test(test_plugins)
 add_dependencies(test_plugins ${fixture_modules})
 add_dependencies(test_cli ${fixture_modules})
 e2coop_test(test_bench)
 add_dependencies(test_bench ${fixture_modules})
+e2coop_test(test_plugin_manifests)
+add_dependencies(test_plugin_manifests ${fixture_modules})
 
 # The installed package as a user meets it: install to a temporary prefix, build both examples
 # against it and run them.

@@ -1,6 +1,8 @@
 // Deliberately broken modules for the loader tests. One source, one macro per variant.
 #include <chrono>
 #include <csignal>
+#include <cstdlib>
+#include <fstream>
 #include <thread>
 
 #include "e2coop/local_planner.hpp"
@@ -68,6 +70,12 @@ extern "C" __attribute__((visibility("default"))) const e2coop::PluginInfo* e2co
 }
 #elif defined(FIXTURE_FAULTY_PLANNERS)
 E2COOP_PLUGIN("fixture_faulty_planners", registerFaultyPlanners)
+#elif defined(FIXTURE_MARKER)
+// A library with no manifest: its constructor leaves a mark, so a test can tell it was opened.
+__attribute__((constructor)) static void leaveMarker() {
+  if (const char* marker = std::getenv("E2COOP_FIXTURE_MARKER")) std::ofstream(marker) << "opened\n";
+}
+E2COOP_PLUGIN("fixture_marker", registerNothing)
 #elif defined(FIXTURE_NO_ENTRY)
 extern "C" __attribute__((visibility("default"))) int not_the_entry_point() { return 0; }
 #endif

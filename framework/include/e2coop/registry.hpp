@@ -51,8 +51,18 @@ class PlannerRegistry {
   void add(const std::string& name, const std::string& description, const std::string& module) {
     add({name, description, module, [] { return std::make_unique<Planner>(); }, {}});
   }
+  /// Declares a type whose module is not open yet (read from the module's manifest): `declared`
+  /// carries the name, description and module; `open` opens the module and returns the type as the
+  /// module registered it (an object that outlives the registry). get(name) and the declared
+  /// entry's create() call `open` the first time they are needed (a PluginError from it propagates,
+  /// and the next call tries again); types() lists the declaration, whose create() forwards.
+  /// Throws std::invalid_argument when the name is already taken.
+  void declare(PlannerType declared, std::function<const PlannerType&()> open);
+  /// True when `name` was declared and its module has not been opened through this registry yet.
+  bool isPending(const std::string& name) const;
   bool has(const std::string& name) const { return types_.count(name) != 0; }
-  /// Throws std::invalid_argument naming the known types when `name` is unknown.
+  /// Throws std::invalid_argument naming the known types when `name` is unknown; for a declared
+  /// type, opens its module first (PluginError when it cannot be) and returns the module's entry.
   const PlannerType& get(const std::string& name) const;
   std::vector<std::string> names() const;
   const std::map<std::string, PlannerType>& types() const { return types_; }
@@ -61,7 +71,9 @@ class PlannerRegistry {
   static PlannerRegistry& global();
 
  private:
+  struct Pending;
   std::map<std::string, PlannerType> types_;
+  std::map<std::string, std::shared_ptr<Pending>> pending_;  ///< declared types, by name
 };
 
 }  // namespace e2coop
