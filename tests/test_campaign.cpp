@@ -168,12 +168,19 @@ TEST(CampaignAvoidability, LateralEscapeTime) {
 
 class CampaignE2Coop : public ::testing::TestWithParam<bool> {
  protected:
-  /// Flies seeds 1..40 and returns the avoidable ones that collided; checks NaN/inf on the way.
+#if defined(__SANITIZE_ADDRESS__)
+  // Under AddressSanitizer a flight is some ten times slower: the sanitizer run flies the first
+  // ten seeds (memory errors show on any), the release suite all forty.
+  static constexpr std::uint64_t kSeeds = 10;
+#else
+  static constexpr std::uint64_t kSeeds = 40;
+#endif
+  /// Flies seeds 1..kSeeds and returns the avoidable ones that collided; checks NaN/inf on the way.
   std::set<std::uint64_t> avoidableCollisions() {
     const bool degraded = GetParam();
     std::set<std::uint64_t> collided;
     int avoidable = 0;
-    for (std::uint64_t seed = 1; seed <= 40; ++seed) {
+    for (std::uint64_t seed = 1; seed <= kSeeds; ++seed) {
       const Scenario s = randomScenario(seed, degraded);
       const Avoidability a = assessAvoidability(s);
       const CaseOutcome c = judgeFlight(fly(s, seed));
@@ -182,7 +189,7 @@ class CampaignE2Coop : public ::testing::TestWithParam<bool> {
       ++avoidable;
       if (c.collided) collided.insert(seed);
     }
-    EXPECT_GE(avoidable, 20);
+    EXPECT_GE(avoidable, int(kSeeds / 2));
     return collided;
   }
   static std::string replay(std::uint64_t seed, bool degraded) {
