@@ -53,7 +53,7 @@ std::string part(std::string text, std::size_t max, std::size_t head) {
 }
 
 // An error about the file as a whole has no key; "(file)" keeps the three-part form.
-std::string keyOrFile(std::string key) {
+std::string keyOrFile(const std::string& key) {
   return key.empty() ? std::string("(file)") : key;
 }
 
@@ -67,12 +67,13 @@ std::string quoteInput(const std::string& text) {
   return escapeControls(cut(text, kMaxQuotedInput, kQuotedInputHead));
 }
 
-InputError::InputError(std::string file, std::string key, const std::string& expected)
+InputError::InputError(const std::string& file, const std::string& key,
+                       const std::string& expected)
     : std::runtime_error(part(file, kMaxQuotedInput, kQuotedInputHead) + ": " +
                          part(keyOrFile(key), kMaxQuotedInput, kQuotedInputHead) + ": " +
                          part(expected, kMaxExpectedPart, kMaxExpectedPart)),
       file_(part(file, kMaxQuotedInput, kQuotedInputHead)),
-      key_(part(keyOrFile(std::move(key)), kMaxQuotedInput, kQuotedInputHead)) {}
+      key_(part(keyOrFile(key), kMaxQuotedInput, kQuotedInputHead)) {}
 
 std::string readInputFile(const std::string& path) {
   const auto unreadable = [&](int error) {

@@ -112,7 +112,7 @@ std::string intervalText(Bound b) {
          (b.maxOpen ? ")" : "]");
 }
 
-std::string boundText(Bound bound) {
+std::string boundText(const Bound& bound) {
   if (!std::isfinite(bound.min)) return "a finite number";
   return std::string("a finite number ") + (bound.open ? "> " : ">= ") + formatNumber(bound.min);
 }
@@ -125,7 +125,7 @@ std::string intervalText(const ScenarioKeySpec& k) {
 
 // YAML's .nan and .inf convert to doubles; no quantity of a scenario may be either.
 double toNumber(const YAML::Node& node, const std::string& path, const std::string& file,
-                Bound bound) {
+                const Bound& bound) {
   double value = 0.0;
   const bool ok =
       YAML::convert<double>::decode(node, value) && std::isfinite(value) && bound.holds(value);
@@ -141,7 +141,7 @@ double toNumber(const YAML::Node& node, const std::string& path, const std::stri
 
 template <int N>
 Eigen::Matrix<double, N, 1> toVector(const YAML::Node& node, const std::string& path,
-                                     const std::string& file, const char* form, Bound bound) {
+                                     const std::string& file, const char* form, const Bound& bound) {
   if (!node.IsSequence() || node.size() != static_cast<std::size_t>(N)) {
     throw InputError(file, path,
                      std::string("expected ") + form + " (" + std::to_string(N) +

@@ -24,7 +24,7 @@ std::string readInputFile(const std::string& path);
 /// Bad user input (exit status 2): names the file, the key and what was expected.
 class InputError : public std::runtime_error {
  public:
-  InputError(std::string file, std::string key, const std::string& expected);
+  InputError(const std::string& file, const std::string& key, const std::string& expected);
   const std::string& file() const { return file_; }
   const std::string& key() const { return key_; }
 
