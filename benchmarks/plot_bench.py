@@ -20,8 +20,8 @@ import matplotlib.pyplot as plt  # noqa: E402
 
 METRICS = [
     ("turning_energy", "turning energy (J)", "Turning energy"),
-    ("avoidance_energy", "avoidance energy (J): flight energy above the obstacle-free flight",
-     "Avoidance energy"),
+    ("avoidance_energy", "avoidance energy (J)",
+     "Avoidance energy (flight energy above the obstacle-free flight)"),
     ("min_obstacle_distance", "closest approach to an obstacle (m)", "Minimum obstacle distance"),
     ("min_uav_distance", "closest approach between members (m)", "Minimum member distance"),
     ("plan_time_mean_us", "planning time per member and step (us)", "Planning time"),
