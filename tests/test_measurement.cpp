@@ -14,8 +14,8 @@
 namespace e2coop {
 namespace {
 
-/// Holds every member's course: an avoiding member flies straight on.
-class HoldCourse final : public LocalPlanner {
+/// A test planner without parameters.
+class Parameterless : public LocalPlanner {
  public:
   const std::vector<ParamSpec>& paramSpecs() const override {
     static const std::vector<ParamSpec> none;
@@ -25,6 +25,11 @@ class HoldCourse final : public LocalPlanner {
     throw std::invalid_argument("unknown parameter '" + name + "'");
   }
   double getParam(const std::string&) const override { return 0.0; }
+};
+
+/// Holds every member's course: an avoiding member flies straight on.
+class HoldCourse final : public Parameterless {
+ public:
   void reset(const PlanningContext&, std::uint64_t) override {}
   void plan(const SwarmView& view, std::vector<Arc>& arcs) override {
     for (std::size_t i = 0; i < arcs.size(); ++i) {
@@ -35,16 +40,8 @@ class HoldCourse final : public LocalPlanner {
 };
 
 /// Turns left at the limit while avoiding: enough to keep clear of a standing obstacle ahead.
-class TurnAway final : public LocalPlanner {
+class TurnAway final : public Parameterless {
  public:
-  const std::vector<ParamSpec>& paramSpecs() const override {
-    static const std::vector<ParamSpec> none;
-    return none;
-  }
-  void setParam(const std::string& name, double) override {
-    throw std::invalid_argument("unknown parameter '" + name + "'");
-  }
-  double getParam(const std::string&) const override { return 0.0; }
   void reset(const PlanningContext& c, std::uint64_t) override { rate_ = c.max_turn_rate; }
   void plan(const SwarmView& view, std::vector<Arc>& arcs) override {
     for (std::size_t i = 0; i < arcs.size(); ++i) {

@@ -69,15 +69,7 @@ BenchOptions parseBench(const std::vector<std::string>& args) {
         badOption("--set", "KEY=VALUE, got '" + kv + "'");
       o.set.push_back(kv);
     } else if (a == "--seed") {
-      const std::string& v = value(i);
-      try {
-        std::size_t used = 0;
-        if (v.empty() || v[0] == '-') throw std::invalid_argument(v);
-        o.seed = std::stoull(v, &used);
-        if (used != v.size()) throw std::invalid_argument(v);
-      } catch (const std::exception&) {
-        badOption("--seed", "a non-negative integer, got '" + v + "'");
-      }
+      o.seed = nonNegativeInteger("bench", "--seed", value(i));
     } else if (a == "--shard") {
       const std::string v = value(i);
       const auto slash = v.find('/');

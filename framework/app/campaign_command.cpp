@@ -47,14 +47,7 @@ struct CampaignOptions {
 }
 
 std::uint64_t unsignedValue(const std::string& option, const std::string& v) {
-  try {
-    std::size_t used = 0;
-    if (v.empty() || v[0] == '-') throw std::invalid_argument(v);
-    const std::uint64_t n = std::stoull(v, &used);
-    if (used == v.size()) return n;
-  } catch (const std::exception&) {
-  }
-  badOption(option, "a non-negative integer, got '" + quoteInput(v) + "'");
+  return nonNegativeInteger("campaign", option, v);
 }
 
 CampaignOptions parseCampaign(const std::vector<std::string>& args) {

@@ -54,6 +54,18 @@ int dispatch(int argc, char** argv);
   throw InputError(command, option, "expected " + expected);
 }
 
+std::uint64_t nonNegativeInteger(const std::string& command, const std::string& option,
+                                 const std::string& v) {
+  try {
+    std::size_t used = 0;
+    if (v.empty() || v[0] == '-') throw std::invalid_argument(v);
+    const std::uint64_t n = std::stoull(v, &used);
+    if (used == v.size()) return n;
+  } catch (const std::exception&) {
+  }
+  badArgument(command, option, "a non-negative integer, got '" + quoteInput(v) + "'");
+}
+
 int reportError(const std::exception_ptr& error) {
   try {
     std::rethrow_exception(error);

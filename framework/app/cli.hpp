@@ -2,6 +2,7 @@
 // The `e2coop` command's subcommands. Each returns the process exit status:
 // 0 success, 2 bad input, 3 plugin not loadable, 1 anything else.
 
+#include <cstdint>
 #include <exception>
 #include <string>
 #include <vector>
@@ -28,6 +29,10 @@ constexpr int kOk = 0, kFailure = 1, kBadInput = 2, kPluginError = 3;
 /// Command-line mistakes are bad input too: "e2coop run: --seed: expected ...".
 [[noreturn]] void badArgument(const std::string& command, const std::string& option,
                               const std::string& expected);
+/// A non-negative integer option value ("--seed 7"); anything else is bad input naming the command
+/// and the option.
+std::uint64_t nonNegativeInteger(const std::string& command, const std::string& option,
+                                 const std::string& value);
 /// The command's exit status for an error (an exception in flight), after its one-line message.
 int reportError(const std::exception_ptr& error);
 

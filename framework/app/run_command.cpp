@@ -68,15 +68,7 @@ RunOptions parseRun(const std::vector<std::string>& args) {
         badArgument("run", "--time-limit", "a positive number of seconds, got '" + v + "'");
       }
     } else if (a == "--seed") {
-      const std::string& v = value(i);
-      try {
-        std::size_t used = 0;
-        if (v.empty() || v[0] == '-') throw std::invalid_argument(v);
-        o.seed = std::stoull(v, &used);
-        if (used != v.size()) throw std::invalid_argument(v);
-      } catch (const std::exception&) {
-        badArgument("run", "--seed", "a non-negative integer, got '" + v + "'");
-      }
+      o.seed = nonNegativeInteger("run", "--seed", value(i));
     } else if (a == "--set") {
       const std::string& kv = value(i);
       const auto eq = kv.find('=');
