@@ -219,7 +219,8 @@ INSTANTIATE_TEST_SUITE_P(PerfectAndDegraded, CampaignE2Coop, ::testing::Values(f
 // seed 374 (degraded) brings two members within D_v2v of each other (0.38 m surface to surface,
 // found by a 500-case degraded campaign with yield_rule: 0, which had no member collision since
 // D_v2v is kept between the surfaces); if a later change makes that flight keep clear, the case
-// no longer shows the failure and wants another seed from such a campaign.
+// no longer shows the failure and wants another seed from such a campaign (the control therefore
+// flies the configuration of that campaign).
 TEST(CampaignE2CoopRegression, MembersTurningSideBySideOrHeadOnKeepApart) {
   for (const auto& [seed, degraded] :
        {std::pair{195u, false}, {522u, false}, {451u, true}, {374u, true}}) {
@@ -229,7 +230,12 @@ TEST(CampaignE2CoopRegression, MembersTurningSideBySideOrHeadOnKeepApart) {
     EXPECT_FALSE(judgeFlight(f).collided) << "seed " << seed;
     EXPECT_GT(f.metrics.min_uav_distance, 1.0) << "seed " << seed;
   }
-  const Flight without = fly(randomScenario(374, true), 374, {{"yield_rule", 0.0}});
+  // The control flies the configuration the seed was found with (before the moving-obstacle
+  // extensions of docs/e2coop.md, which happen to keep this pair apart too) without the yield rule.
+  const Flight without =
+      fly(randomScenario(374, true), 374,
+          {{"yield_rule", 0.0}, {"speed_choice", 0.0}, {"power_energy", 0.0}, {"keep_d_obs", 0.0},
+           {"release_clear", 0.0}, {"pass_behind", 0.0}, {"obstacle_horizon", 4.0}});
   EXPECT_LT(without.metrics.min_uav_distance, randomScenario(374, true).safety.d_v2v);
   EXPECT_GT(without.metrics.uav_violations, 0);
 }

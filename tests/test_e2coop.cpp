@@ -278,6 +278,7 @@ TEST(E2CoopPlanner, FollowsItsOwnContourRoundAStandingObstacle) {
   p.edge_in_field_units = 0;
   p.edge_width = 1.0;
   p.max_course_deviation_deg = 180;  // all the way round: no course limit toward the destination
+  p.speed_choice = 0;  // the paper's arcs: every one at the member's speed
   planner.configure(p);
   planner.reset(context(1), 1);
   const auto field = singleObstacle();
@@ -526,6 +527,122 @@ TEST(E2CoopPlanner, EveryParameterIsDeclaredOnceWithARangeHoldingItsDefault) {
   EXPECT_THROW(E2Coop::parameters().set(p, "lamda1", 0.5), std::invalid_argument);
   E2Coop::parameters().set(p, "lambda1", 0.3);
   EXPECT_EQ(p.lambda1, 0.3);
+}
+
+// ---- beyond the paper: speed, power, release (docs/e2coop.md, "Moving obstacles") ----------------
+
+TEST(E2CoopFitness, TheSpeedCostIsZeroAtCruiseChargesSlowingDownOnceAndSpeedingBackNothing) {
+  const auto field = singleObstacle();
+  const EnergyModel vehicle(vehiclePreset("quad_industrial"));
+  FitnessOptions o;
+  o.vehicle = &vehicle;
+  o.cruise_speed = 10.0;
+  o.entry_speed = 10.0;
+  const ArcFitness cruising(field, {30, 0}, 0.0, field.value({30, 0}), 2.0, 0.2, o);
+  EXPECT_NEAR(cruising.speedCost(10.0), 0.0, 1e-12);
+  const double slower = cruising.speedCost(8.0);
+  EXPECT_GT(slower, 0.0);
+  EXPECT_GT(cruising.speedCost(6.0), slower);  // slower still costs more
+  // Already slowed to 8 m/s: staying there costs only the steady term, speeding back nothing.
+  o.entry_speed = 8.0;
+  const ArcFitness slowed(field, {30, 0}, 0.0, field.value({30, 0}), 1.6, 0.2, o);
+  EXPECT_NEAR(slowed.speedCost(10.0), 0.0, 1e-12);
+  EXPECT_GT(slowed.speedCost(8.0), 0.0);
+  EXPECT_LT(slowed.speedCost(8.0), slower);
+  // Without a vehicle there is no speed cost (the paper's fitness).
+  const ArcFitness paper(field, {30, 0}, 0.0, field.value({30, 0}), 2.0, 0.2, FitnessOptions{});
+  EXPECT_EQ(paper.speedCost(6.0), 0.0);
+}
+
+TEST(E2CoopFitness, ThePowerEnergyTermIsZeroStraightAndChargesAJumpAtItsFlightEnergy) {
+  const auto field = singleObstacle();
+  const EnergyModel vehicle(vehiclePreset("quad_industrial"));
+  FitnessOptions o;
+  o.vehicle = &vehicle;
+  o.power_energy = true;
+  o.cruise_speed = 10.0;
+  o.entry_speed = 10.0;
+  o.turn_reference = M_PI;
+  const ArcFitness f(field, {30, 0}, 0.0, field.value({30, 0}), 2.0, 0.2, o);
+  EXPECT_NEAR(f.energyTerm(0.0, 0.0, 10.0), 0.0, 1e-12);
+  // A jump of the reference turn at cruise speed is the unit.
+  EXPECT_NEAR(f.energyTerm(M_PI, 0.0, 10.0), 1.0, 1e-9);
+  EXPECT_GT(f.energyTerm(0.2, 0.0, 10.0), f.energyTerm(0.1, 0.0, 10.0));
+  EXPECT_GT(f.energyTerm(0.0, 0.05, 10.0), 0.0);  // an arc costs its centripetal thrust
+  // The same jump at a lower speed: a tighter turn at the bank limit, over sooner, and cheaper in
+  // turning (the speed cost aside).
+  const double jump_slow = f.energyTerm(0.2, 0.0, 8.0) - f.speedCost(8.0);
+  EXPECT_LT(jump_slow, f.energyTerm(0.2, 0.0, 10.0));
+}
+
+TEST(E2CoopPlanner, AChosenSpeedStaysWithinTheBandAndTheAccelerationLimit) {
+  E2Coop planner;
+  E2CoopParams p = E2Coop::parameters().defaults();
+  ASSERT_EQ(p.speed_choice, 1);
+  planner.configure(p);
+  planner.reset(context(1), 5);
+  const auto field = singleObstacle();
+  Rng rng(3);
+  const double dt = 0.2, dv = p.max_acceleration * dt;
+  bool changed = false;
+  for (double speed : {10.0, 9.0, 6.0, 4.0, 4.2}) {
+    for (double y : {-8.0, 0.5, 6.0}) {
+      UavState m;
+      m.position = {-14, y};
+      m.heading = 0.0;  // toward the obstacle
+      m.speed = speed;
+      const Arc previous{m.position - Vec2(speed * dt, 0), 0.0, 0.0, speed * dt};
+      const Arc arc = planner.planMember(field, m, previous, planner.ownLevel(field, m, {}), rng);
+      const double v = arc.length / dt;
+      EXPECT_GE(v, std::max(p.min_speed_ratio * 10.0, speed - dv) - 1e-9) << speed << " " << y;
+      EXPECT_LE(v, std::max(std::min(10.0, speed + dv), p.min_speed_ratio * 10.0) + 1e-9)
+          << speed << " " << y;
+      changed = changed || std::abs(v - speed) > 1e-6;
+    }
+  }
+  EXPECT_TRUE(changed) << "no arc chose another speed: the speed dimension is not searched";
+  // The paper's setting: every arc at the member's speed.
+  p.speed_choice = 0;
+  planner.configure(p);
+  UavState m;
+  m.position = {-14, 0.5};
+  m.heading = 0.0;
+  m.speed = 7.0;
+  const Arc previous{m.position - Vec2(1.4, 0), 0.0, 0.0, 1.4};
+  const Arc arc = planner.planMember(field, m, previous, planner.ownLevel(field, m, {}), rng);
+  EXPECT_NEAR(arc.length, 1.4, 1e-12);
+}
+
+TEST(E2CoopPlanner, AnObstacleTheGuidancePassesClearIsReleasedOneItRunsIntoIsNot) {
+  E2Coop planner;
+  planner.configure(E2Coop::parameters().defaults());
+  planner.reset(context(1), 1);  // D_obs 5 m, radii 0.3 m
+  UavState m;
+  m.position = {0, 0};
+  m.heading = 0.0;
+  m.speed = 10.0;
+  const Arc straight{m.position, 0.0, 0.0, 2.0};
+  ObstacleState o;
+  o.radius = 0.5;
+  // 12 m ahead and flying away faster than the member: receding, released.
+  o.position = {12, 0};
+  o.velocity = {15, 0};
+  EXPECT_TRUE(planner.clearOf(m, straight, {o}));
+  // 12 m ahead, slower: the member catches it up.
+  o.velocity = {5, 0};
+  EXPECT_FALSE(planner.clearOf(m, straight, {o}));
+  // Receding now but within the forbidden radius plus the margin: not released.
+  o.position = {5, 0};
+  o.velocity = {15, 0};
+  EXPECT_FALSE(planner.clearOf(m, straight, {o}));
+  // Crossing 40 m ahead of the member's straight path: meets it there.
+  o.position = {40, -40};
+  o.velocity = {0, 10};
+  EXPECT_FALSE(planner.clearOf(m, straight, {o}));
+  // Behind the member and flying away from it: released.
+  o.position = {-20, -5};
+  o.velocity = {-5, 0};
+  EXPECT_TRUE(planner.clearOf(m, straight, {o}));
 }
 
 }  // namespace

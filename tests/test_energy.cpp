@@ -294,4 +294,14 @@ TEST(EnergyModelTest, InducedVelocityConvergesOverSpeedAndThrustGrid) {
   EXPECT_DOUBLE_EQ(model.inducedVelocity(0.0, 5.0, 0.1), 0.0);
 }
 
+TEST(EnergyModelTest, SpeedingUpCostsItsKineticEnergyBrakingRecoversNothing) {
+  const e2coop::EnergyModel model(e2coop::vehiclePreset("quad_industrial"));
+  const e2coop::VehicleParams& v = model.vehicle();
+  EXPECT_NEAR(model.speedChange(8.0, 10.0), 0.5 * v.mass * (100.0 - 64.0) / v.efficiency, 1e-9);
+  EXPECT_EQ(model.speedChange(10.0, 8.0), 0.0);
+  EXPECT_EQ(model.speedChange(10.0, 10.0), 0.0);
+  EXPECT_THROW(model.speedChange(-1.0, 2.0), std::invalid_argument);
+  EXPECT_THROW(model.speedChange(1.0, std::nan("")), std::invalid_argument);
+}
+
 }  // namespace

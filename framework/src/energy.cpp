@@ -266,4 +266,12 @@ StepEnergy EnergyModel::step(double speed, double curvature, double length,
   return e;
 }
 
+double EnergyModel::speedChange(double from, double to) const {
+  if (!std::isfinite(from) || !std::isfinite(to) || from < 0.0 || to < 0.0) {
+    throw std::invalid_argument("EnergyModel::speedChange: speeds must be finite and >= 0 (m/s)");
+  }
+  if (to <= from) return 0.0;
+  return 0.5 * vehicle_.mass * (to * to - from * from) / vehicle_.efficiency;
+}
+
 }  // namespace e2coop

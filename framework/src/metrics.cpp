@@ -177,7 +177,8 @@ const std::vector<MetricDecl>& flightMetricDecls() {
        "the paper's turning energy E_n (centripetal force, eq. 15-1), summed over the members",
        &M::turning_energy, logged},
       {"flight_energy", "J",
-       "electrical energy of the flight (momentum-theory rotor model), summed over the members",
+       "electrical energy of the flight (momentum-theory rotor model, plus the kinetic energy of "
+       "every speed-up), summed over the members",
        &M::flight_energy, logged},
       {"reference_flight_energy", "J",
        "flight energy of the same swarm on the same scenario with no obstacles and no buildings "

@@ -466,6 +466,8 @@ Simulator::Simulator(const Scenario& scenario, LocalPlanner& planner, std::uint6
   context_.d_v2v = scenario.safety.d_v2v;
   context_.uav_radius = scenario.swarm.uav_radius;
   context_.max_turn_rate = scenario.guidance.max_turn_rate_deg * M_PI / 180.0;
+  context_.max_speed = scenario.swarm.speed * (1.0 + scenario.guidance.max_speed_ratio);
+  context_.vehicle = energy_.vehicle();
   context_.world = &world_;
   planner_.reset(context_, seed_);
 
@@ -651,8 +653,10 @@ bool Simulator::step() {
     }
     const double jump = wrapAngle(arc.heading - m.heading);
     const double speed = arc.length / dt;
-    recorder_->motion(i, arc, jump, energy_.step(speed, arc.curvature, arc.length, jump),
-                      is_avoiding, rejected);
+    // Speeding up costs its kinetic energy on top of the steady power (braking recovers nothing).
+    StepEnergy energy = energy_.step(speed, arc.curvature, arc.length, jump);
+    energy.flight += energy_.speedChange(m.speed, speed);
+    recorder_->motion(i, arc, jump, energy, is_avoiding, rejected);
     m.position = arcEnd(arc);
     m.heading = arcEndHeading(arc);
     m.speed = speed;

@@ -9,7 +9,9 @@
 //    sin(beta) = 1.
 //  - flight energy: P = T (v sin(alpha) + v_i) / eta integrated over the step's duration, with T the
 //    thrust balancing weight, drag and the centripetal force; a heading jump is flown as a turn at the
-//    vehicle's maximum bank angle (so kinks are never free).
+//    vehicle's maximum bank angle (so kinks are never free). A step that flies faster than the one
+//    before adds the kinetic energy gained, divided by eta (speedChange); slowing down recovers
+//    nothing (a multirotor brakes by tilting back, not by charging its battery).
 
 #include <string>
 #include <vector>
@@ -60,6 +62,9 @@ class EnergyModel {
   /// Energy of one planning step: an arc of `length` m at `curvature` flown at `speed`, entered with
   /// a heading jump of `heading_jump` rad at its start.
   StepEnergy step(double speed, double curvature, double length, double heading_jump) const;
+  /// Electrical energy (J) of speeding up from `from` to `to` m/s: m (to^2 - from^2) / (2 eta) when
+  /// `to` > `from`, else 0.
+  double speedChange(double from, double to) const;
 
  private:
   VehicleParams vehicle_;

@@ -6,6 +6,8 @@
 #include <cstdint>
 #include <vector>
 
+#include "e2coop/energy.hpp"
+
 #include "e2coop/static_world_query.hpp"
 #include "e2coop/types.hpp"
 
@@ -23,6 +25,11 @@ struct PlanningContext {
   double d_v2v = 0.5;           ///< D_v2v, m
   double uav_radius = 0.3;      ///< m
   double max_turn_rate = 0.5;   ///< rad/s, the shared guidance's turning limit
+  /// m/s, the fastest a member may fly (v_s (1 + guidance.max_speed_ratio)): the simulator refuses
+  /// a longer arc.
+  double max_speed = 12.0;
+  /// The members' vehicle (mass, rotors, drag): what the flight energy is computed with.
+  VehicleParams vehicle;
   /// The world's static obstacles for planners that check against them (the simulator passes its
   /// FCL World); may be null.
   const StaticWorldQuery* world = nullptr;

@@ -32,7 +32,7 @@ const ParamTable<E2CoopParams>& E2Coop::parameters() {
                "kappa_max, 1/m: largest arc curvature (vehicle's turn limit)")
           .add("max_heading_jump_deg", &P::max_heading_jump_deg, 15.0, 0.0, 90.0,
                "dOmega_max, deg: largest heading change at the junction of two arcs")
-          .add("turn_reference_deg", &P::turn_reference_deg, 360.0, 1.0, 3600.0,
+          .add("turn_reference_deg", &P::turn_reference_deg, 180.0, 1.0, 3600.0,
                "deg: the turning whose energy term equals a whole arc off the contour")
           .add("bank_weighted", &P::bank_weighted, 1, 0, 1,
                "1: an arc's turning costs sin(bank angle) per radian, a heading jump 1 (the paper's "
@@ -86,7 +86,40 @@ const ParamTable<E2CoopParams>& E2Coop::parameters() {
                "curvature and keeps clear of the closer prediction; 0: straight on only")
           .add("yield_rule", &P::yield_rule, 1, 0, 1,
                "1: of two avoiding members whose plans conflict, only the one the adjustment's "
-               "rule sends away plans again; 0: both do");
+               "rule sends away plans again; 0: both do")
+          .add("speed_choice", &P::speed_choice, 1, 0, 1,
+               "1: a particle also chooses the arc's speed, within [min_speed_ratio v_s, v_s] and "
+               "max_acceleration; 0: every arc at the member's current speed (the paper)")
+          .add("min_speed_ratio", &P::min_speed_ratio, 0.4, 0.05, 1.0,
+               "the slowest an avoiding member flies, as a fraction of v_s (speed_choice)")
+          .add("max_acceleration", &P::max_acceleration, 3.0, 0.1, 50.0,
+               "m/s^2: the largest speed change per second of an avoiding member (speed_choice)")
+          .add("power_energy", &P::power_energy, 1, 0, 1,
+               "1: the energy term is the electrical energy of the vehicle's power model; 0: the "
+               "paper's curvature proxy (both charge speed changes with the power model)")
+          .add("keep_d_obs", &P::keep_d_obs, 1, 0, 1,
+               "1: the clearance term keeps D_obs plus d_obs_margin from obstacles' surfaces over "
+               "obstacle_horizon; 0: only body contact plus obstacle_margin over clearance_horizon")
+          .add("d_obs_margin", &P::d_obs_margin, 1.0, 0.0, 100.0,
+               "m: beyond D_obs, what keep_d_obs and release_clear keep from an obstacle")
+          .add("obstacle_weight", &P::obstacle_weight, 2.0, 0.0, 1000.0,
+               "multiplier of an obstacle's share of the clearance term with keep_d_obs")
+          .add("obstacle_horizon", &P::obstacle_horizon, 8.0, 0.2, 12.0,
+               "s: how far ahead keep_d_obs predicts obstacles (the candidate flown one step, then "
+               "straight on at its speed)")
+          .add("release_clear", &P::release_clear, 1, 0, 1,
+               "1: an avoiding member flies its guidance arc while that arc, flown on, passes every "
+               "threat D_obs plus d_obs_margin away (a receding obstacle is released); 0: avoids "
+               "until the framework ends the encounter (the paper)")
+          .add("release_horizon", &P::release_horizon, 6.0, 0.2, 60.0,
+               "s: how far ahead release_clear checks the guidance arc")
+          .add("pass_behind", &P::pass_behind, 1, 0, 1,
+               "1: the search is also seeded with arcs toward each threat's stern (passing behind "
+               "it) and, with speed_choice, with slowing down; 0: the straight and previous arcs "
+               "only")
+          .add("escape_turn_deg", &P::escape_turn_deg, 0.0, 0.0, 180.0,
+               "deg: the clearance term sees a candidate keep turning at its curvature until its "
+               "heading has changed this much, then straight on (0: straight after one step)");
   return table;
 }
 
@@ -94,6 +127,7 @@ E2Coop::E2Coop() : params_(parameters().defaults()) {}
 
 void E2Coop::reset(const PlanningContext& context, std::uint64_t seed) {
   context_ = context;
+  vehicle_ = EnergyModel(context.vehicle);
   rngs_.clear();
   for (std::size_t i = 0; i < context.formation_offsets.size(); ++i)
     rngs_.emplace_back(Rng::derive(seed, i));
@@ -133,11 +167,12 @@ double E2Coop::ownLevel(const EnvironmentField& field, const UavState& member,
 
 Arc E2Coop::planMember(const EnvironmentField& field, const UavState& member, const Arc& previous,
                        double level, Rng& rng, const Clearances* clearances,
-                       double edge_radius) const {
+                       double edge_radius, const std::vector<ObstacleState>* threats) const {
   const double dt = context_.time_step;
   const double length = member.speed * dt;
   const double jump_max = params_.max_heading_jump_deg * M_PI / 180.0;
   const double heading = arcEndHeading(previous);
+  const bool speed_choice = params_.speed_choice != 0 && dt > 0.0;
 
   FitnessOptions options;
   options.lambda1 = params_.lambda1;
@@ -148,6 +183,13 @@ Arc E2Coop::planMember(const EnvironmentField& field, const UavState& member, co
   options.bank_weighted = params_.bank_weighted != 0;
   options.clearance_weight = params_.clearance_weight;
   options.static_margin = params_.static_margin;
+  options.escape_turn = params_.escape_turn_deg * M_PI / 180.0;
+  if (speed_choice || params_.power_energy != 0) {
+    options.vehicle = &vehicle_;
+    options.power_energy = params_.power_energy != 0;
+    options.cruise_speed = context_.cruise_speed;
+    options.entry_speed = member.speed;
+  }
   if (params_.edge_in_field_units) {
     // The slope of an obstacle's field at its forbidden edge, at the swarm's speed (its weakest).
     const double d_s = edge_radius > 0.0 ? edge_radius : fieldParams().d_obs;
@@ -168,31 +210,110 @@ Arc E2Coop::planMember(const EnvironmentField& field, const UavState& member, co
     w_hi = std::min(w_hi, limit);
     if (w_lo > w_hi) w_lo = w_hi = offset > 0 ? offset - jump_max : offset + jump_max;
   }
-  using V = Eigen::Vector2d;
-  const V lo(course + w_lo, -params_.max_curvature);
-  const V hi(course + w_hi, params_.max_curvature);
-  // Seeds: the straight continuation and the continuation of the previous arc's curvature.
+  // Seeds: the straight continuation and the continuation of the previous arc's curvature; with
+  // pass_behind also the arcs toward the threats' sterns (and, choosing speed, slowing down).
   const double straight = course + std::clamp(offset, w_lo, w_hi);
-  const std::vector<V> seeds = {V(straight, 0.0), V(straight, previous.curvature)};
+  std::vector<double> sterns;
+  if (params_.pass_behind != 0 && threats != nullptr) {
+    const FieldParams fp = fieldParams();
+    for (const auto& o : *threats) {
+      const double v = o.velocity.norm();
+      if (v < 1e-6) continue;
+      const Vec2 stern = o.position - o.velocity / v * (fp.forbiddenRadius(o.radius) + params_.d_obs_margin);
+      const Vec2 to = stern - member.position;
+      if (to.squaredNorm() < 1e-12) continue;
+      sterns.push_back(course + std::clamp(wrapAngle(std::atan2(to.y(), to.x()) - course), w_lo, w_hi));
+    }
+  }
   pso::Options o;
   o.particles = params_.particles;
   o.iterations = params_.iterations;
   o.inertia = params_.inertia;
   o.acceleration = params_.acceleration;
-  auto best = pso::minimise<2>(
-      [&](const V& xi) { return fitness(xi[0], xi[1]); }, lo, hi, seeds, o, rng);
+  const double jump_lo = offset - jump_max, jump_hi = offset + jump_max;
   // The course limit must not hold a member on a way into a building or another member: when the
   // best arc within it is crowded, the arcs beyond it (within the junction's jump) are searched too.
-  const double jump_lo = offset - jump_max, jump_hi = offset + jump_max;
-  if (clearances != nullptr && (w_lo > jump_lo || w_hi < jump_hi) &&
-      fitness.clearanceTerm(best.best[0], best.best[1]) > 0.25) {
-    const V wide_lo(course + jump_lo, -params_.max_curvature);
-    const V wide_hi(course + jump_hi, params_.max_curvature);
-    const auto wide = pso::minimise<2>(
-        [&](const V& xi) { return fitness(xi[0], xi[1]); }, wide_lo, wide_hi, {best.best}, o, rng);
+  auto crowded = [&](double omega, double kappa, double speed) {
+    return clearances != nullptr && (w_lo > jump_lo || w_hi < jump_hi) &&
+           fitness.clearanceTerm(omega, kappa, speed) > 0.25;
+  };
+  if (!speed_choice) {
+    using V = Eigen::Vector2d;
+    const V lo(course + w_lo, -params_.max_curvature);
+    const V hi(course + w_hi, params_.max_curvature);
+    std::vector<V> seeds = {V(straight, 0.0), V(straight, previous.curvature)};
+    for (double w : sterns) seeds.emplace_back(w, 0.0);
+    auto best = pso::minimise<2>(
+        [&](const V& xi) { return fitness(xi[0], xi[1]); }, lo, hi, seeds, o, rng);
+    if (crowded(best.best[0], best.best[1], member.speed)) {
+      const V wide_lo(course + jump_lo, -params_.max_curvature);
+      const V wide_hi(course + jump_hi, params_.max_curvature);
+      const auto wide = pso::minimise<2>(
+          [&](const V& xi) { return fitness(xi[0], xi[1]); }, wide_lo, wide_hi, {best.best}, o, rng);
+      if (wide.value < best.value) best = wide;
+    }
+    return {member.position, wrapAngle(best.best[0]), best.best[1], length};
+  }
+  // Choosing speed too: [omega, kappa, v] within the speed band and the acceleration limit.
+  using V = Eigen::Vector3d;
+  const double vs = context_.cruise_speed;
+  const double dv = params_.max_acceleration * dt;
+  double v_lo = std::max(params_.min_speed_ratio * vs, member.speed - dv);
+  double v_hi = std::min(std::min(vs, context_.max_speed), member.speed + dv);
+  v_hi = std::max(v_hi, v_lo);
+  const double v0 = std::clamp(member.speed, v_lo, v_hi);
+  const V lo(course + w_lo, -params_.max_curvature, v_lo);
+  const V hi(course + w_hi, params_.max_curvature, v_hi);
+  std::vector<V> seeds = {V(straight, 0.0, v0), V(straight, previous.curvature, v0)};
+  if (params_.pass_behind != 0) seeds.emplace_back(straight, 0.0, v_lo);
+  for (double w : sterns) seeds.emplace_back(w, 0.0, v0);
+  auto best = pso::minimise<3>(
+      [&](const V& xi) { return fitness(xi[0], xi[1], xi[2]); }, lo, hi, seeds, o, rng);
+  if (crowded(best.best[0], best.best[1], best.best[2])) {
+    const V wide_lo(course + jump_lo, -params_.max_curvature, v_lo);
+    const V wide_hi(course + jump_hi, params_.max_curvature, v_hi);
+    const auto wide = pso::minimise<3>(
+        [&](const V& xi) { return fitness(xi[0], xi[1], xi[2]); }, wide_lo, wide_hi, {best.best}, o, rng);
     if (wide.value < best.value) best = wide;
   }
-  return {member.position, wrapAngle(best.best[0]), best.best[1], length};
+  return {member.position, wrapAngle(best.best[0]), best.best[1], best.best[2] * dt};
+}
+
+bool E2Coop::clearOf(const UavState& member, const Arc& guidance,
+                     const std::vector<ObstacleState>& threats) const {
+  const double dt = context_.time_step;
+  if (!(dt > 0.0)) return false;
+  const FieldParams fp = fieldParams();
+  const int steps = std::max(1, int(std::ceil(params_.release_horizon / dt - 1e-9)));
+  const double end = guidance.heading + guidance.curvature * guidance.length;
+  const Vec2 step = guidance.length * Vec2(std::cos(end), std::sin(end));
+  for (const auto& o : threats) {
+    const double keep = fp.forbiddenRadius(o.radius) + params_.d_obs_margin;
+    // Over the guidance arc (its chord), then straight on: the least distance of two points
+    // moving linearly over each step.
+    Vec2 a = member.position, b = o.position;
+    for (int h = 1; h <= steps; ++h) {
+      const Vec2 a1 = h == 1 ? arcEnd(guidance) : Vec2(a + step);
+      const Vec2 b1 = b + o.velocity * dt;
+      const Vec2 r0 = a - b, dr = (a1 - b1) - r0;
+      const double dd = dr.squaredNorm();
+      const double t = dd > 0.0 ? std::clamp(-r0.dot(dr) / dd, 0.0, 1.0) : 0.0;
+      if ((r0 + t * dr).norm() < keep) return false;
+      a = a1;
+      b = b1;
+    }
+  }
+  // Nor may the guidance arc lead into a building (it is not separated from buildings for an
+  // avoiding member): its end and the straight continuation keep static_margin from every wall
+  // within reach.
+  const auto walls = nearbyWalls(member);
+  Vec2 a = arcEnd(guidance);
+  for (int h = 1; h <= std::max(1, params_.horizon_steps); ++h) {
+    for (const auto& w : walls)
+      if ((a - w.point).dot(w.normal) < params_.static_margin) return false;
+    a += step;
+  }
+  return true;
 }
 
 EnvironmentField E2Coop::fieldFor(const SwarmView& view) const {
@@ -275,17 +396,25 @@ void E2Coop::plan(const SwarmView& view, std::vector<Arc>& arcs) {
       if (view.modes[i] == Mode::Avoiding) clearances[i].walls = nearbyWalls(view.members[i]);
   }
   const double sep = separationDistance();
-  // The obstacles the swarm perceives, at constant velocity.
+  // The obstacles the swarm perceives, at constant velocity: with keep_d_obs each is kept D_obs
+  // (plus d_obs_margin) away over obstacle_horizon, else only clear of contact over the clearance
+  // horizon.
+  const bool keep = params_.keep_d_obs != 0;
+  const int obstacle_steps =
+      keep ? std::clamp(int(std::ceil(params_.obstacle_horizon / context_.time_step - 1e-9)), 1, 64)
+           : steps;
   std::vector<Clearances::Body> obstacle_bodies;
   std::vector<std::vector<Vec2>> obstacle_paths(clearing ? view.obstacles.size() : 0);
   if (clearing) {
     for (std::size_t j = 0; j < view.obstacles.size(); ++j) {
       const ObstacleState& o = view.obstacles[j];
-      for (int h = 1; h <= steps; ++h)
+      for (int h = 1; h <= obstacle_steps; ++h)
         obstacle_paths[j].push_back(o.position + o.velocity * (context_.time_step * h));
       Clearances::Body b;
       b.start = o.position;
-      b.separation = context_.uav_radius + o.radius + params_.obstacle_margin;
+      b.separation = keep ? field_params.forbiddenRadius(o.radius) + params_.d_obs_margin
+                          : context_.uav_radius + o.radius + params_.obstacle_margin;
+      if (keep) b.weight = params_.obstacle_weight;
       b.straight_on = true;
       b.path = &obstacle_paths[j];
       obstacle_bodies.push_back(b);
@@ -302,9 +431,14 @@ void E2Coop::plan(const SwarmView& view, std::vector<Arc>& arcs) {
         out.push_back({view.members[j].position, &predicted[j], sep, true,
                        turning_on ? &turning[j] : nullptr});
     }
-    for (const auto& b : obstacle_bodies)
-      if ((view.members[i].position - b.path->back()).norm() < 2.0 * reach_i + b.separation)
+    const double obstacle_reach =
+        view.members[i].speed * context_.time_step * obstacle_steps;
+    for (std::size_t j = 0; j < obstacle_bodies.size(); ++j) {
+      const auto& b = obstacle_bodies[j];
+      const double travel = view.obstacles[j].velocity.norm() * context_.time_step * obstacle_steps;
+      if ((view.members[i].position - b.start).norm() < obstacle_reach + travel + b.separation)
         out.push_back(b);
+    }
   };
   // Whether member i's planned arc, continued, comes within the separation of another's and i is
   // the one of the pair to plan again. With yield_rule, of two avoiding members the one the
@@ -324,9 +458,39 @@ void E2Coop::plan(const SwarmView& view, std::vector<Arc>& arcs) {
     return false;
   };
 
+  // release_clear: a member whose guidance arc passes every threat at a safe distance flies it
+  // (while no other member's plan runs into it: see the rounds below).
+  std::vector<bool> released(n, false);
+  if (params_.release_clear != 0 && view.nominal.size() == n) {
+    for (std::size_t i = 0; i < n; ++i) {
+      if (view.modes[i] != Mode::Avoiding || !clearOf(view.members[i], view.nominal[i], avoided))
+        continue;
+      if (clearing) {
+        // Nor into another member: the guidance arc of an avoiding member is not separated from
+        // the others, so it is released only while it keeps clear of every other's expected path.
+        const std::vector<Vec2> before = predicted[i], bent_before = turning[i];
+        predict(i, view.nominal[i]);
+        bool clear = true;
+        for (std::size_t j = 0; j < n && clear; ++j) {
+          if (j == i || predicted[j].empty()) continue;
+          for (int h = 0; h < steps && clear; ++h)
+            clear = (predicted[i][std::size_t(h)] - predicted[j][std::size_t(h)]).norm() >= sep;
+        }
+        if (!clear) {
+          predicted[i] = before;
+          turning[i] = bent_before;
+          continue;
+        }
+      }
+      released[i] = true;
+      arcs[i] = view.nominal[i];
+    }
+  }
+
   // Round 0: the paper's adjustment from the current positions.
   std::vector<double> delta = levelAdjustments(inputs, separation, scaled, params_.adjust_gain);
   std::vector<bool> replan(n, true);
+  for (std::size_t i = 0; i < n; ++i) replan[i] = !released[i];
   for (int round = 0;; ++round) {
     if (clearing)
       for (std::size_t i = 0; i < n; ++i)
@@ -336,7 +500,8 @@ void E2Coop::plan(const SwarmView& view, std::vector<Arc>& arcs) {
       adjustments_[i] += delta[i];
       levels_[i] = base[i] + adjustments_[i];
       arcs[i] = planMember(field, view.members[i], view.previous_arcs[i], levels_[i], rngs_[i],
-                           clearing ? &clearances[i] : nullptr, edge_radius[i]);
+                           clearing ? &clearances[i] : nullptr, edge_radius[i], &avoided);
+      released[i] = false;
     }
     if (clearing)
       for (std::size_t i = 0; i < n; ++i)
@@ -349,7 +514,9 @@ void E2Coop::plan(const SwarmView& view, std::vector<Arc>& arcs) {
     delta = levelAdjustments(predicted_ends, separation, scaled, params_.adjust_gain);
     bool any = false;
     for (std::size_t i = 0; i < n; ++i) {
-      replan[i] = view.modes[i] == Mode::Avoiding && (delta[i] != 0.0 || (clearing && crowded(i)));
+      // A released member keeps its guidance arc unless another's plan runs into it.
+      replan[i] = view.modes[i] == Mode::Avoiding &&
+                  ((!released[i] && delta[i] != 0.0) || (clearing && crowded(i)));
       any = any || replan[i];
     }
     if (!any) break;

@@ -30,19 +30,51 @@ ArcFitness::ArcFitness(const EnvironmentField& field, const Vec2& start, double 
       duration_(duration),
       options_(options),
       clearances_(clearances),
-      inv_two_sigma2_(1.0 / (2.0 * options.edge_width * options.edge_width)) {}
-
-double ArcFitness::energyTerm(double omega, double kappa) const {
-  double arc_weight = 1.0;
-  if (options_.bank_weighted) {
-    constexpr double kGravity = 9.81;
-    const double speed = duration_ > 0.0 ? length_ / duration_ : 0.0;
-    const double tan_beta = speed * speed * std::abs(kappa) / kGravity;
-    arc_weight = tan_beta / std::sqrt(1.0 + tan_beta * tan_beta);  // sin(atan(x))
+      inv_two_sigma2_(1.0 / (2.0 * options.edge_width * options.edge_width)) {
+  if (options.vehicle != nullptr && options.cruise_speed > 0.0 && duration > 0.0) {
+    const EnergyModel& model = *options.vehicle;
+    const double vs = options.cruise_speed;
+    cruise_power_ = model.power(vs, 0.0);
+    energy_unit_ = model.step(vs, 0.0, vs * duration, std::max(options.turn_reference, 1e-6)).flight -
+                   cruise_power_ * duration;
+    if (!(energy_unit_ > 0.0)) energy_unit_ = 0.0;
   }
-  const double turning =
-      std::abs(wrapAngle(omega - previous_heading_)) + arc_weight * std::abs(kappa) * length_;
-  return turning / std::max(options_.turn_reference, 1e-12);
+}
+
+double ArcFitness::energyTerm(double omega, double kappa, double speed) const {
+  const double length = speed * duration_;
+  const double jump = std::abs(wrapAngle(omega - previous_heading_));
+  double turning;
+  if (options_.power_energy && energy_unit_ > 0.0 && speed > 0.0) {
+    const EnergyModel& model = *options_.vehicle;
+    turning = (model.step(speed, kappa, length, jump).flight - model.power(speed, 0.0) * duration_) /
+              energy_unit_;
+  } else {
+    double arc_weight = 1.0;
+    if (options_.bank_weighted) {
+      constexpr double kGravity = 9.81;
+      const double tan_beta = speed * speed * std::abs(kappa) / kGravity;
+      arc_weight = tan_beta / std::sqrt(1.0 + tan_beta * tan_beta);  // sin(atan(x))
+    }
+    turning = (jump + arc_weight * std::abs(kappa) * length) / std::max(options_.turn_reference, 1e-12);
+    if (energy_unit_ > 0.0) {
+      const double r = speed / options_.cruise_speed;
+      turning *= r * r;
+    }
+  }
+  return turning + speedCost(speed);
+}
+
+double ArcFitness::speedCost(double speed) const {
+  if (!(energy_unit_ > 0.0)) return 0.0;
+  const EnergyModel& model = *options_.vehicle;
+  const double vs = options_.cruise_speed;
+  const double v0 = options_.entry_speed;
+  const double steady = duration_ * (model.power(speed, 0.0) - speed * cruise_power_ / vs);
+  // The kinetic energy still to regain before cruising again, and what speeding up pays now.
+  auto owed = [&](double v) { return v < vs ? model.speedChange(v, vs) : 0.0; };
+  const double kinetic = model.speedChange(v0, speed) + owed(speed) - owed(v0);
+  return (steady + kinetic) / energy_unit_;
 }
 
 double ArcFitness::edgeResponse(const Vec2& q, double t) const {
@@ -62,12 +94,13 @@ double ArcFitness::edgeResponse(const Vec2& q, double t) const {
   return std::exp(-s2 * inv_two_sigma2_);
 }
 
-double ArcFitness::safetyTerm(double omega, double kappa) const {
+double ArcFitness::safetyTerm(double omega, double kappa, double speed) const {
+  const double length = speed * duration_;
   // Walks the arc by exact chord increments: the step between consecutive samples is a chord of
   // length ds * sinc(kappa ds / 2) that turns by kappa ds each time (two trig calls per arc).
   const int horizon = std::max(1, options_.horizon);
   const int k_max = std::max(1, options_.samples) * horizon;
-  const double ds = length_ * horizon / k_max;
+  const double ds = length * horizon / k_max;
   const double dt = duration_ * horizon / k_max;
   const double half = 0.5 * kappa * ds;
   const double chord = std::abs(half) < 1e-4 ? ds * (1.0 - half * half / 6.0)
@@ -84,23 +117,41 @@ double ArcFitness::safetyTerm(double omega, double kappa) const {
   return -sum / k_max;
 }
 
-double ArcFitness::clearanceTerm(double omega, double kappa) const {
+double ArcFitness::clearanceTerm(double omega, double kappa, double speed) const {
   if (clearances_ == nullptr) return 0.0;
+  const double length = speed * duration_;
   constexpr int kMaxSteps = 64;
   const int horizon = std::min(std::max(1, options_.horizon), kMaxSteps);
-  // The candidate over the horizon on its curvature, and over up to kMaxSteps straight on after
-  // its first step (computed when a body asks for it).
-  const Arc arc{start_, omega, kappa, length_ * horizon};
+  // The candidate over the horizon on its curvature, and over up to kMaxSteps as a manoeuvre:
+  // turning on at its curvature until its heading is escape_turn from the heading it started
+  // from (0: not beyond the first step), then straight on (computed when a body asks for it).
+  const Arc arc{start_, omega, kappa, length * horizon};
   Vec2 curved[kMaxSteps], straight[kMaxSteps];
-  for (int h = 1; h <= horizon; ++h) curved[h - 1] = arcPoint(arc, length_ * h);
+  for (int h = 1; h <= horizon; ++h) curved[h - 1] = arcPoint(arc, length * h);
   bool straight_done = false;
   auto straightPath = [&]() -> const Vec2* {
     if (!straight_done) {
-      const Arc first{start_, omega, kappa, length_};
-      straight[0] = arcEnd(first);
-      const double end_heading = omega + kappa * length_;
-      const Vec2 step = length_ * Vec2(std::cos(end_heading), std::sin(end_heading));
-      for (int h = 1; h < kMaxSteps; ++h) straight[h] = straight[h - 1] + step;
+      Arc step_arc{start_, omega, kappa, length};
+      straight[0] = arcEnd(step_arc);
+      double heading = omega + kappa * length;
+      const double limit = options_.escape_turn;
+      for (int h = 1; h < kMaxSteps; ++h) {
+        const double turned = wrapAngle(heading - previous_heading_);
+        double k = 0.0;
+        if (limit > 0.0 && std::abs(turned) < limit && kappa != 0.0 &&
+            (turned == 0.0 || (turned > 0.0) == (kappa > 0.0))) {
+          // Turn on, but not past the limit.
+          const double room = limit - std::abs(turned);
+          k = std::copysign(std::min(std::abs(kappa), room / std::max(length, 1e-9)), kappa);
+        }
+        if (k == 0.0) {
+          straight[h] = straight[h - 1] + length * Vec2(std::cos(heading), std::sin(heading));
+        } else {
+          step_arc = {straight[h - 1], heading, k, length};
+          straight[h] = arcEnd(step_arc);
+          heading += k * length;
+        }
+      }
       straight_done = true;
     }
     return straight;
@@ -132,7 +183,7 @@ double ArcFitness::clearanceTerm(double omega, double kappa) const {
     }
     if (closest2 >= s2) continue;
     const double x = 1.0 - std::sqrt(closest2) / body.separation;
-    sum += x * x;
+    sum += body.weight * x * x;
   }
   if (options_.static_margin > 0.0) {
     const double inv_margin = 1.0 / options_.static_margin;
@@ -146,11 +197,11 @@ double ArcFitness::clearanceTerm(double omega, double kappa) const {
   return sum;
 }
 
-double ArcFitness::operator()(double omega, double kappa) const {
-  double f = options_.lambda1 * energyTerm(omega, kappa) +
-             (1.0 - options_.lambda1) * safetyTerm(omega, kappa);
+double ArcFitness::operator()(double omega, double kappa, double speed) const {
+  double f = options_.lambda1 * energyTerm(omega, kappa, speed) +
+             (1.0 - options_.lambda1) * safetyTerm(omega, kappa, speed);
   if (clearances_ != nullptr && options_.clearance_weight > 0.0)
-    f += options_.clearance_weight * clearanceTerm(omega, kappa);
+    f += options_.clearance_weight * clearanceTerm(omega, kappa, speed);
   return f;
 }
 

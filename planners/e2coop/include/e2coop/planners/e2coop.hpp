@@ -52,6 +52,19 @@ struct E2CoopParams {
   int edge_in_field_units;
   int turning_prediction;
   int yield_rule;
+  // Beyond the paper (issue 13; docs/e2coop.md "Moving obstacles"): each is off at 0.
+  int speed_choice;
+  double min_speed_ratio;
+  double max_acceleration;
+  int power_energy;
+  int keep_d_obs;
+  double d_obs_margin;
+  double obstacle_weight;
+  double obstacle_horizon;
+  int release_clear;
+  double release_horizon;
+  int pass_behind;
+  double escape_turn_deg;
 };
 
 class E2Coop {
@@ -68,9 +81,17 @@ class E2Coop {
   /// Plans one member's arc at binarisation level `level` (exposed for tests and benchmarks).
   /// `edge_radius`: the forbidden radius whose edge's slope measures the edge in field units
   /// (plan() passes that of the obstacle whose edge is nearest the member); 0: D_obs.
+  /// `threats`: the obstacles being avoided (with pass_behind, the arcs toward their sterns seed the
+  /// search).
   Arc planMember(const EnvironmentField& field, const UavState& member, const Arc& previous,
                  double level, Rng& rng, const Clearances* clearances = nullptr,
-                 double edge_radius = 0.0) const;
+                 double edge_radius = 0.0,
+                 const std::vector<ObstacleState>* threats = nullptr) const;
+  /// Whether `member`, flying `guidance` and then straight on at its speed, stays at least its
+  /// forbidden radius plus d_obs_margin from every obstacle of `threats` (constant velocity) over
+  /// release_horizon: with release_clear it then flies the guidance arc instead of avoiding.
+  bool clearOf(const UavState& member, const Arc& guidance,
+               const std::vector<ObstacleState>& threats) const;
   /// The member's own level Phi(p) or, inside a forbidden area, the level just outside its edge
   /// (so that a member that entered one is drawn back to the boundary, paper Fig. 9).
   double ownLevel(const EnvironmentField& field, const UavState& member,
@@ -92,6 +113,7 @@ class E2Coop {
 
   Params params_;
   PlanningContext context_;
+  EnergyModel vehicle_{VehicleParams{}};
   std::vector<Rng> rngs_;  ///< one stream per member: results do not depend on planning order
   std::vector<double> levels_, adjustments_;
 };

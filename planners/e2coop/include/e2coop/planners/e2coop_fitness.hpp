@@ -26,6 +26,7 @@
 #include <cmath>
 #include <vector>
 
+#include "e2coop/energy.hpp"
 #include "e2coop/field.hpp"
 #include "e2coop/types.hpp"
 
@@ -50,7 +51,26 @@ struct FitnessOptions {
   /// Clearance term (see Clearances): its weight and the distance to buildings below which it
   /// starts to count.
   double clearance_weight = 0.0;  ///< 0: off
+  /// rad: a body with `straight_on` is checked against the candidate flown as a manoeuvre: turning
+  /// on at its curvature (in the sense it turns) until its heading is this far from the previous
+  /// arc's end heading, then straight on. 0: straight on after the first step.
+  double escape_turn = 0.0;
   double static_margin = 0.0;     ///< m, centre to a building's surface
+  /// The vehicle's power model (energy.hpp), owned by the caller; needed by `power_energy` and by
+  /// the speed cost. Null: neither is available (the paper's fitness).
+  const EnergyModel* vehicle = nullptr;
+  /// false: the turning is the paper's curvature proxy above; true: the turning costs the electrical
+  /// energy the power model adds over straight flight at the candidate's speed (the heading jump
+  /// flown at the maximum bank angle), as a fraction of `turn_reference` jumped at cruise speed.
+  bool power_energy = false;
+  /// When the candidate chooses its speed: v_s and the speed the member flies now (m/s). The speed
+  /// cost is the energy the vehicle pays for flying at v instead of cruising, as a fraction of the
+  /// same reference jump: dt (P(v) - v P(v_s) / v_s) (steady power minus the progress it buys at
+  /// cruise efficiency) plus the change of the kinetic energy still to regain, m max(0, v_s^2 - v^2)
+  /// / (2 eta) (speeding up pays it back, slowing down pays it at once). With the proxy the turning
+  /// is also weighted by (v / v_s)^2, the paper's e_v being proportional to v^2.
+  double cruise_speed = 0.0;
+  double entry_speed = 0.0;
 };
 
 /// What a member keeps clear of while it plans (not in the paper; E2COOP-SPEC leaves members'
@@ -83,6 +103,7 @@ struct Clearances {
     /// curvature. When set, the candidate continued at its own curvature is checked against it too
     /// (over the candidate's horizon) and the closer approach of the two predictions counts.
     const std::vector<Vec2>* turning_path = nullptr;
+    double weight = 1.0;  ///< multiplies this body's share of f_c
   };
   std::vector<Body> bodies;
   struct Wall {
@@ -100,11 +121,24 @@ class ArcFitness {
              double level, double length, double duration, const FitnessOptions& options,
              const Clearances* clearances = nullptr);
 
-  double energyTerm(double omega, double kappa) const;
-  double safetyTerm(double omega, double kappa) const;
+  double energyTerm(double omega, double kappa) const { return energyTerm(omega, kappa, speed()); }
+  double safetyTerm(double omega, double kappa) const { return safetyTerm(omega, kappa, speed()); }
   /// f_c of the candidate continued over the horizon (0 without clearances).
-  double clearanceTerm(double omega, double kappa) const;
-  double operator()(double omega, double kappa) const;
+  double clearanceTerm(double omega, double kappa) const {
+    return clearanceTerm(omega, kappa, speed());
+  }
+  double operator()(double omega, double kappa) const { return (*this)(omega, kappa, speed()); }
+
+  /// The same terms for a candidate that also chooses its speed (m/s; its arc is speed * duration
+  /// long). At the constructor's length / duration they are the two-argument forms.
+  double energyTerm(double omega, double kappa, double speed) const;
+  double safetyTerm(double omega, double kappa, double speed) const;
+  double clearanceTerm(double omega, double kappa, double speed) const;
+  double operator()(double omega, double kappa, double speed) const;
+  /// The speed cost alone (0 unless the options give a vehicle and a cruise speed).
+  double speedCost(double speed) const;
+  /// The speed of the constructor's arc, length / duration.
+  double speed() const { return duration_ > 0.0 ? length_ / duration_ : 0.0; }
 
   /// The smoothed edge response at q and time t, in [0, 1]; inside a forbidden area minus the
   /// depth (fraction of D_s), in [-1, 0).
@@ -117,6 +151,8 @@ class ArcFitness {
   FitnessOptions options_;
   const Clearances* clearances_;
   double inv_two_sigma2_;
+  double energy_unit_ = 0.0;     ///< J: the reference jump's energy (power model)
+  double cruise_power_ = 0.0;    ///< W: straight flight at cruise speed
 };
 
 }  // namespace e2coop
