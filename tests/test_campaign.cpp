@@ -232,11 +232,14 @@ TEST(CampaignE2CoopRegression, MembersTurningSideBySideOrHeadOnKeepApart) {
   }
   // The control flies the configuration the seed was found with (before the moving-obstacle
   // extensions of docs/e2coop.md, which happen to keep this pair apart too) without the yield rule.
+  Scenario earlier = randomScenario(374, true);
+  earlier.sensing.release_window = 0.0;  // the framework's earlier release rule
   const Flight without =
-      fly(randomScenario(374, true), 374,
+      fly(earlier, 374,
           {{"yield_rule", 0.0}, {"speed_choice", 0.0}, {"power_energy", 0.0}, {"keep_d_obs", 0.0},
-           {"release_clear", 0.0}, {"pass_behind", 0.0}, {"obstacle_horizon", 4.0}});
-  EXPECT_LT(without.metrics.min_uav_distance, randomScenario(374, true).safety.d_v2v);
+           {"release_clear", 0.0}, {"pass_behind", 0.0}, {"obstacle_horizon", 4.0},
+           {"turn_reference_deg", 360.0}});
+  EXPECT_LT(without.metrics.min_uav_distance, earlier.safety.d_v2v);
   EXPECT_GT(without.metrics.uav_violations, 0);
 }
 

@@ -145,6 +145,8 @@ def family_table(name, path):
     losses = {"turning energy": [], "avoidance energy": [], "collides": [],
               "violates D_obs more (feasible steps)": [], "arrives less": []}
     turning_savings, avoid_savings = [], []
+    stats = {"points": len(points), "collisions": 0.0, "feasible": 0.0, "baseline_feasible": 0.0,
+             "arrivals": 1.0}
     for point, by_planner in points.items():
         first = next(iter(by_planner.values()))
         cells_point = [short_value(first[k]) for k in keys]
@@ -164,6 +166,12 @@ def family_table(name, path):
                 if avs < 0:
                     losses["avoidance energy"].append(f"{label} ({avs:+.0f}% vs {aname})")
             c = number(ours, "collisions_mean")
+            stats["collisions"] += c or 0.0
+            stats["feasible"] += number(ours, "feasible_obstacle_violations_mean") or 0.0
+            stats["baseline_feasible"] += min(
+                (number(r, "feasible_obstacle_violations_mean") or 0.0) for r in baselines.values()) \
+                if baselines else 0.0
+            stats["arrivals"] = min(stats["arrivals"], number(ours, "reached_goal_mean") or 0.0)
             if c is not None and c > 0:
                 losses["collides"].append(f"{label} ({c:.2f}/run)")
             # Holding D_obs: more feasible violation steps than the baseline that violates least.
@@ -207,6 +215,36 @@ def family_table(name, path):
     out.append("**Where E2Coop loses:** " + (" | ".join(parts) if parts else "nowhere in this family") +
                ("" if has_avoid else " (avoidance energy not measured by this build)") + ".")
     out.append("")
+    stats["turning"] = sum(turning_savings) / len(turning_savings) if turning_savings else None
+    stats["avoidance"] = sum(avoid_savings) / len(avoid_savings) if avoid_savings else None
+    return "\n".join(out), stats
+
+
+def overview(all_stats):
+    """One row per family and the means over the families (issue 13's criteria are on these)."""
+    out = ["## Overview", "",
+           "Per family: E2Coop's mean saving over its points against the better baseline at each "
+           "point, the E2Coop collision steps and feasible D_obs violation steps per flight summed "
+           "over the points (and, for comparison, the fewest feasible violation steps of a baseline "
+           "at each point, summed), and the least arrival rate of E2Coop at any point.", "",
+           "| family | points | turning saving | avoidance saving | collisions | feasible D_obs viol. "
+           "(E2Coop) | (best baseline) | least arrivals |", "|---|---|---|---|---|---|---|---|"]
+    f = lambda v: "n/a" if v is None else f"{v:+.1f}%"
+    for name, st in all_stats.items():
+        out.append(f"| {name} | {st['points']} | {f(st['turning'])} | {f(st['avoidance'])} | "
+                   f"{st['collisions']:.2f} | {st['feasible']:.1f} | {st['baseline_feasible']:.1f} | "
+                   f"{st['arrivals']:.2f} |")
+    ts = [st["turning"] for st in all_stats.values() if st["turning"] is not None]
+    avs = [st["avoidance"] for st in all_stats.values() if st["avoidance"] is not None]
+    if ts and avs:
+        out.append(f"| **all {len(all_stats)} families** | {sum(st['points'] for st in all_stats.values())} | "
+                   f"**{sum(ts) / len(ts):+.1f}%** (least {min(ts):+.1f}%) | "
+                   f"**{sum(avs) / len(avs):+.1f}%** (least {min(avs):+.1f}%) | "
+                   f"{sum(st['collisions'] for st in all_stats.values()):.2f} | "
+                   f"{sum(st['feasible'] for st in all_stats.values()):.1f} | "
+                   f"{sum(st['baseline_feasible'] for st in all_stats.values()):.1f} | "
+                   f"{min(st['arrivals'] for st in all_stats.values()):.2f} |")
+    out.append("")
     return "\n".join(out)
 
 
@@ -224,8 +262,13 @@ def main():
             "FFPSO and PPSO at that point, named in brackets (positive: E2Coop spends less); collisions "
             "and D_obs violations are steps per flight (means); arrivals the fraction of runs that "
             "reached the goal; min obs the mean closest approach to an obstacle.", ""]
+    tables, all_stats = [], OrderedDict()
     for f in ordered:
-        text.append(family_table(f, os.path.join(root, f, "summary.csv")))
+        t, st = family_table(f, os.path.join(root, f, "summary.csv"))
+        tables.append(t)
+        all_stats[f] = st
+    text.append(overview(all_stats))
+    text.extend(tables)
     path = os.path.join(root, "tables.md")
     tmp = path + ".tmp"
     with open(tmp, "w") as out:

@@ -239,6 +239,11 @@ std::vector<ScenarioKeySpec> declare() {
           "D_a grows by this times the obstacle's perceived speed (a faster obstacle is avoided "
           "earlier; the paper's prototype: D_a = 60 m, 1 s); the obstacle must still be within "
           "R_d"),
+      key("sensing.release_window", Type::Number, in<&S::sensing, &R::release_window>, 3.0,
+          kDurationOrZero, "s",
+          "a member that has an obstacle behind it and outside D_a stays avoiding while the "
+          "obstacle, at its closing rate, would come within D_a within this time (a fast chaser); "
+          "0: outside D_a is enough"),
       key("sensing.range_noise", Type::Number, in<&S::sensing, &R::range_noise>, 0.0, kDistanceOrZero,
           "m", "standard deviation of a measured range"),
       key("sensing.bearing_noise_deg", Type::Angle, in<&S::sensing, &R::bearing_noise>, 0.0,

@@ -527,9 +527,10 @@ void Simulator::updateThreats() {
   // The swarm starts avoiding an obstacle when any member is within D_a of it (D_a plus
   // avoid_lead_time times the obstacle's perceived speed). A member stops
   // avoiding it once the obstacle is behind the member (relative to the swarm's direction of
-  // travel) and either outside D_a or receding from it (a member that followed a contour round a
-  // standing obstacle would otherwise orbit it, inside D_a, for ever); the obstacle stops being a
-  // threat when every member has passed it.
+  // travel) and either receding from it (a member that followed a contour round a standing
+  // obstacle would otherwise orbit it, inside D_a, for ever) or outside D_a and closing in too
+  // slowly to come within D_a in sensing.release_window; the obstacle stops being a threat when
+  // every member has passed it.
   const Vec2 travel = unitOr(scenario_.swarm.destination - centroidOf(members_),
                              Vec2(std::cos(scenario_.swarm.heading), std::sin(scenario_.swarm.heading)));
   std::fill(modes_.begin(), modes_.end(), Mode::Nominal);
@@ -550,7 +551,12 @@ void Simulator::updateThreats() {
                            members_[i].speed * Vec2(std::cos(members_[i].heading),
                                                     std::sin(members_[i].heading));
       const bool receding = rel.dot(closing) > 0.0;  // d/dt |rel| > 0
-      passed[i] = rel.dot(travel) < 0.0 && (d > da || receding);
+      // Outside D_a is not enough when the obstacle closes in from behind (a fast crosser or a
+      // chaser): the member is released only if, at its closing rate, the obstacle would take
+      // longer than sensing.release_window to come within D_a.
+      const double closing_rate = receding || d <= 0.0 ? 0.0 : -rel.dot(closing) / d;
+      passed[i] = rel.dot(travel) < 0.0 &&
+                  (receding || d - da > closing_rate * scenario_.sensing.release_window);
       anyone_before = anyone_before || !passed[i];
     }
     active_[j] = detected_[j] && (triggered || (active_[j] && anyone_before));

@@ -61,6 +61,9 @@ struct SensingSpec {
   /// s: D_a grows by this times the obstacle's (perceived) speed (the paper's prototype: D_a =
   /// 60 m + v_obs x 1 s; E2COOP-SPEC section 8).
   double avoid_lead_time = 0.0;
+  /// s: a member that has the obstacle behind it and outside D_a stays avoiding while the obstacle,
+  /// at its closing rate, would come within D_a within this time; 0: outside D_a releases it.
+  double release_window = 3.0;
   double range_noise = 0.0;       ///< m, standard deviation
   double bearing_noise = 0.0;     ///< rad (the file's bearing_noise_deg), standard deviation
   double dropout = 0.0;           ///< probability

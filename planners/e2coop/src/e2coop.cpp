@@ -119,7 +119,16 @@ const ParamTable<E2CoopParams>& E2Coop::parameters() {
                "only")
           .add("escape_turn_deg", &P::escape_turn_deg, 0.0, 0.0, 180.0,
                "deg: the clearance term sees a candidate keep turning at its curvature until its "
-               "heading has changed this much, then straight on (0: straight after one step)");
+               "heading has changed this much, then straight on (0: straight after one step)")
+          .add("d_obs_ramp", &P::d_obs_ramp, 0.0, 0.0, 100.0,
+               "m: with keep_d_obs, an obstacle's shortfall counts per this many metres inside "
+               "D_obs plus d_obs_margin (0: as a fraction of that distance, like members)")
+          .add("d_obs_urgency", &P::d_obs_urgency, 0.0, 0.0, 60.0,
+               "s: with keep_d_obs, a predicted shortfall t s ahead counts min(1, this / t) of "
+               "itself (0: the closest approach over obstacle_horizon counts in full)")
+          .add("speed_trend", &P::speed_trend, 0, 0, 1,
+               "1: obstacles are checked against a candidate that keeps changing its speed as in "
+               "its first step, within the speed band (speed_choice); 0: at its first step's speed");
   return table;
 }
 
@@ -195,6 +204,18 @@ Arc E2Coop::planMember(const EnvironmentField& field, const UavState& member, co
     const double d_s = edge_radius > 0.0 ? edge_radius : fieldParams().d_obs;
     options.edge_gradient = 2.0 * std::max(member.speed, 1e-3) / (d_s * d_s * d_s);
   }
+  // The speed band of this step: [min_speed_ratio v_s, v_s] (and the simulator's limit), within
+  // max_acceleration of the present speed.
+  const double vs = context_.cruise_speed;
+  const double dv = params_.max_acceleration * dt;
+  double v_lo = std::max(params_.min_speed_ratio * vs, member.speed - dv);
+  double v_hi = std::min(std::min(vs, context_.max_speed), member.speed + dv);
+  v_hi = std::max(v_hi, v_lo);
+  if (speed_choice && params_.speed_trend != 0) {
+    options.speed_trend = true;
+    options.min_speed = std::min(params_.min_speed_ratio * vs, v_lo);
+    options.max_speed = std::max(std::min(vs, context_.max_speed), v_hi);
+  }
   const ArcFitness fitness(field, member.position, heading, level, length, dt, options, clearances);
 
   // omega's interval: within the junction's jump of the current heading and, where possible, within
@@ -256,11 +277,6 @@ Arc E2Coop::planMember(const EnvironmentField& field, const UavState& member, co
   }
   // Choosing speed too: [omega, kappa, v] within the speed band and the acceleration limit.
   using V = Eigen::Vector3d;
-  const double vs = context_.cruise_speed;
-  const double dv = params_.max_acceleration * dt;
-  double v_lo = std::max(params_.min_speed_ratio * vs, member.speed - dv);
-  double v_hi = std::min(std::min(vs, context_.max_speed), member.speed + dv);
-  v_hi = std::max(v_hi, v_lo);
   const double v0 = std::clamp(member.speed, v_lo, v_hi);
   const V lo(course + w_lo, -params_.max_curvature, v_lo);
   const V hi(course + w_hi, params_.max_curvature, v_hi);
@@ -404,20 +420,32 @@ void E2Coop::plan(const SwarmView& view, std::vector<Arc>& arcs) {
       keep ? std::clamp(int(std::ceil(params_.obstacle_horizon / context_.time_step - 1e-9)), 1, 64)
            : steps;
   std::vector<Clearances::Body> obstacle_bodies;
+  std::vector<int> body_obstacle;  // which obstacle each body is
   std::vector<std::vector<Vec2>> obstacle_paths(clearing ? view.obstacles.size() : 0);
   if (clearing) {
     for (std::size_t j = 0; j < view.obstacles.size(); ++j) {
       const ObstacleState& o = view.obstacles[j];
       for (int h = 1; h <= obstacle_steps; ++h)
         obstacle_paths[j].push_back(o.position + o.velocity * (context_.time_step * h));
+      // Contact (plus obstacle_margin), as with every body: never capped.
       Clearances::Body b;
       b.start = o.position;
-      b.separation = keep ? field_params.forbiddenRadius(o.radius) + params_.d_obs_margin
-                          : context_.uav_radius + o.radius + params_.obstacle_margin;
-      if (keep) b.weight = params_.obstacle_weight;
+      b.separation = context_.uav_radius + o.radius + params_.obstacle_margin;
       b.straight_on = true;
       b.path = &obstacle_paths[j];
       obstacle_bodies.push_back(b);
+      body_obstacle.push_back(int(j));
+      if (keep) {
+        // D_obs (plus d_obs_margin), per d_obs_ramp metres, at most one ramp's worth: kept as
+        // firmly as the planner can without being pushed into a building or a member.
+        b.separation = field_params.forbiddenRadius(o.radius) + params_.d_obs_margin;
+        b.weight = params_.obstacle_weight;
+        b.ramp = params_.d_obs_ramp;
+        if (b.ramp > 0.0) b.cap = 1.0;
+        b.urgency = params_.d_obs_urgency;
+        obstacle_bodies.push_back(b);
+        body_obstacle.push_back(int(j));
+      }
     }
   }
   auto neighbours = [&](std::size_t i) {
@@ -435,7 +463,8 @@ void E2Coop::plan(const SwarmView& view, std::vector<Arc>& arcs) {
         view.members[i].speed * context_.time_step * obstacle_steps;
     for (std::size_t j = 0; j < obstacle_bodies.size(); ++j) {
       const auto& b = obstacle_bodies[j];
-      const double travel = view.obstacles[j].velocity.norm() * context_.time_step * obstacle_steps;
+      const double travel = view.obstacles[std::size_t(body_obstacle[j])].velocity.norm() *
+                            context_.time_step * obstacle_steps;
       if ((view.members[i].position - b.start).norm() < obstacle_reach + travel + b.separation)
         out.push_back(b);
     }

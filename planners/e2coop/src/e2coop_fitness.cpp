@@ -135,21 +135,31 @@ double ArcFitness::clearanceTerm(double omega, double kappa, double speed) const
       straight[0] = arcEnd(step_arc);
       double heading = omega + kappa * length;
       const double limit = options_.escape_turn;
+      // With speed_trend, the candidate keeps changing its speed as it did in its first step
+      // (slowing down or speeding up at that rate) until the band's limit.
+      const bool trend = options_.speed_trend && duration_ > 0.0 &&
+                         options_.max_speed >= options_.min_speed;
+      const double rate = trend ? speed - options_.entry_speed : 0.0;
+      double v = speed, len = length;
       for (int h = 1; h < kMaxSteps; ++h) {
+        if (trend) {
+          v = std::clamp(v + rate, options_.min_speed, options_.max_speed);
+          len = v * duration_;
+        }
         const double turned = wrapAngle(heading - previous_heading_);
         double k = 0.0;
         if (limit > 0.0 && std::abs(turned) < limit && kappa != 0.0 &&
             (turned == 0.0 || (turned > 0.0) == (kappa > 0.0))) {
           // Turn on, but not past the limit.
           const double room = limit - std::abs(turned);
-          k = std::copysign(std::min(std::abs(kappa), room / std::max(length, 1e-9)), kappa);
+          k = std::copysign(std::min(std::abs(kappa), room / std::max(len, 1e-9)), kappa);
         }
         if (k == 0.0) {
-          straight[h] = straight[h - 1] + length * Vec2(std::cos(heading), std::sin(heading));
+          straight[h] = straight[h - 1] + len * Vec2(std::cos(heading), std::sin(heading));
         } else {
-          step_arc = {straight[h - 1], heading, k, length};
+          step_arc = {straight[h - 1], heading, k, len};
           straight[h] = arcEnd(step_arc);
-          heading += k * length;
+          heading += k * len;
         }
       }
       straight_done = true;
@@ -165,6 +175,26 @@ double ArcFitness::clearanceTerm(double omega, double kappa, double speed) const
     const double s2 = body.separation * body.separation;
     double closest2 = s2;
     Vec2 a = start_, b = body.start;
+    auto shortfall = [&](double d2) {
+      return std::min(body.cap, body.ramp > 0.0 ? (body.separation - std::sqrt(d2)) / body.ramp
+                                                : 1.0 - std::sqrt(d2) / body.separation);
+    };
+    if (body.urgency > 0.0) {
+      // The worst step, each weighted by how soon it comes (min(1, urgency / t)).
+      double worst = 0.0;
+      for (int h = 0; h < n; ++h) {
+        const Vec2& b_next = path[std::size_t(h)];
+        const double d2 = closestOnSegment2(a, own[h], b, b_next);
+        if (d2 < s2) {
+          const double x = shortfall(d2);
+          worst = std::max(worst, x * x * std::min(1.0, body.urgency / (duration_ * (h + 1))));
+        }
+        a = own[h];
+        b = b_next;
+      }
+      sum += body.weight * worst;
+      continue;
+    }
     for (int h = 0; h < n; ++h) {
       const Vec2& b_next = path[std::size_t(h)];
       closest2 = std::min(closest2, closestOnSegment2(a, own[h], b, b_next));
@@ -182,7 +212,7 @@ double ArcFitness::clearanceTerm(double omega, double kappa, double speed) const
       }
     }
     if (closest2 >= s2) continue;
-    const double x = 1.0 - std::sqrt(closest2) / body.separation;
+    const double x = shortfall(closest2);
     sum += body.weight * x * x;
   }
   if (options_.static_margin > 0.0) {

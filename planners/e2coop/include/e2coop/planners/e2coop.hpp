@@ -65,6 +65,9 @@ struct E2CoopParams {
   double release_horizon;
   int pass_behind;
   double escape_turn_deg;
+  double d_obs_ramp;
+  double d_obs_urgency;
+  int speed_trend;
 };
 
 class E2Coop {

@@ -24,6 +24,7 @@
 // the virtual leader: the arc that runs along the member's own contour scores best.
 
 #include <cmath>
+#include <limits>
 #include <vector>
 
 #include "e2coop/energy.hpp"
@@ -71,6 +72,10 @@ struct FitnessOptions {
   /// is also weighted by (v / v_s)^2, the paper's e_v being proportional to v^2.
   double cruise_speed = 0.0;
   double entry_speed = 0.0;
+  /// A body with `straight_on` sees the candidate keep changing its speed at the rate of its first
+  /// step (candidate speed - entry_speed per step) within [min_speed, max_speed], m/s.
+  bool speed_trend = false;
+  double min_speed = 0.0, max_speed = 0.0;
 };
 
 /// What a member keeps clear of while it plans (not in the paper; E2COOP-SPEC leaves members'
@@ -104,6 +109,17 @@ struct Clearances {
     /// (over the candidate's horizon) and the closer approach of the two predictions counts.
     const std::vector<Vec2>* turning_path = nullptr;
     double weight = 1.0;  ///< multiplies this body's share of f_c
+    /// m. 0: the shortfall counts as a fraction of the separation, max(0, 1 - d / separation);
+    /// > 0: in units of this many metres, max(0, separation - d) / ramp (a steep wall for a large
+    /// separation such as D_obs, where a fraction would make a metre inside nearly free).
+    double ramp = 0.0;
+    /// The shortfall counts at most this much (a safeguard kept softly must not outweigh contact
+    /// with a building or another body, which count without a cap).
+    double cap = std::numeric_limits<double>::infinity();
+    /// s. 0: the closest approach over the horizon counts. > 0: the worst step does, each step's
+    /// shortfall squared weighted by min(1, urgency / t), t the time at the end of that step (a
+    /// shortfall predicted far ahead, from a straight-line prediction, counts less than one soon).
+    double urgency = 0.0;
   };
   std::vector<Body> bodies;
   struct Wall {
