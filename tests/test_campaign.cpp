@@ -243,6 +243,21 @@ TEST(CampaignE2CoopRegression, MembersTurningSideBySideOrHeadOnKeepApart) {
   EXPECT_GT(without.metrics.uav_violations, 0);
 }
 
+// The 1000-case campaign's two collisions with keep_d_obs (issue 13): slow swarms (4.6 and
+// 5.4 m/s) among several faster obstacles, where keeping D_obs from one obstacle drew a member into
+// another (seed 946: it held its course into an obstacle closing from 44 m). The contact share of
+// the clearance term now outweighs any D_obs share (contact_weight 10); with the earlier weight 1
+// both collide again.
+TEST(CampaignE2CoopRegression, KeepingD_obsFromOneObstacleNeverBuysContactWithAnother) {
+  for (unsigned seed : {690u, 946u}) {
+    const Scenario s = randomScenario(seed, false);
+    ASSERT_TRUE(assessAvoidability(s).avoidable) << seed;
+    EXPECT_FALSE(judgeFlight(fly(s, seed)).collided) << "seed " << seed;
+    EXPECT_TRUE(judgeFlight(fly(s, seed, {{"contact_weight", 1.0}})).collided)
+        << "seed " << seed << " no longer shows the failure without the contact weight";
+  }
+}
+
 TEST(CampaignCommand, ReplayReproducesTheCampaignsRecord) {
   const std::string out = tempDir("run"), replay = tempDir("replay");
   fs::remove_all(out);

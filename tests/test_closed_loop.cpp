@@ -19,15 +19,20 @@ std::string scenarioPath(const std::string& name) {
 }
 
 Flight fly(const std::string& scenario, const std::vector<std::string>& overrides = {},
-           std::uint64_t seed = 1) {
+           std::uint64_t seed = 1, const std::string& name = "E2Coop") {
   static PlannerRegistry registry;
   static PluginLoader loader;
-  loader.load("e2coop_planners", registry);  // the module built next to this test
+  static const bool loaded = [] {
+    loader.load("e2coop_planners", registry);  // the modules built next to this test
+    loader.load("e2coop_baselines", registry);
+    return true;
+  }();
+  (void)loaded;
   const Scenario s = loadScenario(scenarioPath(scenario), overrides);
   const auto config = loadPlannerConfig(std::string(E2COOP_SOURCE_DIR) + "/benchmarks/planners.yaml");
-  auto planner = instantiate(config, "E2Coop", registry);
+  auto planner = instantiate(config, name, registry);
   Simulator sim(s, *planner, seed);
-  return sim.run("E2Coop", "e2coop/E2Coop");
+  return sim.run(name, name);
 }
 
 class DemoFlight : public ::testing::TestWithParam<std::string> {};
@@ -64,6 +69,29 @@ INSTANTIATE_TEST_SUITE_P(FrontAndSide, PaperScenario,
                          ::testing::Combine(::testing::Values("obstacle_in_front",
                                                               "obstacle_on_side"),
                                             ::testing::Values(0, 5, 10)));
+
+// Issue 13's reproducers: members ran ahead of an obstacle crossing faster than the swarm, turned
+// some 80 deg off course and were caught from behind. At 6 m/s against the swarm's 5 m/s D_obs
+// can be held, and E2Coop holds it; at 12 m/s it cannot (feasibility.hpp), and E2Coop comes no
+// closer than the criterion's best manoeuvre would. Both times it uses less energy than PPSO.
+TEST(ClosedLoop, ACrossingObstacleFasterThanTheSwarmIsPassedAtD_obsOrAsCloseAsUnavoidable) {
+  for (const char* obstacle_speed : {"6", "12"}) {
+    const std::vector<std::string> set = {"swarm.speed=5",
+                                          std::string("obstacles[0].speed=") + obstacle_speed};
+    const Flight f = fly("obstacle_on_side", set);
+    const Flight ppso = fly("obstacle_on_side", set, 1, "PPSO");
+    const FlightMetrics& m = f.metrics;
+    SCOPED_TRACE(std::string("obstacle at ") + obstacle_speed + " m/s");
+    EXPECT_TRUE(m.reached_goal);
+    EXPECT_EQ(m.collisions, 0);
+    EXPECT_EQ(m.feasible_obstacle_violations, 0) << "closest " << m.min_obstacle_distance;
+    EXPECT_LE(m.infeasible_shortfall, 0.0);
+    EXPECT_LT(m.avoidance_energy, ppso.metrics.avoidance_energy);
+    EXPECT_LT(m.turning_energy, ppso.metrics.turning_energy);
+  }
+  // The 6 m/s crossing keeps D_obs outright.
+  EXPECT_EQ(fly("obstacle_on_side", {"swarm.speed=5", "obstacles[0].speed=6"}).metrics.obstacle_violations, 0);
+}
 
 TEST(ClosedLoop, SameSeedSameFlightDifferentSeedDifferentFlight) {
   const auto a = fly("obstacle_in_front", {}, 4), b = fly("obstacle_in_front", {}, 4),

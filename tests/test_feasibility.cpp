@@ -59,5 +59,28 @@ TEST(Feasibility, AFasterTurnMakesACloseCallFeasible) {
   EXPECT_TRUE(canHoldSafeguard(headOn(60, 10), limits(16, 1.5)));
 }
 
+TEST(Feasibility, TheBestDistanceAgreesWithTheVerdictAndBeatsFlyingStraightOn) {
+  // Over a sweep of head-on and offset encounters: the family's best distance reaches the
+  // required distance exactly when the encounter is feasible, and is never worse than the
+  // straight-on member's closest approach (straight on is one of the family's manoeuvres).
+  int feasible = 0, infeasible = 0;
+  for (double distance : {25.0, 40.0, 60.0, 90.0}) {
+    for (double v_obs : {0.0, 5.0, 10.0, 20.0}) {
+      for (double offset : {0.0, 6.0, 14.0}) {
+        const Encounter e = headOn(distance, v_obs, offset);
+        const EncounterLimits l = limits(16);
+        const double best = bestSafeguardDistance(e, l);
+        const bool holds = canHoldSafeguard(e, l);
+        EXPECT_EQ(best >= l.required_distance, holds) << distance << " " << v_obs << " " << offset;
+        // Head-on along x: the straight-on closest approach is the lateral offset.
+        EXPECT_GE(best + 1e-9, offset) << distance << " " << v_obs << " " << offset;
+        (holds ? feasible : infeasible) += 1;
+      }
+    }
+  }
+  EXPECT_GT(feasible, 0);
+  EXPECT_GT(infeasible, 0);
+}
+
 }  // namespace
 }  // namespace e2coop

@@ -146,7 +146,7 @@ def family_table(name, path):
               "violates D_obs more (feasible steps)": [], "arrives less": []}
     turning_savings, avoid_savings = [], []
     stats = {"points": len(points), "collisions": 0.0, "feasible": 0.0, "baseline_feasible": 0.0,
-             "arrivals": 1.0}
+             "arrivals": 1.0, "shortfall": None}
     for point, by_planner in points.items():
         first = next(iter(by_planner.values()))
         cells_point = [short_value(first[k]) for k in keys]
@@ -172,6 +172,9 @@ def family_table(name, path):
                 (number(r, "feasible_obstacle_violations_mean") or 0.0) for r in baselines.values()) \
                 if baselines else 0.0
             stats["arrivals"] = min(stats["arrivals"], number(ours, "reached_goal_mean") or 0.0)
+            sf = number(ours, "infeasible_shortfall_max")
+            if sf is not None:
+                stats["shortfall"] = max(stats["shortfall"] or 0.0, sf)
             if c is not None and c > 0:
                 losses["collides"].append(f"{label} ({c:.2f}/run)")
             # Holding D_obs: more feasible violation steps than the baseline that violates least.
@@ -226,14 +229,18 @@ def overview(all_stats):
            "Per family: E2Coop's mean saving over its points against the better baseline at each "
            "point, the E2Coop collision steps and feasible D_obs violation steps per flight summed "
            "over the points (and, for comparison, the fewest feasible violation steps of a baseline "
-           "at each point, summed), and the least arrival rate of E2Coop at any point.", "",
+           "at each point, summed), the least arrival rate of E2Coop at any point, and the most an "
+           "E2Coop member came closer than the feasibility criterion's best manoeuvre in an "
+           "encounter where D_obs could not be held (`infeasible_shortfall`, worst run; n/a: a "
+           "build without the metric).", "",
            "| family | points | turning saving | avoidance saving | collisions | feasible D_obs viol. "
-           "(E2Coop) | (best baseline) | least arrivals |", "|---|---|---|---|---|---|---|---|"]
+           "(E2Coop) | (best baseline) | least arrivals | infeasible shortfall (m) |",
+           "|---|---|---|---|---|---|---|---|---|"]
     f = lambda v: "n/a" if v is None else f"{v:+.1f}%"
     for name, st in all_stats.items():
         out.append(f"| {name} | {st['points']} | {f(st['turning'])} | {f(st['avoidance'])} | "
                    f"{st['collisions']:.2f} | {st['feasible']:.1f} | {st['baseline_feasible']:.1f} | "
-                   f"{st['arrivals']:.2f} |")
+                   f"{st['arrivals']:.2f} | {fmt(st['shortfall'], 2)} |")
     ts = [st["turning"] for st in all_stats.values() if st["turning"] is not None]
     avs = [st["avoidance"] for st in all_stats.values() if st["avoidance"] is not None]
     if ts and avs:
@@ -243,7 +250,8 @@ def overview(all_stats):
                    f"{sum(st['collisions'] for st in all_stats.values()):.2f} | "
                    f"{sum(st['feasible'] for st in all_stats.values()):.1f} | "
                    f"{sum(st['baseline_feasible'] for st in all_stats.values()):.1f} | "
-                   f"{min(st['arrivals'] for st in all_stats.values()):.2f} |")
+                   f"{min(st['arrivals'] for st in all_stats.values()):.2f} | "
+                   f"{fmt(max((st['shortfall'] for st in all_stats.values() if st['shortfall'] is not None), default=None), 2)} |")
     out.append("")
     return "\n".join(out)
 

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 namespace e2coop {
 namespace {
@@ -30,35 +31,51 @@ Vec2 flown(const Encounter& e, double delay, double rate, double tau, double t) 
   return p;
 }
 
-}  // namespace
-
-bool canHoldSafeguard(const Encounter& e, const EncounterLimits& l) {
+/// Over the family, the least distance each manoeuvre keeps; stops at the first manoeuvre that
+/// keeps `stop_at` (canHoldSafeguard) or, with stop_at infinite, returns the best of them.
+double familyBest(const Encounter& e, const EncounterLimits& l, double stop_at) {
   const double need = l.required_distance;
-  if ((e.member - e.obstacle).norm() < need) return false;
+  const double start = (e.member - e.obstacle).norm();
+  if (start < need && std::isfinite(stop_at)) return start;
   const double dt = std::max(l.time_step, 1e-3);
   // Long enough for the obstacle to pass whatever the member does: the time to close the present
   // distance plus the safeguard at the slowest closing speed that still matters, and a half turn.
   const double relative = std::max(1.0, (e.obstacle_velocity.norm() + e.speed));
   const double half_turn = l.max_turn_rate > 0 ? kPi / l.max_turn_rate : 0.0;
-  const double horizon =
-      std::min(120.0, 2.0 * ((e.member - e.obstacle).norm() + need) / relative + half_turn + dt);
+  const double horizon = std::min(120.0, 2.0 * (start + need) / relative + half_turn + dt);
   const double sample = dt / 4.0;
+  double best = 0.0;
   for (int k = 0; k < kRates; ++k) {
     // Rates from 0 outwards, alternating sides: the easy manoeuvres are found first.
     const int side = (k % 2 == 0) ? 1 : -1;
     const double rate = side * l.max_turn_rate * double((k + 1) / 2) / double(kRates / 2);
     const double longest = std::abs(rate) > 0 ? kPi / std::abs(rate) : 0.0;
     for (double tau = 0.0; tau <= longest + 1e-9; tau += 2.0 * dt) {
-      bool holds = true;
-      for (double t = 0.0; t <= horizon && holds; t += sample) {
+      // This manoeuvre's least distance; abandoned once it cannot keep stop_at (when finite) or
+      // is no better than the best so far.
+      const bool holding = std::isfinite(stop_at);
+      double least = std::numeric_limits<double>::infinity();
+      for (double t = 0.0; t <= horizon; t += sample) {
         const Vec2 o = e.obstacle + e.obstacle_velocity * t;
-        holds = (flown(e, dt, rate, tau, t) - o).norm() >= need;
+        least = std::min(least, (flown(e, dt, rate, tau, t) - o).norm());
+        if (holding ? least < stop_at : least <= best) break;
       }
-      if (holds) return true;
+      best = std::max(best, least);
+      if (best >= stop_at) return best;
       if (std::abs(rate) < 1e-12) break;  // straight on: tau does not matter
     }
   }
-  return false;
+  return best;
+}
+
+}  // namespace
+
+bool canHoldSafeguard(const Encounter& e, const EncounterLimits& l) {
+  return familyBest(e, l, l.required_distance) >= l.required_distance;
+}
+
+double bestSafeguardDistance(const Encounter& e, const EncounterLimits& l) {
+  return familyBest(e, l, std::numeric_limits<double>::infinity());
 }
 
 }  // namespace e2coop

@@ -157,6 +157,11 @@ const std::vector<MetricDecl>& flightMetricDecls() {
        "of those, the pairs whose encounter could have held `safety.d_obs` when it started "
        "(feasibility.hpp): the violations a planner is to blame for",
        &M::feasible_obstacle_violations, logged},
+      {"infeasible_shortfall", "m",
+       "over the encounters that could not hold `safety.d_obs` when they started: the most a "
+       "member came closer (surface to surface) than the best manoeuvre of the criterion's family "
+       "would have kept (feasibility.hpp, bestSafeguardDistance); 0: never closer",
+       &M::infeasible_shortfall, logged},
       {"uav_violations", "count",
        "member pairs closer than `safety.d_v2v` surface to surface at some moment of a step, "
        "summed over steps",

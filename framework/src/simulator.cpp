@@ -305,6 +305,11 @@ class Simulator::Recorder {
       for (std::size_t j = 0; j < obstacles.size(); ++j) {
         const Pass p = sweptPair(paths_[i], paths_[n + j], r_uav + obstacles[j].radius, d_obs);
         u.min_obstacle_distance = std::min(u.min_obstacle_distance, p.surface);
+        if (feasible[i][j] == 0) {
+          if (closest_.size() != n) closest_.assign(n, {});
+          if (closest_[i].size() != obstacles.size()) closest_[i].resize(obstacles.size(), kInfinity);
+          closest_[i][j] = std::min(closest_[i][j], p.surface);
+        }
         if (p.violation < kInfinity) {
           obs_violation[i] = true;
           ++flight_.metrics.obstacle_violations;
@@ -417,6 +422,15 @@ class Simulator::Recorder {
   std::map<Key, SafetyEpisode> open_;
   std::vector<Key> touched_;
   std::vector<std::vector<Vec2>> paths_;  ///< sweep(): every body at the step's sample times
+  /// Per member and obstacle whose encounter could not hold d_obs: the closest approach since it
+  /// started, surface to surface (sized when the first such encounter is swept).
+  std::vector<std::vector<double>> closest_;
+
+ public:
+  /// The closest approach in each infeasible encounter (empty rows: none; kInfinity: not swept).
+  const std::vector<std::vector<double>>& infeasibleClosest() const { return closest_; }
+
+ private:
   Flight flight_;
 };
 
@@ -453,6 +467,7 @@ Simulator::Simulator(const Scenario& scenario, LocalPlanner& planner, std::uint6
     perception_ = std::make_unique<Perception>(scenario, n, obstacles_.size(), seed);
   active_.assign(obstacles_.size(), false);
   encounters_.assign(n, std::vector<signed char>(obstacles_.size(), -1));
+  predicted_best_.assign(n, std::vector<double>(obstacles_.size(), std::nan("")));
   modes_.assign(n, Mode::Nominal);
 
   const Vec2 centre = centroidOf(members_);
@@ -577,6 +592,9 @@ void Simulator::updateThreats() {
       limits.max_turn_rate = context_.max_turn_rate;
       limits.time_step = scenario_.time_step;
       encounters_[i][j] = canHoldSafeguard(e, limits) ? 1 : 0;
+      if (encounters_[i][j] == 0 && reference_energy_)
+        predicted_best_[i][j] = bestSafeguardDistance(e, limits) - obstacles_[j].radius -
+                                scenario_.swarm.uav_radius;
     }
     for (std::size_t i = 0; i < members_.size(); ++i)
       if (!passed[i]) modes_[i] = Mode::Avoiding;
@@ -706,6 +724,14 @@ Flight Simulator::finish(const std::string& planner_name, const std::string& pla
     const ReferenceFlight& ref = referenceFlight(scenario_, seed_);
     FlightMetrics& m = flight.metrics;
     m.reference_flight_energy = ref.flight_energy;
+    // How much closer than the criterion's best manoeuvre a member came where d_obs could not be
+    // held.
+    const auto& closest = recorder_->infeasibleClosest();
+    for (std::size_t i = 0; i < closest.size() && i < predicted_best_.size(); ++i)
+      for (std::size_t j = 0; j < closest[i].size() && j < predicted_best_[i].size(); ++j)
+        if (std::isfinite(predicted_best_[i][j]) && std::isfinite(closest[i][j]))
+          m.infeasible_shortfall =
+              std::max(m.infeasible_shortfall, predicted_best_[i][j] - closest[i][j]);
     m.avoidance_energy = m.flight_energy - ref.flight_energy;
     for (std::size_t i = 0; i < m.uavs.size() && i < ref.uav_flight_energy.size(); ++i) {
       m.uavs[i].reference_flight_energy = ref.uav_flight_energy[i];

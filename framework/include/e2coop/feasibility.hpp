@@ -34,4 +34,10 @@ struct EncounterLimits {
 /// start of the encounter until the obstacle is behind (the horizon covers the pass).
 bool canHoldSafeguard(const Encounter& encounter, const EncounterLimits& limits);
 
+/// The best the family can do: the largest least centre distance (m) any of its manoeuvres keeps
+/// from the start of the encounter over the same horizon. At least required_distance exactly when
+/// canHoldSafeguard is true (it is then that distance or more); for an infeasible encounter, the
+/// closest approach a planner could not have avoided within the family.
+double bestSafeguardDistance(const Encounter& encounter, const EncounterLimits& limits);
+
 }  // namespace e2coop

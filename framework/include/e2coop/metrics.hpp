@@ -92,6 +92,9 @@ struct FlightMetrics {
   int obstacle_violations = 0;  ///< (member, obstacle) pairs inside d_obs, summed over steps
   /// Of those, the pairs whose encounter could have held d_obs (feasibility.hpp).
   int feasible_obstacle_violations = 0;
+  /// m: over the encounters that could not hold d_obs, the most a member came closer (surface to
+  /// surface) than the best manoeuvre of the criterion's family would have kept (0: never).
+  double infeasible_shortfall = 0.0;
   int uav_violations = 0;       ///< member pairs inside d_v2v, summed over steps
   double min_obstacle_distance = kInfinity;
   double min_uav_distance = kInfinity;

@@ -121,6 +121,9 @@ class Simulator {
   /// Per member and obstacle: could the member hold d_obs when the encounter started (1), not
   /// (0), not started yet (-1).
   std::vector<std::vector<signed char>> encounters_;
+  /// Per member and obstacle whose encounter could not hold d_obs: the surface distance the best
+  /// manoeuvre of the criterion's family keeps (bestSafeguardDistance); NaN otherwise.
+  std::vector<std::vector<double>> predicted_best_;
   std::vector<Mode> modes_;
   SwarmView view_;
   double time_ = 0.0;

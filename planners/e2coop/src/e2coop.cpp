@@ -128,7 +128,11 @@ const ParamTable<E2CoopParams>& E2Coop::parameters() {
                "itself (0: the closest approach over obstacle_horizon counts in full)")
           .add("speed_trend", &P::speed_trend, 0, 0, 1,
                "1: obstacles are checked against a candidate that keeps changing its speed as in "
-               "its first step, within the speed band (speed_choice); 0: at its first step's speed");
+               "its first step, within the speed band (speed_choice); 0: at its first step's speed")
+          .add("contact_weight", &P::contact_weight, 10.0, 0.0, 1000.0,
+               "multiplier of an obstacle's contact share of the clearance term (body contact "
+               "plus obstacle_margin): above the D_obs share, so that keeping D_obs from one "
+               "obstacle never buys a collision with another (1: as before)");
   return table;
 }
 
@@ -431,6 +435,7 @@ void E2Coop::plan(const SwarmView& view, std::vector<Arc>& arcs) {
       Clearances::Body b;
       b.start = o.position;
       b.separation = context_.uav_radius + o.radius + params_.obstacle_margin;
+      b.weight = params_.contact_weight;
       b.straight_on = true;
       b.path = &obstacle_paths[j];
       obstacle_bodies.push_back(b);

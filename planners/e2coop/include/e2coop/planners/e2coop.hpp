@@ -68,6 +68,7 @@ struct E2CoopParams {
   double d_obs_ramp;
   double d_obs_urgency;
   int speed_trend;
+  double contact_weight;
 };
 
 class E2Coop {
