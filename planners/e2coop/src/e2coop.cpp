@@ -126,9 +126,10 @@ const ParamTable<E2CoopParams>& E2Coop::parameters() {
           .add("d_obs_urgency", &P::d_obs_urgency, 0.0, 0.0, 60.0,
                "s: with keep_d_obs, a predicted shortfall t s ahead counts min(1, this / t) of "
                "itself (0: the closest approach over obstacle_horizon counts in full)")
-          .add("speed_trend", &P::speed_trend, 0, 0, 1,
-               "1: obstacles are checked against a candidate that keeps changing its speed as in "
-               "its first step, within the speed band (speed_choice); 0: at its first step's speed")
+          .add("speed_trend", &P::speed_trend, 0, 0, 2,
+               "obstacles are checked against a candidate that keeps changing its speed as in its "
+               "first step, within the speed band (speed_choice): 1 for D_obs and contact, 2 for "
+               "contact only; 0: at its first step's speed")
           .add("contact_weight", &P::contact_weight, 10.0, 0.0, 1000.0,
                "multiplier of an obstacle's contact share of the clearance term (body contact "
                "plus obstacle_margin): above the D_obs share, so that keeping D_obs from one "
@@ -436,6 +437,7 @@ void E2Coop::plan(const SwarmView& view, std::vector<Arc>& arcs) {
       b.start = o.position;
       b.separation = context_.uav_radius + o.radius + params_.obstacle_margin;
       b.weight = params_.contact_weight;
+      b.speed_trend = params_.speed_trend != 0;
       b.straight_on = true;
       b.path = &obstacle_paths[j];
       obstacle_bodies.push_back(b);
@@ -448,6 +450,7 @@ void E2Coop::plan(const SwarmView& view, std::vector<Arc>& arcs) {
         b.ramp = params_.d_obs_ramp;
         if (b.ramp > 0.0) b.cap = 1.0;
         b.urgency = params_.d_obs_urgency;
+        b.speed_trend = params_.speed_trend == 1;
         obstacle_bodies.push_back(b);
         body_obstacle.push_back(int(j));
       }

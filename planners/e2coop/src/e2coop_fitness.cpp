@@ -126,44 +126,50 @@ double ArcFitness::clearanceTerm(double omega, double kappa, double speed) const
   // turning on at its curvature until its heading is escape_turn from the heading it started
   // from (0: not beyond the first step), then straight on (computed when a body asks for it).
   const Arc arc{start_, omega, kappa, length * horizon};
-  Vec2 curved[kMaxSteps], straight[kMaxSteps];
+  Vec2 curved[kMaxSteps], straight[kMaxSteps], trended[kMaxSteps];
   for (int h = 1; h <= horizon; ++h) curved[h - 1] = arcPoint(arc, length * h);
-  bool straight_done = false;
-  auto straightPath = [&]() -> const Vec2* {
-    if (!straight_done) {
-      Arc step_arc{start_, omega, kappa, length};
-      straight[0] = arcEnd(step_arc);
-      double heading = omega + kappa * length;
-      const double limit = options_.escape_turn;
-      // With speed_trend, the candidate keeps changing its speed as it did in its first step
-      // (slowing down or speeding up at that rate) until the band's limit.
-      const bool trend = options_.speed_trend && duration_ > 0.0 &&
-                         options_.max_speed >= options_.min_speed;
-      const double rate = trend ? speed - options_.entry_speed : 0.0;
-      double v = speed, len = length;
-      for (int h = 1; h < kMaxSteps; ++h) {
-        if (trend) {
-          v = std::clamp(v + rate, options_.min_speed, options_.max_speed);
-          len = v * duration_;
-        }
-        const double turned = wrapAngle(heading - previous_heading_);
-        double k = 0.0;
-        if (limit > 0.0 && std::abs(turned) < limit && kappa != 0.0 &&
-            (turned == 0.0 || (turned > 0.0) == (kappa > 0.0))) {
-          // Turn on, but not past the limit.
-          const double room = limit - std::abs(turned);
-          k = std::copysign(std::min(std::abs(kappa), room / std::max(len, 1e-9)), kappa);
-        }
-        if (k == 0.0) {
-          straight[h] = straight[h - 1] + len * Vec2(std::cos(heading), std::sin(heading));
-        } else {
-          step_arc = {straight[h - 1], heading, k, len};
-          straight[h] = arcEnd(step_arc);
-          heading += k * len;
-        }
+  bool straight_done = false, trended_done = false;
+  // With `trend`, the candidate keeps changing its speed as it did in its first step (slowing down
+  // or speeding up at that rate) until the band's limit (options' speed_trend).
+  auto manoeuvre = [&](bool trend, Vec2* out) {
+    Arc step_arc{start_, omega, kappa, length};
+    out[0] = arcEnd(step_arc);
+    double heading = omega + kappa * length;
+    const double limit = options_.escape_turn;
+    const double rate = trend ? speed - options_.entry_speed : 0.0;
+    double v = speed, len = length;
+    for (int h = 1; h < kMaxSteps; ++h) {
+      if (trend) {
+        v = std::clamp(v + rate, options_.min_speed, options_.max_speed);
+        len = v * duration_;
       }
-      straight_done = true;
+      const double turned = wrapAngle(heading - previous_heading_);
+      double k = 0.0;
+      if (limit > 0.0 && std::abs(turned) < limit && kappa != 0.0 &&
+          (turned == 0.0 || (turned > 0.0) == (kappa > 0.0))) {
+        // Turn on, but not past the limit.
+        const double room = limit - std::abs(turned);
+        k = std::copysign(std::min(std::abs(kappa), room / std::max(len, 1e-9)), kappa);
+      }
+      if (k == 0.0) {
+        out[h] = out[h - 1] + len * Vec2(std::cos(heading), std::sin(heading));
+      } else {
+        step_arc = {out[h - 1], heading, k, len};
+        out[h] = arcEnd(step_arc);
+        heading += k * len;
+      }
     }
+  };
+  const bool can_trend = options_.speed_trend && duration_ > 0.0 &&
+                         options_.max_speed >= options_.min_speed;
+  auto straightPath = [&](bool trend) -> const Vec2* {
+    if (trend && can_trend) {
+      if (!trended_done) manoeuvre(true, trended);
+      trended_done = true;
+      return trended;
+    }
+    if (!straight_done) manoeuvre(false, straight);
+    straight_done = true;
     return straight;
   };
   double sum = 0.0;
@@ -171,7 +177,7 @@ double ArcFitness::clearanceTerm(double omega, double kappa, double speed) const
     if (body.path == nullptr) continue;
     const std::vector<Vec2>& path = *body.path;
     const int n = std::min(int(path.size()), body.straight_on ? kMaxSteps : horizon);
-    const Vec2* own = body.straight_on ? straightPath() : curved;
+    const Vec2* own = body.straight_on ? straightPath(body.speed_trend) : curved;
     const double s2 = body.separation * body.separation;
     double closest2 = s2;
     Vec2 a = start_, b = body.start;

@@ -72,8 +72,9 @@ struct FitnessOptions {
   /// is also weighted by (v / v_s)^2, the paper's e_v being proportional to v^2.
   double cruise_speed = 0.0;
   double entry_speed = 0.0;
-  /// A body with `straight_on` sees the candidate keep changing its speed at the rate of its first
-  /// step (candidate speed - entry_speed per step) within [min_speed, max_speed], m/s.
+  /// A body with `straight_on` and `speed_trend` sees the candidate keep changing its speed at the
+  /// rate of its first step (candidate speed - entry_speed per step) within [min_speed, max_speed],
+  /// m/s.
   bool speed_trend = false;
   double min_speed = 0.0, max_speed = 0.0;
 };
@@ -120,6 +121,9 @@ struct Clearances {
     /// shortfall squared weighted by min(1, urgency / t), t the time at the end of that step (a
     /// shortfall predicted far ahead, from a straight-line prediction, counts less than one soon).
     double urgency = 0.0;
+    /// With `straight_on` and the options' speed_trend: the candidate keeps changing its speed as
+    /// in its first step (FitnessOptions::speed_trend) against this body.
+    bool speed_trend = false;
   };
   std::vector<Body> bodies;
   struct Wall {
