@@ -144,7 +144,7 @@ def family_table(name, path):
     out.append("|" + "---|" * len(cols))
     losses = {"turning energy": [], "avoidance energy": [], "collides": [],
               "violates D_obs more (feasible steps)": [], "arrives less": []}
-    turning_savings, avoid_savings = [], []
+    turning_savings, avoid_savings, flight_savings = [], [], []
     stats = {"points": len(points), "collisions": 0.0, "feasible": 0.0, "baseline_feasible": 0.0,
              "arrivals": 1.0, "shortfall": None}
     for point, by_planner in points.items():
@@ -155,6 +155,9 @@ def family_table(name, path):
         names = [b for b in BASELINES if b in by_planner] or [p for p in by_planner if p != OURS]
         baselines = OrderedDict((b, by_planner[b]) for b in names)
         ts, tname = saving(ours, baselines, "turning_energy_mean")
+        fs, _ = saving(ours, baselines, "flight_energy_mean")
+        if ours is not None and fs is not None:
+            flight_savings.append(fs)
         avs, aname = saving(ours, baselines, "avoidance_energy_mean") if has_avoid else (None, None)
         if ours is not None:
             if ts is not None:
@@ -220,6 +223,7 @@ def family_table(name, path):
     out.append("")
     stats["turning"] = sum(turning_savings) / len(turning_savings) if turning_savings else None
     stats["avoidance"] = sum(avoid_savings) / len(avoid_savings) if avoid_savings else None
+    stats["flight"] = sum(flight_savings) / len(flight_savings) if flight_savings else None
     return "\n".join(out), stats
 
 
@@ -227,18 +231,19 @@ def overview(all_stats):
     """One row per family and the means over the families (issue 13's criteria are on these)."""
     out = ["## Overview", "",
            "Per family: E2Coop's mean saving over its points against the better baseline at each "
-           "point, the E2Coop collision steps and feasible D_obs violation steps per flight summed "
+           "point (turning energy, avoidance energy, and the whole flight energy the battery pays: "
+           "each against the baseline lowest in that energy), the E2Coop collision steps and feasible D_obs violation steps per flight summed "
            "over the points (and, for comparison, the fewest feasible violation steps of a baseline "
            "at each point, summed), the least arrival rate of E2Coop at any point, and the most an "
            "E2Coop member came closer than the feasibility criterion's best manoeuvre in an "
            "encounter where D_obs could not be held (`infeasible_shortfall`, worst run; n/a: a "
            "build without the metric).", "",
-           "| family | points | turning saving | avoidance saving | collisions | feasible D_obs viol. "
-           "(E2Coop) | (best baseline) | least arrivals | infeasible shortfall (m) |",
-           "|---|---|---|---|---|---|---|---|---|"]
+           "| family | points | turning saving | avoidance saving | flight energy saving | collisions | "
+           "feasible D_obs viol. (E2Coop) | (best baseline) | least arrivals | infeasible shortfall (m) |",
+           "|---|---|---|---|---|---|---|---|---|---|"]
     f = lambda v: "n/a" if v is None else f"{v:+.1f}%"
     for name, st in all_stats.items():
-        out.append(f"| {name} | {st['points']} | {f(st['turning'])} | {f(st['avoidance'])} | "
+        out.append(f"| {name} | {st['points']} | {f(st['turning'])} | {f(st['avoidance'])} | {f(st['flight'])} | "
                    f"{st['collisions']:.2f} | {st['feasible']:.1f} | {st['baseline_feasible']:.1f} | "
                    f"{st['arrivals']:.2f} | {fmt(st['shortfall'], 2)} |")
     ts = [st["turning"] for st in all_stats.values() if st["turning"] is not None]
@@ -247,6 +252,7 @@ def overview(all_stats):
         out.append(f"| **all {len(all_stats)} families** | {sum(st['points'] for st in all_stats.values())} | "
                    f"**{sum(ts) / len(ts):+.1f}%** (least {min(ts):+.1f}%) | "
                    f"**{sum(avs) / len(avs):+.1f}%** (least {min(avs):+.1f}%) | "
+                   f"{f(sum(st['flight'] for st in all_stats.values() if st['flight'] is not None) / max(1, sum(1 for st in all_stats.values() if st['flight'] is not None)))} | "
                    f"{sum(st['collisions'] for st in all_stats.values()):.2f} | "
                    f"{sum(st['feasible'] for st in all_stats.values()):.1f} | "
                    f"{sum(st['baseline_feasible'] for st in all_stats.values()):.1f} | "

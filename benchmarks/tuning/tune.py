@@ -57,6 +57,18 @@ def declared_parameters(binary):
     return params
 
 
+def accepts(binary, base_text, overrides):
+    """Whether `e2coop planners --config` takes E2Coop with these parameters."""
+    import tempfile
+    with tempfile.NamedTemporaryFile("w", suffix=".yaml", delete=False) as f:
+        f.write(config_text(base_text, overrides))
+        path = f.name
+    try:
+        return subprocess.run([binary, "planners", "--config", path], capture_output=True).returncode == 0
+    finally:
+        os.unlink(path)
+
+
 def config_text(base_text, overrides):
     """planners.yaml with the E2Coop entry's parameters replaced by `overrides`."""
     lines = base_text.splitlines()
@@ -161,18 +173,21 @@ def main():
                 fail(f"--variant {name}: E2Coop has no parameter '{k}'")
             overrides[k] = val
         variants.append((name, overrides))
+    base_text = open(os.path.join(ROOT, "benchmarks", "planners.yaml")).read()
     for k in [k for k in args.sensitivity.split(",") if k]:
         if k not in declared:
             fail(f"--sensitivity: E2Coop has no parameter '{k}'")
-        d, lo, hi, is_int = declared[k]
+        d, lo, hi, looks_int = declared[k]
         for factor in (0.8, 1.2):
-            v = min(max(d * factor, lo), hi)
-            v = int(round(v)) if is_int else round(v, 6)
+            v = round(min(max(d * factor, lo), hi), 6)
+            # The listing does not say which parameters are integers; one that prints as an integer
+            # is tried with the exact value first and rounded only if the planner refuses it.
+            if looks_int and v != int(v) and not accepts(binary, base_text, {k: v}):
+                v = int(round(v))
             variants.append((f"{k}x{factor}", {k: v}))
 
     run_id = f"seed{args.seed}-runs{args.runs}"
     out = os.path.abspath(args.out)
-    base_text = open(os.path.join(ROOT, "benchmarks", "planners.yaml")).read()
     os.makedirs(out, exist_ok=True)
     base_config = os.path.join(out, "planners-baselines.yaml")
     with open(base_config, "w") as f:
