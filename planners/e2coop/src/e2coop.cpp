@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <type_traits>
 
 #include "e2coop/arc.hpp"
 #include "e2coop/planners/e2coop_adjustment.hpp"
@@ -263,41 +264,43 @@ Arc E2Coop::planMember(const EnvironmentField& field, const UavState& member, co
     return clearances != nullptr && (w_lo > jump_lo || w_hi < jump_hi) &&
            fitness.clearanceTerm(omega, kappa, speed) > 0.25;
   };
-  if (!speed_choice) {
-    using V = Eigen::Vector2d;
-    const V lo(course + w_lo, -params_.max_curvature);
-    const V hi(course + w_hi, params_.max_curvature);
-    std::vector<V> seeds = {V(straight, 0.0), V(straight, previous.curvature)};
-    for (double w : sterns) seeds.emplace_back(w, 0.0);
-    auto best = pso::minimise<2>(
-        [&](const V& xi) { return fitness(xi[0], xi[1]); }, lo, hi, seeds, o, rng);
-    if (crowded(best.best[0], best.best[1], member.speed)) {
-      const V wide_lo(course + jump_lo, -params_.max_curvature);
-      const V wide_hi(course + jump_hi, params_.max_curvature);
-      const auto wide = pso::minimise<2>(
-          [&](const V& xi) { return fitness(xi[0], xi[1]); }, wide_lo, wide_hi, {best.best}, o, rng);
+  // One search over [omega, kappa] (the paper's) or [omega, kappa, v]: within the course limit,
+  // then, if the best arc there is crowded, within the junction's jump.
+  auto search = [&](const auto& lo, const auto& hi, const auto& seeds, auto&& evaluate,
+                    auto&& speed_of) {
+    using V = std::decay_t<decltype(lo)>;
+    constexpr int D = int(V::RowsAtCompileTime);
+    auto best = pso::minimise<D>(evaluate, lo, hi, seeds, o, rng);
+    if (crowded(best.best[0], best.best[1], speed_of(best.best))) {
+      V wide_lo = lo, wide_hi = hi;
+      wide_lo[0] = course + jump_lo;
+      wide_hi[0] = course + jump_hi;
+      const auto wide = pso::minimise<D>(evaluate, wide_lo, wide_hi, {best.best}, o, rng);
       if (wide.value < best.value) best = wide;
     }
-    return {member.position, wrapAngle(best.best[0]), best.best[1], length};
+    return best.best;
+  };
+  if (!speed_choice) {
+    using V = Eigen::Vector2d;
+    std::vector<V> seeds = {V(straight, 0.0), V(straight, previous.curvature)};
+    for (double w : sterns) seeds.emplace_back(w, 0.0);
+    const V best = search(V(course + w_lo, -params_.max_curvature),
+                          V(course + w_hi, params_.max_curvature), seeds,
+                          [&](const V& xi) { return fitness(xi[0], xi[1]); },
+                          [&](const V&) { return member.speed; });
+    return {member.position, wrapAngle(best[0]), best[1], length};
   }
   // Choosing speed too: [omega, kappa, v] within the speed band and the acceleration limit.
   using V = Eigen::Vector3d;
   const double v0 = std::clamp(member.speed, v_lo, v_hi);
-  const V lo(course + w_lo, -params_.max_curvature, v_lo);
-  const V hi(course + w_hi, params_.max_curvature, v_hi);
   std::vector<V> seeds = {V(straight, 0.0, v0), V(straight, previous.curvature, v0)};
   if (params_.pass_behind != 0) seeds.emplace_back(straight, 0.0, v_lo);
   for (double w : sterns) seeds.emplace_back(w, 0.0, v0);
-  auto best = pso::minimise<3>(
-      [&](const V& xi) { return fitness(xi[0], xi[1], xi[2]); }, lo, hi, seeds, o, rng);
-  if (crowded(best.best[0], best.best[1], best.best[2])) {
-    const V wide_lo(course + jump_lo, -params_.max_curvature, v_lo);
-    const V wide_hi(course + jump_hi, params_.max_curvature, v_hi);
-    const auto wide = pso::minimise<3>(
-        [&](const V& xi) { return fitness(xi[0], xi[1], xi[2]); }, wide_lo, wide_hi, {best.best}, o, rng);
-    if (wide.value < best.value) best = wide;
-  }
-  return {member.position, wrapAngle(best.best[0]), best.best[1], best.best[2] * dt};
+  const V best = search(V(course + w_lo, -params_.max_curvature, v_lo),
+                        V(course + w_hi, params_.max_curvature, v_hi), seeds,
+                        [&](const V& xi) { return fitness(xi[0], xi[1], xi[2]); },
+                        [](const V& xi) { return xi[2]; });
+  return {member.position, wrapAngle(best[0]), best[1], best[2] * dt};
 }
 
 bool E2Coop::clearOf(const UavState& member, const Arc& guidance,

@@ -44,33 +44,41 @@ ArcFitness::ArcFitness(const EnvironmentField& field, const Vec2& start, double 
 double ArcFitness::energyTerm(double omega, double kappa, double speed) const {
   const double length = speed * duration_;
   const double jump = std::abs(wrapAngle(omega - previous_heading_));
+  if (!(energy_unit_ > 0.0)) return proxyTurning(jump, kappa, length, speed);
+  // Straight flight's power at the candidate's speed, shared by the turning and the speed cost.
+  const EnergyModel& model = *options_.vehicle;
+  const double straight_power = model.power(speed, 0.0);
   double turning;
-  if (options_.power_energy && energy_unit_ > 0.0 && speed > 0.0) {
-    const EnergyModel& model = *options_.vehicle;
-    turning = (model.step(speed, kappa, length, jump).flight - model.power(speed, 0.0) * duration_) /
+  if (options_.power_energy && speed > 0.0) {
+    turning = (model.step(speed, kappa, length, jump).flight - straight_power * duration_) /
               energy_unit_;
   } else {
-    double arc_weight = 1.0;
-    if (options_.bank_weighted) {
-      constexpr double kGravity = 9.81;
-      const double tan_beta = speed * speed * std::abs(kappa) / kGravity;
-      arc_weight = tan_beta / std::sqrt(1.0 + tan_beta * tan_beta);  // sin(atan(x))
-    }
-    turning = (jump + arc_weight * std::abs(kappa) * length) / std::max(options_.turn_reference, 1e-12);
-    if (energy_unit_ > 0.0) {
-      const double r = speed / options_.cruise_speed;
-      turning *= r * r;
-    }
+    const double r = speed / options_.cruise_speed;
+    turning = proxyTurning(jump, kappa, length, speed) * (r * r);
   }
-  return turning + speedCost(speed);
+  return turning + speedCost(speed, straight_power);
+}
+
+double ArcFitness::proxyTurning(double jump, double kappa, double length, double speed) const {
+  double arc_weight = 1.0;
+  if (options_.bank_weighted) {
+    constexpr double kGravity = 9.81;
+    const double tan_beta = speed * speed * std::abs(kappa) / kGravity;
+    arc_weight = tan_beta / std::sqrt(1.0 + tan_beta * tan_beta);  // sin(atan(x))
+  }
+  return (jump + arc_weight * std::abs(kappa) * length) / std::max(options_.turn_reference, 1e-12);
 }
 
 double ArcFitness::speedCost(double speed) const {
   if (!(energy_unit_ > 0.0)) return 0.0;
+  return speedCost(speed, options_.vehicle->power(speed, 0.0));
+}
+
+double ArcFitness::speedCost(double speed, double straight_power) const {
   const EnergyModel& model = *options_.vehicle;
   const double vs = options_.cruise_speed;
   const double v0 = options_.entry_speed;
-  const double steady = duration_ * (model.power(speed, 0.0) - speed * cruise_power_ / vs);
+  const double steady = duration_ * (straight_power - speed * cruise_power_ / vs);
   // The kinetic energy still to regain before cruising again, and what speeding up pays now.
   auto owed = [&](double v) { return v < vs ? model.speedChange(v, vs) : 0.0; };
   const double kinetic = model.speedChange(v0, speed) + owed(speed) - owed(v0);

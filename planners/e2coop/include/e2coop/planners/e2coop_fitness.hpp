@@ -171,6 +171,11 @@ class ArcFitness {
   FitnessOptions options_;
   const Clearances* clearances_;
   double inv_two_sigma2_;
+  /// The paper's proxy: the turning weighted by the bank angle's sine, per turn_reference.
+  double proxyTurning(double jump, double kappa, double length, double speed) const;
+  /// The speed cost given straight flight's power at `speed` (W).
+  double speedCost(double speed, double straight_power) const;
+
   double energy_unit_ = 0.0;     ///< J: the reference jump's energy (power model)
   double cruise_power_ = 0.0;    ///< W: straight flight at cruise speed
 };
