@@ -238,7 +238,8 @@ Arc separatedArc(std::size_t i, const Arc& desired, const std::vector<Arc>& expe
 // ---------------------------------------------------------------------------------------------
 class Simulator::Recorder {
  public:
-  Recorder(const Scenario& s, std::size_t n) : scenario_(s), uavs_(n) {
+  Recorder(const Scenario& s, std::size_t n)
+      : scenario_(s), uavs_(n), closest_(n, std::vector<double>(s.obstacles.size(), kInfinity)) {
     for (std::size_t i = 0; i < n; ++i) uavs_[i].id = int(i);
   }
 
@@ -305,11 +306,7 @@ class Simulator::Recorder {
       for (std::size_t j = 0; j < obstacles.size(); ++j) {
         const Pass p = sweptPair(paths_[i], paths_[n + j], r_uav + obstacles[j].radius, d_obs);
         u.min_obstacle_distance = std::min(u.min_obstacle_distance, p.surface);
-        if (feasible[i][j] == 0) {
-          if (closest_.size() != n) closest_.assign(n, {});
-          if (closest_[i].size() != obstacles.size()) closest_[i].resize(obstacles.size(), kInfinity);
-          closest_[i][j] = std::min(closest_[i][j], p.surface);
-        }
+        if (feasible[i][j] == 0) closest_[i][j] = std::min(closest_[i][j], p.surface);
         if (p.violation < kInfinity) {
           obs_violation[i] = true;
           ++flight_.metrics.obstacle_violations;
@@ -423,11 +420,11 @@ class Simulator::Recorder {
   std::vector<Key> touched_;
   std::vector<std::vector<Vec2>> paths_;  ///< sweep(): every body at the step's sample times
   /// Per member and obstacle whose encounter could not hold d_obs: the closest approach since it
-  /// started, surface to surface (sized when the first such encounter is swept).
+  /// started, surface to surface (kInfinity until swept).
   std::vector<std::vector<double>> closest_;
 
  public:
-  /// The closest approach in each infeasible encounter (empty rows: none; kInfinity: not swept).
+  /// The closest approach in each infeasible encounter (kInfinity: none, or not swept).
   const std::vector<std::vector<double>>& infeasibleClosest() const { return closest_; }
 
  private:

@@ -487,10 +487,10 @@ void E2Coop::plan(const SwarmView& view, std::vector<Arc>& arcs) {
   // previous plan can swerve to the same side, round after round); a member in conflict with one
   // that is not avoiding always plans again.
   const bool yield_rule = params_.yield_rule != 0;
-  auto crowded = [&](std::size_t i) {
+  auto crowded = [&](std::size_t i, bool yielding) {
     for (std::size_t j = 0; j < n; ++j) {
       if (j == i || predicted[j].empty()) continue;
-      if (yield_rule && view.modes[j] == Mode::Avoiding && !movesAway(inputs[i], inputs[j]))
+      if (yielding && view.modes[j] == Mode::Avoiding && !movesAway(inputs[i], inputs[j]))
         continue;
       for (int h = 0; h < steps; ++h)
         if ((predicted[i][std::size_t(h)] - predicted[j][std::size_t(h)]).norm() < sep) return true;
@@ -510,13 +510,7 @@ void E2Coop::plan(const SwarmView& view, std::vector<Arc>& arcs) {
         // the others, so it is released only while it keeps clear of every other's expected path.
         const std::vector<Vec2> before = predicted[i], bent_before = turning[i];
         predict(i, view.nominal[i]);
-        bool clear = true;
-        for (std::size_t j = 0; j < n && clear; ++j) {
-          if (j == i || predicted[j].empty()) continue;
-          for (int h = 0; h < steps && clear; ++h)
-            clear = (predicted[i][std::size_t(h)] - predicted[j][std::size_t(h)]).norm() >= sep;
-        }
-        if (!clear) {
+        if (crowded(i, false)) {
           predicted[i] = before;
           turning[i] = bent_before;
           continue;
@@ -556,7 +550,7 @@ void E2Coop::plan(const SwarmView& view, std::vector<Arc>& arcs) {
     for (std::size_t i = 0; i < n; ++i) {
       // A released member keeps its guidance arc unless another's plan runs into it.
       replan[i] = view.modes[i] == Mode::Avoiding &&
-                  ((!released[i] && delta[i] != 0.0) || (clearing && crowded(i)));
+                  ((!released[i] && delta[i] != 0.0) || (clearing && crowded(i, yield_rule)));
       any = any || replan[i];
     }
     if (!any) break;
