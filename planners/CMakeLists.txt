@@ -10,6 +10,7 @@ add_library(e2coop_core_e2coop
   e2coop/src/e2coop_adjustment.cpp
   e2coop/src/e2coop_fitness.cpp
   e2coop/src/e2coop_planner.cpp
+  e2coop/src/e2coop_safeguard.cpp
   e2coop/src/e2coop_single.cpp
 )
 target_include_directories(e2coop_core_e2coop PUBLIC

@@ -234,11 +234,12 @@ TEST(CampaignE2CoopRegression, MembersTurningSideBySideOrHeadOnKeepApart) {
   // extensions of docs/e2coop.md, which happen to keep this pair apart too) without the yield rule.
   Scenario earlier = randomScenario(374, true);
   earlier.sensing.release_window = 0.0;  // the framework's earlier release rule
+  earlier.sensing.release_guided = 0;
   const Flight without =
       fly(earlier, 374,
           {{"yield_rule", 0.0}, {"speed_choice", 0.0}, {"power_energy", 0.0}, {"keep_d_obs", 0.0},
            {"release_clear", 0.0}, {"pass_behind", 0.0}, {"obstacle_horizon", 4.0},
-           {"turn_reference_deg", 360.0}});
+           {"turn_reference_deg", 360.0}, {"safeguard_shield", 0.0}, {"linger_weight", 0.0}});
   EXPECT_LT(without.metrics.min_uav_distance, earlier.safety.d_v2v);
   EXPECT_GT(without.metrics.uav_violations, 0);
 }
@@ -247,13 +248,18 @@ TEST(CampaignE2CoopRegression, MembersTurningSideBySideOrHeadOnKeepApart) {
 // 5.4 m/s) among several faster obstacles, where keeping D_obs from one obstacle drew a member into
 // another (seed 946: it held its course into an obstacle closing from 44 m). The contact share of
 // the clearance term now outweighs any D_obs share (contact_weight 10); with the earlier weight 1
-// both collide again.
+// (and without the safeguard shield and the lingering cost, which came later and keep these
+// members clear too, under the framework's earlier release rule) both collide again.
 TEST(CampaignE2CoopRegression, KeepingD_obsFromOneObstacleNeverBuysContactWithAnother) {
   for (unsigned seed : {690u, 946u}) {
     const Scenario s = randomScenario(seed, false);
     ASSERT_TRUE(assessAvoidability(s).avoidable) << seed;
     EXPECT_FALSE(judgeFlight(fly(s, seed)).collided) << "seed " << seed;
-    EXPECT_TRUE(judgeFlight(fly(s, seed, {{"contact_weight", 1.0}})).collided)
+    Scenario earlier = s;
+    earlier.sensing.release_guided = 0;
+    EXPECT_TRUE(judgeFlight(fly(earlier, seed, {{"contact_weight", 1.0}, {"safeguard_shield", 0.0},
+                                                {"linger_weight", 0.0}}))
+                    .collided)
         << "seed " << seed << " no longer shows the failure without the contact weight";
   }
 }

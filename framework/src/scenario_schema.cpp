@@ -244,6 +244,11 @@ std::vector<ScenarioKeySpec> declare() {
           "a member that has an obstacle behind it and outside D_a stays avoiding while the "
           "obstacle, at its closing rate, would come within D_a within this time (a fast chaser); "
           "0: outside D_a is enough"),
+      key("sensing.release_guided", Type::Integer, in<&S::sensing, &R::release_guided>, 1,
+          Range{0, false, 1, false}, "",
+          "1: a member is released only if the obstacle also recedes from the velocity its "
+          "guidance would give it (it is not turned or sped back into it); 0: its present "
+          "velocity alone"),
       key("sensing.range_noise", Type::Number, in<&S::sensing, &R::range_noise>, 0.0, kDistanceOrZero,
           "m", "standard deviation of a measured range"),
       key("sensing.bearing_noise_deg", Type::Angle, in<&S::sensing, &R::bearing_noise>, 0.0,

@@ -542,9 +542,25 @@ void Simulator::updateThreats() {
   // travel) and either receding from it (a member that followed a contour round a standing
   // obstacle would otherwise orbit it, inside D_a, for ever) or outside D_a and closing in too
   // slowly to come within D_a in sensing.release_window; the obstacle stops being a threat when
-  // every member has passed it.
-  const Vec2 travel = unitOr(scenario_.swarm.destination - centroidOf(members_),
-                             Vec2(std::cos(scenario_.swarm.heading), std::sin(scenario_.swarm.heading)));
+  // every member has passed it. Receding and closing are judged both at the member's present
+  // velocity and at the velocity its guidance would give it once released (at the end of the
+  // guidance arc step() would give it, at that arc's speed, up to max_speed_ratio above v_s for a
+  // member catching up its slot): a member whose guidance would turn it back toward the obstacle,
+  // or speed it up into it, is not released.
+  const Vec2 centre = centroidOf(members_);
+  const Vec2 to_goal = scenario_.swarm.destination - centre;
+  const Vec2 travel = unitOr(to_goal, Vec2(std::cos(scenario_.swarm.heading), std::sin(scenario_.swarm.heading)));
+  const double ahead = std::min(scenario_.guidance.lookahead, to_goal.norm());
+  const double dt = scenario_.time_step;
+  std::vector<Vec2> guided(members_.size());
+  for (std::size_t i = 0; i < members_.size(); ++i) {
+    // (before the guidance's separation of members)
+    const Vec2 slot = centre + context_.formation_offsets[i];
+    const Arc arc = nominalArc(members_[i], slot + travel * ahead,
+                               (slot - members_[i].position).dot(travel), scenario_);
+    const double end = arcEndHeading(arc);
+    guided[i] = (dt > 0.0 ? arc.length / dt : members_[i].speed) * Vec2(std::cos(end), std::sin(end));
+  }
   std::fill(modes_.begin(), modes_.end(), Mode::Nominal);
   // Everything here is decided from the perceived obstacles (the tracked view under imperfect
   // sensing).
@@ -562,11 +578,16 @@ void Simulator::updateThreats() {
       const Vec2 closing = perceived_[j].velocity -
                            members_[i].speed * Vec2(std::cos(members_[i].heading),
                                                     std::sin(members_[i].heading));
-      const bool receding = rel.dot(closing) > 0.0;  // d/dt |rel| > 0
+      const Vec2 closing_guided =
+          scenario_.sensing.release_guided != 0 ? Vec2(perceived_[j].velocity - guided[i]) : closing;
+      // d/dt |rel| > 0, at the present velocity and at the guidance's
+      const bool receding = rel.dot(closing) > 0.0 && rel.dot(closing_guided) > 0.0;
       // Outside D_a is not enough when the obstacle closes in from behind (a fast crosser or a
-      // chaser): the member is released only if, at its closing rate, the obstacle would take
-      // longer than sensing.release_window to come within D_a.
-      const double closing_rate = receding || d <= 0.0 ? 0.0 : -rel.dot(closing) / d;
+      // chaser): the member is released only if, at its closing rate (the larger of the two),
+      // the obstacle would take longer than sensing.release_window to come within D_a.
+      const double closing_rate =
+          receding || d <= 0.0 ? 0.0
+                               : std::max(0.0, -std::min(rel.dot(closing), rel.dot(closing_guided)) / d);
       passed[i] = rel.dot(travel) < 0.0 &&
                   (receding || d - da > closing_rate * scenario_.sensing.release_window);
       anyone_before = anyone_before || !passed[i];

@@ -64,6 +64,9 @@ struct SensingSpec {
   /// s: a member that has the obstacle behind it and outside D_a stays avoiding while the obstacle,
   /// at its closing rate, would come within D_a within this time; 0: outside D_a releases it.
   double release_window = 3.0;
+  /// 1: a member is released only if the obstacle also recedes from the velocity its guidance
+  /// would give it once released; 0: its present velocity alone (the earlier rule).
+  int release_guided = 1;
   double range_noise = 0.0;       ///< m, standard deviation
   double bearing_noise = 0.0;     ///< rad (the file's bearing_noise_deg), standard deviation
   double dropout = 0.0;           ///< probability

@@ -134,7 +134,33 @@ const ParamTable<E2CoopParams>& E2Coop::parameters() {
           .add("contact_weight", &P::contact_weight, 10.0, 0.0, 1000.0,
                "multiplier of an obstacle's contact share of the clearance term (body contact "
                "plus obstacle_margin): above the D_obs share, so that keeping D_obs from one "
-               "obstacle never buys a collision with another (1: as before)");
+               "obstacle never buys a collision with another (1: as before)")
+          .add("safeguard_shield", &P::safeguard_shield, 1, 0, 1,
+               "1: an avoiding member flies only arcs after which some escape (a constant turn at "
+               "the guidance's turn-rate limit, then straight) keeps D_obs plus shield_margin from "
+               "every threat, else the nearest arc that does (docs/e2coop.md); 0: the PSO's arc")
+          .add("shield_margin", &P::shield_margin, 0.5, 0.0, 100.0,
+               "m: beyond D_obs, what the safeguard shield keeps from an obstacle's surface (and "
+               "beyond body contact from a building's)")
+          .add("shield_wall_horizon", &P::shield_wall_horizon, 6.0, 0.0, 60.0,
+               "s: how long the safeguard shield's escapes must keep off the buildings near the "
+               "member (0: buildings ignored, as by the feasibility criterion)")
+          .add("shield_holdable_only", &P::shield_holdable_only, 1, 0, 1,
+               "1: the safeguard shield guards a threat only if D_obs from it was holdable when "
+               "the member first saw it (the feasibility criterion's test); 0: every threat")
+          .add("shield_lost_tolerance", &P::shield_lost_tolerance, 1.0, 0.0, 100.0,
+               "m: where no escape is left, the safeguard shield keeps the planned arc unless its "
+               "best escape comes this much closer to a threat than the best candidate's")
+          .add("linger_weight", &P::linger_weight, 0.25, 0.0, 100.0,
+               "with keep_d_obs, multiplier of the cost of flying along with an obstacle near it "
+               "(its relative speed below linger_speed_ratio v_s within D_obs plus d_obs_margin "
+               "plus linger_band); 0: off")
+          .add("linger_speed_ratio", &P::linger_speed_ratio, 0.4, 0.0, 10.0,
+               "the relative speed, as a fraction of v_s, below which flying near an obstacle "
+               "costs (linger_weight)")
+          .add("linger_band", &P::linger_band, 5.0, 0.0, 100.0,
+               "m: how far beyond D_obs plus d_obs_margin flying along with an obstacle costs "
+               "(linger_weight)");
   return table;
 }
 
@@ -144,6 +170,7 @@ void E2Coop::reset(const PlanningContext& context, std::uint64_t seed) {
   context_ = context;
   vehicle_ = EnergyModel(context.vehicle);
   rngs_.clear();
+  holdable_.clear();
   for (std::size_t i = 0; i < context.formation_offsets.size(); ++i)
     rngs_.emplace_back(Rng::derive(seed, i));
 }
@@ -182,7 +209,8 @@ double E2Coop::ownLevel(const EnvironmentField& field, const UavState& member,
 
 Arc E2Coop::planMember(const EnvironmentField& field, const UavState& member, const Arc& previous,
                        double level, Rng& rng, const Clearances* clearances,
-                       double edge_radius, const std::vector<ObstacleState>* threats) const {
+                       double edge_radius, const std::vector<ObstacleState>* threats,
+                       ShieldRequest* shield) const {
   const double dt = context_.time_step;
   const double length = member.speed * dt;
   const double jump_max = params_.max_heading_jump_deg * M_PI / 180.0;
@@ -223,6 +251,13 @@ Arc E2Coop::planMember(const EnvironmentField& field, const UavState& member, co
     options.max_speed = std::max(std::min(vs, context_.max_speed), v_hi);
   }
   const ArcFitness fitness(field, member.position, heading, level, length, dt, options, clearances);
+  // The safeguard shield, if asked for, ranks its candidates by this fitness.
+  auto shielded = [&](const Arc& arc, const std::function<double(const Arc&)>& score) {
+    if (shield == nullptr || shield->scene == nullptr) return arc;
+    const Shielded out = shieldArc(member, arc, *shield->scene, shield->conflicts, score);
+    shield->outcome = out.outcome;
+    return out.arc;
+  };
 
   // omega's interval: within the junction's jump of the current heading and, where possible, within
   // the course limit of the direction to the destination (a member never plans to fly backwards
@@ -288,7 +323,8 @@ Arc E2Coop::planMember(const EnvironmentField& field, const UavState& member, co
                           V(course + w_hi, params_.max_curvature), seeds,
                           [&](const V& xi) { return fitness(xi[0], xi[1]); },
                           [&](const V&) { return member.speed; });
-    return {member.position, wrapAngle(best[0]), best[1], length};
+    return shielded({member.position, wrapAngle(best[0]), best[1], length},
+                    [&](const Arc& a) { return fitness(a.heading, a.curvature); });
   }
   // Choosing speed too: [omega, kappa, v] within the speed band and the acceleration limit.
   using V = Eigen::Vector3d;
@@ -300,7 +336,8 @@ Arc E2Coop::planMember(const EnvironmentField& field, const UavState& member, co
                         V(course + w_hi, params_.max_curvature, v_hi), seeds,
                         [&](const V& xi) { return fitness(xi[0], xi[1], xi[2]); },
                         [](const V& xi) { return xi[2]; });
-  return {member.position, wrapAngle(best[0]), best[1], best[2] * dt};
+  return shielded({member.position, wrapAngle(best[0]), best[1], best[2] * dt},
+                  [&](const Arc& a) { return fitness(a.heading, a.curvature, a.length / dt); });
 }
 
 bool E2Coop::clearOf(const UavState& member, const Arc& guidance,
@@ -338,6 +375,92 @@ bool E2Coop::clearOf(const UavState& member, const Arc& guidance,
     a += step;
   }
   return true;
+}
+
+safeguard::Family E2Coop::shieldFamily() const {
+  safeguard::Family family;
+  family.max_turn_rate = context_.max_turn_rate;
+  family.time_step = context_.time_step;
+  family.wall_horizon = params_.shield_wall_horizon;
+  return family;
+}
+
+E2Coop::Shielded E2Coop::shieldArc(const UavState& member, const Arc& planned,
+                                   const safeguard::Scene& scene,
+                                   const std::function<Conflict(const Arc&)>& conflicts,
+                                   const std::function<double(const Arc&)>& score) const {
+  const double dt = context_.time_step;
+  const safeguard::Family family = shieldFamily();
+  if (scene.empty() || !(dt > 0.0) || safeguard::keepsEscape(planned, scene, family))
+    return {planned, Shielded::Kept};
+  // The candidates, best by score first.
+  const double vs = std::max(context_.cruise_speed, 1e-3);
+  const double planned_speed = planned.length / dt;
+  std::vector<double> speeds = {planned_speed};
+  if (params_.speed_choice != 0) {
+    const double slowest =
+        std::max(params_.min_speed_ratio * vs, member.speed - params_.max_acceleration * dt);
+    if (slowest < planned_speed - 1e-9) speeds.push_back(slowest);
+  }
+  const double jump = params_.max_heading_jump_deg * M_PI / 180.0;
+  const double headings[] = {planned.heading, member.heading, member.heading - jump,
+                             member.heading + jump};
+  std::vector<std::pair<double, Arc>> candidates;
+  const int half = std::max(1, family.rates / 2);
+  for (double v : speeds) {
+    if (!(v > 0.0)) continue;
+    for (double h : headings)
+      for (int k = -half; k <= half; ++k) {
+        const double rate = family.max_turn_rate * double(k) / double(half);
+        const double kappa = std::clamp(rate / v, -params_.max_curvature, params_.max_curvature);
+        const Arc arc{member.position, wrapAngle(h), kappa, v * dt};
+        candidates.emplace_back(score(arc), arc);
+      }
+  }
+  candidates.emplace_back(score(planned), planned);
+  std::stable_sort(candidates.begin(), candidates.end(),
+                   [](const auto& a, const auto& b) { return a.first < b.first; });
+  // With shield_margin; then, the margin used up, with D_obs itself; then with the threats alone
+  // (the criterion's view: the buildings' half-planes are a conservative stand-in, and where they
+  // leave no escape an escape past them is still better than none).
+  safeguard::Scene bare = scene;
+  for (auto& o : bare.threats) o.keep -= params_.shield_margin;
+  for (auto& w : bare.walls) w.keep -= params_.shield_margin;
+  const safeguard::Scene open{scene.threats, {}};
+  const safeguard::Scene* tiers[] = {&scene, &bare, &open};
+  for (const safeguard::Scene* tier : tiers) {
+    if (tier == &open && scene.walls.empty()) break;
+    const Arc* yielding = nullptr;
+    for (const auto& c : candidates) {
+      if (!safeguard::keepsEscape(c.second, *tier, family)) continue;
+      const Conflict conflict = conflicts(c.second);
+      if (conflict == Conflict::None) return {c.second, Shielded::Escaped};
+      if (conflict == Conflict::Members && yielding == nullptr) yielding = &c.second;
+    }
+    if (yielding != nullptr) return {*yielding, Shielded::Yield};
+  }
+  // No candidate keeps an escape (the encounter is lost, or the way out is blocked). What counts
+  // now is coming no closer than need be: each candidate's value is the least margin its best
+  // escape from the threats keeps. The planned arc stays unless it gives up more than
+  // shield_lost_tolerance against the best; else the best by score within that of the best.
+  auto value = [&](const Arc& arc) {
+    const safeguard::AfterArc after = safeguard::flyArc(arc, open, dt);
+    return std::min(after.margin, safeguard::bestEscape(after.state, after.scene, family,
+                                                        std::numeric_limits<double>::infinity()));
+  };
+  std::vector<double> values(candidates.size(), -std::numeric_limits<double>::infinity());
+  double best_value = value(planned);
+  const double planned_value = best_value;
+  for (std::size_t k = 0; k < candidates.size(); ++k) {
+    if (conflicts(candidates[k].second) != Conflict::None) continue;
+    values[k] = value(candidates[k].second);
+    best_value = std::max(best_value, values[k]);
+  }
+  const double enough = best_value - params_.shield_lost_tolerance;
+  if (planned_value >= enough) return {planned, Shielded::Lost};
+  for (std::size_t k = 0; k < candidates.size(); ++k)
+    if (values[k] >= enough) return {candidates[k].second, Shielded::Lost};
+  return {planned, Shielded::Lost};
 }
 
 EnvironmentField E2Coop::fieldFor(const SwarmView& view) const {
@@ -454,6 +577,9 @@ void E2Coop::plan(const SwarmView& view, std::vector<Arc>& arcs) {
         if (b.ramp > 0.0) b.cap = 1.0;
         b.urgency = params_.d_obs_urgency;
         b.speed_trend = params_.speed_trend == 1;
+        b.linger_speed = params_.linger_speed_ratio * context_.cruise_speed;
+        b.linger_band = params_.linger_band;
+        b.linger_weight = params_.linger_weight;
         obstacle_bodies.push_back(b);
         body_obstacle.push_back(int(j));
       }
@@ -487,10 +613,16 @@ void E2Coop::plan(const SwarmView& view, std::vector<Arc>& arcs) {
   // previous plan can swerve to the same side, round after round); a member in conflict with one
   // that is not avoiding always plans again.
   const bool yield_rule = params_.yield_rule != 0;
+  // Members whose arc keeps their escape only if others make way (Shielded::Yield) this step.
+  std::vector<bool> urgent(n, false);
+  // A member keeping its escape only because others make way (the shield's Yield) has the right of
+  // way: it does not plan again for a conflict with one that has not, and the other always does.
   auto crowded = [&](std::size_t i, bool yielding) {
     for (std::size_t j = 0; j < n; ++j) {
       if (j == i || predicted[j].empty()) continue;
-      if (yielding && view.modes[j] == Mode::Avoiding && !movesAway(inputs[i], inputs[j]))
+      if (urgent[i] && !urgent[j]) continue;
+      if (yielding && view.modes[j] == Mode::Avoiding && !urgent[j] &&
+          !movesAway(inputs[i], inputs[j]))
         continue;
       for (int h = 0; h < steps; ++h)
         if ((predicted[i][std::size_t(h)] - predicted[j][std::size_t(h)]).norm() < sep) return true;
@@ -498,12 +630,87 @@ void E2Coop::plan(const SwarmView& view, std::vector<Arc>& arcs) {
     return false;
   };
 
+  // The safeguard shield: the threats with the distance it keeps, and whether a candidate arc of
+  // member i runs into another member's expected path or towards a building it is near.
+  const bool shield = params_.safeguard_shield != 0;
+  const safeguard::Family family = shieldFamily();
+  // With shield_holdable_only, whether each member could hold D_obs from each threat is judged
+  // once, the first time the member sees it as a threat, as the feasibility criterion judges an
+  // encounter (fly on straight for a step, then the family; this threat alone): the shield guards
+  // only the encounters that were holdable when they began, and spends nothing on one that never
+  // was (the planner still avoids it through the field and the clearance term).
+  if (shield)
+    for (std::size_t i = 0; i < n; ++i)
+      for (const auto& o : avoided) {
+        const auto key = std::make_pair(view.members[i].id, o.id);
+        if (holdable_.count(key) != 0) continue;
+        const UavState& m = view.members[i];
+        const Arc straight_on{m.position, m.heading, 0.0, m.speed * context_.time_step};
+        holdable_[key] = params_.shield_holdable_only == 0 ||
+                         safeguard::keepsEscape(
+                             straight_on,
+                             safeguard::Scene{{{o.position, o.velocity,
+                                                field_params.forbiddenRadius(o.radius)}},
+                                              {}},
+                             family);
+      }
+  // Each avoiding member's scene: its holdable threats, and the buildings it could reach within the
+  // walls' horizon (their nearest surfaces), kept its radius plus shield_margin away.
+  std::vector<safeguard::Scene> scenes(shield ? n : 0);
+  for (std::size_t i = 0; i < scenes.size(); ++i) {
+    if (view.modes[i] != Mode::Avoiding) continue;
+    for (const auto& o : avoided)
+      if (holdable_[std::make_pair(view.members[i].id, o.id)])
+        scenes[i].threats.push_back(
+            {o.position, o.velocity, field_params.forbiddenRadius(o.radius) + params_.shield_margin});
+    if (context_.world == nullptr || scenes[i].threats.empty() || !(family.wall_horizon > 0.0))
+      continue;
+    const double wall_keep = context_.uav_radius + params_.shield_margin;
+    const double reach = context_.max_speed * family.wall_horizon + wall_keep;
+    for (const auto& plane : context_.world->nearbySurfaces(view.members[i].position, reach))
+      scenes[i].walls.push_back({plane.surface, plane.normal, wall_keep});
+  }
+  // Members are kept apart as firmly as the adjustment keeps them (D_v2v, or contact plus
+  // contact_margin): not the clearance term's wider separation, which would leave two members
+  // squeezed by an obstacle no escape.
+  const double shield_separation = separation;
+  // Whether a candidate arc of member i, then straight on, runs within D_v2v of another member's
+  // expected path (or within contact plus contact_margin: Conflict::Contact) or closer than
+  // static_margin to a building, and closer than it is now.
+  const double contact_separation = 2.0 * context_.uav_radius + params_.contact_margin;
+  auto conflicts = [&](std::size_t i, const Arc& arc) {
+    std::vector<Vec2> path(static_cast<std::size_t>(steps));
+    path[0] = arcEnd(arc);
+    const double end = arc.heading + arc.curvature * arc.length;
+    const Vec2 step = arc.length * Vec2(std::cos(end), std::sin(end));
+    for (int h = 1; h < steps; ++h) path[std::size_t(h)] = path[std::size_t(h - 1)] + step;
+    for (const auto& w : clearances[i].walls) {
+      const double now = (view.members[i].position - w.point).dot(w.normal);
+      for (const Vec2& p : path) {
+        const double d = (p - w.point).dot(w.normal);
+        if (d < params_.static_margin && d < now) return Conflict::Contact;
+      }
+    }
+    double least = std::numeric_limits<double>::infinity();
+    for (std::size_t j = 0; j < n; ++j) {
+      if (j == i || predicted[j].empty()) continue;
+      for (int h = 0; h < steps; ++h)
+        least = std::min(least, (path[std::size_t(h)] - predicted[j][std::size_t(h)]).norm());
+    }
+    return least >= shield_separation ? Conflict::None
+           : least >= contact_separation ? Conflict::Members
+                                         : Conflict::Contact;
+  };
   // release_clear: a member whose guidance arc passes every threat at a safe distance flies it
   // (while no other member's plan runs into it: see the rounds below).
   std::vector<bool> released(n, false);
   if (params_.release_clear != 0 && view.nominal.size() == n) {
     for (std::size_t i = 0; i < n; ++i) {
       if (view.modes[i] != Mode::Avoiding || !clearOf(view.members[i], view.nominal[i], avoided))
+        continue;
+      // (clearOf has kept the guidance arc off the buildings; its escapes are judged on the threats.)
+      if (shield &&
+          !safeguard::keepsEscape(view.nominal[i], safeguard::Scene{scenes[i].threats, {}}, family))
         continue;
       if (clearing) {
         // Nor into another member: the guidance arc of an avoiding member is not separated from
@@ -533,8 +740,15 @@ void E2Coop::plan(const SwarmView& view, std::vector<Arc>& arcs) {
       if (view.modes[i] != Mode::Avoiding || !replan[i]) continue;
       adjustments_[i] += delta[i];
       levels_[i] = base[i] + adjustments_[i];
+      ShieldRequest request;
+      if (shield) {
+        request.scene = &scenes[i];
+        request.conflicts = [&, i](const Arc& candidate) { return conflicts(i, candidate); };
+      }
       arcs[i] = planMember(field, view.members[i], view.previous_arcs[i], levels_[i], rngs_[i],
-                           clearing ? &clearances[i] : nullptr, edge_radius[i], &avoided);
+                           clearing ? &clearances[i] : nullptr, edge_radius[i], &avoided,
+                           shield ? &request : nullptr);
+      urgent[i] = request.outcome == Shielded::Yield;
       released[i] = false;
     }
     if (clearing)

@@ -215,6 +215,15 @@ double ArcFitness::clearanceTerm(double omega, double kappa, double speed) const
       a = own[h];
       b = b_next;
     }
+    if (body.linger_speed > 0.0 && n >= 2 && duration_ > 0.0) {
+      const double reach = body.separation + body.linger_band;
+      if (closest2 < reach * reach) {
+        const Vec2 relative = ((own[n - 1] - own[n - 2]) - (path[std::size_t(n - 1)] -
+                                                            path[std::size_t(n - 2)])) / duration_;
+        const double x = 1.0 - relative.norm() / body.linger_speed;
+        if (x > 0.0) sum += body.linger_weight * x * x;
+      }
+    }
     if (body.turning_path != nullptr) {
       const std::vector<Vec2>& turning = *body.turning_path;
       const int m = std::min(int(turning.size()), horizon);

@@ -8,11 +8,15 @@
 // buildings of the world (Clearances in e2coop_fitness.hpp; clearance_weight 0 turns it off).
 
 #include <cstdint>
+#include <functional>
+#include <map>
+#include <utility>
 #include <vector>
 
 #include "e2coop/field.hpp"
 #include "e2coop/params.hpp"
 #include "e2coop/planners/e2coop_fitness.hpp"
+#include "e2coop/planners/e2coop_safeguard.hpp"
 #include "e2coop/rng.hpp"
 #include "e2coop/swarm_view.hpp"
 
@@ -69,6 +73,14 @@ struct E2CoopParams {
   double d_obs_urgency;
   int speed_trend;
   double contact_weight;
+  int safeguard_shield;
+  double shield_margin;
+  double shield_wall_horizon;
+  int shield_holdable_only;
+  double shield_lost_tolerance;
+  double linger_weight;
+  double linger_speed_ratio;
+  double linger_band;
 };
 
 class E2Coop {
@@ -82,20 +94,53 @@ class E2Coop {
   void reset(const PlanningContext& context, std::uint64_t seed);
   void plan(const SwarmView& view, std::vector<Arc>& arcs);
 
+  /// How a candidate arc of the safeguard shield meets the others: clear; within D_v2v of another
+  /// member's expected path (the others can make way); in contact reach of a member, or too near
+  /// a building.
+  enum class Conflict { None, Members, Contact };
+  struct Shielded {
+    enum Outcome { Kept, Escaped, Yield, Lost };
+    Arc arc;
+    Outcome outcome = Kept;  ///< planned arc kept; a clear candidate keeping an escape; one that
+                             ///< keeps it only if others make way; none keeps one
+  };
+  /// What planMember needs to shield its arc (safeguard_shield): the member's scene (threats with
+  /// the distance to keep: forbidden radius plus shield_margin; nearby buildings) and how a
+  /// candidate meets the others. planMember writes the outcome.
+  struct ShieldRequest {
+    const safeguard::Scene* scene = nullptr;
+    std::function<Conflict(const Arc&)> conflicts;
+    Shielded::Outcome outcome = Shielded::Kept;
+  };
+
   /// Plans one member's arc at binarisation level `level` (exposed for tests and benchmarks).
   /// `edge_radius`: the forbidden radius whose edge's slope measures the edge in field units
   /// (plan() passes that of the obstacle whose edge is nearest the member); 0: D_obs.
   /// `threats`: the obstacles being avoided (with pass_behind, the arcs toward their sterns seed the
-  /// search).
+  /// search). `shield`: the safeguard shield's request (shieldArc), or none.
   Arc planMember(const EnvironmentField& field, const UavState& member, const Arc& previous,
                  double level, Rng& rng, const Clearances* clearances = nullptr,
                  double edge_radius = 0.0,
-                 const std::vector<ObstacleState>* threats = nullptr) const;
+                 const std::vector<ObstacleState>* threats = nullptr,
+                 ShieldRequest* shield = nullptr) const;
   /// Whether `member`, flying `guidance` and then straight on at its speed, stays at least its
   /// forbidden radius plus d_obs_margin from every obstacle of `threats` (constant velocity) over
   /// release_horizon: with release_clear it then flies the guidance arc instead of avoiding.
   bool clearOf(const UavState& member, const Arc& guidance,
                const std::vector<ObstacleState>& threats) const;
+  /// The safeguard shield (e2coop_safeguard.hpp): `planned` if it keeps an escape from every
+  /// threat; else, of the candidate arcs (the planned and present headings and the junction's
+  /// largest jumps, each at the family's turn rates; at the planned speed and the slowest), the
+  /// best by `score` (lower is better: planMember passes the PSO's fitness) that keeps one and
+  /// meets no conflict; else the best that keeps one with only a Members conflict (Yield); each
+  /// first with shield_margin, then with D_obs itself. Else, of the planned arc and the candidates
+  /// without conflict, the one whose best escape keeps the largest margin (the planned arc wins
+  /// ties).
+  Shielded shieldArc(const UavState& member, const Arc& planned, const safeguard::Scene& scene,
+                     const std::function<Conflict(const Arc&)>& conflicts,
+                     const std::function<double(const Arc&)>& score) const;
+  /// The escape family the shield tests against: the guidance's turn-rate limit, the step.
+  safeguard::Family shieldFamily() const;
   /// The member's own level Phi(p) or, inside a forbidden area, the level just outside its edge
   /// (so that a member that entered one is drawn back to the boundary, paper Fig. 9).
   double ownLevel(const EnvironmentField& field, const UavState& member,
@@ -120,6 +165,9 @@ class E2Coop {
   EnergyModel vehicle_{VehicleParams{}};
   std::vector<Rng> rngs_;  ///< one stream per member: results do not depend on planning order
   std::vector<double> levels_, adjustments_;
+  /// (member id, obstacle id): whether D_obs was holdable when the member first saw the threat
+  /// (shield_holdable_only).
+  std::map<std::pair<int, int>, bool> holdable_;
 };
 
 }  // namespace e2coop

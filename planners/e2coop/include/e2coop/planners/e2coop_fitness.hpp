@@ -124,6 +124,14 @@ struct Clearances {
     /// With `straight_on` and the options' speed_trend: the candidate keeps changing its speed as
     /// in its first step (FitnessOptions::speed_trend) against this body.
     bool speed_trend = false;
+    /// m/s. > 0 (a `straight_on` body): lingering beside it costs too. When the candidate comes
+    /// within separation + linger_band of the body over the horizon, and its straight flight at
+    /// the horizon's end moves relative to the body slower than this, it adds
+    /// linger_weight (1 - v_rel / linger_speed)^2: flying along with an obstacle (running ahead of
+    /// one as fast) never ends the encounter, slowing down or stepping aside does.
+    double linger_speed = 0.0;
+    double linger_band = 0.0;   ///< m
+    double linger_weight = 0.0;
   };
   std::vector<Body> bodies;
   struct Wall {

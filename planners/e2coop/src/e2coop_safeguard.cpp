@@ -1,0 +1,168 @@
+#include "e2coop/planners/e2coop_safeguard.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+#include "e2coop/arc.hpp"
+
+namespace e2coop {
+namespace safeguard {
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+constexpr double kInf = std::numeric_limits<double>::infinity();
+constexpr int kSubsteps = 4;  // samples per planning step along a turn (chord error ~mm)
+
+/// Least |r0 + s dr| over s in [0, 1]: two points moving linearly between samples.
+double segmentLeast(const Vec2& r0, const Vec2& dr) {
+  const double dd = dr.squaredNorm();
+  const double s = dd > 0.0 ? std::clamp(-r0.dot(dr) / dd, 0.0, 1.0) : 0.0;
+  return (r0 + s * dr).norm();
+}
+
+/// Least |r0 + s dr| over s >= 0: straight relative motion followed to its closest approach.
+double rayLeast(const Vec2& r0, const Vec2& dr) {
+  const double dd = dr.squaredNorm();
+  const double s = dd > 0.0 ? std::max(0.0, -r0.dot(dr) / dd) : 0.0;
+  return (r0 + s * dr).norm();
+}
+
+/// Where the member is t seconds into a turn at `rate` from `state`.
+Vec2 turned(const State& state, double rate, double t) {
+  const double length = state.speed * t;
+  if (!(length > 0.0)) return state.position;
+  return arcPoint(Arc{state.position, state.heading, rate / state.speed, length}, length);
+}
+
+/// The least wall margin at point p (infinite without walls).
+double wallMargin(const Vec2& p, const std::vector<Wall>& walls) {
+  double least = kInf;
+  for (const auto& w : walls) least = std::min(least, (p - w.point).dot(w.normal) - w.keep);
+  return least;
+}
+
+/// The least margin of the straight flight from (p, heading) at time t, every threat moved on to t;
+/// walls until the walls' horizon (a half-plane's distance is linear along the line: its least is
+/// at an end).
+double tailMargin(const Vec2& p, double heading, double speed, double t, const Scene& scene,
+                  const Family& family) {
+  const Vec2 v = speed * Vec2(std::cos(heading), std::sin(heading));
+  double least = kInf;
+  for (const auto& o : scene.threats) {
+    const Vec2 r = p - (o.position + o.velocity * t);
+    least = std::min(least, rayLeast(r, v - o.velocity) - o.keep);
+  }
+  if (!scene.walls.empty() && t < family.wall_horizon) {
+    least = std::min(least, wallMargin(p, scene.walls));
+    least = std::min(least, wallMargin(p + v * (family.wall_horizon - t), scene.walls));
+  }
+  return least;
+}
+
+/// The least margin over one stretch of the turn, [t0, t1], sampled kSubsteps times.
+double turnMargin(const State& state, double rate, double t0, double t1, const Scene& scene,
+                  const Family& family) {
+  double least = kInf;
+  Vec2 a = turned(state, rate, t0);
+  for (int k = 1; k <= kSubsteps; ++k) {
+    const double ta = t0 + (t1 - t0) * double(k - 1) / kSubsteps;
+    const double tb = t0 + (t1 - t0) * double(k) / kSubsteps;
+    const Vec2 b = turned(state, rate, tb);
+    for (const auto& o : scene.threats) {
+      const Vec2 r0 = a - (o.position + o.velocity * ta);
+      const Vec2 r1 = b - (o.position + o.velocity * tb);
+      least = std::min(least, segmentLeast(r0, r1 - r0) - o.keep);
+    }
+    if (tb <= family.wall_horizon) least = std::min(least, wallMargin(b, scene.walls));
+    a = b;
+  }
+  return least;
+}
+
+double rateOf(const Family& family, int k) {
+  // 0 first, then outwards alternating sides: the gentle manoeuvres are tried first.
+  const int half = std::max(1, family.rates / 2);
+  const int side = (k % 2 == 0) ? 1 : -1;
+  return side * family.max_turn_rate * double((k + 1) / 2) / double(half);
+}
+
+}  // namespace
+
+double escapeMargin(const State& state, const Scene& scene, double rate, double tau,
+                    const Family& family) {
+  if (scene.empty()) return kInf;
+  const double dt = std::max(family.time_step, 1e-3);
+  double least = family.wall_horizon > 0.0 ? wallMargin(state.position, scene.walls) : kInf;
+  double t = 0.0;
+  while (t < tau - 1e-12) {
+    const double t1 = std::min(tau, t + dt);
+    least = std::min(least, turnMargin(state, rate, t, t1, scene, family));
+    t = t1;
+  }
+  const double heading = state.heading + rate * tau;
+  return std::min(least, tailMargin(turned(state, rate, tau), heading, state.speed, tau, scene,
+                                    family));
+}
+
+double bestEscape(const State& state, const Scene& scene, const Family& family, double enough) {
+  if (scene.empty()) return kInf;
+  const double dt = std::max(family.time_step, 1e-3);
+  const bool stop = std::isfinite(enough);
+  double best = -kInf;
+  const int rates = std::max(1, family.rates);
+  const double start = family.wall_horizon > 0.0 ? wallMargin(state.position, scene.walls) : kInf;
+  for (int k = 0; k < rates; ++k) {
+    const double rate = rateOf(family, k);
+    const double longest = std::abs(rate) > 1e-12 ? kPi / std::abs(rate) : 0.0;
+    // The turn's least margin so far only falls as tau grows: once it is below what is needed
+    // (or no better than the best), no longer turn at this rate can do better.
+    double turning = start;
+    for (int step = 0;; ++step) {
+      const double tau = dt * step;
+      if (tau > longest + 1e-9) break;
+      if (step > 0)
+        turning = std::min(turning, turnMargin(state, rate, tau - dt, tau, scene, family));
+      if (stop ? turning < enough : turning <= best) break;
+      const double margin =
+          std::min(turning, tailMargin(turned(state, rate, tau), state.heading + rate * tau,
+                                       state.speed, tau, scene, family));
+      best = std::max(best, margin);
+      if (stop && best >= enough) return best;
+      if (std::abs(rate) <= 1e-12 || !(state.speed > 0.0)) break;  // tau does not matter
+    }
+  }
+  return best;
+}
+
+AfterArc flyArc(const Arc& arc, const Scene& scene, double dt) {
+  AfterArc after;
+  after.state.position = arcEnd(arc);
+  after.state.heading = arcEndHeading(arc);
+  after.state.speed = dt > 0.0 ? arc.length / dt : 0.0;
+  after.scene = scene;
+  after.margin = kInf;
+  Vec2 a = arc.start;
+  for (int k = 1; k <= kSubsteps; ++k) {
+    const double fa = double(k - 1) / kSubsteps, fb = double(k) / kSubsteps;
+    const Vec2 b = arcPoint(arc, arc.length * fb);
+    for (const auto& o : scene.threats) {
+      const Vec2 r0 = a - (o.position + o.velocity * (dt * fa));
+      const Vec2 r1 = b - (o.position + o.velocity * (dt * fb));
+      after.margin = std::min(after.margin, segmentLeast(r0, r1 - r0) - o.keep);
+    }
+    after.margin = std::min(after.margin, wallMargin(b, scene.walls));
+    a = b;
+  }
+  for (auto& o : after.scene.threats) o.position += o.velocity * dt;
+  return after;
+}
+
+bool keepsEscape(const Arc& arc, const Scene& scene, const Family& family) {
+  if (scene.empty()) return true;
+  const AfterArc after = flyArc(arc, scene, family.time_step);
+  return after.margin >= 0.0 && bestEscape(after.state, after.scene, family, 0.0) >= 0.0;
+}
+
+}  // namespace safeguard
+}  // namespace e2coop

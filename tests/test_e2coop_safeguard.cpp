@@ -1,0 +1,158 @@
+// The safeguard shield's core (e2coop_safeguard.hpp): escapes, their margins, walls, and the
+// property the shield rests on (a step along an escape leaves that escape's rest).
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <random>
+
+#include "e2coop/arc.hpp"
+#include "e2coop/planners/e2coop_safeguard.hpp"
+
+namespace e2coop {
+namespace safeguard {
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+
+Family family() {
+  Family f;
+  f.max_turn_rate = 30.0 * kPi / 180.0;
+  f.time_step = 0.2;
+  f.wall_horizon = 6.0;
+  return f;
+}
+
+// The least margin of a manoeuvre found by flying it in small steps (no closed forms), over
+// `duration` s: the reference the closed forms are checked against.
+double flownMargin(const State& s, const Scene& scene, double rate, double tau, double duration,
+                   const Family& f) {
+  double least = std::numeric_limits<double>::infinity();
+  const double h = 1e-3;
+  Vec2 p = s.position;
+  double heading = s.heading;
+  for (double t = 0.0; t <= duration; t += h) {
+    for (const auto& o : scene.threats)
+      least = std::min(least, (p - (o.position + o.velocity * t)).norm() - o.keep);
+    if (t <= f.wall_horizon)
+      for (const auto& w : scene.walls) least = std::min(least, (p - w.point).dot(w.normal) - w.keep);
+    if (t < tau) heading += rate * h;
+    p += s.speed * h * Vec2(std::cos(heading), std::sin(heading));
+  }
+  return least;
+}
+
+TEST(Safeguard, AStandingObstacleAheadIsEscapedByTurningNotByFlyingOn) {
+  const State s{{0, 0}, 0.0, 10.0};
+  const Scene scene{{{{100, 0}, {0, 0}, 16.0}}, {}};
+  // Straight on runs into it: the margin is -16 (the centre passes through it).
+  EXPECT_NEAR(escapeMargin(s, scene, 0.0, 0.0, family()), -16.0, 1e-9);
+  // Turning away keeps it: the best escape clears the safeguard.
+  EXPECT_GT(bestEscape(s, scene, family(), std::numeric_limits<double>::infinity()), 0.0);
+  EXPECT_GE(bestEscape(s, scene, family(), 0.0), 0.0);
+  // Too close to turn away at the rate limit (radius 19 m at 10 m/s): no escape.
+  const Scene near{{{{20, 0}, {0, 0}, 16.0}}, {}};
+  EXPECT_LT(bestEscape(s, near, family(), 0.0), 0.0);
+}
+
+TEST(Safeguard, MarginsAgreeWithFlyingTheManoeuvre) {
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  const Family f = family();
+  for (int k = 0; k < 40; ++k) {
+    const State s{{0, 0}, u(rng) * kPi, 5.0 + 5.0 * std::abs(u(rng))};
+    Scene scene;
+    scene.threats.push_back({{60.0 * u(rng), 60.0 * u(rng)}, {10.0 * u(rng), 10.0 * u(rng)}, 12.0});
+    scene.threats.push_back({{60.0 * u(rng), 60.0 * u(rng)}, {3.0 * u(rng), 3.0 * u(rng)}, 8.0});
+    scene.walls.push_back({{40.0 * u(rng), 40.0 * u(rng)}, Vec2(u(rng), u(rng)).normalized(), 1.0});
+    const double rate = f.max_turn_rate * u(rng);
+    const double tau = 0.2 * std::round(20.0 * std::abs(u(rng)));
+    // Long enough for the straight flight's closest approach (closing at most 20 m/s over ~170 m).
+    const double reference = flownMargin(s, scene, rate, tau, 200.0, f);
+    // Sampled turns and the closed-form straight flight: within centimetres of the fine walk.
+    EXPECT_NEAR(escapeMargin(s, scene, rate, tau, f), reference, 0.05) << "case " << k;
+  }
+}
+
+TEST(Safeguard, ABestEscapeIsTheBestOfItsManoeuvres) {
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  const Family f = family();
+  for (int k = 0; k < 20; ++k) {
+    const State s{{0, 0}, u(rng) * kPi, 8.0};
+    const Scene scene{{{{40.0 * u(rng), 40.0 * u(rng)}, {8.0 * u(rng), 8.0 * u(rng)}, 14.0}}, {}};
+    double best = -std::numeric_limits<double>::infinity();
+    const int half = f.rates / 2;
+    for (int r = -half; r <= half; ++r) {
+      const double rate = f.max_turn_rate * r / half;
+      const double longest = r == 0 ? 0.0 : kPi / std::abs(rate);
+      for (double tau = 0.0; tau <= longest + 1e-9; tau += f.time_step)
+        best = std::max(best, escapeMargin(s, scene, rate, tau, f));
+    }
+    EXPECT_NEAR(bestEscape(s, scene, f, std::numeric_limits<double>::infinity()), best, 1e-9)
+        << "case " << k;
+    // With enough = 0 it stops at the first manoeuvre that keeps the safeguard.
+    EXPECT_EQ(bestEscape(s, scene, f, 0.0) >= 0.0, best >= 0.0) << "case " << k;
+  }
+}
+
+TEST(Safeguard, AStepAlongAnEscapeLeavesTheRestOfIt) {
+  // The induction the shield rests on: flying the first step of manoeuvre (rate, tau) leaves
+  // (rate, tau - dt) from the new state, with the threats moved on, at no smaller margin.
+  std::mt19937 rng(3);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  const Family f = family();
+  for (int k = 0; k < 40; ++k) {
+    const State s{{0, 0}, u(rng) * kPi, 6.0 + 4.0 * std::abs(u(rng))};
+    const Scene scene{{{{50.0 * u(rng), 50.0 * u(rng)}, {9.0 * u(rng), 9.0 * u(rng)}, 10.0}}, {}};
+    // One of the family's rates, so that the rest of the manoeuvre is in the family too.
+    const int half = f.rates / 2;
+    const double rate = f.max_turn_rate * std::round(half * u(rng)) / half;
+    const double tau = f.time_step * (1 + int(10.0 * std::abs(u(rng))));
+    const double before = escapeMargin(s, scene, rate, tau, f);
+    const Arc step{s.position, s.heading, rate / s.speed, s.speed * f.time_step};
+    const AfterArc after = flyArc(step, scene, f.time_step);
+    EXPECT_NEAR(after.state.speed, s.speed, 1e-12);
+    const double rest = escapeMargin(after.state, after.scene, rate, tau - f.time_step, f);
+    EXPECT_GE(std::min(after.margin, rest), before - 0.01) << "case " << k;
+    if (before >= 0.01) {
+      EXPECT_TRUE(keepsEscape(step, scene, f)) << "case " << k;
+    }
+  }
+}
+
+TEST(Safeguard, FlyingAlongWithAnObstacleKeepsItsDistance) {
+  // Same velocity: the distance never changes, whatever the horizon (no finite cut-off).
+  const State s{{0, 0}, 0.0, 10.0};
+  const Scene scene{{{{-20, 0}, {10, 0}, 16.0}}, {}};
+  EXPECT_NEAR(escapeMargin(s, scene, 0.0, 0.0, family()), 4.0, 1e-9);
+  // Slightly slower: it is caught up in the end, however late.
+  const State slower{{0, 0}, 0.0, 9.9};
+  EXPECT_NEAR(escapeMargin(slower, scene, 0.0, 0.0, family()), -16.0, 1e-9);
+}
+
+TEST(Safeguard, WallsBlockEscapesOnlyOverTheirHorizon) {
+  // A wall 30 m ahead across the way: flying on hits it within 6 s at 10 m/s.
+  const State s{{0, 0}, 0.0, 10.0};
+  Scene scene{{{{0, -200}, {0, 0}, 1.0}}, {{{30, 0}, {-1, 0}, 1.0}}};
+  EXPECT_LT(escapeMargin(s, scene, 0.0, 0.0, family()), 0.0);
+  // Turning back before it does not.
+  EXPECT_GE(bestEscape(s, scene, family(), 0.0), 0.0);
+  // 200 m ahead it is beyond the walls' horizon.
+  scene.walls[0].point = {200, 0};
+  EXPECT_GE(escapeMargin(s, scene, 0.0, 0.0, family()), 0.0);
+  Family none = family();
+  none.wall_horizon = 0.0;
+  scene.walls[0].point = {30, 0};
+  EXPECT_GE(escapeMargin(s, scene, 0.0, 0.0, none), 0.0);
+}
+
+TEST(Safeguard, NoThreatsNeedNoEscape) {
+  const State s{{0, 0}, 0.0, 10.0};
+  const Scene scene{{}, {{{5, 0}, {-1, 0}, 1.0}}};
+  EXPECT_TRUE(std::isinf(bestEscape(s, scene, family(), 0.0)));
+  EXPECT_TRUE(keepsEscape(Arc{{0, 0}, 0.0, 0.0, 2.0}, scene, family()));
+}
+
+}  // namespace
+}  // namespace safeguard
+}  // namespace e2coop
