@@ -258,6 +258,7 @@ const std::map<std::string, std::vector<std::string>>& samples() {
       {"sensing.avoid_distance", {"sensing.avoid_distance=20"}},
       {"sensing.avoid_lead_time", {"sensing.avoid_lead_time=1"}},
       {"sensing.release_window", {"sensing.release_window=1.5"}},
+      {"sensing.release_guided", {"sensing.release_guided=0"}},
       {"sensing.range_noise", {"sensing.range_noise=0.1"}},
       {"sensing.bearing_noise_deg", {"sensing.bearing_noise_deg=1"}},
       {"sensing.dropout", {"sensing.dropout=0.1"}},
