@@ -1,5 +1,5 @@
 # The core library: plain types, arcs, the environment field, energy, parameters, random numbers,
-# errors, the planner interface (local_planner.hpp) and the static-world query
+# errors, the feasibility criterion (feasibility.hpp), the planner interface (local_planner.hpp) and the static-world query
 # (static_world_query.hpp). Eigen and the standard library only: planner cores link this and nothing
 # else of the framework, so no FCL, yaml-cpp, Boost.DLL or OMPL reaches them. Installed as
 # e2coop::core.
@@ -7,6 +7,7 @@ add_library(e2coop_core SHARED
   src/arc.cpp
   src/energy.cpp
   src/errors.cpp
+  src/feasibility.cpp
   src/field.cpp
   src/params.cpp
   src/rng.cpp
@@ -26,7 +27,6 @@ add_library(e2coop_framework SHARED
   src/campaign.cpp
   src/campaign_runner.cpp
   src/exec/process_pool.cpp
-  src/feasibility.cpp
   src/files.cpp
   src/metrics.cpp
   src/ompl/benchmark.cpp

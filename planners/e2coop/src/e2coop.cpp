@@ -6,6 +6,7 @@
 #include <type_traits>
 
 #include "e2coop/arc.hpp"
+#include "e2coop/feasibility.hpp"
 #include "e2coop/planners/e2coop_adjustment.hpp"
 #include "e2coop/planners/e2coop_fitness.hpp"
 #include "e2coop/planners/pso.hpp"
@@ -148,6 +149,9 @@ const ParamTable<E2CoopParams>& E2Coop::parameters() {
           .add("shield_holdable_only", &P::shield_holdable_only, 1, 0, 1,
                "1: the safeguard shield guards a threat only if D_obs from it was holdable when "
                "the member first saw it (the feasibility criterion's test); 0: every threat")
+          .add("shield_all_seen", &P::shield_all_seen, 1, 0, 1,
+               "1: the safeguard shield guards every perceived obstacle (holdable when first seen); "
+               "0: only the threats being avoided")
           .add("shield_lost_tolerance", &P::shield_lost_tolerance, 1.0, 0.0, 100.0,
                "m: where no escape is left, the safeguard shield keeps the planned arc unless its "
                "best escape comes this much closer to a threat than the best candidate's")
@@ -382,6 +386,7 @@ safeguard::Family E2Coop::shieldFamily() const {
   family.max_turn_rate = context_.max_turn_rate;
   family.time_step = context_.time_step;
   family.wall_horizon = params_.shield_wall_horizon;
+  family.max_curvature = params_.max_curvature;
   return family;
 }
 
@@ -396,11 +401,14 @@ E2Coop::Shielded E2Coop::shieldArc(const UavState& member, const Arc& planned,
   // The candidates, best by score first.
   const double vs = std::max(context_.cruise_speed, 1e-3);
   const double planned_speed = planned.length / dt;
+  // The present speed too: with the present heading and the family's rates it continues every
+  // escape the previous step kept (the induction of e2coop_safeguard.hpp).
   std::vector<double> speeds = {planned_speed};
+  if (std::abs(member.speed - planned_speed) > 1e-9) speeds.push_back(member.speed);
   if (params_.speed_choice != 0) {
     const double slowest =
         std::max(params_.min_speed_ratio * vs, member.speed - params_.max_acceleration * dt);
-    if (slowest < planned_speed - 1e-9) speeds.push_back(slowest);
+    if (slowest < std::min(planned_speed, member.speed) - 1e-9) speeds.push_back(slowest);
   }
   const double jump = params_.max_heading_jump_deg * M_PI / 180.0;
   const double headings[] = {planned.heading, member.heading, member.heading - jump,
@@ -411,8 +419,7 @@ E2Coop::Shielded E2Coop::shieldArc(const UavState& member, const Arc& planned,
     if (!(v > 0.0)) continue;
     for (double h : headings)
       for (int k = -half; k <= half; ++k) {
-        const double rate = family.max_turn_rate * double(k) / double(half);
-        const double kappa = std::clamp(rate / v, -params_.max_curvature, params_.max_curvature);
+        const double kappa = safeguard::maxRate(family, v) * double(k) / double(half) / v;
         const Arc arc{member.position, wrapAngle(h), kappa, v * dt};
         candidates.emplace_back(score(arc), arc);
       }
@@ -634,32 +641,34 @@ void E2Coop::plan(const SwarmView& view, std::vector<Arc>& arcs) {
   // member i runs into another member's expected path or towards a building it is near.
   const bool shield = params_.safeguard_shield != 0;
   const safeguard::Family family = shieldFamily();
-  // With shield_holdable_only, whether each member could hold D_obs from each threat is judged
-  // once, the first time the member sees it as a threat, as the feasibility criterion judges an
-  // encounter (fly on straight for a step, then the family; this threat alone): the shield guards
-  // only the encounters that were holdable when they began, and spends nothing on one that never
-  // was (the planner still avoids it through the field and the clearance term).
+  // With shield_holdable_only, whether each member could hold D_obs from each obstacle is judged
+  // once, the first time the shield guards it for that member, by the feasibility criterion itself
+  // (feasibility.hpp; on the perceived state): the shield guards only the encounters that were
+  // holdable when they began, and spends nothing on one that never was (the planner still avoids
+  // it through the field and the clearance term).
+  // With shield_all_seen every perceived obstacle is guarded, not only the threats being avoided:
+  // one that becomes a threat later then finds the member with an escape from it as well.
+  const auto& guarded = params_.shield_all_seen != 0 ? view.obstacles : avoided;
   if (shield)
     for (std::size_t i = 0; i < n; ++i)
-      for (const auto& o : avoided) {
+      for (const auto& o : guarded) {
         const auto key = std::make_pair(view.members[i].id, o.id);
         if (holdable_.count(key) != 0) continue;
         const UavState& m = view.members[i];
-        const Arc straight_on{m.position, m.heading, 0.0, m.speed * context_.time_step};
+        EncounterLimits limits;
+        limits.required_distance = field_params.forbiddenRadius(o.radius);
+        limits.max_turn_rate = context_.max_turn_rate;
+        limits.time_step = context_.time_step;
         holdable_[key] = params_.shield_holdable_only == 0 ||
-                         safeguard::keepsEscape(
-                             straight_on,
-                             safeguard::Scene{{{o.position, o.velocity,
-                                                field_params.forbiddenRadius(o.radius)}},
-                                              {}},
-                             family);
+                         canHoldSafeguard({m.position, m.heading, m.speed, o.position, o.velocity},
+                                          limits);
       }
-  // Each avoiding member's scene: its holdable threats, and the buildings it could reach within the
-  // walls' horizon (their nearest surfaces), kept its radius plus shield_margin away.
+  // Each avoiding member's scene: its holdable guarded obstacles, and the buildings it could reach
+  // within the walls' horizon (their nearest surfaces), kept its radius plus shield_margin away.
   std::vector<safeguard::Scene> scenes(shield ? n : 0);
   for (std::size_t i = 0; i < scenes.size(); ++i) {
     if (view.modes[i] != Mode::Avoiding) continue;
-    for (const auto& o : avoided)
+    for (const auto& o : guarded)
       if (holdable_[std::make_pair(view.members[i].id, o.id)])
         scenes[i].threats.push_back(
             {o.position, o.velocity, field_params.forbiddenRadius(o.radius) + params_.shield_margin});

@@ -80,14 +80,18 @@ double turnMargin(const State& state, double rate, double t0, double t1, const S
   return least;
 }
 
-double rateOf(const Family& family, int k) {
+double rateOf(const Family& family, double speed, int k) {
   // 0 first, then outwards alternating sides: the gentle manoeuvres are tried first.
   const int half = std::max(1, family.rates / 2);
   const int side = (k % 2 == 0) ? 1 : -1;
-  return side * family.max_turn_rate * double((k + 1) / 2) / double(half);
+  return side * maxRate(family, speed) * double((k + 1) / 2) / double(half);
 }
 
 }  // namespace
+
+double maxRate(const Family& family, double speed) {
+  return std::min(family.max_turn_rate, family.max_curvature * std::max(speed, 0.0));
+}
 
 double escapeMargin(const State& state, const Scene& scene, double rate, double tau,
                     const Family& family) {
@@ -113,7 +117,7 @@ double bestEscape(const State& state, const Scene& scene, const Family& family, 
   const int rates = std::max(1, family.rates);
   const double start = family.wall_horizon > 0.0 ? wallMargin(state.position, scene.walls) : kInf;
   for (int k = 0; k < rates; ++k) {
-    const double rate = rateOf(family, k);
+    const double rate = rateOf(family, state.speed, k);
     const double longest = std::abs(rate) > 1e-12 ? kPi / std::abs(rate) : 0.0;
     // The turn's least margin so far only falls as tau grows: once it is below what is needed
     // (or no better than the best), no longer turn at this rate can do better.

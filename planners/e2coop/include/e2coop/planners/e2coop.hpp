@@ -77,6 +77,7 @@ struct E2CoopParams {
   double shield_margin;
   double shield_wall_horizon;
   int shield_holdable_only;
+  int shield_all_seen;
   double shield_lost_tolerance;
   double linger_weight;
   double linger_speed_ratio;

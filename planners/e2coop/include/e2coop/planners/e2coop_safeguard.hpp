@@ -18,6 +18,7 @@
 // Free of framework types beyond the plain geometry (Vec2, Arc): tested directly
 // (tests/test_e2coop_safeguard.cpp).
 
+#include <limits>
 #include <vector>
 
 #include "e2coop/types.hpp"
@@ -58,9 +59,14 @@ struct Family {
   double max_turn_rate = 0.5;  ///< rad/s, the largest escape turn rate
   double time_step = 0.2;      ///< s, tau's resolution
   int rates = 13;              ///< odd: turn rates evenly spread over [-max, +max], 0 included
+  /// 1/m: the tightest curve; at speed v the largest rate is min(max_turn_rate, max_curvature v)
+  double max_curvature = std::numeric_limits<double>::infinity();
   double wall_horizon = 6.0;   ///< s: how long an escape must keep off the walls (half-planes
                                ///< stand for buildings only near the member)
 };
+
+/// The family's largest turn rate at `speed` (rad/s).
+double maxRate(const Family& family, double speed);
 
 /// The least margin (distance minus keep, m) that escape manoeuvre (rate, tau) keeps from `state`:
 /// over every threat and all t >= 0, the threats moved on by the same time, and over every wall
