@@ -152,6 +152,9 @@ const ParamTable<E2CoopParams>& E2Coop::parameters() {
           .add("shield_all_seen", &P::shield_all_seen, 1, 0, 1,
                "1: the safeguard shield guards every perceived obstacle (holdable when first seen); "
                "0: only the threats being avoided")
+          .add("shield_contact_unholdable", &P::shield_contact_unholdable, 0, 0, 1,
+               "1: an obstacle the shield does not guard for D_obs (not holdable when first seen) "
+               "is still guarded against contact plus obstacle_margin; 0: not guarded at all")
           .add("shield_lost_tolerance", &P::shield_lost_tolerance, 1.0, 0.0, 100.0,
                "m: where no escape is left, the safeguard shield keeps the planned arc unless its "
                "best escape comes this much closer to a threat than the best candidate's")
@@ -668,10 +671,14 @@ void E2Coop::plan(const SwarmView& view, std::vector<Arc>& arcs) {
   std::vector<safeguard::Scene> scenes(shield ? n : 0);
   for (std::size_t i = 0; i < scenes.size(); ++i) {
     if (view.modes[i] != Mode::Avoiding) continue;
-    for (const auto& o : guarded)
+    for (const auto& o : guarded) {
       if (holdable_[std::make_pair(view.members[i].id, o.id)])
         scenes[i].threats.push_back(
             {o.position, o.velocity, field_params.forbiddenRadius(o.radius) + params_.shield_margin});
+      else if (params_.shield_contact_unholdable != 0)
+        scenes[i].threats.push_back(
+            {o.position, o.velocity, o.radius + context_.uav_radius + params_.obstacle_margin});
+    }
     if (context_.world == nullptr || scenes[i].threats.empty() || !(family.wall_horizon > 0.0))
       continue;
     const double wall_keep = context_.uav_radius + params_.shield_margin;

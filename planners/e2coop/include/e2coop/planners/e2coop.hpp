@@ -78,6 +78,7 @@ struct E2CoopParams {
   double shield_wall_horizon;
   int shield_holdable_only;
   int shield_all_seen;
+  int shield_contact_unholdable;
   double shield_lost_tolerance;
   double linger_weight;
   double linger_speed_ratio;
