@@ -552,8 +552,9 @@ void Simulator::updateThreats() {
   const Vec2 travel = unitOr(to_goal, Vec2(std::cos(scenario_.swarm.heading), std::sin(scenario_.swarm.heading)));
   const double ahead = std::min(scenario_.guidance.lookahead, to_goal.norm());
   const double dt = scenario_.time_step;
-  std::vector<Vec2> guided(members_.size());
-  for (std::size_t i = 0; i < members_.size(); ++i) {
+  const bool guided_release = scenario_.sensing.release_guided != 0 && !obstacles_.empty();
+  std::vector<Vec2> guided(guided_release ? members_.size() : 0);
+  for (std::size_t i = 0; i < guided.size(); ++i) {
     // (before the guidance's separation of members)
     const Vec2 slot = centre + context_.formation_offsets[i];
     const Arc arc = nominalArc(members_[i], slot + travel * ahead,
@@ -579,7 +580,7 @@ void Simulator::updateThreats() {
                            members_[i].speed * Vec2(std::cos(members_[i].heading),
                                                     std::sin(members_[i].heading));
       const Vec2 closing_guided =
-          scenario_.sensing.release_guided != 0 ? Vec2(perceived_[j].velocity - guided[i]) : closing;
+          guided_release ? Vec2(perceived_[j].velocity - guided[i]) : closing;
       // d/dt |rel| > 0, at the present velocity and at the guidance's
       const bool receding = rel.dot(closing) > 0.0 && rel.dot(closing_guided) > 0.0;
       // Outside D_a is not enough when the obstacle closes in from behind (a fast crosser or a

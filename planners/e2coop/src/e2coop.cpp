@@ -527,13 +527,16 @@ void E2Coop::plan(const SwarmView& view, std::vector<Arc>& arcs) {
   const int steps = std::clamp(int(std::ceil(params_.clearance_horizon / context_.time_step - 1e-9)), 1, 64);
   std::vector<std::vector<Vec2>> predicted(n), turning(n);
   const bool turning_on = params_.turning_prediction != 0;
-  auto predict = [&](std::size_t j, const Arc& arc) {
-    auto& path = predicted[j];
+  // An arc's end points over the horizon: its own end, then straight on at its length per step.
+  auto straightOn = [&](const Arc& arc, std::vector<Vec2>& path) {
     path.resize(std::size_t(steps));
     path[0] = arcEnd(arc);
     const double end = arc.heading + arc.curvature * arc.length;
     const Vec2 step = arc.length * Vec2(std::cos(end), std::sin(end));
     for (int h = 1; h < steps; ++h) path[std::size_t(h)] = path[std::size_t(h - 1)] + step;
+  };
+  auto predict = [&](std::size_t j, const Arc& arc) {
+    straightOn(arc, predicted[j]);
     if (turning_on) {
       auto& bent = turning[j];
       bent.resize(std::size_t(steps));
@@ -686,20 +689,16 @@ void E2Coop::plan(const SwarmView& view, std::vector<Arc>& arcs) {
     for (const auto& plane : context_.world->nearbySurfaces(view.members[i].position, reach))
       scenes[i].walls.push_back({plane.surface, plane.normal, wall_keep});
   }
-  // Members are kept apart as firmly as the adjustment keeps them (D_v2v, or contact plus
-  // contact_margin): not the clearance term's wider separation, which would leave two members
-  // squeezed by an obstacle no escape.
-  const double shield_separation = separation;
   // Whether a candidate arc of member i, then straight on, runs within D_v2v of another member's
   // expected path (or within contact plus contact_margin: Conflict::Contact) or closer than
-  // static_margin to a building, and closer than it is now.
+  // static_margin to a building, and closer than it is now. Members are kept apart as firmly as
+  // the adjustment keeps them (`separation`: D_v2v, or contact plus contact_margin), not by the
+  // clearance term's wider separation, which would leave two members squeezed by an obstacle no
+  // escape.
   const double contact_separation = 2.0 * context_.uav_radius + params_.contact_margin;
+  std::vector<Vec2> path;  // reused by every candidate of the step
   auto conflicts = [&](std::size_t i, const Arc& arc) {
-    std::vector<Vec2> path(static_cast<std::size_t>(steps));
-    path[0] = arcEnd(arc);
-    const double end = arc.heading + arc.curvature * arc.length;
-    const Vec2 step = arc.length * Vec2(std::cos(end), std::sin(end));
-    for (int h = 1; h < steps; ++h) path[std::size_t(h)] = path[std::size_t(h - 1)] + step;
+    straightOn(arc, path);
     for (const auto& w : clearances[i].walls) {
       const double now = (view.members[i].position - w.point).dot(w.normal);
       for (const Vec2& p : path) {
@@ -713,7 +712,7 @@ void E2Coop::plan(const SwarmView& view, std::vector<Arc>& arcs) {
       for (int h = 0; h < steps; ++h)
         least = std::min(least, (path[std::size_t(h)] - predicted[j][std::size_t(h)]).norm());
     }
-    return least >= shield_separation ? Conflict::None
+    return least >= separation ? Conflict::None
            : least >= contact_separation ? Conflict::Members
                                          : Conflict::Contact;
   };
