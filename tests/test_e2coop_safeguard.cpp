@@ -43,14 +43,14 @@ double flownMargin(const State& s, const Scene& scene, double rate, double tau, 
 
 TEST(Safeguard, AStandingObstacleAheadIsEscapedByTurningNotByFlyingOn) {
   const State s{{0, 0}, 0.0, 10.0};
-  const Scene scene{{{{100, 0}, {0, 0}, 16.0}}, {}};
+  const Scene scene{{{{100, 0}, {0, 0}, 16.0}}, {}, {}, 0.0};
   // Straight on runs into it: the margin is -16 (the centre passes through it).
   EXPECT_NEAR(escapeMargin(s, scene, 0.0, 0.0, family()), -16.0, 1e-9);
   // Turning away keeps it: the best escape clears the safeguard.
   EXPECT_GT(bestEscape(s, scene, family(), std::numeric_limits<double>::infinity()), 0.0);
   EXPECT_GE(bestEscape(s, scene, family(), 0.0), 0.0);
   // Too close to turn away at the rate limit (radius 19 m at 10 m/s): no escape.
-  const Scene near{{{{20, 0}, {0, 0}, 16.0}}, {}};
+  const Scene near{{{{20, 0}, {0, 0}, 16.0}}, {}, {}, 0.0};
   EXPECT_LT(bestEscape(s, near, family(), 0.0), 0.0);
 }
 
@@ -79,7 +79,7 @@ TEST(Safeguard, ABestEscapeIsTheBestOfItsManoeuvres) {
   const Family f = family();
   for (int k = 0; k < 20; ++k) {
     const State s{{0, 0}, u(rng) * kPi, 8.0};
-    const Scene scene{{{{40.0 * u(rng), 40.0 * u(rng)}, {8.0 * u(rng), 8.0 * u(rng)}, 14.0}}, {}};
+    const Scene scene{{{{40.0 * u(rng), 40.0 * u(rng)}, {8.0 * u(rng), 8.0 * u(rng)}, 14.0}}, {}, {}, 0.0};
     double best = -std::numeric_limits<double>::infinity();
     const int half = f.rates / 2;
     for (int r = -half; r <= half; ++r) {
@@ -103,7 +103,7 @@ TEST(Safeguard, AStepAlongAnEscapeLeavesTheRestOfIt) {
   const Family f = family();
   for (int k = 0; k < 40; ++k) {
     const State s{{0, 0}, u(rng) * kPi, 6.0 + 4.0 * std::abs(u(rng))};
-    const Scene scene{{{{50.0 * u(rng), 50.0 * u(rng)}, {9.0 * u(rng), 9.0 * u(rng)}, 10.0}}, {}};
+    const Scene scene{{{{50.0 * u(rng), 50.0 * u(rng)}, {9.0 * u(rng), 9.0 * u(rng)}, 10.0}}, {}, {}, 0.0};
     // One of the family's rates, so that the rest of the manoeuvre is in the family too.
     const int half = f.rates / 2;
     const double rate = f.max_turn_rate * std::round(half * u(rng)) / half;
@@ -123,7 +123,7 @@ TEST(Safeguard, AStepAlongAnEscapeLeavesTheRestOfIt) {
 TEST(Safeguard, FlyingAlongWithAnObstacleKeepsItsDistance) {
   // Same velocity: the distance never changes, whatever the horizon (no finite cut-off).
   const State s{{0, 0}, 0.0, 10.0};
-  const Scene scene{{{{-20, 0}, {10, 0}, 16.0}}, {}};
+  const Scene scene{{{{-20, 0}, {10, 0}, 16.0}}, {}, {}, 0.0};
   EXPECT_NEAR(escapeMargin(s, scene, 0.0, 0.0, family()), 4.0, 1e-9);
   // Slightly slower: it is caught up in the end, however late.
   const State slower{{0, 0}, 0.0, 9.9};
@@ -133,7 +133,7 @@ TEST(Safeguard, FlyingAlongWithAnObstacleKeepsItsDistance) {
 TEST(Safeguard, WallsBlockEscapesOnlyOverTheirHorizon) {
   // A wall 30 m ahead across the way: flying on hits it within 6 s at 10 m/s.
   const State s{{0, 0}, 0.0, 10.0};
-  Scene scene{{{{0, -200}, {0, 0}, 1.0}}, {{{30, 0}, {-1, 0}, 1.0}}};
+  Scene scene{{{{0, -200}, {0, 0}, 1.0}}, {{{30, 0}, {-1, 0}, 1.0}}, {}, 0.0};
   EXPECT_LT(escapeMargin(s, scene, 0.0, 0.0, family()), 0.0);
   // Turning back before it does not.
   EXPECT_GE(bestEscape(s, scene, family(), 0.0), 0.0);
@@ -148,9 +148,57 @@ TEST(Safeguard, WallsBlockEscapesOnlyOverTheirHorizon) {
 
 TEST(Safeguard, NoThreatsNeedNoEscape) {
   const State s{{0, 0}, 0.0, 10.0};
-  const Scene scene{{}, {{{5, 0}, {-1, 0}, 1.0}}};
+  const Scene scene{{}, {{{5, 0}, {-1, 0}, 1.0}}, {}, 0.0};
   EXPECT_TRUE(std::isinf(bestEscape(s, scene, family(), 0.0)));
   EXPECT_TRUE(keepsEscape(Arc{{0, 0}, 0.0, 0.0, 2.0}, scene, family()));
+}
+
+TEST(Safeguard, TheBuildingsTrueDistanceClearsWhatTheirTangentPlaneDoesNot) {
+  // A tower (radius 5 m) 12 m beside the straight way ahead, and a threat far off to the side.
+  const State s{{0, 0}, 0.0, 10.0};
+  const Vec2 tower(30, 12);
+  const Vec2 toward = tower.normalized();
+  Scene scene{{{{0, -300}, {0, 0}, 1.0}}, {{tower - 5.0 * toward, -toward, 1.0}}, {}, 0.0};
+  // Its tangent plane seen from the start cuts across the way beyond the tower: straight on looks
+  // blocked.
+  EXPECT_LT(escapeMargin(s, scene, 0.0, 0.0, family()), 0.0);
+  // The true distance: the way passes 7 m from the tower's surface, 6 m beyond the keep of 1 m.
+  // (Where the plane clears a point its margin counts: the result is a lower bound of the 6 m.)
+  scene.buildings = [tower](const Vec2& p) { return (p - tower).norm() - 5.0; };
+  scene.building_keep = 1.0;
+  EXPECT_GE(escapeMargin(s, scene, 0.0, 0.0, family()), 0.0);
+  EXPECT_LE(escapeMargin(s, scene, 0.0, 0.0, family()), 6.0 + 1e-9);
+  // A tower on the way is met, however the tail is marched.
+  const Vec2 on_way(30, 0);
+  scene.walls = {{on_way - Vec2(5, 0), Vec2(-1, 0), 1.0}};
+  scene.buildings = [on_way](const Vec2& p) { return (p - on_way).norm() - 5.0; };
+  EXPECT_LT(escapeMargin(s, scene, 0.0, 0.0, family()), 0.0);
+  EXPECT_FALSE(keepsEscape(Arc{{0, 0}, 0.0, 0.0, 2.0}, Scene{{{{2, 0}, {0, 0}, 1.0}}, scene.walls,
+                                                              scene.buildings, 1.0},
+                           family()));
+}
+
+TEST(Safeguard, BrakingLetsACrosserPassWhereNoTurnCan) {
+  // In a corridor (walls 6 m either side, kept 1 m off), an obstacle crosses 40 m ahead at the
+  // member's own speed, timed to meet it: no turn gets clear within the walls, braking does.
+  const State s{{0, 0}, 0.0, 10.0};
+  Scene scene{{{{40, -40}, {0, 10}, 10.0}}, {{{0, 6}, {0, -1}, 1.0}, {{0, -6}, {0, 1}, 1.0}}, {}, 0.0};
+  Family f = family();
+  EXPECT_LT(bestEscape(s, scene, f, 0.0), 0.0);
+  EXPECT_TRUE(std::isinf(-brakeMargin(s, scene, f)));  // the family does not brake
+  f.brake = 3.0;
+  f.min_speed = 4.0;
+  EXPECT_GT(brakeMargin(s, scene, f), 0.0);
+  EXPECT_GE(bestEscape(s, scene, f, 0.0), 0.0);
+  // A step at the slowest speed the brake allows leaves the rest of the braking, no closer.
+  const double slowest = s.speed - f.brake * f.time_step;
+  const Arc step{s.position, s.heading, 0.0, slowest * f.time_step};
+  EXPECT_TRUE(keepsEscape(step, scene, f));
+  const AfterArc after = flyArc(step, scene, f.time_step);
+  EXPECT_GE(std::min(after.margin, brakeMargin(after.state, after.scene, f)),
+            brakeMargin(s, scene, f) - 1e-9);
+  // At min_speed already, braking is no manoeuvre of its own.
+  EXPECT_TRUE(std::isinf(-brakeMargin(State{{0, 0}, 0.0, 4.0}, scene, f)));
 }
 
 }  // namespace

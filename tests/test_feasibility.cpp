@@ -82,5 +82,32 @@ TEST(Feasibility, TheBestDistanceAgreesWithTheVerdictAndBeatsFlyingStraightOn) {
   EXPECT_GT(infeasible, 0);
 }
 
+TEST(Feasibility, BuildingsCloseTheEscapesTheyBlock) {
+  // A standing obstacle 120 m ahead on the route: turning either way holds 16 m.
+  const Encounter open = headOn(120, 0);
+  ASSERT_TRUE(canHoldSafeguard(open, limits(16)));
+  // In a corridor 16 m wide (walls at |y| = 8 m) no turn gets 16 m clear of it before the walls.
+  Encounter corridor = open;
+  corridor.buildings = [](const Vec2& p) { return 8.0 - std::abs(p.y()); };
+  EXPECT_FALSE(canHoldSafeguard(corridor, limits(16)));
+  EXPECT_LT(bestSafeguardDistance(corridor, limits(16)), 16.0);
+  // With a wall on the left only, the right turn is left.
+  Encounter left_wall = open;
+  left_wall.buildings = [](const Vec2& p) { return 8.0 - p.y(); };
+  EXPECT_TRUE(canHoldSafeguard(left_wall, limits(16)));
+}
+
+TEST(Feasibility, ABuildingMetOnlyAfterThePassDoesNotCount) {
+  // A wall across the route 400 m on: every escape's straight tail reaches it, but only long after
+  // the obstacle (120 m ahead, standing) is behind; the member is free to turn back by then.
+  Encounter e = headOn(120, 0);
+  e.buildings = [](const Vec2& p) { return 400.0 - p.x(); };
+  EXPECT_TRUE(canHoldSafeguard(e, limits(16)));
+  // A wall 15 m ahead is met on every path: even the tightest turn (radius 20 m at 10 m/s and
+  // 0.5 rad/s) reaches x = 22 m before the obstacle is behind.
+  e.buildings = [](const Vec2& p) { return 15.0 - p.x(); };
+  EXPECT_FALSE(canHoldSafeguard(e, limits(16)));
+}
+
 }  // namespace
 }  // namespace e2coop

@@ -31,6 +31,17 @@ Vec2 flown(const Encounter& e, double delay, double rate, double tau, double t) 
   return p;
 }
 
+/// The time the manoeuvre's closest approach to the obstacle is over: once the member flies
+/// straight, the relative motion is linear and the distance only grows after its minimum.
+double passed(const Encounter& e, double delay, double rate, double tau) {
+  const double end = delay + tau;
+  const double heading = e.heading + rate * tau;
+  const Vec2 rel = flown(e, delay, rate, tau, end) - (e.obstacle + e.obstacle_velocity * end);
+  const Vec2 closing = e.speed * Vec2(std::cos(heading), std::sin(heading)) - e.obstacle_velocity;
+  const double c2 = closing.squaredNorm();
+  return end + (c2 > 0.0 ? std::max(0.0, -rel.dot(closing) / c2) : 0.0);
+}
+
 /// Over the family, the least distance each manoeuvre keeps; stops at the first manoeuvre that
 /// keeps `stop_at` (canHoldSafeguard) or, with stop_at infinite, returns the best of them.
 double familyBest(const Encounter& e, const EncounterLimits& l, double stop_at) {
@@ -54,10 +65,18 @@ double familyBest(const Encounter& e, const EncounterLimits& l, double stop_at) 
       // This manoeuvre's least distance; abandoned once it cannot keep stop_at (when finite) or
       // is no better than the best so far.
       const bool holding = std::isfinite(stop_at);
+      const double until = e.buildings ? passed(e, dt, rate, tau) : 0.0;
       double least = std::numeric_limits<double>::infinity();
+      double clear_until = -1.0;  // the buildings are known to be clear up to this time
       for (double t = 0.0; t <= horizon; t += sample) {
+        const Vec2 p = flown(e, dt, rate, tau, t);
         const Vec2 o = e.obstacle + e.obstacle_velocity * t;
-        least = std::min(least, (flown(e, dt, rate, tau, t) - o).norm());
+        least = std::min(least, (p - o).norm());
+        if (e.buildings && t <= until && t > clear_until) {
+          const double c = e.buildings(p);
+          if (!(c > 0.0)) least = -1.0;  // into a building: not a manoeuvre the member has
+          clear_until = t + (e.speed > 0.0 ? c / e.speed : std::numeric_limits<double>::infinity());
+        }
         if (holding ? least < stop_at : least <= best) break;
       }
       best = std::max(best, least);

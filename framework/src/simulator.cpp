@@ -605,6 +605,10 @@ void Simulator::updateThreats() {
       e.speed = members_[i].speed;
       e.obstacle = obstacles_[j].position;
       e.obstacle_velocity = obstacles_[j].velocity;
+      if (world_.hasStaticObstacles())
+        e.buildings = [this](const Vec2& p) {
+          return world_.staticClearance(p, scenario_.swarm.uav_radius);
+        };
       EncounterLimits limits;
       limits.required_distance =
           scenario_.safety.d_obs + obstacles_[j].radius + scenario_.swarm.uav_radius;

@@ -7,10 +7,14 @@
 // its velocity. Holding the safeguard is feasible when some
 // manoeuvre of a simple family keeps the required centre distance over the whole encounter: fly
 // on for one step, turn at a constant rate w (13 rates in [-limit, +limit]) for a time tau (0 up
-// to a half circle, in steps of two planning steps), then fly straight. Other members and other
-// obstacles are ignored. The family is not every possible path, so the test is sufficient, not
+// to a half circle, in steps of two planning steps), then fly straight. A manoeuvre that would take
+// the member into a building before its closest approach to the obstacle is over does not count
+// (Encounter::buildings; the member is free to turn back to its route once the obstacle is
+// receding). Other members and other obstacles are ignored. The family is not every possible path, so the test is sufficient, not
 // necessary: "infeasible" means no manoeuvre of the family holds it, and a violation in such an
 // encounter is not counted against the planner's feasible record.
+
+#include <functional>
 
 #include "e2coop/types.hpp"
 
@@ -22,6 +26,10 @@ struct Encounter {
   double speed = 0;     ///< m/s, the member's (constant) speed
   Vec2 obstacle{0, 0};  ///< m
   Vec2 obstacle_velocity{0, 0};  ///< m/s
+  /// The member's clearance from the buildings at a point (m: surface distance minus its body
+  /// radius; <= 0 is contact), or empty when there are none. It is queried sparsely: a clearance c
+  /// is taken to hold for the next c / speed seconds of flight.
+  std::function<double(const Vec2&)> buildings;
 };
 
 struct EncounterLimits {

@@ -146,6 +146,13 @@ const ParamTable<E2CoopParams>& E2Coop::parameters() {
           .add("shield_wall_horizon", &P::shield_wall_horizon, 6.0, 0.0, 60.0,
                "s: how long the safeguard shield's escapes must keep off the buildings near the "
                "member (0: buildings ignored, as by the feasibility criterion)")
+          .add("shield_exact_buildings", &P::shield_exact_buildings, 1, 0, 1,
+               "1: where the nearby buildings' tangent half-planes do not clear an escape's "
+               "point, the safeguard shield asks the buildings' true distance; 0: half-planes only")
+          .add("shield_brake_escape", &P::shield_brake_escape, 0, 0, 1,
+               "1: braking straight ahead (max_acceleration, down to min_speed_ratio v_s) is an "
+               "escape for the safeguard shield too (with speed_choice); 0: constant-speed "
+               "escapes only, the feasibility criterion's family")
           .add("shield_holdable_only", &P::shield_holdable_only, 1, 0, 1,
                "1: the safeguard shield guards a threat only if D_obs from it was holdable when "
                "the member first saw it (the feasibility criterion's test); 0: every threat")
@@ -390,12 +397,16 @@ safeguard::Family E2Coop::shieldFamily() const {
   family.time_step = context_.time_step;
   family.wall_horizon = params_.shield_wall_horizon;
   family.max_curvature = params_.max_curvature;
+  if (params_.shield_brake_escape != 0 && params_.speed_choice != 0) {
+    family.brake = params_.max_acceleration;
+    family.min_speed = params_.min_speed_ratio * std::max(context_.cruise_speed, 1e-3);
+  }
   return family;
 }
 
 E2Coop::Shielded E2Coop::shieldArc(const UavState& member, const Arc& planned,
                                    const safeguard::Scene& scene,
-                                   const std::function<Conflict(const Arc&)>& conflicts,
+                                   const std::function<Conflict(const Arc&, bool)>& conflicts,
                                    const std::function<double(const Arc&)>& score) const {
   const double dt = context_.time_step;
   const safeguard::Family family = shieldFamily();
@@ -436,14 +447,17 @@ E2Coop::Shielded E2Coop::shieldArc(const UavState& member, const Arc& planned,
   safeguard::Scene bare = scene;
   for (auto& o : bare.threats) o.keep -= params_.shield_margin;
   for (auto& w : bare.walls) w.keep -= params_.shield_margin;
-  const safeguard::Scene open{scene.threats, {}};
+  bare.building_keep -= params_.shield_margin;
+  const safeguard::Scene open = scene.threatsOnly();
   const safeguard::Scene* tiers[] = {&scene, &bare, &open};
   for (const safeguard::Scene* tier : tiers) {
     if (tier == &open && scene.walls.empty()) break;
     const Arc* yielding = nullptr;
     for (const auto& c : candidates) {
       if (!safeguard::keepsEscape(c.second, *tier, family)) continue;
-      const Conflict conflict = conflicts(c.second);
+      // Escapes judged on the buildings' true distance keep off them; the others are kept from
+      // heading towards them by the conflict test.
+      const Conflict conflict = conflicts(c.second, tier == &open || !tier->buildings);
       if (conflict == Conflict::None) return {c.second, Shielded::Escaped};
       if (conflict == Conflict::Members && yielding == nullptr) yielding = &c.second;
     }
@@ -462,7 +476,7 @@ E2Coop::Shielded E2Coop::shieldArc(const UavState& member, const Arc& planned,
   double best_value = value(planned);
   const double planned_value = best_value;
   for (std::size_t k = 0; k < candidates.size(); ++k) {
-    if (conflicts(candidates[k].second) != Conflict::None) continue;
+    if (conflicts(candidates[k].second, true) != Conflict::None) continue;
     values[k] = value(candidates[k].second);
     best_value = std::max(best_value, values[k]);
   }
@@ -665,9 +679,11 @@ void E2Coop::plan(const SwarmView& view, std::vector<Arc>& arcs) {
         limits.required_distance = field_params.forbiddenRadius(o.radius);
         limits.max_turn_rate = context_.max_turn_rate;
         limits.time_step = context_.time_step;
-        holdable_[key] = params_.shield_holdable_only == 0 ||
-                         canHoldSafeguard({m.position, m.heading, m.speed, o.position, o.velocity},
-                                          limits);
+        // Buildings left out: an encounter they alone make unholdable is still guarded (the
+        // shield's escapes keep off the buildings near the member as well as they can).
+        holdable_[key] =
+            params_.shield_holdable_only == 0 ||
+            canHoldSafeguard({m.position, m.heading, m.speed, o.position, o.velocity, {}}, limits);
       }
   // Each avoiding member's scene: its holdable guarded obstacles, and the buildings it could reach
   // within the walls' horizon (their nearest surfaces), kept its radius plus shield_margin away.
@@ -688,6 +704,12 @@ void E2Coop::plan(const SwarmView& view, std::vector<Arc>& arcs) {
     const double reach = context_.max_speed * family.wall_horizon + wall_keep;
     for (const auto& plane : context_.world->nearbySurfaces(view.members[i].position, reach))
       scenes[i].walls.push_back({plane.surface, plane.normal, wall_keep});
+    if (params_.shield_exact_buildings != 0 && !scenes[i].walls.empty()) {
+      scenes[i].buildings = [world = context_.world](const Vec2& p) {
+        return world->staticClearance(p);
+      };
+      scenes[i].building_keep = wall_keep;
+    }
   }
   // Whether a candidate arc of member i, then straight on, runs within D_v2v of another member's
   // expected path (or within contact plus contact_margin: Conflict::Contact) or closer than
@@ -697,15 +719,16 @@ void E2Coop::plan(const SwarmView& view, std::vector<Arc>& arcs) {
   // escape.
   const double contact_separation = 2.0 * context_.uav_radius + params_.contact_margin;
   std::vector<Vec2> path;  // reused by every candidate of the step
-  auto conflicts = [&](std::size_t i, const Arc& arc) {
+  auto conflicts = [&](std::size_t i, const Arc& arc, bool buildings) {
     straightOn(arc, path);
-    for (const auto& w : clearances[i].walls) {
-      const double now = (view.members[i].position - w.point).dot(w.normal);
-      for (const Vec2& p : path) {
-        const double d = (p - w.point).dot(w.normal);
-        if (d < params_.static_margin && d < now) return Conflict::Contact;
+    if (buildings)
+      for (const auto& w : clearances[i].walls) {
+        const double now = (view.members[i].position - w.point).dot(w.normal);
+        for (const Vec2& p : path) {
+          const double d = (p - w.point).dot(w.normal);
+          if (d < params_.static_margin && d < now) return Conflict::Contact;
+        }
       }
-    }
     double least = std::numeric_limits<double>::infinity();
     for (std::size_t j = 0; j < n; ++j) {
       if (j == i || predicted[j].empty()) continue;
@@ -723,9 +746,13 @@ void E2Coop::plan(const SwarmView& view, std::vector<Arc>& arcs) {
     for (std::size_t i = 0; i < n; ++i) {
       if (view.modes[i] != Mode::Avoiding || !clearOf(view.members[i], view.nominal[i], avoided))
         continue;
-      // (clearOf has kept the guidance arc off the buildings; its escapes are judged on the threats.)
+      // (clearOf has kept the guidance arc off the buildings; its escapes are judged on the
+      // threats, and with shield_exact_buildings on the buildings too.)
       if (shield &&
-          !safeguard::keepsEscape(view.nominal[i], safeguard::Scene{scenes[i].threats, {}}, family))
+          !safeguard::keepsEscape(view.nominal[i],
+                                  params_.shield_exact_buildings != 0 ? scenes[i]
+                                                                      : scenes[i].threatsOnly(),
+                                  family))
         continue;
       if (clearing) {
         // Nor into another member: the guidance arc of an avoiding member is not separated from
@@ -758,7 +785,9 @@ void E2Coop::plan(const SwarmView& view, std::vector<Arc>& arcs) {
       ShieldRequest request;
       if (shield) {
         request.scene = &scenes[i];
-        request.conflicts = [&, i](const Arc& candidate) { return conflicts(i, candidate); };
+        request.conflicts = [&, i](const Arc& candidate, bool buildings) {
+          return conflicts(i, candidate, buildings);
+        };
       }
       arcs[i] = planMember(field, view.members[i], view.previous_arcs[i], levels_[i], rngs_[i],
                            clearing ? &clearances[i] : nullptr, edge_radius[i], &avoided,

@@ -42,21 +42,49 @@ double wallMargin(const Vec2& p, const std::vector<Wall>& walls) {
   return least;
 }
 
-/// The least margin of the straight flight from (p, heading) at time t, every threat moved on to t;
-/// walls until the walls' horizon (a half-plane's distance is linear along the line: its least is
-/// at an end).
+/// The buildings' margin at p: the walls' where they clear it (a lower bound of the true margin),
+/// else the true distance's.
+double buildingMargin(const Vec2& p, const Scene& scene) {
+  const double planes = wallMargin(p, scene.walls);
+  if (planes >= 0.0 || !scene.buildings) return planes;
+  return scene.buildings(p) - scene.building_keep;
+}
+
+constexpr double kLeastMarch = 0.5;  // m: the longest stride a march takes blind (2.5 cm per
+                                      // sample at 10 m/s and 0.2 s, as kSubsteps along a turn)
+
+/// The least buildings' margin along the segment from p to p + d, or any value below `floor` once
+/// it is known to be below it. The walls' margins are linear along it, so their least is at an
+/// end; where they do not clear it, the true distance is marched (sphere tracing: a margin m leaves
+/// the next m metres clear; strides of at least kLeastMarch).
+double segmentBuildings(const Vec2& p, const Vec2& d, const Scene& scene, double floor) {
+  const double planes = std::min(wallMargin(p, scene.walls), wallMargin(p + d, scene.walls));
+  if (planes >= 0.0 || !scene.buildings) return planes;
+  const double length = d.norm();
+  const Vec2 u = length > 0.0 ? Vec2(d / length) : Vec2(1, 0);
+  double least = kInf;
+  for (double at = 0.0;;) {
+    const double m = buildingMargin(p + u * at, scene);
+    least = std::min(least, m);
+    if (m < 0.0 || least < floor || at >= length) return least;
+    at = std::min(length, at + std::max(m, kLeastMarch));
+  }
+}
+
+/// The least margin of the straight flight from (p, heading) at time t, every threat moved on to t
+/// and followed to its closest approach; the buildings until the walls' horizon. Once the margin
+/// is known to be below `floor`, any value below it.
 double tailMargin(const Vec2& p, double heading, double speed, double t, const Scene& scene,
-                  const Family& family) {
+                  const Family& family, double floor = -kInf) {
   const Vec2 v = speed * Vec2(std::cos(heading), std::sin(heading));
   double least = kInf;
   for (const auto& o : scene.threats) {
     const Vec2 r = p - (o.position + o.velocity * t);
     least = std::min(least, rayLeast(r, v - o.velocity) - o.keep);
   }
-  if (!scene.walls.empty() && t < family.wall_horizon) {
-    least = std::min(least, wallMargin(p, scene.walls));
-    least = std::min(least, wallMargin(p + v * (family.wall_horizon - t), scene.walls));
-  }
+  if (least < floor) return least;
+  if (!scene.walls.empty() && t < family.wall_horizon)
+    least = std::min(least, segmentBuildings(p, v * (family.wall_horizon - t), scene, floor));
   return least;
 }
 
@@ -74,7 +102,7 @@ double turnMargin(const State& state, double rate, double t0, double t1, const S
       const Vec2 r1 = b - (o.position + o.velocity * tb);
       least = std::min(least, segmentLeast(r0, r1 - r0) - o.keep);
     }
-    if (tb <= family.wall_horizon) least = std::min(least, wallMargin(b, scene.walls));
+    if (tb <= family.wall_horizon) least = std::min(least, buildingMargin(b, scene));
     a = b;
   }
   return least;
@@ -97,7 +125,7 @@ double escapeMargin(const State& state, const Scene& scene, double rate, double 
                     const Family& family) {
   if (scene.empty()) return kInf;
   const double dt = std::max(family.time_step, 1e-3);
-  double least = family.wall_horizon > 0.0 ? wallMargin(state.position, scene.walls) : kInf;
+  double least = family.wall_horizon > 0.0 ? buildingMargin(state.position, scene) : kInf;
   double t = 0.0;
   while (t < tau - 1e-12) {
     const double t1 = std::min(tau, t + dt);
@@ -109,13 +137,47 @@ double escapeMargin(const State& state, const Scene& scene, double rate, double 
                                     family));
 }
 
+namespace {
+
+/// brakeMargin, or any value below `floor` once it is known to be below it.
+double braking(const State& state, const Scene& scene, const Family& family, double floor) {
+  const double dt = std::max(family.time_step, 1e-3);
+  const double dv = family.brake * dt;
+  if (scene.empty()) return kInf;
+  if (!(dv > 0.0) || !(state.speed > family.min_speed + 1e-9)) return -kInf;
+  const Vec2 u(std::cos(state.heading), std::sin(state.heading));
+  double least = family.wall_horizon > 0.0 ? buildingMargin(state.position, scene) : kInf;
+  Vec2 a = state.position;
+  double t = 0.0, v = state.speed;
+  while (v > family.min_speed + 1e-9) {
+    v = std::max(family.min_speed, v - dv);
+    const Vec2 b = a + u * (v * dt);
+    for (const auto& o : scene.threats) {
+      const Vec2 r0 = a - (o.position + o.velocity * t);
+      const Vec2 r1 = b - (o.position + o.velocity * (t + dt));
+      least = std::min(least, segmentLeast(r0, r1 - r0) - o.keep);
+    }
+    if (t + dt <= family.wall_horizon) least = std::min(least, segmentBuildings(a, b - a, scene, floor));
+    if (least < floor) return least;
+    a = b;
+    t += dt;
+  }
+  return std::min(least, tailMargin(a, state.heading, v, t, scene, family, floor));
+}
+
+}  // namespace
+
+double brakeMargin(const State& state, const Scene& scene, const Family& family) {
+  return braking(state, scene, family, -kInf);
+}
+
 double bestEscape(const State& state, const Scene& scene, const Family& family, double enough) {
   if (scene.empty()) return kInf;
   const double dt = std::max(family.time_step, 1e-3);
   const bool stop = std::isfinite(enough);
   double best = -kInf;
   const int rates = std::max(1, family.rates);
-  const double start = family.wall_horizon > 0.0 ? wallMargin(state.position, scene.walls) : kInf;
+  const double start = family.wall_horizon > 0.0 ? buildingMargin(state.position, scene) : kInf;
   for (int k = 0; k < rates; ++k) {
     const double rate = rateOf(family, state.speed, k);
     const double longest = std::abs(rate) > 1e-12 ? kPi / std::abs(rate) : 0.0;
@@ -130,11 +192,15 @@ double bestEscape(const State& state, const Scene& scene, const Family& family, 
       if (stop ? turning < enough : turning <= best) break;
       const double margin =
           std::min(turning, tailMargin(turned(state, rate, tau), state.heading + rate * tau,
-                                       state.speed, tau, scene, family));
+                                       state.speed, tau, scene, family, stop ? enough : best));
       best = std::max(best, margin);
       if (stop && best >= enough) return best;
       if (std::abs(rate) <= 1e-12 || !(state.speed > 0.0)) break;  // tau does not matter
     }
+  }
+  if (family.brake > 0.0) {
+    best = std::max(best, braking(state, scene, family, stop ? enough : best));
+    if (stop && best >= enough) return best;
   }
   return best;
 }
@@ -155,7 +221,7 @@ AfterArc flyArc(const Arc& arc, const Scene& scene, double dt) {
       const Vec2 r1 = b - (o.position + o.velocity * (dt * fb));
       after.margin = std::min(after.margin, segmentLeast(r0, r1 - r0) - o.keep);
     }
-    after.margin = std::min(after.margin, wallMargin(b, scene.walls));
+    after.margin = std::min(after.margin, buildingMargin(b, scene));
     a = b;
   }
   for (auto& o : after.scene.threats) o.position += o.velocity * dt;

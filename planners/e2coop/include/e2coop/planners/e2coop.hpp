@@ -76,6 +76,8 @@ struct E2CoopParams {
   int safeguard_shield;
   double shield_margin;
   double shield_wall_horizon;
+  int shield_exact_buildings;
+  int shield_brake_escape;
   int shield_holdable_only;
   int shield_all_seen;
   int shield_contact_unholdable;
@@ -108,10 +110,11 @@ class E2Coop {
   };
   /// What planMember needs to shield its arc (safeguard_shield): the member's scene (threats with
   /// the distance to keep: forbidden radius plus shield_margin; nearby buildings) and how a
-  /// candidate meets the others. planMember writes the outcome.
+  /// candidate meets the others (and, when `buildings`, whether it heads within static_margin of a
+  /// building). planMember writes the outcome.
   struct ShieldRequest {
     const safeguard::Scene* scene = nullptr;
-    std::function<Conflict(const Arc&)> conflicts;
+    std::function<Conflict(const Arc&, bool buildings)> conflicts;
     Shielded::Outcome outcome = Shielded::Kept;
   };
 
@@ -137,9 +140,10 @@ class E2Coop {
   /// meets no conflict; else the best that keeps one with only a Members conflict (Yield); each
   /// first with shield_margin, then with D_obs itself. Else, of the planned arc and the candidates
   /// without conflict, the one whose best escape keeps the largest margin (the planned arc wins
-  /// ties).
+  /// ties). The conflict test's buildings are skipped where the escapes are judged on the
+  /// buildings' true distance (Scene::buildings).
   Shielded shieldArc(const UavState& member, const Arc& planned, const safeguard::Scene& scene,
-                     const std::function<Conflict(const Arc&)>& conflicts,
+                     const std::function<Conflict(const Arc&, bool)>& conflicts,
                      const std::function<double(const Arc&)>& score) const;
   /// The escape family the shield tests against: the guidance's turn-rate limit, the step.
   safeguard::Family shieldFamily() const;

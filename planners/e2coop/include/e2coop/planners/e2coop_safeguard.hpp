@@ -11,13 +11,19 @@
 // escape (the criterion's own family), and every step that keeps one keeps one for the next
 // (continuing the turn, or flying straight, is again in the family): a member that only ever flies
 // arcs that keep an escape never breaks the safeguard in such an encounter, other members aside.
-// Buildings near the member (their nearest surfaces as half-planes) must also be kept clear of by
-// an escape, over a shorter horizon: the criterion ignores them, so where they block every escape
-// the shield reacts earlier than the criterion would, or finds none.
+// An escape must also keep off the buildings over Family::wall_horizon (a shorter horizon than the
+// threats': past it the member can turn away from a building it heads for). The buildings' nearest
+// surfaces near the member are half-planes that clear a point at once when it is on their outer
+// side (a convex building lies beyond its tangent plane); a point they do not clear is judged by
+// the buildings' true distance (Scene::buildings). That distance does not depend on where the
+// member was when it was asked, so the induction above holds with buildings as well, but for the
+// horizon's end moving on by a step each step; with half-planes alone (no Scene::buildings) it
+// holds less often, since a half-plane changes as the member moves.
 //
 // Free of framework types beyond the plain geometry (Vec2, Arc): tested directly
 // (tests/test_e2coop_safeguard.cpp).
 
+#include <functional>
 #include <limits>
 #include <vector>
 
@@ -41,11 +47,23 @@ struct Wall {
   double keep = 0.0;
 };
 
-/// What an escape must keep clear of: threats for ever, walls over Family::wall_horizon.
+/// What an escape must keep clear of: threats for ever, buildings over Family::wall_horizon.
 struct Scene {
   std::vector<Threat> threats;
+  /// The nearby buildings' surfaces: a point on the outer side of all of them (by their keep) is
+  /// clear of the buildings.
   std::vector<Wall> walls;
+  /// The distance (m) from a point to the nearest building's surface (empty: the walls alone
+  /// decide); consulted where the walls do not clear a point, which must then keep building_keep.
+  std::function<double(const Vec2&)> buildings;
+  double building_keep = 0.0;
   bool empty() const { return threats.empty(); }
+  /// The same threats without the buildings.
+  Scene threatsOnly() const {
+    Scene s;
+    s.threats = threats;
+    return s;
+  }
 };
 
 /// A member's motion state: where it is, its heading (rad) and speed (m/s).
@@ -61,22 +79,34 @@ struct Family {
   int rates = 13;              ///< odd: turn rates evenly spread over [-max, +max], 0 included
   /// 1/m: the tightest curve; at speed v the largest rate is min(max_turn_rate, max_curvature v)
   double max_curvature = std::numeric_limits<double>::infinity();
-  double wall_horizon = 6.0;   ///< s: how long an escape must keep off the walls (half-planes
-                               ///< stand for buildings only near the member)
+  double wall_horizon = 6.0;  ///< s: how long an escape must keep off the buildings
+  /// m/s^2: with brake > 0, braking straight ahead is an escape too: each step flown at a speed
+  /// brake * time_step lower than the one before, down to min_speed, then straight on at it
+  /// (brakeMargin). 0: constant-speed escapes only, as the feasibility criterion's.
+  double brake = 0.0;
+  double min_speed = 0.0;  ///< m/s, where braking stops
 };
 
 /// The family's largest turn rate at `speed` (rad/s).
 double maxRate(const Family& family, double speed);
 
 /// The least margin (distance minus keep, m) that escape manoeuvre (rate, tau) keeps from `state`:
-/// over every threat and all t >= 0, the threats moved on by the same time, and over every wall
-/// for t <= wall_horizon. Infinite with no threats.
+/// over every threat and all t >= 0, the threats moved on by the same time, and over the buildings
+/// for t <= wall_horizon (a point the walls clear counts with their margin, a lower bound of its
+/// true one: the buildings' part is exact in sign only). Infinite with no threats.
 double escapeMargin(const State& state, const Scene& scene, double rate, double tau,
                     const Family& family);
 
-/// The largest least margin over the family's manoeuvres from `state`. With a finite `enough` it
-/// stops at the first manoeuvre keeping a margin of at least `enough` and returns that margin:
-/// bestEscape(...) >= 0 with enough = 0 says whether an escape exists. Infinite with no threats.
+/// The least margin of braking straight ahead from `state` (Family::brake; -infinity when the
+/// family does not brake or the member is at min_speed already): step k is flown at
+/// max(min_speed, speed - k brake time_step), as a shield candidate at the slowest speed is, then
+/// straight on at min_speed. Buildings over wall_horizon, threats for ever, as escapeMargin.
+double brakeMargin(const State& state, const Scene& scene, const Family& family);
+
+/// The largest least margin over the family's manoeuvres from `state` (braking included). With a finite `enough` it
+/// stops at the first manoeuvre keeping a margin of at least `enough` and returns that margin, or
+/// some value below `enough` when none does: bestEscape(...) >= 0 with enough = 0 says whether an
+/// escape exists. Infinite with no threats.
 double bestEscape(const State& state, const Scene& scene, const Family& family, double enough);
 
 /// The state after flying `arc` (its end point and end heading, at speed arc.length / dt), the
