@@ -178,29 +178,6 @@ TEST(Safeguard, TheBuildingsTrueDistanceClearsWhatTheirTangentPlaneDoesNot) {
                            family()));
 }
 
-TEST(Safeguard, BrakingLetsACrosserPassWhereNoTurnCan) {
-  // In a corridor (walls 6 m either side, kept 1 m off), an obstacle crosses 40 m ahead at the
-  // member's own speed, timed to meet it: no turn gets clear within the walls, braking does.
-  const State s{{0, 0}, 0.0, 10.0};
-  Scene scene{{{{40, -40}, {0, 10}, 10.0}}, {{{0, 6}, {0, -1}, 1.0}, {{0, -6}, {0, 1}, 1.0}}, {}, 0.0};
-  Family f = family();
-  EXPECT_LT(bestEscape(s, scene, f, 0.0), 0.0);
-  EXPECT_TRUE(std::isinf(-brakeMargin(s, scene, f)));  // the family does not brake
-  f.brake = 3.0;
-  f.min_speed = 4.0;
-  EXPECT_GT(brakeMargin(s, scene, f), 0.0);
-  EXPECT_GE(bestEscape(s, scene, f, 0.0), 0.0);
-  // A step at the slowest speed the brake allows leaves the rest of the braking, no closer.
-  const double slowest = s.speed - f.brake * f.time_step;
-  const Arc step{s.position, s.heading, 0.0, slowest * f.time_step};
-  EXPECT_TRUE(keepsEscape(step, scene, f));
-  const AfterArc after = flyArc(step, scene, f.time_step);
-  EXPECT_GE(std::min(after.margin, brakeMargin(after.state, after.scene, f)),
-            brakeMargin(s, scene, f) - 1e-9);
-  // At min_speed already, braking is no manoeuvre of its own.
-  EXPECT_TRUE(std::isinf(-brakeMargin(State{{0, 0}, 0.0, 4.0}, scene, f)));
-}
-
 }  // namespace
 }  // namespace safeguard
 }  // namespace e2coop

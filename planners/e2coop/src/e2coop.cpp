@@ -149,10 +149,6 @@ const ParamTable<E2CoopParams>& E2Coop::parameters() {
           .add("shield_exact_buildings", &P::shield_exact_buildings, 1, 0, 1,
                "1: where the nearby buildings' tangent half-planes do not clear an escape's "
                "point, the safeguard shield asks the buildings' true distance; 0: half-planes only")
-          .add("shield_brake_escape", &P::shield_brake_escape, 0, 0, 1,
-               "1: braking straight ahead (max_acceleration, down to min_speed_ratio v_s) is an "
-               "escape for the safeguard shield too (with speed_choice); 0: constant-speed "
-               "escapes only, the feasibility criterion's family")
           .add("shield_holdable_only", &P::shield_holdable_only, 1, 0, 1,
                "1: the safeguard shield guards a threat only if D_obs from it was holdable when "
                "the member first saw it (the feasibility criterion's test); 0: every threat")
@@ -397,10 +393,6 @@ safeguard::Family E2Coop::shieldFamily() const {
   family.time_step = context_.time_step;
   family.wall_horizon = params_.shield_wall_horizon;
   family.max_curvature = params_.max_curvature;
-  if (params_.shield_brake_escape != 0 && params_.speed_choice != 0) {
-    family.brake = params_.max_acceleration;
-    family.min_speed = params_.min_speed_ratio * std::max(context_.cruise_speed, 1e-3);
-  }
   return family;
 }
 

@@ -137,40 +137,6 @@ double escapeMargin(const State& state, const Scene& scene, double rate, double 
                                     family));
 }
 
-namespace {
-
-/// brakeMargin, or any value below `floor` once it is known to be below it.
-double braking(const State& state, const Scene& scene, const Family& family, double floor) {
-  const double dt = std::max(family.time_step, 1e-3);
-  const double dv = family.brake * dt;
-  if (scene.empty()) return kInf;
-  if (!(dv > 0.0) || !(state.speed > family.min_speed + 1e-9)) return -kInf;
-  const Vec2 u(std::cos(state.heading), std::sin(state.heading));
-  double least = family.wall_horizon > 0.0 ? buildingMargin(state.position, scene) : kInf;
-  Vec2 a = state.position;
-  double t = 0.0, v = state.speed;
-  while (v > family.min_speed + 1e-9) {
-    v = std::max(family.min_speed, v - dv);
-    const Vec2 b = a + u * (v * dt);
-    for (const auto& o : scene.threats) {
-      const Vec2 r0 = a - (o.position + o.velocity * t);
-      const Vec2 r1 = b - (o.position + o.velocity * (t + dt));
-      least = std::min(least, segmentLeast(r0, r1 - r0) - o.keep);
-    }
-    if (t + dt <= family.wall_horizon) least = std::min(least, segmentBuildings(a, b - a, scene, floor));
-    if (least < floor) return least;
-    a = b;
-    t += dt;
-  }
-  return std::min(least, tailMargin(a, state.heading, v, t, scene, family, floor));
-}
-
-}  // namespace
-
-double brakeMargin(const State& state, const Scene& scene, const Family& family) {
-  return braking(state, scene, family, -kInf);
-}
-
 double bestEscape(const State& state, const Scene& scene, const Family& family, double enough) {
   if (scene.empty()) return kInf;
   const double dt = std::max(family.time_step, 1e-3);
@@ -197,10 +163,6 @@ double bestEscape(const State& state, const Scene& scene, const Family& family, 
       if (stop && best >= enough) return best;
       if (std::abs(rate) <= 1e-12 || !(state.speed > 0.0)) break;  // tau does not matter
     }
-  }
-  if (family.brake > 0.0) {
-    best = std::max(best, braking(state, scene, family, stop ? enough : best));
-    if (stop && best >= enough) return best;
   }
   return best;
 }

@@ -77,7 +77,6 @@ struct E2CoopParams {
   double shield_margin;
   double shield_wall_horizon;
   int shield_exact_buildings;
-  int shield_brake_escape;
   int shield_holdable_only;
   int shield_all_seen;
   int shield_contact_unholdable;

@@ -80,11 +80,6 @@ struct Family {
   /// 1/m: the tightest curve; at speed v the largest rate is min(max_turn_rate, max_curvature v)
   double max_curvature = std::numeric_limits<double>::infinity();
   double wall_horizon = 6.0;  ///< s: how long an escape must keep off the buildings
-  /// m/s^2: with brake > 0, braking straight ahead is an escape too: each step flown at a speed
-  /// brake * time_step lower than the one before, down to min_speed, then straight on at it
-  /// (brakeMargin). 0: constant-speed escapes only, as the feasibility criterion's.
-  double brake = 0.0;
-  double min_speed = 0.0;  ///< m/s, where braking stops
 };
 
 /// The family's largest turn rate at `speed` (rad/s).
@@ -97,13 +92,7 @@ double maxRate(const Family& family, double speed);
 double escapeMargin(const State& state, const Scene& scene, double rate, double tau,
                     const Family& family);
 
-/// The least margin of braking straight ahead from `state` (Family::brake; -infinity when the
-/// family does not brake or the member is at min_speed already): step k is flown at
-/// max(min_speed, speed - k brake time_step), as a shield candidate at the slowest speed is, then
-/// straight on at min_speed. Buildings over wall_horizon, threats for ever, as escapeMargin.
-double brakeMargin(const State& state, const Scene& scene, const Family& family);
-
-/// The largest least margin over the family's manoeuvres from `state` (braking included). With a finite `enough` it
+/// The largest least margin over the family's manoeuvres from `state`. With a finite `enough` it
 /// stops at the first manoeuvre keeping a margin of at least `enough` and returns that margin, or
 /// some value below `enough` when none does: bestEscape(...) >= 0 with enough = 0 says whether an
 /// escape exists. Infinite with no threats.
