@@ -35,6 +35,9 @@ void sampleArc(const Arc& arc, int count, std::vector<Vec2>& out) {
 }
 
 double wrapAngle(double angle) {
+  // Already in (-pi, pi]: std::remainder would return it unchanged (the quotient rounds to 0), and
+  // it is the common case by far.
+  if (angle > -M_PI && angle <= M_PI) return angle;
   double a = std::remainder(angle, 2.0 * M_PI);  // in [-pi, pi]
   if (a <= -M_PI) a += 2.0 * M_PI;
   return a;

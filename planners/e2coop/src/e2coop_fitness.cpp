@@ -138,29 +138,38 @@ double ArcFitness::clearanceTerm(double omega, double kappa, double speed) const
   for (int h = 1; h <= horizon; ++h) curved[h - 1] = arcPoint(arc, length * h);
   bool straight_done = false, trended_done = false;
   // With `trend`, the candidate keeps changing its speed as it did in its first step (slowing down
-  // or speeding up at that rate) until the band's limit (options' speed_trend).
-  auto manoeuvre = [&](bool trend, Vec2* out) {
+  // or speeding up at that rate) until the band's limit (options' speed_trend). Only the first
+  // `count` points are built (the longest path a body asks for).
+  auto manoeuvre = [&](bool trend, Vec2* out, int count) {
     Arc step_arc{start_, omega, kappa, length};
     out[0] = arcEnd(step_arc);
     double heading = omega + kappa * length;
     const double limit = options_.escape_turn;
     const double rate = trend ? speed - options_.entry_speed : 0.0;
     double v = speed, len = length;
-    for (int h = 1; h < kMaxSteps; ++h) {
+    bool flat = false;  // once a step is straight, every later one is (same heading, same test)
+    Vec2 direction(0, 0);
+    for (int h = 1; h < count; ++h) {
       if (trend) {
         v = std::clamp(v + rate, options_.min_speed, options_.max_speed);
         len = v * duration_;
       }
-      const double turned = wrapAngle(heading - previous_heading_);
       double k = 0.0;
-      if (limit > 0.0 && std::abs(turned) < limit && kappa != 0.0 &&
-          (turned == 0.0 || (turned > 0.0) == (kappa > 0.0))) {
-        // Turn on, but not past the limit.
-        const double room = limit - std::abs(turned);
-        k = std::copysign(std::min(std::abs(kappa), room / std::max(len, 1e-9)), kappa);
+      if (!flat) {
+        const double turned = wrapAngle(heading - previous_heading_);
+        if (limit > 0.0 && std::abs(turned) < limit && kappa != 0.0 &&
+            (turned == 0.0 || (turned > 0.0) == (kappa > 0.0))) {
+          // Turn on, but not past the limit.
+          const double room = limit - std::abs(turned);
+          k = std::copysign(std::min(std::abs(kappa), room / std::max(len, 1e-9)), kappa);
+        }
+        if (k == 0.0) {
+          flat = true;
+          direction = Vec2(std::cos(heading), std::sin(heading));
+        }
       }
-      if (k == 0.0) {
-        out[h] = out[h - 1] + len * Vec2(std::cos(heading), std::sin(heading));
+      if (flat) {
+        out[h] = out[h - 1] + len * direction;
       } else {
         step_arc = {out[h - 1], heading, k, len};
         out[h] = arcEnd(step_arc);
@@ -170,13 +179,18 @@ double ArcFitness::clearanceTerm(double omega, double kappa, double speed) const
   };
   const bool can_trend = options_.speed_trend && duration_ > 0.0 &&
                          options_.max_speed >= options_.min_speed;
+  // The longest straight-on path any body compares with.
+  int straight_count = 1;
+  for (const auto& body : clearances_->bodies)
+    if (body.path != nullptr && body.straight_on)
+      straight_count = std::max(straight_count, std::min(int(body.path->size()), kMaxSteps));
   auto straightPath = [&](bool trend) -> const Vec2* {
     if (trend && can_trend) {
-      if (!trended_done) manoeuvre(true, trended);
+      if (!trended_done) manoeuvre(true, trended, straight_count);
       trended_done = true;
       return trended;
     }
-    if (!straight_done) manoeuvre(false, straight);
+    if (!straight_done) manoeuvre(false, straight, straight_count);
     straight_done = true;
     return straight;
   };
