@@ -213,8 +213,10 @@ double EnergyModel::power(double speed, double curvature) const {
   return t * (speed * std::sin(alpha) + vi) / vehicle_.efficiency;
 }
 
-StepEnergy EnergyModel::step(double speed, double curvature, double length,
-                             double heading_jump) const {
+namespace {
+
+/// The arguments of EnergyModel::step; true for a hovering step (speed 0, length 0: no energy).
+bool checkStep(double speed, double curvature, double length, double heading_jump) {
   if (!(speed >= 0.0) || !std::isfinite(speed)) {
     throw std::invalid_argument("EnergyModel::step: speed must be finite and >= 0 (m/s)");
   }
@@ -224,23 +226,44 @@ StepEnergy EnergyModel::step(double speed, double curvature, double length,
   if (!std::isfinite(curvature) || !std::isfinite(heading_jump)) {
     throw std::invalid_argument("EnergyModel::step: curvature and heading_jump must be finite");
   }
-
-  StepEnergy e;
-  if (speed <= 0.0) {
-    // Hovering: a vehicle at rest cannot cover distance; yawing in place takes no centripetal force
-    // (and the jump term below vanishes as v -> 0), so a zero-length step costs nothing here.
-    if (length > 0.0) {
-      throw std::invalid_argument("EnergyModel::step: a step of positive length needs speed > 0");
-    }
-    return e;
+  if (speed > 0.0) return false;
+  // Hovering: a vehicle at rest cannot cover distance; yawing in place takes no centripetal force
+  // (and the jump term vanishes as v -> 0), so a zero-length step costs nothing here.
+  if (length > 0.0) {
+    throw std::invalid_argument("EnergyModel::step: a step of positive length needs speed > 0");
   }
+  return true;
+}
+
+}  // namespace
+
+double EnergyModel::stepFlight(double speed, double curvature, double length, double heading_jump,
+                               double straight_power) const {
+  if (checkStep(speed, curvature, length, heading_jump)) return 0.0;
+  // Steady power over the arc's duration, plus the kink flown as a turn at the maximum bank angle,
+  // kappa_b = g tan(max_bank) / v^2, lasting t_j = |jump| / (kappa_b v). Only the power above
+  // straight flight is added, since the planner's arc lengths already account for the time spent
+  // moving forward.
+  const double abs_jump = std::fabs(heading_jump);
+  double flight = power(speed, curvature) * (length / speed);
+  if (abs_jump > 0.0) {
+    const double kappa_b = kGravity * std::tan(degToRad(vehicle_.max_bank_deg)) / (speed * speed);
+    const double t_jump = abs_jump / (kappa_b * speed);
+    flight += (power(speed, kappa_b) - straight_power) * t_jump;
+  }
+  return flight;
+}
+
+StepEnergy EnergyModel::step(double speed, double curvature, double length,
+                             double heading_jump) const {
+  StepEnergy e;
+  if (checkStep(speed, curvature, length, heading_jump)) return e;
 
   const double m = vehicle_.mass;
   const double alpha = pitch(speed);
   const double through = speed * std::sin(alpha);  // v sin(alpha), flow through the disk
   const double abs_kappa = std::fabs(curvature);
   const double abs_jump = std::fabs(heading_jump);
-  const double duration = length / speed;
 
   // Turning energy E_n: e_v * heading change / v, e_v = m v^2 (v sin(alpha) + v_i) sin(beta).
   // The arc uses v_i at the arc's own thrust and sin(beta) of its bank; the heading jump is the
@@ -253,16 +276,8 @@ StepEnergy EnergyModel::step(double speed, double curvature, double length,
     e.turning = ev_arc * abs_kappa * length / speed + ev_jump * abs_jump / speed;
   }
 
-  // Flight energy: steady power over the arc's duration, plus the kink flown as a turn at the
-  // maximum bank angle, kappa_b = g tan(max_bank) / v^2, lasting t_j = |jump| / (kappa_b v). Only
-  // the power above straight flight is added, since the planner's arc lengths already account for
-  // the time spent moving forward.
-  e.flight = power(speed, curvature) * duration;
-  if (abs_jump > 0.0) {
-    const double kappa_b = kGravity * std::tan(degToRad(vehicle_.max_bank_deg)) / (speed * speed);
-    const double t_jump = abs_jump / (kappa_b * speed);
-    e.flight += (power(speed, kappa_b) - power(speed, 0.0)) * t_jump;
-  }
+  e.flight = stepFlight(speed, curvature, length, heading_jump,
+                        abs_jump > 0.0 ? power(speed, 0.0) : 0.0);
   return e;
 }
 

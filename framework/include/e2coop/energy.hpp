@@ -62,6 +62,10 @@ class EnergyModel {
   /// Energy of one planning step: an arc of `length` m at `curvature` flown at `speed`, entered with
   /// a heading jump of `heading_jump` rad at its start.
   StepEnergy step(double speed, double curvature, double length, double heading_jump) const;
+  /// step(...).flight alone (the turning energy's two thrust solves skipped), given
+  /// straight_power = power(speed, 0), which the caller already has; the same value to the bit.
+  double stepFlight(double speed, double curvature, double length, double heading_jump,
+                    double straight_power) const;
   /// Electrical energy (J) of speeding up from `from` to `to` m/s: m (to^2 - from^2) / (2 eta) when
   /// `to` > `from`, else 0.
   double speedChange(double from, double to) const;

@@ -50,7 +50,8 @@ double ArcFitness::energyTerm(double omega, double kappa, double speed) const {
   const double straight_power = model.power(speed, 0.0);
   double turning;
   if (options_.power_energy && speed > 0.0) {
-    turning = (model.step(speed, kappa, length, jump).flight - straight_power * duration_) /
+    turning = (model.stepFlight(speed, kappa, length, jump, straight_power) -
+               straight_power * duration_) /
               energy_unit_;
   } else {
     const double r = speed / options_.cruise_speed;
