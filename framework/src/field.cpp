@@ -77,6 +77,26 @@ double EnvironmentField::valueAndGradient(const Vec2& q, Vec2& gradient, double 
   return phi;
 }
 
+double EnvironmentField::valueAndDepth(const Vec2& q, double t, double* forbidden_depth) const {
+  // valueAndGradient's sum, term for term.
+  double phi = 0.0;
+  double depth = 0.0;
+  for (const auto& s : sources_) {
+    const Vec2 d = q - (s.center + s.velocity * t);
+    const double r2 = d.squaredNorm();
+    if (r2 > s.outer * s.outer) continue;
+    if (s.continuous) phi -= s.strength / (s.outer * s.outer);
+    if (r2 <= s.inner * s.inner) {
+      phi += s.strength / (s.inner * s.inner);
+      if (s.forbidden) depth = std::max(depth, 1.0 - std::sqrt(r2) / s.inner);
+      continue;
+    }
+    phi += s.strength * (1.0 / r2);
+  }
+  if (forbidden_depth) *forbidden_depth = depth;
+  return phi;
+}
+
 double EnvironmentField::value(const Vec2& q, double t) const {
   double phi = 0.0;
   for (const auto& s : sources_) {

@@ -77,6 +77,8 @@ class EnvironmentField {
   /// outside every forbidden area, up to 1 at an obstacle's centre (the deepest one counts).
   double valueAndGradient(const Vec2& q, Vec2& gradient, double t = 0.0,
                           double* forbidden_depth = nullptr) const;
+  /// valueAndGradient's value and forbidden depth without the gradient (the same value to the bit).
+  double valueAndDepth(const Vec2& q, double t, double* forbidden_depth) const;
 
   const std::vector<FieldSource>& sources() const { return sources_; }
   /// Virtual leader p* (meaningful after fromSwarm).

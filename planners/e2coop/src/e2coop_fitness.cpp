@@ -87,17 +87,20 @@ double ArcFitness::speedCost(double speed, double straight_power) const {
 }
 
 double ArcFitness::edgeResponse(const Vec2& q, double t) const {
-  Vec2 g;
+  Vec2 g(0, 0);
   double depth = 0.0;
-  const double diff = field_.valueAndGradient(q, g, t, &depth) - level_;
+  // With a fixed edge gradient (the field-unit edge) the field's gradient is not needed.
+  const bool fixed = options_.edge_gradient > 0.0;
+  const double diff = (fixed ? field_.valueAndDepth(q, t, &depth)
+                             : field_.valueAndGradient(q, g, t, &depth)) -
+                      level_;
   // The binary field is 1 throughout a forbidden area (its plateau is the field's maximum): no edge
   // inside, whatever the other sources' gradients say (paper: "there is no edge within D_obs").
   // Scored below any point outside, and the deeper the worse, so that a member that can no longer
   // stay out still takes the way that leaves soonest rather than the straightest.
   if (depth > 0.0) return -depth;
   if (diff == 0.0) return 1.0;  // on the level set, also where the field is flat
-  const double g2 = options_.edge_gradient > 0.0 ? options_.edge_gradient * options_.edge_gradient
-                                                 : g.squaredNorm();
+  const double g2 = fixed ? options_.edge_gradient * options_.edge_gradient : g.squaredNorm();
   if (g2 <= 0.0) return 0.0;  // flat field off the level: no edge here
   const double s2 = diff * diff / g2;
   return std::exp(-s2 * inv_two_sigma2_);
