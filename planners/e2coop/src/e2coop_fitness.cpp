@@ -199,14 +199,34 @@ double ArcFitness::clearanceTerm(double omega, double kappa, double speed) const
     return straight;
   };
   double sum = 0.0;
+  // The squared closest distance over each step between the candidate's path and a body's, kept
+  // for the next body when it moves along the same path against the same candidate path (an
+  // obstacle's contact and D_obs bodies).
+  double d2s[kMaxSteps];
+  const std::vector<Vec2>* cached_path = nullptr;
+  const Vec2* cached_own = nullptr;
+  Vec2 cached_start(0, 0);
+  int cached_n = -1;
   for (const auto& body : clearances_->bodies) {
     if (body.path == nullptr) continue;
     const std::vector<Vec2>& path = *body.path;
     const int n = std::min(int(path.size()), body.straight_on ? kMaxSteps : horizon);
     const Vec2* own = body.straight_on ? straightPath(body.speed_trend) : curved;
+    if (body.path != cached_path || own != cached_own || n != cached_n ||
+        body.start != cached_start) {
+      Vec2 a = start_, b = body.start;
+      for (int h = 0; h < n; ++h) {
+        d2s[h] = closestOnSegment2(a, own[h], b, path[std::size_t(h)]);
+        a = own[h];
+        b = path[std::size_t(h)];
+      }
+      cached_path = body.path;
+      cached_own = own;
+      cached_n = n;
+      cached_start = body.start;
+    }
     const double s2 = body.separation * body.separation;
     double closest2 = s2;
-    Vec2 a = start_, b = body.start;
     auto shortfall = [&](double d2) {
       return std::min(body.cap, body.ramp > 0.0 ? (body.separation - std::sqrt(d2)) / body.ramp
                                                 : 1.0 - std::sqrt(d2) / body.separation);
@@ -215,24 +235,16 @@ double ArcFitness::clearanceTerm(double omega, double kappa, double speed) const
       // The worst step, each weighted by how soon it comes (min(1, urgency / t)).
       double worst = 0.0;
       for (int h = 0; h < n; ++h) {
-        const Vec2& b_next = path[std::size_t(h)];
-        const double d2 = closestOnSegment2(a, own[h], b, b_next);
+        const double d2 = d2s[h];
         if (d2 < s2) {
           const double x = shortfall(d2);
           worst = std::max(worst, x * x * std::min(1.0, body.urgency / (duration_ * (h + 1))));
         }
-        a = own[h];
-        b = b_next;
       }
       sum += body.weight * worst;
       continue;
     }
-    for (int h = 0; h < n; ++h) {
-      const Vec2& b_next = path[std::size_t(h)];
-      closest2 = std::min(closest2, closestOnSegment2(a, own[h], b, b_next));
-      a = own[h];
-      b = b_next;
-    }
+    for (int h = 0; h < n; ++h) closest2 = std::min(closest2, d2s[h]);
     if (body.linger_speed > 0.0 && n >= 2 && duration_ > 0.0) {
       const double reach = body.separation + body.linger_band;
       if (closest2 < reach * reach) {
