@@ -144,10 +144,10 @@ struct Predicted {
   std::vector<Vec2> path;  ///< at t = (k + 1) dt
 };
 
-double crowding(const Arc& candidate, const std::vector<Predicted>& others,
+double crowding(const Arc& candidate, const std::vector<const Predicted*>& others,
                 double separation, std::size_t samples,
-                const std::vector<World::SurfaceHalfPlane>& buildings, std::vector<Vec2>& path) {
-  continued(candidate, kTurnSteps, samples, path);
+                const std::vector<World::SurfaceHalfPlane>& buildings,
+                const std::vector<Vec2>& path) {
   const double s2 = separation * separation;
   double cost = 0.0;
   for (const auto* building = buildings.data(); building != buildings.data() + buildings.size(); ++building) {
@@ -156,7 +156,8 @@ double crowding(const Arc& candidate, const std::vector<Predicted>& others,
       worst = std::max(worst, 1.0 - (path[k] - building->surface).dot(building->normal) / separation);
     cost += worst * worst;  // uncapped: the deeper a candidate would cross the plane, the worse
   }
-  for (const auto& other : others) {
+  for (const Predicted* other_ptr : others) {
+    const Predicted& other = *other_ptr;
     const std::vector<Vec2>& q = other.path;
     // The worst shortfall (the closest approach, the two moving linearly between samples, so
     // that a fast crossing is not missed) plus the mean squared shortfall at the samples (so that
@@ -202,32 +203,78 @@ Arc separatedArc(std::size_t i, const Arc& desired, const std::vector<Arc>& expe
     continued(o, 1, std::size_t(samples), others.back().path);
   }
   const double desired_speed = desired.length / dt;
-  std::vector<Vec2> path;
-  if ((others.empty() && buildings.empty()) ||
-      crowding(desired, others, separation, std::size_t(samples), buildings, path) == 0.0)
-    return desired;
+  if (others.empty() && buildings.empty()) return desired;
   const double max_turn = g.max_turn_rate_deg * M_PI / 180.0 * dt;
   const double desired_turn = desired.curvature * desired.length;
   const double speed_span = std::max(vs * g.max_speed_ratio, 1e-9);
-  Arc best = desired;
-  double best_cost = std::numeric_limits<double>::infinity();
+  // The desired arc and the candidates (kTurns turns x kSpeeds speeds), each continued.
   constexpr int kTurns = 11, kSpeeds = 5;
+  const std::size_t n_samples = std::size_t(samples);
+  std::vector<Arc> arcs;
+  std::vector<double> turns, speeds;  // each candidate's, as it was made
+  arcs.reserve(1 + kTurns * kSpeeds);
+  arcs.push_back(desired);
+  turns.push_back(0.0);
+  speeds.push_back(0.0);
   for (int a = 0; a < kTurns; ++a) {
     const double turn = max_turn * (2.0 * a / (kTurns - 1) - 1.0);
     for (int b = 0; b < kSpeeds; ++b) {
       const double speed = vs * (1.0 + g.max_speed_ratio * (2.0 * b / (kSpeeds - 1) - 1.0));
       const double length = speed * dt;
-      const Arc candidate{me, desired.heading, length > 0 ? turn / length : 0.0, length};
-      const double dev_turn = max_turn > 0 ? (turn - desired_turn) / max_turn : 0.0;
-      const double dev_speed = (speed - desired_speed) / speed_span;
-      const double cost = dev_turn * dev_turn + dev_speed * dev_speed +
-                          kCrowdingWeight * g.separation_gain *
-                              crowding(candidate, others, separation, std::size_t(samples),
-                                       buildings, path);
-      if (cost < best_cost) {
-        best_cost = cost;
-        best = candidate;
-      }
+      arcs.push_back({me, desired.heading, length > 0 ? turn / length : 0.0, length});
+      turns.push_back(turn);
+      speeds.push_back(speed);
+    }
+  }
+  std::vector<std::vector<Vec2>> paths(arcs.size());
+  for (std::size_t c = 0; c < arcs.size(); ++c) continued(arcs[c], kTurnSteps, n_samples, paths[c]);
+  // A member that stays farther than the separation from all of these paths at every moment adds
+  // nothing to any candidate's crowding, and is left out: at each sample every path lies within
+  // `spread` of the centre of their bounding box, so a path between two samples lies within the
+  // larger spread of the segment between the centres.
+  std::vector<Vec2> centre(n_samples);
+  std::vector<double> spread(n_samples, 0.0);
+  for (std::size_t k = 0; k < n_samples; ++k) {
+    Vec2 lo = paths[0][k], hi = paths[0][k];
+    for (const auto& p : paths) {
+      lo = lo.cwiseMin(p[k]);
+      hi = hi.cwiseMax(p[k]);
+    }
+    centre[k] = 0.5 * (lo + hi);
+    for (const auto& p : paths) spread[k] = std::max(spread[k], (p[k] - centre[k]).norm());
+  }
+  std::vector<const Predicted*> near;
+  near.reserve(others.size());
+  const double clear = separation * (1.0 + 1e-9) + 1e-9;  // a hair beyond: rounding never flips it
+  for (const auto& other : others) {
+    bool close = false;
+    Vec2 a = me, b = other.start;
+    double grown = 0.0;
+    for (std::size_t k = 0; k < n_samples && !close; ++k) {
+      const Vec2 r0 = a - b;
+      const double reach = std::max(grown, spread[k]);
+      close = closestApproach(r0, (centre[k] - other.path[k]) - r0).r.norm() - reach < clear;
+      a = centre[k];
+      b = other.path[k];
+      grown = spread[k];
+    }
+    if (close) near.push_back(&other);
+  }
+  if ((near.empty() && buildings.empty()) ||
+      crowding(desired, near, separation, n_samples, buildings, paths[0]) == 0.0)
+    return desired;
+  Arc best = desired;
+  double best_cost = std::numeric_limits<double>::infinity();
+  for (std::size_t c = 1; c < arcs.size(); ++c) {
+    const Arc& candidate = arcs[c];
+    const double dev_turn = max_turn > 0 ? (turns[c] - desired_turn) / max_turn : 0.0;
+    const double dev_speed = (speeds[c] - desired_speed) / speed_span;
+    const double cost = dev_turn * dev_turn + dev_speed * dev_speed +
+                        kCrowdingWeight * g.separation_gain *
+                            crowding(candidate, near, separation, n_samples, buildings, paths[c]);
+    if (cost < best_cost) {
+      best_cost = cost;
+      best = candidate;
     }
   }
   return best;
