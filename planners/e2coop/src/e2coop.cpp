@@ -260,6 +260,9 @@ Arc E2Coop::planMember(const EnvironmentField& field, const UavState& member, co
     options.min_speed = std::min(params_.min_speed_ratio * vs, v_lo);
     options.max_speed = std::max(std::min(vs, context_.max_speed), v_hi);
   }
+  // No candidate of this step is faster (the PSO's band, the shield's present and slower speeds):
+  // the clearance term may skip the bodies beyond every such candidate's reach.
+  options.speed_bound = std::max(v_hi, member.speed);
   const ArcFitness fitness(field, member.position, heading, level, length, dt, options, clearances);
   // The safeguard shield, if asked for, ranks its candidates by this fitness.
   auto shielded = [&](const Arc& arc, const std::function<double(const Arc&)>& score) {

@@ -39,6 +39,45 @@ ArcFitness::ArcFitness(const EnvironmentField& field, const Vec2& start, double 
                    cruise_power_ * duration;
     if (!(energy_unit_ > 0.0)) energy_unit_ = 0.0;
   }
+  if (clearances_ != nullptr && options_.speed_bound > 0.0 && duration_ > 0.0) {
+    constexpr int kMaxSteps = 64;  // as clearanceTerm's
+    const int horizon = std::min(std::max(1, options_.horizon), kMaxSteps);
+    beyond_.assign(clearances_->bodies.size(), 0);
+    for (std::size_t j = 0; j < clearances_->bodies.size(); ++j) {
+      const Clearances::Body& body = clearances_->bodies[j];
+      if (body.path == nullptr) continue;
+      const int n = std::min(int(body.path->size()), body.straight_on ? kMaxSteps : horizon);
+      // A lingering body is never skipped: its lingering cost counts whenever the closest approach
+      // is within separation + linger_band, and that closest approach starts at the separation
+      // (clearanceTerm), so it counts at any distance.
+      if (body.linger_speed > 0.0 && body.linger_weight > 0.0) continue;
+      bool beyond = beyondReach(*body.path, body.start, n, body.separation);
+      if (beyond && body.turning_path != nullptr)
+        beyond = beyondReach(*body.turning_path, body.start,
+                             std::min(int(body.turning_path->size()), horizon), body.separation);
+      beyond_[j] = beyond ? 1 : 0;
+    }
+  }
+}
+
+bool ArcFitness::beyondReach(const std::vector<Vec2>& path, const Vec2& from, int n,
+                             double reach) const {
+  // Over step h (0-based) the candidate is within speed_bound * duration * (h + 1) of its start
+  // (however it turns, and with speed_trend up to max_speed per step), and the body on the segment
+  // from its point before to path[h]: beyond reach if that segment stays farther than the sum.
+  const double v = std::max(options_.speed_bound, options_.speed_trend ? options_.max_speed : 0.0);
+  const double clear = reach * (1.0 + 1e-9) + 1e-9;  // a hair beyond: rounding never flips it
+  Vec2 b = from;
+  for (int h = 0; h < n; ++h) {
+    const Vec2& b_next = path[std::size_t(h)];
+    const Vec2 d = b_next - b;
+    const double dd = d.squaredNorm();
+    const double s = dd > 0.0 ? std::clamp((start_ - b).dot(d) / dd, 0.0, 1.0) : 0.0;
+    const double gap = (b + s * d - start_).norm();
+    if (gap - v * duration_ * (h + 1) < clear) return false;
+    b = b_next;
+  }
+  return true;
 }
 
 double ArcFitness::energyTerm(double omega, double kappa, double speed) const {
@@ -207,8 +246,10 @@ double ArcFitness::clearanceTerm(double omega, double kappa, double speed) const
   const Vec2* cached_own = nullptr;
   Vec2 cached_start(0, 0);
   int cached_n = -1;
-  for (const auto& body : clearances_->bodies) {
-    if (body.path == nullptr) continue;
+  const bool cull = !beyond_.empty() && speed <= options_.speed_bound;
+  for (std::size_t j = 0; j < clearances_->bodies.size(); ++j) {
+    const Clearances::Body& body = clearances_->bodies[j];
+    if (body.path == nullptr || (cull && beyond_[j] != 0)) continue;
     const std::vector<Vec2>& path = *body.path;
     const int n = std::min(int(path.size()), body.straight_on ? kMaxSteps : horizon);
     const Vec2* own = body.straight_on ? straightPath(body.speed_trend) : curved;

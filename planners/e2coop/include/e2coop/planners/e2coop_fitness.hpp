@@ -77,6 +77,11 @@ struct FitnessOptions {
   /// m/s.
   bool speed_trend = false;
   double min_speed = 0.0, max_speed = 0.0;
+  /// m/s, > 0: no candidate this fitness scores flies faster (planMember: the top of the speed
+  /// band or the present speed). The clearance term then skips the bodies that stay beyond their
+  /// reach from every candidate that slow (a bound from the start point: the candidate is within
+  /// speed_bound t of it at time t), which cannot add to it; a faster candidate sees every body.
+  double speed_bound = 0.0;
 };
 
 /// What a member keeps clear of while it plans (not in the paper; E2COOP-SPEC leaves members'
@@ -186,6 +191,10 @@ class ArcFitness {
 
   double energy_unit_ = 0.0;     ///< J: the reference jump's energy (power model)
   double cruise_power_ = 0.0;    ///< W: straight flight at cruise speed
+  /// Per clearance body: true when no candidate up to speed_bound can come within its reach.
+  std::vector<char> beyond_;
+  /// Whether the body stays beyond `reach` of every candidate up to speed_bound over n steps.
+  bool beyondReach(const std::vector<Vec2>& path, const Vec2& from, int n, double reach) const;
 };
 
 }  // namespace e2coop
