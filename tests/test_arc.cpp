@@ -66,6 +66,19 @@ TEST(Arc, WrapAngle) {
   EXPECT_NEAR(wrapAngle(-3 * M_PI), M_PI, 1e-12);
   EXPECT_NEAR(wrapAngle(0.5 + 4 * M_PI), 0.5, 1e-12);
   EXPECT_NEAR(wrapAngle(-0.5), -0.5, 1e-15);
+  EXPECT_EQ(wrapAngle(-M_PI), M_PI);
+  EXPECT_EQ(wrapAngle(M_PI), M_PI);
+}
+
+TEST(Arc, WrapAngleIsTheRemainderToTheBit) {
+  // The fast path for angles already in (-pi, pi] gives what std::remainder gives.
+  Rng rng(11);
+  for (int k = 0; k < 20000; ++k) {
+    const double a = (rng.uniform() * 2.0 - 1.0) * (k % 2 == 0 ? M_PI * 1.000001 : 40.0);
+    double r = std::remainder(a, 2.0 * M_PI);
+    if (r <= -M_PI) r += 2.0 * M_PI;
+    EXPECT_EQ(wrapAngle(a), r) << a;
+  }
 }
 
 TEST(Rng, SameSeedSameStreamDifferentSeedDifferentStream) {

@@ -3,6 +3,7 @@
 #include <cmath>
 
 #include "e2coop/arc.hpp"
+#include "e2coop/rng.hpp"
 #include "e2coop/planners/e2coop.hpp"
 #include "e2coop/planners/e2coop_adjustment.hpp"
 #include "e2coop/planners/e2coop_fitness.hpp"
@@ -643,6 +644,52 @@ TEST(E2CoopPlanner, AnObstacleTheGuidancePassesClearIsReleasedOneItRunsIntoIsNot
   o.position = {-20, -5};
   o.velocity = {-5, 0};
   EXPECT_TRUE(planner.clearOf(m, straight, {o}));
+}
+
+TEST(E2CoopFitness, SkippingTheBodiesBeyondReachChangesNoValue) {
+  // Members and obstacles near and far, moving every way; candidates up to the speed bound score
+  // the same to the bit with the bodies beyond reach skipped, and some are skipped.
+  const auto field = singleObstacle();
+  Rng rng(5);
+  FitnessOptions o;
+  o.horizon = 8;
+  o.clearance_weight = 8.0;
+  Clearances c;
+  std::vector<std::vector<Vec2>> paths(24), turning(24);
+  for (std::size_t j = 0; j < paths.size(); ++j) {
+    Clearances::Body b;
+    const double r = 5.0 + 120.0 * rng.uniform(), a = rng.uniform(-M_PI, M_PI);
+    b.start = Vec2(30, 0) + r * Vec2(std::cos(a), std::sin(a));
+    const Vec2 v = rng.uniform(0, 12) * Vec2(std::cos(rng.uniform(-M_PI, M_PI)),
+                                             std::sin(rng.uniform(-M_PI, M_PI)));
+    const int steps = j % 3 == 0 ? 40 : 8;
+    for (int h = 1; h <= steps; ++h) paths[j].push_back(b.start + v * (0.2 * h));
+    b.path = &paths[j];
+    b.separation = j % 3 == 0 ? 16.0 : 1.6;
+    b.straight_on = true;
+    if (j % 3 == 1) {
+      for (int h = 1; h <= steps; ++h) turning[j].push_back(b.start + v * (0.2 * h) + Vec2(0, 0.05 * h * h));
+      b.turning_path = &turning[j];
+    }
+    if (j % 3 == 0) b.urgency = 2.0;
+    c.bodies.push_back(b);
+  }
+  FitnessOptions bounded = o;
+  bounded.speed_bound = 10.0;
+  const ArcFitness all(field, {30, 0}, 0.0, field.value({30, 0}), 2.0, 0.2, o, &c);
+  const ArcFitness culled(field, {30, 0}, 0.0, field.value({30, 0}), 2.0, 0.2, bounded, &c);
+  EXPECT_EQ(all.bodiesBeyondReach(), 0u);
+  EXPECT_GT(culled.bodiesBeyondReach(), 4u);
+  EXPECT_LT(culled.bodiesBeyondReach(), c.bodies.size());
+  int touched = 0;
+  for (int k = 0; k < 2000; ++k) {
+    const double omega = rng.uniform(-M_PI, M_PI), kappa = rng.uniform(-0.2, 0.2);
+    const double speed = rng.uniform(0.5, 10.0);
+    const double expected = all.clearanceTerm(omega, kappa, speed);
+    EXPECT_EQ(culled.clearanceTerm(omega, kappa, speed), expected) << k;
+    touched += expected > 0.0;
+  }
+  EXPECT_GT(touched, 100);  // the near bodies do count
 }
 
 }  // namespace

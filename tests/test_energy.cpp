@@ -304,4 +304,19 @@ TEST(EnergyModelTest, SpeedingUpCostsItsKineticEnergyBrakingRecoversNothing) {
   EXPECT_THROW(model.speedChange(1.0, std::nan("")), std::invalid_argument);
 }
 
+
+TEST(EnergyModelTest, StepFlightIsTheStepsFlightEnergyToTheBit) {
+  const EnergyModel model(testVehicle());
+  for (double v : {0.5, 3.0, 7.5, 10.0, 14.0})
+    for (double kappa : {0.0, 0.01, -0.05, 0.3})
+      for (double jump : {0.0, 0.1, -0.7, 2.5}) {
+        const double length = v * 0.2;
+        EXPECT_EQ(model.stepFlight(v, kappa, length, jump, model.power(v, 0.0)),
+                  model.step(v, kappa, length, jump).flight)
+            << v << " " << kappa << " " << jump;
+      }
+  EXPECT_EQ(model.stepFlight(0.0, 0.0, 0.0, 0.3, 0.0), 0.0);  // hovering
+  EXPECT_THROW(model.stepFlight(-1.0, 0.0, 1.0, 0.0, 0.0), std::invalid_argument);
+}
+
 }  // namespace

@@ -160,5 +160,23 @@ TEST(Field, AContinuousSourceFallsToZeroAtItsRangeWithTheSameSlope) {
   for (const auto& s : field.sources()) EXPECT_TRUE(s.continuous);
 }
 
+
+TEST(Field, ValueAndDepthIsValueAndGradientsValueToTheBit) {
+  EnvironmentField f;
+  f.addSource({{0, 0}, {0, 0}, 10.0, 5.0, 100.0, true});
+  f.addSource({{30, 10}, {2, -1}, 4.0, 8.0, 60.0, true, true});
+  f.addSource({{-20, 5}, {0, 0}, 1.0, 2.0, 200.0, false});
+  Rng rng(9);
+  for (int k = 0; k < 5000; ++k) {
+    const Vec2 q(rng.uniform(-80, 80), rng.uniform(-80, 80));
+    const double t = rng.uniform(0, 10);
+    Vec2 g;
+    double d1 = -1.0, d2 = -2.0;
+    const double v1 = f.valueAndGradient(q, g, t, &d1);
+    EXPECT_EQ(f.valueAndDepth(q, t, &d2), v1);
+    EXPECT_EQ(d2, d1);
+  }
+}
+
 }  // namespace
 }  // namespace e2coop

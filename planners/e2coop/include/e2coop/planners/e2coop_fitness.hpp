@@ -23,6 +23,7 @@
 // the member reaches them (t = s / v), in the field whose sources move with their obstacles and with
 // the virtual leader: the arc that runs along the member's own contour scores best.
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <vector>
@@ -176,6 +177,11 @@ class ArcFitness {
   /// The smoothed edge response at q and time t, in [0, 1]; inside a forbidden area minus the
   /// depth (fraction of D_s), in [-1, 0).
   double edgeResponse(const Vec2& q, double t) const;
+
+  /// How many clearance bodies no candidate up to speed_bound can reach (skipped by the term).
+  std::size_t bodiesBeyondReach() const {
+    return std::size_t(std::count(beyond_.begin(), beyond_.end(), char(1)));
+  }
 
  private:
   const EnvironmentField& field_;
