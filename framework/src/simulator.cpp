@@ -204,18 +204,22 @@ Arc separatedArc(std::size_t i, const Arc& desired, const std::vector<Arc>& expe
   }
   const double desired_speed = desired.length / dt;
   if (others.empty() && buildings.empty()) return desired;
+  const std::size_t n_samples = std::size_t(samples);
+  // The desired arc first, against every member within reach: most steps it is clear.
+  std::vector<const Predicted*> all;
+  all.reserve(others.size());
+  for (const auto& other : others) all.push_back(&other);
+  std::vector<Vec2> desired_path;
+  continued(desired, kTurnSteps, n_samples, desired_path);
+  if (crowding(desired, all, separation, n_samples, buildings, desired_path) == 0.0) return desired;
   const double max_turn = g.max_turn_rate_deg * M_PI / 180.0 * dt;
   const double desired_turn = desired.curvature * desired.length;
   const double speed_span = std::max(vs * g.max_speed_ratio, 1e-9);
-  // The desired arc and the candidates (kTurns turns x kSpeeds speeds), each continued.
+  // The candidates (kTurns turns x kSpeeds speeds), each continued.
   constexpr int kTurns = 11, kSpeeds = 5;
-  const std::size_t n_samples = std::size_t(samples);
   std::vector<Arc> arcs;
   std::vector<double> turns, speeds;  // each candidate's, as it was made
-  arcs.reserve(1 + kTurns * kSpeeds);
-  arcs.push_back(desired);
-  turns.push_back(0.0);
-  speeds.push_back(0.0);
+  arcs.reserve(kTurns * kSpeeds);
   for (int a = 0; a < kTurns; ++a) {
     const double turn = max_turn * (2.0 * a / (kTurns - 1) - 1.0);
     for (int b = 0; b < kSpeeds; ++b) {
@@ -228,10 +232,10 @@ Arc separatedArc(std::size_t i, const Arc& desired, const std::vector<Arc>& expe
   }
   std::vector<std::vector<Vec2>> paths(arcs.size());
   for (std::size_t c = 0; c < arcs.size(); ++c) continued(arcs[c], kTurnSteps, n_samples, paths[c]);
-  // A member that stays farther than the separation from all of these paths at every moment adds
-  // nothing to any candidate's crowding, and is left out: at each sample every path lies within
-  // `spread` of the centre of their bounding box, so a path between two samples lies within the
-  // larger spread of the segment between the centres.
+  // A member that stays farther than the separation from all of the candidates' paths at every
+  // moment adds nothing to any candidate's crowding, and is left out: at each sample every path
+  // lies within `spread` of the centre of their bounding box, so a path between two samples lies
+  // within the larger spread of the segment between the centres.
   std::vector<Vec2> centre(n_samples);
   std::vector<double> spread(n_samples, 0.0);
   for (std::size_t k = 0; k < n_samples; ++k) {
@@ -260,12 +264,9 @@ Arc separatedArc(std::size_t i, const Arc& desired, const std::vector<Arc>& expe
     }
     if (close) near.push_back(&other);
   }
-  if ((near.empty() && buildings.empty()) ||
-      crowding(desired, near, separation, n_samples, buildings, paths[0]) == 0.0)
-    return desired;
   Arc best = desired;
   double best_cost = std::numeric_limits<double>::infinity();
-  for (std::size_t c = 1; c < arcs.size(); ++c) {
+  for (std::size_t c = 0; c < arcs.size(); ++c) {
     const Arc& candidate = arcs[c];
     const double dev_turn = max_turn > 0 ? (turns[c] - desired_turn) / max_turn : 0.0;
     const double dev_speed = (speeds[c] - desired_speed) / speed_span;
