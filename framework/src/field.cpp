@@ -52,12 +52,17 @@ EnvironmentField EnvironmentField::fromSwarm(const std::vector<UavState>& member
 
 void EnvironmentField::addSource(const FieldSource& source) { sources_.push_back(source); }
 
-double EnvironmentField::valueAndGradient(const Vec2& q, Vec2& gradient, double t,
-                                          double* forbidden_depth) const {
+namespace {
+
+/// The field's value at q and time t, the forbidden depth, and with kGradient its gradient: one
+/// sum for valueAndGradient and valueAndDepth, so that both give the same value to the bit.
+template <bool kGradient>
+double fieldSum(const std::vector<FieldSource>& sources, const Vec2& q, double t, Vec2* gradient,
+                double* forbidden_depth) {
   double phi = 0.0;
-  gradient.setZero();
+  if constexpr (kGradient) gradient->setZero();
   double depth = 0.0;
-  for (const auto& s : sources_) {
+  for (const auto& s : sources) {
     const Vec2 d = q - (s.center + s.velocity * t);
     const double r2 = d.squaredNorm();
     if (r2 > s.outer * s.outer) continue;
@@ -71,30 +76,21 @@ double EnvironmentField::valueAndGradient(const Vec2& q, Vec2& gradient, double 
     const double inv_r2 = 1.0 / r2;
     const double term = s.strength * inv_r2;
     phi += term;
-    gradient -= (2.0 * term * inv_r2) * d;
+    if constexpr (kGradient) *gradient -= (2.0 * term * inv_r2) * d;
   }
   if (forbidden_depth) *forbidden_depth = depth;
   return phi;
 }
 
+}  // namespace
+
+double EnvironmentField::valueAndGradient(const Vec2& q, Vec2& gradient, double t,
+                                          double* forbidden_depth) const {
+  return fieldSum<true>(sources_, q, t, &gradient, forbidden_depth);
+}
+
 double EnvironmentField::valueAndDepth(const Vec2& q, double t, double* forbidden_depth) const {
-  // valueAndGradient's sum, term for term.
-  double phi = 0.0;
-  double depth = 0.0;
-  for (const auto& s : sources_) {
-    const Vec2 d = q - (s.center + s.velocity * t);
-    const double r2 = d.squaredNorm();
-    if (r2 > s.outer * s.outer) continue;
-    if (s.continuous) phi -= s.strength / (s.outer * s.outer);
-    if (r2 <= s.inner * s.inner) {
-      phi += s.strength / (s.inner * s.inner);
-      if (s.forbidden) depth = std::max(depth, 1.0 - std::sqrt(r2) / s.inner);
-      continue;
-    }
-    phi += s.strength * (1.0 / r2);
-  }
-  if (forbidden_depth) *forbidden_depth = depth;
-  return phi;
+  return fieldSum<false>(sources_, q, t, nullptr, forbidden_depth);
 }
 
 double EnvironmentField::value(const Vec2& q, double t) const {
