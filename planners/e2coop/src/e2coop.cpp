@@ -696,7 +696,9 @@ void E2Coop::plan(const SwarmView& view, std::vector<Arc>& arcs) {
     if (context_.world == nullptr || scenes[i].threats.empty() || !(family.wall_horizon > 0.0))
       continue;
     const double wall_keep = context_.uav_radius + params_.shield_margin;
-    const double reach = context_.max_speed * family.wall_horizon + wall_keep;
+    // The escapes start after the step's arc: over the step and the walls' horizon after it.
+    const double reach =
+        context_.max_speed * (family.wall_horizon + context_.time_step) + wall_keep;
     for (const auto& plane : context_.world->nearbySurfaces(view.members[i].position, reach))
       scenes[i].walls.push_back({plane.surface, plane.normal, wall_keep});
     if (params_.shield_exact_buildings != 0 && !scenes[i].walls.empty()) {
