@@ -10,9 +10,10 @@
 // to a half circle, in steps of two planning steps), then fly straight. A manoeuvre that would take
 // the member into a building before its closest approach to the obstacle is over does not count
 // (Encounter::buildings; the member is free to turn back to its route once the obstacle is
-// receding). Other members and other obstacles are ignored. The family is not every possible path, so the test is sufficient, not
-// necessary: "infeasible" means no manoeuvre of the family holds it, and a violation in such an
-// encounter is not counted against the planner's feasible record.
+// receding). Other members and other obstacles are ignored. The family is not every possible
+// path, so the test is sufficient, not necessary: "infeasible" means no manoeuvre of the family
+// holds it, and a violation in such an encounter is not counted against the planner's feasible
+// record.
 
 #include <functional>
 

@@ -17,6 +17,9 @@ double closestOnSegment2(const Vec2& a0, const Vec2& a1, const Vec2& b0, const V
   return (r0 + t * dr).squaredNorm();
 }
 
+/// The longest path, in steps, the clearance term compares (a straight-on body's).
+constexpr int kMaxSteps = 64;
+
 }  // namespace
 
 ArcFitness::ArcFitness(const EnvironmentField& field, const Vec2& start, double previous_heading,
@@ -39,8 +42,12 @@ ArcFitness::ArcFitness(const EnvironmentField& field, const Vec2& start, double 
                    cruise_power_ * duration;
     if (!(energy_unit_ > 0.0)) energy_unit_ = 0.0;
   }
+  // The longest straight-on path any body compares with.
+  if (clearances_ != nullptr)
+    for (const auto& body : clearances_->bodies)
+      if (body.path != nullptr && body.straight_on)
+        straight_count_ = std::max(straight_count_, std::min(int(body.path->size()), kMaxSteps));
   if (clearances_ != nullptr && options_.speed_bound > 0.0 && duration_ > 0.0) {
-    constexpr int kMaxSteps = 64;  // as clearanceTerm's
     const int horizon = std::min(std::max(1, options_.horizon), kMaxSteps);
     beyond_.assign(clearances_->bodies.size(), 0);
     for (std::size_t j = 0; j < clearances_->bodies.size(); ++j) {
@@ -70,10 +77,8 @@ bool ArcFitness::beyondReach(const std::vector<Vec2>& path, const Vec2& from, in
   Vec2 b = from;
   for (int h = 0; h < n; ++h) {
     const Vec2& b_next = path[std::size_t(h)];
-    const Vec2 d = b_next - b;
-    const double dd = d.squaredNorm();
-    const double s = dd > 0.0 ? std::clamp((start_ - b).dot(d) / dd, 0.0, 1.0) : 0.0;
-    const double gap = (b + s * d - start_).norm();
+    // The start point held still against the body's segment: its distance to the segment.
+    const double gap = std::sqrt(closestOnSegment2(start_, start_, b, b_next));
     if (gap - v * duration_ * (h + 1) < clear) return false;
     b = b_next;
   }
@@ -171,7 +176,6 @@ double ArcFitness::safetyTerm(double omega, double kappa, double speed) const {
 double ArcFitness::clearanceTerm(double omega, double kappa, double speed) const {
   if (clearances_ == nullptr) return 0.0;
   const double length = speed * duration_;
-  constexpr int kMaxSteps = 64;
   const int horizon = std::min(std::max(1, options_.horizon), kMaxSteps);
   // The candidate over the horizon on its curvature, and over up to kMaxSteps as a manoeuvre:
   // turning on at its curvature until its heading is escape_turn from the heading it started
@@ -222,18 +226,13 @@ double ArcFitness::clearanceTerm(double omega, double kappa, double speed) const
   };
   const bool can_trend = options_.speed_trend && duration_ > 0.0 &&
                          options_.max_speed >= options_.min_speed;
-  // The longest straight-on path any body compares with.
-  int straight_count = 1;
-  for (const auto& body : clearances_->bodies)
-    if (body.path != nullptr && body.straight_on)
-      straight_count = std::max(straight_count, std::min(int(body.path->size()), kMaxSteps));
   auto straightPath = [&](bool trend) -> const Vec2* {
     if (trend && can_trend) {
-      if (!trended_done) manoeuvre(true, trended, straight_count);
+      if (!trended_done) manoeuvre(true, trended, straight_count_);
       trended_done = true;
       return trended;
     }
-    if (!straight_done) manoeuvre(false, straight, straight_count);
+    if (!straight_done) manoeuvre(false, straight, straight_count_);
     straight_done = true;
     return straight;
   };

@@ -199,6 +199,8 @@ class ArcFitness {
   double cruise_power_ = 0.0;    ///< W: straight flight at cruise speed
   /// Per clearance body: true when no candidate up to speed_bound can come within its reach.
   std::vector<char> beyond_;
+  /// The longest straight-on path, in steps, any clearance body compares with (at least 1).
+  int straight_count_ = 1;
   /// Whether the body stays beyond `reach` of every candidate up to speed_bound over n steps.
   bool beyondReach(const std::vector<Vec2>& path, const Vec2& from, int n, double reach) const;
 };
