@@ -4,11 +4,21 @@
 //   obstacles, for every planner core side by side; the time per
 //   member is 1 / items_per_second (the metric plan_time_mean_us measures the same in flights).
 // - BM_FitnessKernel: E2Coop's fitness kernel, in field samples per second.
+// - BM_BenchFlight/<mode>: one solve() of an OMPL SwarmPlanner flying the front scenario with FFPSO
+//   (obstacle at 5 m/s), wall-clock time: in_process, or isolated in its worker process as
+//   `e2coop bench` flies (worker). worker - in_process is the process overhead per bench flight.
 #include <benchmark/benchmark.h>
+
+#include <ompl/base/PlannerTerminationCondition.h>
+#include <ompl/geometric/SimpleSetup.h>
+#include <ompl/util/Console.h>
 
 #include <cmath>
 
 #include "e2coop/local_planner.hpp"
+#include "e2coop/exec/process_pool.hpp"
+#include "e2coop/ompl/swarm_planner.hpp"
+#include "e2coop/ompl/swarm_space.hpp"
 #include "e2coop/planners/e2coop.hpp"
 #include "e2coop/planners/e2coop_fitness.hpp"
 #include "e2coop/planners/ffpso.hpp"
@@ -101,6 +111,27 @@ void BM_FitnessKernel(benchmark::State& state) {
       benchmark::Counter(double(state.iterations()) * o.samples, benchmark::Counter::kIsRate);
 }
 BENCHMARK(BM_FitnessKernel);
+
+void BM_BenchFlight(benchmark::State& state, bool isolated) {
+  ompl::msg::setLogLevel(ompl::msg::LOG_WARN);
+  const Scenario scenario = loadScenario(E2COOP_SOURCE_DIR "/benchmarks/scenarios/obstacle_in_front.yaml",
+                                         {"obstacles[0].speed=5"});
+  auto setup = omplx::makeSwarmSetup(scenario);
+  auto planner = std::make_shared<omplx::SwarmPlanner>(
+      setup->getSpaceInformation(), std::make_unique<CorePlanner<FFPSO>>(), "FFPSO", "ffpso/FFPSO");
+  planner->setIsolated(isolated);
+  setup->setPlanner(planner);
+  setup->setup();
+  for (auto _ : state) {
+    setup->clear();
+    const auto status = setup->solve(ompl::base::timedPlannerTerminationCondition(60.0));
+    if (status != ompl::base::PlannerStatus::EXACT_SOLUTION) state.SkipWithError("the flight failed");
+  }
+  if (isolated && planner->worker() != nullptr)
+    state.counters["workers_started"] = double(planner->worker()->started());
+}
+BENCHMARK_CAPTURE(BM_BenchFlight, in_process, false)->UseRealTime()->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_BenchFlight, worker, true)->UseRealTime()->Unit(benchmark::kMillisecond);
 
 }  // namespace
 

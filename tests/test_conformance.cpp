@@ -12,6 +12,7 @@
 #include <cmath>
 #include <sstream>
 
+#include "e2coop/exec/process_pool.hpp"
 #include "e2coop/metrics.hpp"
 #include "e2coop/ompl/swarm_planner.hpp"
 #include "e2coop/ompl/swarm_space.hpp"
@@ -200,6 +201,56 @@ INSTANTIATE_TEST_SUITE_P(EveryRegisteredType, Conformance, ::testing::ValuesIn(a
                              if (!std::isalnum(static_cast<unsigned char>(c))) c = '_';
                            return n;
                          });
+
+/// The swarm's path from a solve of `setup` with `seed`, as reals.
+std::vector<double> flownPath(og::SimpleSetup& setup, const ob::PlannerPtr& planner,
+                              unsigned long seed) {
+  setup.clear();
+  planner->params().setParam("seed", std::to_string(seed));
+  EXPECT_EQ(setup.solve(ob::timedPlannerTerminationCondition(60.0)),
+            ob::PlannerStatus::EXACT_SOLUTION);
+  std::vector<double> out;
+  for (const auto* s : setup.getSolutionPath().getStates()) {
+    std::vector<double> reals;
+    setup.getStateSpace()->copyToReals(reals, s);
+    out.insert(out.end(), reals.begin(), reals.end());
+  }
+  return out;
+}
+
+TEST(SwarmPlanner, OneWorkerFliesSolveAfterSolveAsEachWouldFlyAloneUntilAParameterChanges) {
+  ompl::msg::setLogLevel(ompl::msg::LOG_NONE);
+  const Scenario scenario = parseScenario(kConformance, "conformance.yaml");
+  auto make = [&](bool isolated) {
+    auto setup = omplx::makeSwarmSetup(scenario);
+    auto planner = omplx::plannerAllocator(registry().get("e2coop/E2Coop"), "E2Coop")(
+        setup->getSpaceInformation());
+    dynamic_cast<omplx::SwarmPlanner&>(*planner).setIsolated(isolated);
+    setup->setPlanner(planner);
+    setup->setup();
+    return std::make_pair(setup, planner);
+  };
+  auto [alone, alone_planner] = make(false);
+  auto [isolated, isolated_planner] = make(true);
+  const auto& swarm = dynamic_cast<const omplx::SwarmPlanner&>(*isolated_planner);
+  // Seeds in an order where a flight follows another of another seed in the same process.
+  std::vector<double> seven;
+  for (unsigned long seed : {7ul, 8ul, 7ul, 9ul}) {
+    const auto path = flownPath(*alone, alone_planner, seed);
+    EXPECT_EQ(flownPath(*isolated, isolated_planner, seed), path) << "seed " << seed;
+    if (seed == 7) seven = path;
+  }
+  ASSERT_NE(swarm.worker(), nullptr);
+  EXPECT_EQ(swarm.worker()->started(), 1u);
+  const long first = swarm.worker()->pid();
+  // A changed parameter is flown, by a new worker forked with it.
+  for (const auto& planner : {alone_planner, isolated_planner})
+    ASSERT_TRUE(planner->params().setParam("particles", "12"));
+  const auto changed = flownPath(*alone, alone_planner, 7);
+  EXPECT_NE(changed, seven);  // the parameter matters here
+  EXPECT_EQ(flownPath(*isolated, isolated_planner, 7), changed);
+  EXPECT_NE(swarm.worker()->pid(), first);
+}
 
 TEST(SwarmPlanner, RefusesAProblemThatIsNotASwarmScenario) {
   // The framework's adapter around a core that has no single-robot mode.

@@ -255,6 +255,127 @@ TEST(Exec, ChildrenDieWithTheirParentAtAnyDepth) {
   EXPECT_TRUE(goneWithin(grandchild, std::chrono::seconds(5)));
 }
 
+// --- exec::Worker: many requests, one process -------------------------------------------------
+
+/// A worker that answers "echo X" with X, "pid" with its process id, "crash" with a segmentation
+/// fault, "throw" with an exception, "wait" by running until asked to stop, "stuck" by never
+/// stopping and "flag" with whether a stop is requested as it starts.
+exec::Worker testWorker() {
+  return exec::Worker([](const std::string& request, Channel& c) -> std::string {
+    if (request.rfind("echo ", 0) == 0) {
+      c.progress("before " + request.substr(5));
+      return request.substr(5);
+    }
+    if (request == "pid") return std::to_string(::getpid());
+    if (request == "crash") std::raise(SIGSEGV);
+    if (request == "throw") throw std::runtime_error("no such flight");
+    if (request == "wait") {
+      while (!exec::stopRequested()) std::this_thread::sleep_for(std::chrono::milliseconds(1));
+      return "stopped";
+    }
+    if (request == "stuck")
+      for (;;) std::this_thread::sleep_for(std::chrono::milliseconds(10));
+    if (request == "flag") return exec::stopRequested() ? "1" : "0";
+    return "unknown";
+  });
+}
+
+TEST(Worker, ServesManyRequestsInOneProcess) {
+  exec::Worker worker = testWorker();
+  std::vector<std::string> progress;
+  for (const char* word : {"one", "two", "three"}) {
+    const Outcome o = worker.call(std::string("echo ") + word, kNever, 1.0,
+                                  [&](const Message& m) {
+                                    if (m.kind == MessageKind::Progress) progress.push_back(m.payload);
+                                  });
+    ASSERT_EQ(o.status, Status::Completed) << o.describe();
+    EXPECT_EQ(o.result, word);
+  }
+  EXPECT_EQ(progress, (std::vector<std::string>{"before one", "before two", "before three"}));
+  const Outcome a = worker.call("pid", kNever, 1.0), b = worker.call("pid", kNever, 1.0);
+  EXPECT_EQ(a.result, b.result);
+  EXPECT_EQ(a.result, std::to_string(worker.pid()));
+  EXPECT_EQ(worker.started(), 1u);
+}
+
+TEST(Worker, ACrashIsThatRequestsOutcomeAndTheNextCallStartsAnother) {
+  exec::Worker worker = testWorker();
+  ASSERT_TRUE(worker.call("echo x", kNever, 1.0).ok());
+  const pid_t first = pid_t(worker.pid());
+  const Outcome crashed = worker.call("crash", kNever, 1.0);
+  EXPECT_EQ(crashed.status, Status::Crashed);
+  EXPECT_EQ(crashed.signal, SIGSEGV);
+  EXPECT_FALSE(alive(first));  // reaped, not a zombie
+  const Outcome next = worker.call("echo y", kNever, 1.0);
+  ASSERT_EQ(next.status, Status::Completed) << next.describe();
+  EXPECT_EQ(next.result, "y");
+  EXPECT_EQ(worker.started(), 2u);
+}
+
+TEST(Worker, AnExceptionIsAnErrorAndEndsTheWorker) {
+  exec::Worker worker = testWorker();
+  const Outcome o = worker.call("throw", kNever, 1.0);
+  EXPECT_EQ(o.status, Status::Failed);
+  EXPECT_EQ(o.exit_code, 1);
+  EXPECT_EQ(o.error, "no such flight");
+  EXPECT_TRUE(worker.call("echo z", kNever, 1.0).ok());
+  EXPECT_EQ(worker.started(), 2u);
+}
+
+TEST(Worker, AStopIsForOneRequestOnly) {
+  exec::Worker worker = testWorker();
+  int polls = 0;
+  const Outcome stopped = worker.call("wait", [&] { return ++polls > 3; }, 5.0);
+  ASSERT_EQ(stopped.status, Status::Completed) << stopped.describe();
+  EXPECT_TRUE(stopped.asked_to_stop);
+  EXPECT_EQ(stopped.result, "stopped");
+  // A stop sent as a request ends (here: at once, "flag" returns before it can arrive) is not the
+  // next request's.
+  EXPECT_EQ(worker.call("flag", [] { return true; }, 5.0).status, Status::Completed);
+  const Outcome next = worker.call("flag", kNever, 1.0);
+  EXPECT_EQ(next.result, "0");
+  EXPECT_EQ(worker.started(), 1u);
+}
+
+TEST(Worker, ARequestThatIgnoresItsStopIsKilledAfterTheGraceWithItsWorker) {
+  exec::Worker worker = testWorker();
+  ASSERT_TRUE(worker.call("echo x", kNever, 1.0).ok());
+  const pid_t first = pid_t(worker.pid());
+  const auto t0 = std::chrono::steady_clock::now();
+  const Outcome o = worker.call("stuck", [] { return true; }, 0.2);
+  const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  EXPECT_EQ(o.status, Status::Stopped);
+  EXPECT_TRUE(o.asked_to_stop);
+  EXPECT_GE(s, 0.2);
+  EXPECT_FALSE(alive(first));
+  EXPECT_TRUE(worker.call("echo y", kNever, 1.0).ok());
+  EXPECT_EQ(worker.started(), 2u);
+}
+
+TEST(Worker, AWorkerKilledWhileIdleIsReplacedAtTheNextCall) {
+  exec::Worker worker = testWorker();
+  ASSERT_TRUE(worker.call("echo x", kNever, 1.0).ok());
+  const pid_t first = pid_t(worker.pid());
+  ::kill(first, SIGKILL);
+  ASSERT_TRUE(goneWithin(first, std::chrono::seconds(5)));  // dead (a zombie until reaped)
+  const Outcome o = worker.call("echo y", kNever, 1.0);
+  ASSERT_EQ(o.status, Status::Completed) << o.describe();
+  EXPECT_EQ(o.result, "y");
+  EXPECT_EQ(worker.started(), 2u);
+  EXPECT_FALSE(alive(first));
+}
+
+TEST(Worker, TheWorkerEndsWithItsObject) {
+  pid_t child = 0;
+  {
+    exec::Worker worker = testWorker();
+    ASSERT_TRUE(worker.call("echo x", kNever, 1.0).ok());
+    child = pid_t(worker.pid());
+    EXPECT_TRUE(alive(child));
+  }
+  EXPECT_FALSE(alive(child));
+}
+
 FlightMetrics sampleMetrics() {
   FlightMetrics m;
   m.scenario = "two words % and\nnewline";

@@ -4,6 +4,7 @@
 #include <poll.h>
 #include <signal.h>
 #include <sys/prctl.h>
+#include <sys/socket.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -87,8 +88,9 @@ bool writeAll(int fd, std::string_view data) {
   return true;
 }
 
-[[noreturn]] void childMain(const std::function<int(Channel&)>& work, int fd, pid_t parent,
-                            const sigset_t& mask) {
+/// The start of every child: it dies with its parent, leads its own process group, keeps only
+/// `fd` of the descriptors no child may hold, and takes SIGUSR1 as its parent's stop request.
+void becomeChild(int fd, pid_t parent, const sigset_t& mask) {
   // Die with the parent, whatever kills it; if it is already gone, do not start.
   ::prctl(PR_SET_PDEATHSIG, SIGKILL);
   if (::getppid() != parent) ::_exit(1);
@@ -105,6 +107,18 @@ bool writeAll(int fd, std::string_view data) {
   g_parent_stop = 0;
   g_signal_stop = 0;
   pthread_sigmask(SIG_SETMASK, &mask, nullptr);
+}
+
+[[noreturn]] void exitChild(int status) {
+  std::cout.flush();
+  std::cerr.flush();
+  std::fflush(nullptr);
+  ::_exit(status);
+}
+
+[[noreturn]] void childMain(const std::function<int(Channel&)>& work, int fd, pid_t parent,
+                            const sigset_t& mask) {
+  becomeChild(fd, parent, mask);
   int status = 1;
   Channel channel(fd);
   try {
@@ -114,10 +128,7 @@ bool writeAll(int fd, std::string_view data) {
   } catch (...) {
     channel.error("unknown exception");
   }
-  std::cout.flush();
-  std::cerr.flush();
-  std::fflush(nullptr);
-  ::_exit(status);
+  exitChild(status);
 }
 
 struct Running {
@@ -130,7 +141,9 @@ struct Running {
   Outcome outcome;
 };
 
-void deliver(Running& r, std::string_view line) {
+/// One protocol line into `o` and on to `on_message`.
+void deliver(Outcome& o, const std::function<void(const Message&)>& on_message,
+             std::string_view line) {
   const auto space = line.find(' ');
   const std::string_view name = line.substr(0, space);
   const std::string_view payload = space == std::string_view::npos ? "" : line.substr(space + 1);
@@ -139,37 +152,45 @@ void deliver(Running& r, std::string_view line) {
     kind = MessageKind::Progress;
   } else if (name == "metrics") {
     kind = MessageKind::Metrics;
-    r.outcome.metrics = std::string(payload);
+    o.metrics = std::string(payload);
   } else if (name == "error") {
     kind = MessageKind::Error;
-    r.outcome.error = std::string(payload);
+    o.error = std::string(payload);
   } else if (name == "end") {
     kind = MessageKind::End;
-    r.outcome.ended = true;
-    r.outcome.result = std::string(payload);
+    o.ended = true;
+    o.result = std::string(payload);
   } else {
     return;  // not the protocol (stray bytes): ignored
   }
-  if (r.task.on_message) r.task.on_message(Message{kind, std::string(payload)});
+  if (on_message) on_message(Message{kind, std::string(payload)});
 }
 
-/// Reads what is there without blocking; false at end of file or on an error.
-bool readAvailable(Running& r) {
+void deliver(Running& r, std::string_view line) { deliver(r.outcome, r.task.on_message, line); }
+
+/// Reads what is there on `fd` without blocking and hands each complete line to `line`; `pending`
+/// keeps an incomplete one. False at end of file or on an error.
+template <class OnLine>
+bool readLines(int fd, std::string& pending, const OnLine& line) {
   char buf[65536];
   for (;;) {
-    const ssize_t n = ::read(r.fd, buf, sizeof buf);
+    const ssize_t n = ::read(fd, buf, sizeof buf);
     if (n > 0) {
-      r.pending.append(buf, static_cast<std::size_t>(n));
+      pending.append(buf, static_cast<std::size_t>(n));
       std::size_t from = 0;
-      for (std::size_t nl; (nl = r.pending.find('\n', from)) != std::string::npos; from = nl + 1)
-        deliver(r, std::string_view(r.pending).substr(from, nl - from));
-      r.pending.erase(0, from);
+      for (std::size_t nl; (nl = pending.find('\n', from)) != std::string::npos; from = nl + 1)
+        line(std::string_view(pending).substr(from, nl - from));
+      pending.erase(0, from);
       continue;
     }
     if (n < 0 && errno == EINTR) continue;
     if (n < 0 && (errno == EAGAIN || errno == EWOULDBLOCK)) return true;
     return false;
   }
+}
+
+bool readAvailable(Running& r) {
+  return readLines(r.fd, r.pending, [&r](std::string_view l) { deliver(r, l); });
 }
 
 void killGroup(pid_t pid) {
@@ -350,7 +371,8 @@ struct ProcessPool::Impl {
     std::vector<pollfd> fds;
     for (const auto& r : running)
       if (r.fd >= 0) fds.push_back({r.fd, POLLIN, 0});
-    ::poll(fds.data(), fds.size(), 5);
+    // Children whose pipes have all closed are ending: look again soon rather than in 5 ms.
+    ::poll(fds.data(), fds.size(), fds.empty() ? 1 : 5);
     const auto now = Clock::now();
     std::vector<Running> done;
     for (std::size_t i = 0; i < running.size();) {
@@ -435,6 +457,215 @@ Outcome runIsolated(const std::function<int(Channel&)>& work, double time_limit_
     return stop && stop();
   });
   return outcome;
+}
+
+namespace {
+
+/// The worker's side: one request line at a time, each answered through the channel and closed
+/// by its `end`; end of file on the socket (the parent closed it, or is gone) ends the process.
+[[noreturn]] void workerMain(const Worker::Serve& serve, int fd, pid_t parent, const sigset_t& mask) {
+  becomeChild(fd, parent, mask);
+  Channel channel(fd);
+  std::string buffer;
+  char chunk[4096];
+  for (;;) {
+    const auto nl = buffer.find('\n');
+    if (nl == std::string::npos) {
+      const ssize_t n = ::read(fd, chunk, sizeof chunk);
+      if (n > 0) {
+        buffer.append(chunk, static_cast<std::size_t>(n));
+      } else if (n == 0 || errno != EINTR) {
+        exitChild(0);
+      }
+      continue;
+    }
+    const std::string request = buffer.substr(0, nl);
+    buffer.erase(0, nl + 1);
+    // A stop request of the last request that arrived after it ended is not this one's: the
+    // parent sends a request only after the last one's `end`, and a signal it sent before is
+    // handled before the read that returned this request.
+    clearStopRequest();
+    try {
+      const std::string result = serve(request, channel);
+      if (!channel.end(result)) exitChild(1);
+    } catch (const std::exception& e) {
+      channel.error(e.what());
+      exitChild(1);
+    } catch (...) {
+      channel.error("unknown exception");
+      exitChild(1);
+    }
+  }
+}
+
+bool sendAll(int fd, std::string_view data) {
+  while (!data.empty()) {
+    const ssize_t n = ::send(fd, data.data(), data.size(), MSG_NOSIGNAL);
+    if (n < 0) {
+      if (errno == EINTR) continue;
+      if (errno == EAGAIN || errno == EWOULDBLOCK) {
+        pollfd p{fd, POLLOUT, 0};
+        ::poll(&p, 1, 10);
+        continue;
+      }
+      return false;
+    }
+    data.remove_prefix(static_cast<std::size_t>(n));
+  }
+  return true;
+}
+
+}  // namespace
+
+struct Worker::Impl {
+  Serve serve;
+  pid_t pid = -1;
+  int fd = -1;
+  std::string pending;
+  std::size_t started = 0;
+
+  void start() {
+    int fds[2];
+    if (::socketpair(AF_UNIX, SOCK_STREAM | SOCK_CLOEXEC, 0, fds) != 0)
+      throw std::runtime_error(std::string("socketpair failed: ") + std::strerror(errno));
+    std::cout.flush();
+    std::cerr.flush();
+    std::fflush(nullptr);
+    const pid_t parent = ::getpid();
+    pid_t child = -1;
+    {
+      BlockStopRequest blocked;
+      child = ::fork();
+      if (child == 0) {
+        ::close(fds[0]);
+        workerMain(serve, fds[1], parent, blocked.saved());
+      }
+    }
+    ::close(fds[1]);
+    if (child < 0) {
+      const std::string why = std::strerror(errno);
+      ::close(fds[0]);
+      throw std::runtime_error("fork failed: " + why);
+    }
+    ::setpgid(child, child);
+    ::fcntl(fds[0], F_SETFL, ::fcntl(fds[0], F_GETFL) | O_NONBLOCK);
+    remember(fds[0]);
+    pid = child;
+    fd = fds[0];
+    pending.clear();
+    ++started;
+  }
+
+  /// True when the worker has ended on its own (it is then reaped).
+  bool endedOnItsOwn() {
+    if (pid < 0) return true;
+    int status = 0;
+    if (::waitpid(pid, &status, WNOHANG) != pid) return false;
+    pid = -1;
+    closeSocket();
+    return true;
+  }
+
+  void closeSocket() {
+    if (fd < 0) return;
+    forget(fd);
+    ::close(fd);
+    fd = -1;
+  }
+
+  /// Ends the worker and reaps it: SIGKILL at once with `kill`, else a second to exit first.
+  /// Returns its wait status.
+  int reap(bool kill) {
+    int status = 0;
+    if (pid < 0) return status;
+    closeSocket();
+    if (!kill) {
+      const auto until = Clock::now() + std::chrono::seconds(1);
+      while (Clock::now() < until) {
+        const pid_t got = ::waitpid(pid, &status, WNOHANG);
+        if (got == pid) {
+          pid = -1;
+          return status;
+        }
+        if (got < 0 && errno != EINTR) break;
+        ::poll(nullptr, 0, 1);
+      }
+    }
+    killGroup(pid);
+    while (::waitpid(pid, &status, 0) < 0 && errno == EINTR) {
+    }
+    pid = -1;
+    return status;
+  }
+};
+
+Worker::Worker(Serve serve) : impl_(std::make_unique<Impl>()) { impl_->serve = std::move(serve); }
+
+Worker::~Worker() { impl_->reap(true); }
+
+bool Worker::running() const { return impl_->pid > 0; }
+long Worker::pid() const { return impl_->pid; }
+std::size_t Worker::started() const { return impl_->started; }
+void Worker::end() { impl_->reap(true); }
+
+Outcome Worker::call(const std::string& request, const std::function<bool()>& stop,
+                     double stop_grace_s, const std::function<void(const Message&)>& on_message) {
+  Impl& w = *impl_;
+  const auto t0 = Clock::now();
+  if (w.endedOnItsOwn()) w.start();
+  const std::string line = oneLine(request) + '\n';
+  if (!sendAll(w.fd, line)) {  // it ended since: a fresh one, once
+    w.reap(true);
+    w.start();
+    if (!sendAll(w.fd, line)) {
+      w.reap(true);
+      throw std::runtime_error(std::string("cannot send a request to a worker process: ") +
+                               std::strerror(errno));
+    }
+  }
+  Outcome o;
+  auto kill_at = Clock::time_point::max();
+  try {
+    for (;;) {
+      pollfd p{w.fd, POLLIN, 0};
+      ::poll(&p, 1, 5);
+      const bool open = readLines(w.fd, w.pending, [&](std::string_view l) { deliver(o, on_message, l); });
+      if (o.ended) {
+        o.status = Outcome::Status::Completed;
+        break;
+      }
+      if (!open) {  // the worker ended during the request
+        if (!w.pending.empty()) deliver(o, on_message, w.pending);
+        const int status = w.reap(false);
+        if (WIFSIGNALED(status)) {
+          o.status = Outcome::Status::Crashed;
+          o.signal = WTERMSIG(status);
+        } else {
+          o.status = Outcome::Status::Failed;
+          o.exit_code = WEXITSTATUS(status);
+        }
+        break;
+      }
+      const auto now = Clock::now();
+      if (!o.asked_to_stop && stop && stop()) {
+        o.asked_to_stop = true;
+        ::kill(w.pid, SIGUSR1);
+        kill_at = now + std::chrono::duration_cast<Clock::duration>(
+                            std::chrono::duration<double>(std::max(0.0, stop_grace_s)));
+      }
+      if (now >= kill_at) {
+        w.reap(true);
+        o.status = Outcome::Status::Stopped;
+        o.signal = SIGKILL;
+        break;
+      }
+    }
+  } catch (...) {
+    w.reap(true);  // a callback threw mid-request: the worker's state is unknown
+    throw;
+  }
+  o.seconds = std::chrono::duration<double>(Clock::now() - t0).count();
+  return o;
 }
 
 }  // namespace e2coop::exec

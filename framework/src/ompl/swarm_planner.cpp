@@ -4,10 +4,14 @@
 #include <ompl/geometric/PathGeometric.h>
 
 #include <atomic>
+#include <chrono>
+#include <cstring>
 #include <cstdio>
 #include <cstdlib>
 #include <functional>
 #include <sstream>
+#include <stdexcept>
+#include <string_view>
 
 #include "e2coop/errors.hpp"
 #include "e2coop/exec/process_pool.hpp"
@@ -26,17 +30,56 @@ std::string number(double v) {
   return buf;
 }
 
-/// The scenario flown from a start state: members where the state puts them (the formation slots
-/// are their offsets from that start), all with member 0's heading.
-Scenario scenarioFrom(const SwarmSpaceInformation& si, const ob::State* start) {
+/// The scenario flown from a start: members at `positions` (the formation slots are their offsets
+/// from that start), all with `heading`.
+Scenario scenarioFrom(const SwarmSpaceInformation& si, const std::vector<Vec2>& positions,
+                      double heading) {
   Scenario s = si.scenario();
-  const auto n = si.getStateSpace()->as<SwarmStateSpace>()->members();
   s.swarm.formation = "members";
-  s.swarm.members.clear();
-  for (std::size_t i = 0; i < n; ++i) s.swarm.members.push_back(SwarmStateSpace::member(start, i).position);
-  s.swarm.count = int(n);
-  s.swarm.heading = SwarmStateSpace::member(start, 0).heading;
+  s.swarm.members = positions;
+  s.swarm.count = int(positions.size());
+  s.swarm.heading = heading;
   return s;
+}
+
+/// Flies `scenario` with `local` until it is finished or `stop` says so; on_step sees every state.
+Flight fly(const Scenario& scenario, LocalPlanner& local, unsigned long seed, const std::string& name,
+           const std::string& type, const std::function<bool()>& stop,
+           const std::function<void(const Simulator&)>& on_step, bool& stopped) {
+  Simulator sim(scenario, local, seed);
+  on_step(sim);
+  while (!sim.finished()) {
+    if (stop()) {
+      stopped = true;
+      break;
+    }
+    sim.step();
+    on_step(sim);
+  }
+  return sim.finish(name, type);
+}
+
+void addHex(std::string& line, double v) {
+  char buf[48];
+  std::snprintf(buf, sizeof buf, line.empty() ? "%a" : " %a", v);
+  line += buf;
+}
+
+/// Doubles written by addHex, read back exactly.
+std::vector<double> readNumbers(std::string_view text) {
+  std::vector<double> v;
+  std::string token;
+  for (std::size_t i = 0; i < text.size();) {
+    while (i < text.size() && text[i] == ' ') ++i;
+    std::size_t j = i;
+    while (j < text.size() && text[j] != ' ') ++j;
+    if (j > i) {
+      token.assign(text.substr(i, j - i));
+      v.push_back(std::strtod(token.c_str(), nullptr));
+    }
+    i = j;
+  }
+  return v;
 }
 
 }  // namespace
@@ -84,24 +127,30 @@ ob::PlannerStatus SwarmPlanner::solveOrdinary(const ob::PlannerTerminationCondit
 namespace {
 
 /// One step of the flight on the wire: "ENERGY DISTANCE x0 y0 h0 x1 y1 h1 ..." (hexadecimal).
-std::string stepLine(const Simulator& sim) {
-  std::string line;
-  auto add = [&line](double v) {
-    char buf[48];
-    std::snprintf(buf, sizeof buf, " %a", v);
-    line += buf;
-  };
-  add(sim.turningEnergy());
-  add(sim.distanceToGoal());
+void addStep(std::string& line, const Simulator& sim) {
+  addHex(line, sim.turningEnergy());
+  addHex(line, sim.distanceToGoal());
   for (const auto& m : sim.members()) {
-    add(m.position.x());
-    add(m.position.y());
-    add(m.heading);
+    addHex(line, m.position.x());
+    addHex(line, m.position.y());
+    addHex(line, m.heading);
   }
-  return line.substr(1);
 }
 
+/// Steps travel in batches, "STEP;STEP;...", at most this many or this old: a message per step
+/// would wake the parent several hundred times a flight.
+constexpr std::size_t kBatchSteps = 64;
+constexpr double kBatchSeconds = 0.02;
+
 }  // namespace
+
+SwarmPlanner::~SwarmPlanner() = default;
+
+std::vector<double> SwarmPlanner::localParameters() const {
+  std::vector<double> values;
+  for (const ParamSpec& spec : local_->paramSpecs()) values.push_back(local_->getParam(spec.name));
+  return values;
+}
 
 ob::PlannerStatus SwarmPlanner::solve(const ob::PlannerTerminationCondition& ptc) {
   checkValidity();
@@ -110,29 +159,16 @@ ob::PlannerStatus SwarmPlanner::solve(const ob::PlannerTerminationCondition& ptc
   const ob::State* start = pis_.nextStart();
   if (start == nullptr || !swarm->startValid(start)) return ob::PlannerStatus::INVALID_START;
 
-  const Scenario scenario = scenarioFrom(*swarm, start);
   const std::size_t members = si_->getStateSpace()->as<SwarmStateSpace>()->members();
+  std::vector<Vec2> positions;
+  for (std::size_t i = 0; i < members; ++i) positions.push_back(SwarmStateSpace::member(start, i).position);
+  const double heading = SwarmStateSpace::member(start, 0).heading;
   auto path = std::make_shared<og::PathGeometric>(si_);
   ob::State* scratch = si_->allocState();
   auto record = [&](const double* pose) {  // pose: x, y, heading per member
     for (std::size_t i = 0; i < members; ++i)
       SwarmStateSpace::setMember(scratch, i, Vec2(pose[3 * i], pose[3 * i + 1]), pose[3 * i + 2]);
     path->append(scratch);
-  };
-  // Flies the scenario until it is finished or `stop` says so; on_step sees every state.
-  auto fly = [&](const std::function<bool()>& stop, const std::function<void(const Simulator&)>& on_step,
-                 bool& stopped) {
-    Simulator sim(scenario, *local_, seed_);
-    on_step(sim);
-    while (!sim.finished()) {
-      if (stop()) {
-        stopped = true;
-        break;
-      }
-      sim.step();
-      on_step(sim);
-    }
-    return sim.finish(getName(), type_);
   };
 
   bool stopped = false;
@@ -142,7 +178,8 @@ ob::PlannerStatus SwarmPlanner::solve(const ob::PlannerTerminationCondition& ptc
   if (!isolated_) {
     std::vector<double> pose(3 * members);
     try {
-      const Flight flight = fly([&ptc] { return bool(ptc); },
+      const Flight flight = fly(scenarioFrom(*swarm, positions, heading), *local_, seed_, getName(),
+                                type_, [&ptc] { return bool(ptc); },
                                 [&](const Simulator& sim) {
                                   for (std::size_t i = 0; i < members; ++i) {
                                     pose[3 * i] = sim.members()[i].position.x();
@@ -159,30 +196,79 @@ ob::PlannerStatus SwarmPlanner::solve(const ob::PlannerTerminationCondition& ptc
       failure = e.what();
     }
   } else {
-    // The child streams every step (progress "ENERGY DISTANCE x0 y0 h0 ..."), then the metrics
-    // and the end ("1" when the termination condition stopped the flight); an exception of the
-    // local planner is its error message.
+    // A worker process flies one flight per request "SEED HEADING x0 y0 x1 y1 ..." (the seed in
+    // decimal, the rest hexadecimal),
+    // with the local planner's parameters of the moment it was forked: a worker whose parameters
+    // are no longer the planner's is replaced. It streams the steps (progress, in batches), then
+    // the metrics and the end ("1" when the termination condition stopped the flight); an
+    // exception of the local planner is its error message and ends the worker.
+    const std::vector<double> parameters = localParameters();
+    if (!worker_ || parameters.size() != worker_parameters_.size() ||
+        std::memcmp(parameters.data(), worker_parameters_.data(),
+                    parameters.size() * sizeof(double)) != 0) {
+      worker_ = std::make_unique<exec::Worker>(
+          [this, swarm](const std::string& request, exec::Channel& channel) -> std::string {
+            const std::size_t space = request.find(' ');
+            const unsigned long seed = std::strtoul(request.substr(0, space).c_str(), nullptr, 10);
+            const std::vector<double> v =
+                readNumbers(std::string_view(request).substr(std::min(space, request.size())));
+            const std::size_t n = v.empty() ? 0 : (v.size() - 1) / 2;
+            if (n < 1 || v.size() != 1 + 2 * n)
+              throw std::invalid_argument("a malformed flight request");
+            std::vector<Vec2> at;
+            for (std::size_t i = 0; i < n; ++i) at.emplace_back(v[1 + 2 * i], v[2 + 2 * i]);
+            std::string batch;
+            std::size_t steps = 0;
+            auto last = std::chrono::steady_clock::now();
+            auto flush = [&] {
+              channel.progress(batch);
+              batch.clear();
+              steps = 0;
+              last = std::chrono::steady_clock::now();
+            };
+            bool child_stopped = false;
+            const Flight flight = fly(
+                scenarioFrom(*swarm, at, v[0]), *local_, seed, getName(),
+                type_, [] { return exec::stopRequested(); },
+                [&](const Simulator& sim) {
+                  if (!batch.empty()) batch += ';';
+                  std::string step;
+                  addStep(step, sim);
+                  batch += step;
+                  if (++steps >= kBatchSteps ||
+                      std::chrono::duration<double>(std::chrono::steady_clock::now() - last).count() >=
+                          kBatchSeconds)
+                    flush();
+                },
+                child_stopped);
+            if (!batch.empty()) flush();
+            channel.metrics(encodeMetrics(flight.metrics));
+            return child_stopped ? "1" : "0";
+          });
+      worker_parameters_ = parameters;
+    }
+    std::string request = std::to_string(seed_);
+    addHex(request, heading);
+    for (const Vec2& p : positions) {
+      addHex(request, p.x());
+      addHex(request, p.y());
+    }
     bool ended = false;
-    const exec::Outcome outcome = exec::runIsolated(
-        [&](exec::Channel& channel) {
-          bool child_stopped = false;
-          const Flight flight = fly([] { return exec::stopRequested(); },
-                                    [&channel](const Simulator& sim) { channel.progress(stepLine(sim)); },
-                                    child_stopped);
-          channel.metrics(encodeMetrics(flight.metrics));
-          channel.end(child_stopped ? "1" : "0");
-          return 0;
-        },
-        0.0, [&ptc] { return bool(ptc) || exec::stopRequested(); }, grace_s_,
+    const exec::Outcome outcome = worker_->call(
+        request, [&ptc] { return bool(ptc) || exec::stopRequested(); }, grace_s_,
         [&](const exec::Message& m) {
           if (m.kind == exec::MessageKind::Progress) {
-            std::istringstream in(m.payload);
-            std::vector<double> v;
-            for (std::string t; in >> t;) v.push_back(std::strtod(t.c_str(), nullptr));
-            if (v.size() != 2 + 3 * members) return;
-            progress_energy_ = v[0];
-            progress_distance_ = remaining = v[1];
-            record(v.data() + 2);
+            const std::string_view payload(m.payload);
+            for (std::size_t from = 0; from <= payload.size();) {
+              std::size_t to = payload.find(';', from);
+              if (to == std::string_view::npos) to = payload.size();
+              const std::vector<double> v = readNumbers(payload.substr(from, to - from));
+              from = to + 1;
+              if (v.size() != 2 + 3 * members) continue;
+              progress_energy_ = v[0];
+              progress_distance_ = remaining = v[1];
+              record(v.data() + 2);
+            }
           } else if (m.kind == exec::MessageKind::Metrics) {
             metrics = decodeMetrics(m.payload);
           } else if (m.kind == exec::MessageKind::End) {

@@ -157,4 +157,42 @@ Outcome runIsolated(const std::function<int(Channel&)>& work, double time_limit_
                     const std::function<bool()>& stop, double stop_grace_s,
                     const std::function<void(const Message&)>& on_message = {});
 
+/// A long-lived child process that serves requests one after another: many flights for one fork.
+/// It is forked at the first call (and again after it ended: a crash, a kill, an exception) from
+/// the calling process as it is then, so `serve` sees that snapshot of the caller's memory, and
+/// everything that can differ between requests must travel in the request.
+///
+/// The guarantees of a task hold per request: a crash or an exit during a request is that
+/// request's outcome (Crashed, Failed with the error message), the next call starts a new worker;
+/// a stop (the `stop` predicate) is the child's stopRequested() for that request only, and a
+/// request still running `stop_grace_s` later is killed with its worker (Stopped). The worker dies
+/// with its parent (and with this object) like any child of the pool.
+class Worker {
+ public:
+  /// Runs in the child for each request (one line); it answers through the channel (progress,
+  /// metrics) and returns the payload of the request's `end`. An exception it lets out is sent
+  /// as an `error` message and ends the worker (exit status 1): its state is not trusted after.
+  using Serve = std::function<std::string(const std::string& request, Channel& channel)>;
+  explicit Worker(Serve serve);
+  /// Kills (SIGKILL) and reaps the worker.
+  ~Worker();
+  Worker(const Worker&) = delete;
+  Worker& operator=(const Worker&) = delete;
+
+  /// Sends `request` (newlines become spaces) and hands the answer's messages to on_message until
+  /// its `end`, the worker's end or its kill; returns how the request ended. Completed carries the
+  /// `end` payload as result. Callbacks run in this thread; one that throws kills the worker.
+  Outcome call(const std::string& request, const std::function<bool()>& stop, double stop_grace_s,
+               const std::function<void(const Message&)>& on_message = {});
+
+  bool running() const;
+  long pid() const;              ///< the worker's process id, -1 when none runs
+  std::size_t started() const;   ///< how many worker processes this object has started
+  void end();                    ///< kills and reaps the worker now; the next call starts another
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
 }  // namespace e2coop::exec

@@ -21,12 +21,17 @@
 #include "e2coop/planner_config.hpp"
 #include "e2coop/registry.hpp"
 
+namespace e2coop::exec {
+class Worker;
+}
+
 namespace e2coop::omplx {
 
 class SwarmPlanner : public ompl::base::Planner {
  public:
   SwarmPlanner(const ompl::base::SpaceInformationPtr& si, std::unique_ptr<LocalPlanner> local,
                const std::string& name, const std::string& type);
+  ~SwarmPlanner() override;
 
   ompl::base::PlannerStatus solve(const ompl::base::PlannerTerminationCondition& ptc) override;
   void clear() override;
@@ -38,16 +43,20 @@ class SwarmPlanner : public ompl::base::Planner {
   unsigned long seed() const { return seed_; }
   void setSeed(unsigned long seed) { seed_ = seed; }
 
-  /// Isolation (off by default): each solve() flies in a child process (exec/process_pool.hpp), so
+  /// Isolation (off by default): each solve() flies in a child process, a worker that flies
+  /// solve after solve (exec::Worker; a new one when the local planner's parameters changed), so
   /// that a local planner that crashes ends the run with CRASH and one that keeps flying past the
   /// termination condition is killed `grace_s` seconds later and ends it with TIMEOUT, instead of
-  /// taking the caller down or hanging it. Results are identical to flying in-process, bit for
-  /// bit. `e2coop bench` turns it on for every swarm planner.
+  /// taking the caller down or hanging it; the next solve then starts a fresh worker. Results are
+  /// identical to flying in-process, bit for bit. `e2coop bench` turns it on for every swarm
+  /// planner.
   void setIsolated(bool isolated, double grace_s = 2.0) {
     isolated_ = isolated;
     grace_s_ = grace_s;
   }
   bool isolated() const { return isolated_; }
+  /// The worker process of isolated solves (null before the first and when not isolated).
+  const exec::Worker* worker() const { return worker_.get(); }
 
  protected:
   /// Problems that are not a swarm scenario. The base class cannot plan them (returns
@@ -55,12 +64,16 @@ class SwarmPlanner : public ompl::base::Planner {
   virtual ompl::base::PlannerStatus solveOrdinary(const ompl::base::PlannerTerminationCondition& ptc);
 
  private:
+  std::vector<double> localParameters() const;
+
   std::unique_ptr<LocalPlanner> local_;
   std::string type_;
   unsigned long seed_ = 1;
   std::optional<FlightMetrics> metrics_;
   bool isolated_ = false;
   double grace_s_ = 2.0;
+  std::unique_ptr<exec::Worker> worker_;
+  std::vector<double> worker_parameters_;  ///< the local planner's parameters the worker has
   std::atomic<double> progress_energy_{0.0}, progress_distance_{0.0};  ///< read by OMPL's progress thread
 };
 
