@@ -4,6 +4,9 @@
 //   obstacles, for every planner core side by side; the time per
 //   member is 1 / items_per_second (the metric plan_time_mean_us measures the same in flights).
 // - BM_FitnessKernel: E2Coop's fitness kernel, in field samples per second.
+// - BM_Guidance/N: the guidance's separation (separatedArc, two passes over the swarm as a
+//   simulator step makes them) of N members on a 20 m circle flying +x at 10 m/s, each turning
+//   back to its slot; items are members.
 // - BM_BenchFlight/<mode>: one solve() of an OMPL SwarmPlanner flying the front scenario with FFPSO
 //   (obstacle at 5 m/s), wall-clock time: in_process, or isolated in its worker process as
 //   `e2coop bench` flies (worker). worker - in_process is the process overhead per bench flight.
@@ -23,6 +26,7 @@
 #include "e2coop/planners/e2coop_fitness.hpp"
 #include "e2coop/planners/ffpso.hpp"
 #include "e2coop/planners/ppso.hpp"
+#include "e2coop/simulator.hpp"
 
 namespace {
 
@@ -111,6 +115,34 @@ void BM_FitnessKernel(benchmark::State& state) {
       benchmark::Counter(double(state.iterations()) * o.samples, benchmark::Counter::kIsRate);
 }
 BENCHMARK(BM_FitnessKernel);
+
+void BM_Guidance(benchmark::State& state) {
+  const int n = int(state.range(0));
+  const Scenario scenario =
+      loadScenario(E2COOP_SOURCE_DIR "/benchmarks/scenarios/obstacle_in_front.yaml",
+                   {"swarm.count=" + std::to_string(n)});
+  const double dt = scenario.time_step, speed = scenario.swarm.speed;
+  const double separation = scenario.safety.d_v2v + 2.0 * scenario.swarm.uav_radius +
+                            scenario.guidance.separation_margin;
+  std::vector<Arc> nominal(std::size_t(n), Arc{});
+  for (int i = 0; i < n; ++i) {
+    const double a = 2 * M_PI * i / n;
+    // Headings a little off the course, each turning back: neighbours' paths cross.
+    const double heading = 0.2 * std::sin(3.0 * a);
+    nominal[std::size_t(i)] = {20.0 * Vec2(std::cos(a), std::sin(a)), heading, -heading / (speed * dt * 5),
+                               speed * dt};
+  }
+  for (auto _ : state) {
+    std::vector<Arc> expected = nominal;
+    GuidancePredictions predictions;
+    for (int pass = 0; pass < 2; ++pass)
+      for (std::size_t i = 0; i < expected.size(); ++i)
+        expected[i] = separatedArc(i, nominal[i], expected, separation, scenario, {}, predictions);
+    benchmark::DoNotOptimize(expected.data());
+  }
+  state.SetItemsProcessed(state.iterations() * n);
+}
+BENCHMARK(BM_Guidance)->Arg(5)->Arg(20)->Arg(100)->Arg(200)->ArgName("N")->Unit(benchmark::kMicrosecond);
 
 void BM_BenchFlight(benchmark::State& state, bool isolated) {
   ompl::msg::setLogLevel(ompl::msg::LOG_WARN);

@@ -2,6 +2,7 @@
 // acceptance criteria, plus the simulator's own rules with small fake planners.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 
@@ -309,6 +310,101 @@ TEST(Guidance, SeparationSteersConvergingMembersApartAndLeavesOthersAlone) {
   m[1].heading = -M_PI / 2;
   s.guidance.separation_gain = 0.0;
   EXPECT_EQ(separatedArc(0, straight, expected(), separation, s).length, straight.length);
+}
+
+/// A dense swarm whose members turn back to their slots, crossing each other's way: `n` on a
+/// circle of `radius`, flying +x at 10 m/s with headings a little off the course.
+std::vector<Arc> crossingSwarm(int n, double radius, double dt) {
+  std::vector<Arc> arcs;
+  for (int i = 0; i < n; ++i) {
+    const double a = 2 * M_PI * i / n;
+    const double heading = 0.25 * std::sin(3.0 * a + 0.5);
+    arcs.push_back({radius * Vec2(std::cos(a), std::sin(a)), heading, -heading / (10.0 * dt * 4),
+                    10.0 * dt});
+  }
+  return arcs;
+}
+
+/// The guidance's cost of `candidate` for member i, straight from its definition (simulator.hpp):
+/// every other member, no shortcut.
+double guidanceCost(const Arc& candidate, const Arc& desired, std::size_t i,
+                    const std::vector<Arc>& expected, double separation, const Scenario& s) {
+  const GuidanceSpec& g = s.guidance;
+  const double dt = s.time_step, vs = s.swarm.speed;
+  const int samples = int(std::floor(g.separation_horizon / dt + 1e-9));
+  const double max_turn = g.max_turn_rate_deg * M_PI / 180.0 * dt;
+  const double dev_turn = (candidate.curvature * candidate.length - desired.curvature * desired.length) / max_turn;
+  const double dev_speed = (candidate.length - desired.length) / dt / (vs * g.max_speed_ratio);
+  auto path = [&](const Arc& arc, int turning, int k) {  // the end of step k (1-based)
+    if (k <= turning) return arcPoint(arc, arc.length * k);
+    const double end = arc.heading + arc.curvature * arc.length * turning;
+    return Vec2(arcPoint(arc, arc.length * turning) +
+                (k - turning) * arc.length * Vec2(std::cos(end), std::sin(end)));
+  };
+  double crowd = 0.0;
+  for (std::size_t j = 0; j < expected.size(); ++j) {
+    if (j == i) continue;
+    double worst = 0.0, mean = 0.0;
+    Vec2 a = candidate.start, b = expected[j].start;
+    for (int k = 1; k <= samples; ++k) {
+      const Vec2 a1 = path(candidate, 5, k), b1 = path(expected[j], 1, k);
+      // The closest approach over the step, both moving linearly.
+      const Vec2 r0 = a - b, dr = (a1 - b1) - r0;
+      const double t = dr.squaredNorm() > 0 ? std::clamp(-r0.dot(dr) / dr.squaredNorm(), 0.0, 1.0) : 0.0;
+      const double closest = (r0 + t * dr).norm();
+      if (closest < separation) worst = std::max(worst, 1.0 - closest / separation);
+      const double d = (a1 - b1).norm();
+      if (d < separation) mean += (1.0 - d / separation) * (1.0 - d / separation);
+      a = a1;
+      b = b1;
+    }
+    crowd += worst * worst + mean / samples;
+  }
+  return dev_turn * dev_turn + dev_speed * dev_speed + 20.0 * g.separation_gain * crowd;
+}
+
+TEST(Guidance, TheSearchsShortcutsChooseTheCheapestCandidate) {
+  // The search skips members whose boxes are apart, candidates that can no longer win, and keeps
+  // the others' predicted paths between calls: the arc it chooses is still the cheapest of the
+  // candidates by the definition (within rounding), in a swarm dense enough to use them all.
+  Scenario s;
+  s.time_step = 0.2;
+  s.swarm.speed = 10;
+  const double separation = 3.5;
+  std::vector<Arc> expected = crossingSwarm(40, 15.0, s.time_step);
+  const std::vector<Arc> desired = expected;
+  GuidancePredictions kept;
+  const double max_turn = s.guidance.max_turn_rate_deg * M_PI / 180.0 * s.time_step;
+  int searched = 0;
+  for (int pass = 0; pass < 2; ++pass) {
+    for (std::size_t i = 0; i < expected.size(); ++i) {
+      const Arc chosen = separatedArc(i, desired[i], expected, separation, s, {}, kept);
+      // Kept predictions or fresh ones: the same arc.
+      const Arc fresh = separatedArc(i, desired[i], expected, separation, s);
+      EXPECT_EQ(chosen.curvature, fresh.curvature);
+      EXPECT_EQ(chosen.length, fresh.length);
+      // The desired arc when it is clear, else the cheapest of the candidates (it is not one).
+      const bool clear = guidanceCost(desired[i], desired[i], i, expected, separation, s) == 0.0;
+      double best = std::numeric_limits<double>::infinity();
+      for (int a = 0; a < 11 && !clear; ++a)
+        for (int b = 0; b < 5; ++b) {
+          const double turn = max_turn * (2.0 * a / 10 - 1.0);
+          const double length = 10.0 * (1.0 + 0.2 * (2.0 * b / 4 - 1.0)) * s.time_step;
+          best = std::min(best, guidanceCost({desired[i].start, desired[i].heading, turn / length, length},
+                                             desired[i], i, expected, separation, s));
+        }
+      if (clear) {
+        EXPECT_EQ(chosen.curvature, desired[i].curvature);
+        EXPECT_EQ(chosen.length, desired[i].length);
+      } else {
+        ++searched;
+        const double cost = guidanceCost(chosen, desired[i], i, expected, separation, s);
+        EXPECT_NEAR(cost, best, 1e-9 * std::max(1.0, best)) << "member " << i << " pass " << pass;
+      }
+      expected[i] = chosen;
+    }
+  }
+  EXPECT_GT(searched, 20);  // the shortcuts were exercised
 }
 
 TEST(Guidance, SeparationKeepsMembersReturningToFormationFromColliding) {

@@ -311,8 +311,11 @@ TEST(EnergyModelTest, StepFlightIsTheStepsFlightEnergyToTheBit) {
     for (double kappa : {0.0, 0.01, -0.05, 0.3})
       for (double jump : {0.0, 0.1, -0.7, 2.5}) {
         const double length = v * 0.2;
-        EXPECT_EQ(model.stepFlight(v, kappa, length, jump, model.power(v, 0.0)),
-                  model.step(v, kappa, length, jump).flight)
+        const double flight = model.step(v, kappa, length, jump).flight;
+        EXPECT_EQ(model.stepFlight(v, kappa, length, jump, model.power(v, 0.0)), flight)
+            << v << " " << kappa << " " << jump;
+        // The powers at the speed made once (a memo's) give the same value.
+        EXPECT_EQ(model.stepFlight(v, kappa, length, jump, model.speedPowers(v)), flight)
             << v << " " << kappa << " " << jump;
       }
   EXPECT_EQ(model.stepFlight(0.0, 0.0, 0.0, 0.3, 0.0), 0.0);  // hovering

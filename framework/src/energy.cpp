@@ -254,6 +254,28 @@ double EnergyModel::stepFlight(double speed, double curvature, double length, do
   return flight;
 }
 
+EnergyModel::SpeedPowers EnergyModel::speedPowers(double speed) const {
+  SpeedPowers p;
+  p.speed = speed;
+  p.straight = power(speed, 0.0);
+  p.kappa_b = kGravity * std::tan(degToRad(vehicle_.max_bank_deg)) / (speed * speed);
+  p.jump = power(speed, p.kappa_b);
+  return p;
+}
+
+double EnergyModel::stepFlight(double speed, double curvature, double length, double heading_jump,
+                               const SpeedPowers& at_speed) const {
+  if (checkStep(speed, curvature, length, heading_jump)) return 0.0;
+  // As stepFlight above, its two speed-only powers given.
+  const double abs_jump = std::fabs(heading_jump);
+  double flight = power(speed, curvature) * (length / speed);
+  if (abs_jump > 0.0) {
+    const double t_jump = abs_jump / (at_speed.kappa_b * speed);
+    flight += (at_speed.jump - at_speed.straight) * t_jump;
+  }
+  return flight;
+}
+
 StepEnergy EnergyModel::step(double speed, double curvature, double length,
                              double heading_jump) const {
   StepEnergy e;

@@ -140,14 +140,37 @@ void continued(const Arc& arc, std::size_t turning, std::size_t samples, std::ve
 /// max over t of (1 - d(t) / separation)^2 plus the mean squared shortfall at the samples, summed;
 /// `path` is scratch space.
 struct Predicted {
-  Vec2 start;              ///< where the other member is now
+  Vec2 start = Vec2::Zero();  ///< where the other member is now
   std::vector<Vec2> path;  ///< at t = (k + 1) dt
+  Vec2 lo = Vec2::Zero(), hi = Vec2::Zero();  ///< the bounding box of start and path (and so of
+                                              ///< the path between samples)
 };
 
+/// The bounding box of `points` and `from`.
+std::pair<Vec2, Vec2> boxOf(const Vec2& from, const std::vector<Vec2>& points) {
+  Vec2 lo = from, hi = from;
+  for (const Vec2& p : points) {
+    lo = lo.cwiseMin(p);
+    hi = hi.cwiseMax(p);
+  }
+  return {lo, hi};
+}
+
+/// True when two boxes are farther apart than `clear` along x or y: nothing in one comes within
+/// `clear` of anything in the other.
+bool apart(const Vec2& lo_a, const Vec2& hi_a, const Vec2& lo_b, const Vec2& hi_b, double clear) {
+  const Vec2 gap = (lo_b - hi_a).cwiseMax(lo_a - hi_b);
+  return gap.maxCoeff() > clear;
+}
+
+/// `enough(cost so far)` is asked after each building and each other member: once it says true,
+/// the cost so far is returned (every term is >= 0, so the whole cost is at least that: a search
+/// stops summing a candidate that can no longer win).
+template <class Enough>
 double crowding(const Arc& candidate, const std::vector<const Predicted*>& others,
                 double separation, std::size_t samples,
                 const std::vector<World::SurfaceHalfPlane>& buildings,
-                const std::vector<Vec2>& path) {
+                const std::vector<Vec2>& path, const Enough& enough) {
   const double s2 = separation * separation;
   double cost = 0.0;
   for (const auto* building = buildings.data(); building != buildings.data() + buildings.size(); ++building) {
@@ -155,6 +178,7 @@ double crowding(const Arc& candidate, const std::vector<const Predicted*>& other
     for (std::size_t k = 0; k < samples; ++k)
       worst = std::max(worst, 1.0 - (path[k] - building->surface).dot(building->normal) / separation);
     cost += worst * worst;  // uncapped: the deeper a candidate would cross the plane, the worse
+    if (enough(cost)) return cost;
   }
   for (const Predicted* other_ptr : others) {
     const Predicted& other = *other_ptr;
@@ -177,15 +201,80 @@ double crowding(const Arc& candidate, const std::vector<const Predicted*>& other
       b = q[k];
     }
     cost += worst * worst + mean / double(samples);
+    if (enough(cost)) return cost;
   }
   return cost;
 }
 
+/// The members of `others` that come within `separation` of none of `paths` (all continued from
+/// `me` over `samples` steps) at any moment add nothing to those paths' crowding: the rest, in
+/// their order. At each sample every path lies within `spread` of the centre of their bounding
+/// box, so a path between two samples lies within the larger spread of the segment between the
+/// centres.
+std::vector<const Predicted*> nearAny(const std::vector<const std::vector<Vec2>*>& paths,
+                                      const Vec2& me, const std::vector<const Predicted*>& others,
+                                      double separation, std::size_t samples) {
+  std::vector<Vec2> centre(samples);
+  std::vector<double> spread(samples, 0.0);
+  for (std::size_t k = 0; k < samples; ++k) {
+    Vec2 lo = (*paths[0])[k], hi = (*paths[0])[k];
+    for (const auto* p : paths) {
+      lo = lo.cwiseMin((*p)[k]);
+      hi = hi.cwiseMax((*p)[k]);
+    }
+    centre[k] = 0.5 * (lo + hi);
+    for (const auto* p : paths) spread[k] = std::max(spread[k], ((*p)[k] - centre[k]).norm());
+  }
+  Vec2 lo = me, hi = me;
+  for (const auto* p : paths) {
+    const auto [l, h] = boxOf(me, *p);
+    lo = lo.cwiseMin(l);
+    hi = hi.cwiseMax(h);
+  }
+  std::vector<const Predicted*> near;
+  near.reserve(others.size());
+  const double clear = separation * (1.0 + 1e-9) + 1e-9;  // a hair beyond: rounding never flips it
+  for (const Predicted* other : others) {
+    if (apart(lo, hi, other->lo, other->hi, clear)) continue;  // the cheap test first
+    bool close = false;
+    Vec2 a = me, b = other->start;
+    double grown = 0.0;
+    for (std::size_t k = 0; k < samples && !close; ++k) {
+      const Vec2 r0 = a - b;
+      const double within = std::max(grown, spread[k]) + clear;
+      close = closestApproach(r0, (centre[k] - other->path[k]) - r0).r.squaredNorm() < within * within;
+      a = centre[k];
+      b = other->path[k];
+      grown = spread[k];
+    }
+    if (close) near.push_back(other);
+  }
+  return near;
+}
+
 }  // namespace
+
+struct GuidancePredictions::Impl {
+  std::size_t samples = 0;
+  std::vector<Arc> from;  ///< the expected arc each prediction was made from
+  std::vector<char> made;
+  std::vector<Predicted> paths;
+};
+
+GuidancePredictions::GuidancePredictions() : impl_(std::make_unique<Impl>()) {}
+GuidancePredictions::~GuidancePredictions() = default;
 
 Arc separatedArc(std::size_t i, const Arc& desired, const std::vector<Arc>& expected,
                  double separation, const Scenario& scenario,
                  const std::vector<World::SurfaceHalfPlane>& buildings) {
+  GuidancePredictions predictions;
+  return separatedArc(i, desired, expected, separation, scenario, buildings, predictions);
+}
+
+Arc separatedArc(std::size_t i, const Arc& desired, const std::vector<Arc>& expected,
+                 double separation, const Scenario& scenario,
+                 const std::vector<World::SurfaceHalfPlane>& buildings,
+                 GuidancePredictions& predictions) {
   const GuidanceSpec& g = scenario.guidance;
   const double dt = scenario.time_step;
   if (g.separation_gain <= 0.0 || separation <= 0.0) return desired;
@@ -193,32 +282,58 @@ Arc separatedArc(std::size_t i, const Arc& desired, const std::vector<Arc>& expe
   const double vs = scenario.swarm.speed;
   const double fastest = vs * (1.0 + g.max_speed_ratio);
   const int samples = std::max(1, int(std::floor(std::max(g.separation_horizon, dt) / dt + 1e-9)));
-  // The others within reach, each continuing the arc it is expected to fly, at its speed.
-  std::vector<Predicted> others;
+  // The others within reach, each continuing the arc it is expected to fly, at its speed (made
+  // again only when that arc changed since it was made).
+  GuidancePredictions::Impl& cache = *predictions.impl_;
+  if (cache.samples != std::size_t(samples) || cache.paths.size() != expected.size()) {
+    cache.samples = std::size_t(samples);
+    cache.from.assign(expected.size(), Arc{});
+    cache.made.assign(expected.size(), 0);
+    cache.paths.assign(expected.size(), Predicted{});
+  }
+  std::vector<const Predicted*> all;
+  all.reserve(expected.size());
   for (std::size_t j = 0; j < expected.size(); ++j) {
     const Arc& o = expected[j];
     if (j == i || (o.start - me).norm() > (fastest + o.length / dt) * dt * samples + separation)
       continue;
-    others.push_back({o.start, {}});
-    continued(o, 1, std::size_t(samples), others.back().path);
+    const Arc& was = cache.from[j];
+    if (cache.made[j] == 0 || was.start != o.start || was.heading != o.heading ||
+        was.curvature != o.curvature || was.length != o.length) {
+      Predicted& p = cache.paths[j];
+      p.start = o.start;
+      continued(o, 1, std::size_t(samples), p.path);
+      std::tie(p.lo, p.hi) = boxOf(p.start, p.path);
+      cache.from[j] = o;
+      cache.made[j] = 1;
+    }
+    all.push_back(&cache.paths[j]);
   }
   const double desired_speed = desired.length / dt;
-  if (others.empty() && buildings.empty()) return desired;
+  if (all.empty() && buildings.empty()) return desired;
   const std::size_t n_samples = std::size_t(samples);
   // The desired arc first, against every member within reach: most steps it is clear.
-  std::vector<const Predicted*> all;
-  all.reserve(others.size());
-  for (const auto& other : others) all.push_back(&other);
   std::vector<Vec2> desired_path;
   continued(desired, kTurnSteps, n_samples, desired_path);
-  if (crowding(desired, all, separation, n_samples, buildings, desired_path) == 0.0) return desired;
+  // Clear when every term is 0 (those of members whose boxes are apart are): the first positive
+  // one settles it.
+  std::vector<const Predicted*> beside;
+  {
+    const auto [lo, hi] = boxOf(me, desired_path);
+    const double clear = separation * (1.0 + 1e-9) + 1e-9;
+    for (const Predicted* other : all)
+      if (!apart(lo, hi, other->lo, other->hi, clear)) beside.push_back(other);
+  }
+  if (crowding(desired, beside, separation, n_samples, buildings, desired_path,
+               [](double cost) { return cost > 0.0; }) == 0.0)
+    return desired;
   const double max_turn = g.max_turn_rate_deg * M_PI / 180.0 * dt;
   const double desired_turn = desired.curvature * desired.length;
   const double speed_span = std::max(vs * g.max_speed_ratio, 1e-9);
   // The candidates (kTurns turns x kSpeeds speeds), each continued.
   constexpr int kTurns = 11, kSpeeds = 5;
   std::vector<Arc> arcs;
-  std::vector<double> turns, speeds;  // each candidate's, as it was made
+  std::vector<double> deviation;  // each candidate's squared deviation from the desired arc
   arcs.reserve(kTurns * kSpeeds);
   for (int a = 0; a < kTurns; ++a) {
     const double turn = max_turn * (2.0 * a / (kTurns - 1) - 1.0);
@@ -226,59 +341,47 @@ Arc separatedArc(std::size_t i, const Arc& desired, const std::vector<Arc>& expe
       const double speed = vs * (1.0 + g.max_speed_ratio * (2.0 * b / (kSpeeds - 1) - 1.0));
       const double length = speed * dt;
       arcs.push_back({me, desired.heading, length > 0 ? turn / length : 0.0, length});
-      turns.push_back(turn);
-      speeds.push_back(speed);
+      const double dev_turn = max_turn > 0 ? (turn - desired_turn) / max_turn : 0.0;
+      const double dev_speed = (speed - desired_speed) / speed_span;
+      deviation.push_back(dev_turn * dev_turn + dev_speed * dev_speed);
     }
   }
   std::vector<std::vector<Vec2>> paths(arcs.size());
   for (std::size_t c = 0; c < arcs.size(); ++c) continued(arcs[c], kTurnSteps, n_samples, paths[c]);
-  // A member that stays farther than the separation from all of the candidates' paths at every
-  // moment adds nothing to any candidate's crowding, and is left out: at each sample every path
-  // lies within `spread` of the centre of their bounding box, so a path between two samples lies
-  // within the larger spread of the segment between the centres.
-  std::vector<Vec2> centre(n_samples);
-  std::vector<double> spread(n_samples, 0.0);
-  for (std::size_t k = 0; k < n_samples; ++k) {
-    Vec2 lo = paths[0][k], hi = paths[0][k];
-    for (const auto& p : paths) {
-      lo = lo.cwiseMin(p[k]);
-      hi = hi.cwiseMax(p[k]);
-    }
-    centre[k] = 0.5 * (lo + hi);
-    for (const auto& p : paths) spread[k] = std::max(spread[k], (p[k] - centre[k]).norm());
+  // The members near any candidate, then those near each turn's candidates (its kSpeeds paths):
+  // a member that stays clear of them all adds exactly 0 to their crowding and is left out.
+  std::vector<const std::vector<Vec2>*> every;
+  for (const auto& p : paths) every.push_back(&p);
+  std::vector<std::vector<const Predicted*>> near(kTurns);
+  for (int a = 0; a < kTurns; ++a) {
+    const auto group = std::vector<const std::vector<Vec2>*>(
+        every.begin() + a * kSpeeds, every.begin() + (a + 1) * kSpeeds);
+    near[std::size_t(a)] = nearAny(group, me, all, separation, n_samples);
   }
-  std::vector<const Predicted*> near;
-  near.reserve(others.size());
-  const double clear = separation * (1.0 + 1e-9) + 1e-9;  // a hair beyond: rounding never flips it
-  for (const auto& other : others) {
-    bool close = false;
-    Vec2 a = me, b = other.start;
-    double grown = 0.0;
-    for (std::size_t k = 0; k < n_samples && !close; ++k) {
-      const Vec2 r0 = a - b;
-      const double reach = std::max(grown, spread[k]);
-      close = closestApproach(r0, (centre[k] - other.path[k]) - r0).r.norm() - reach < clear;
-      a = centre[k];
-      b = other.path[k];
-      grown = spread[k];
-    }
-    if (close) near.push_back(&other);
-  }
-  Arc best = desired;
+  // The cheapest candidate, the first of equals in the candidates' order; searched from the
+  // smallest deviation up, and a candidate's crowding is summed only while it can still win.
+  std::vector<std::size_t> order(arcs.size());
+  for (std::size_t c = 0; c < order.size(); ++c) order[c] = c;
+  std::stable_sort(order.begin(), order.end(),
+                   [&](std::size_t x, std::size_t y) { return deviation[x] < deviation[y]; });
+  const double weight = kCrowdingWeight * g.separation_gain;
   double best_cost = std::numeric_limits<double>::infinity();
-  for (std::size_t c = 0; c < arcs.size(); ++c) {
-    const Arc& candidate = arcs[c];
-    const double dev_turn = max_turn > 0 ? (turns[c] - desired_turn) / max_turn : 0.0;
-    const double dev_speed = (speeds[c] - desired_speed) / speed_span;
-    const double cost = dev_turn * dev_turn + dev_speed * dev_speed +
-                        kCrowdingWeight * g.separation_gain *
-                            crowding(candidate, near, separation, n_samples, buildings, paths[c]);
-    if (cost < best_cost) {
+  std::size_t best = arcs.size();
+  auto loses = [&](double cost, std::size_t c) {
+    return cost > best_cost || (cost == best_cost && c > best);
+  };
+  for (const std::size_t c : order) {
+    if (loses(deviation[c], c)) continue;  // its crowding only adds
+    const double crowd =
+        crowding(arcs[c], near[c / kSpeeds], separation, n_samples, buildings, paths[c],
+                 [&](double partial) { return loses(deviation[c] + weight * partial, c); });
+    const double cost = deviation[c] + weight * crowd;
+    if (cost < best_cost || (cost == best_cost && c < best)) {
       best_cost = cost;
-      best = candidate;
+      best = c;
     }
   }
-  return best;
+  return best < arcs.size() ? arcs[best] : desired;
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -719,10 +822,12 @@ bool Simulator::step() {
       if (modes_[i] == Mode::Nominal) buildings[i] = world_.nearbySurfaces(m.position, reach);
     }
     // Member by member (each sees the choices made before it), twice.
+    GuidancePredictions predictions;
     for (int pass = 0; pass < 2; ++pass)
       for (std::size_t i = 0; i < n; ++i)
         if (modes_[i] == Mode::Nominal)
-          expected[i] = separatedArc(i, view_.nominal[i], expected, separation, scenario_, buildings[i]);
+          expected[i] = separatedArc(i, view_.nominal[i], expected, separation, scenario_,
+                                     buildings[i], predictions);
     for (std::size_t i = 0; i < n; ++i)
       if (modes_[i] == Mode::Nominal) view_.nominal[i] = expected[i];
   }

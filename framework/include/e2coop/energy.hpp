@@ -66,6 +66,20 @@ class EnergyModel {
   /// straight_power = power(speed, 0), which the caller already has; the same value to the bit.
   double stepFlight(double speed, double curvature, double length, double heading_jump,
                     double straight_power) const;
+
+  /// What stepFlight needs at one speed whatever the curvature and the jump: straight flight's
+  /// power and the power of the jump's turn at the maximum bank angle (speed > 0).
+  struct SpeedPowers {
+    double speed = 0.0;
+    double straight = 0.0;  ///< W: power(speed, 0)
+    double kappa_b = 0.0;   ///< 1/m: the jump's curvature, g tan(max_bank) / speed^2
+    double jump = 0.0;      ///< W: power(speed, kappa_b)
+  };
+  SpeedPowers speedPowers(double speed) const;
+  /// stepFlight with the powers at its speed given (from speedPowers(speed)); the same value to the
+  /// bit, one thrust solve instead of three for a caller that flies many arcs at one speed.
+  double stepFlight(double speed, double curvature, double length, double heading_jump,
+                    const SpeedPowers& at_speed) const;
   /// Electrical energy (J) of speeding up from `from` to `to` m/s: m (to^2 - from^2) / (2 eta) when
   /// `to` > `from`, else 0.
   double speedChange(double from, double to) const;

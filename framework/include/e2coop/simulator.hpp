@@ -61,6 +61,29 @@ Arc separatedArc(std::size_t i, const Arc& desired, const std::vector<Arc>& expe
                  double separation, const Scenario& scenario,
                  const std::vector<World::SurfaceHalfPlane>& buildings = {});
 
+/// The other members' predicted paths of separatedArc, kept from call to call (one step's
+/// passes over the swarm): a member's path is made again only when its expected arc changed.
+class GuidancePredictions {
+ public:
+  GuidancePredictions();
+  ~GuidancePredictions();
+  GuidancePredictions(const GuidancePredictions&) = delete;
+  GuidancePredictions& operator=(const GuidancePredictions&) = delete;
+  struct Impl;
+
+ private:
+  friend Arc separatedArc(std::size_t, const Arc&, const std::vector<Arc>&, double,
+                          const Scenario&, const std::vector<World::SurfaceHalfPlane>&,
+                          GuidancePredictions&);
+  std::unique_ptr<Impl> impl_;
+};
+
+/// The same, with the predictions kept in `predictions` (the same result).
+Arc separatedArc(std::size_t i, const Arc& desired, const std::vector<Arc>& expected,
+                 double separation, const Scenario& scenario,
+                 const std::vector<World::SurfaceHalfPlane>& buildings,
+                 GuidancePredictions& predictions);
+
 class Simulator {
  public:
   /// `planner` must outlive the simulator. The planner is reset with the context and `seed`.

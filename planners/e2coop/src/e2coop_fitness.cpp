@@ -85,19 +85,31 @@ bool ArcFitness::beyondReach(const std::vector<Vec2>& path, const Vec2& from, in
   return true;
 }
 
+const EnergyModel::SpeedPowers& ArcFitness::powersAt(double speed) const {
+  for (std::size_t k = 0; k < speed_memo_used_; ++k)
+    if (speed_memo_[k].speed == speed) return speed_memo_[k];
+  EnergyModel::SpeedPowers& slot = speed_memo_[speed_memo_next_];
+  slot = options_.vehicle->speedPowers(speed);
+  speed_memo_next_ = (speed_memo_next_ + 1) % kSpeedMemo;
+  speed_memo_used_ = std::min(speed_memo_used_ + 1, kSpeedMemo);
+  return slot;
+}
+
 double ArcFitness::energyTerm(double omega, double kappa, double speed) const {
   const double length = speed * duration_;
   const double jump = std::abs(wrapAngle(omega - previous_heading_));
   if (!(energy_unit_ > 0.0)) return proxyTurning(jump, kappa, length, speed);
   // Straight flight's power at the candidate's speed, shared by the turning and the speed cost.
   const EnergyModel& model = *options_.vehicle;
-  const double straight_power = model.power(speed, 0.0);
   double turning;
+  double straight_power;
   if (options_.power_energy && speed > 0.0) {
-    turning = (model.stepFlight(speed, kappa, length, jump, straight_power) -
-               straight_power * duration_) /
+    const EnergyModel::SpeedPowers& at = powersAt(speed);
+    straight_power = at.straight;
+    turning = (model.stepFlight(speed, kappa, length, jump, at) - straight_power * duration_) /
               energy_unit_;
   } else {
+    straight_power = model.power(speed, 0.0);
     const double r = speed / options_.cruise_speed;
     turning = proxyTurning(jump, kappa, length, speed) * (r * r);
   }

@@ -150,7 +150,8 @@ struct Clearances {
 class ArcFitness {
  public:
   /// `level` is z = Phi(p0) + delta Phi; `previous_heading` is the end heading of the previous arc;
-  /// `length` is the arc length L and `duration` the step's dt.
+  /// `length` is the arc length L and `duration` the step's dt. Not for use by several threads at
+  /// once (a small memo of the vehicle's powers is kept).
   ArcFitness(const EnvironmentField& field, const Vec2& start, double previous_heading,
              double level, double length, double duration, const FitnessOptions& options,
              const Clearances* clearances = nullptr);
@@ -201,6 +202,12 @@ class ArcFitness {
   std::vector<char> beyond_;
   /// The longest straight-on path, in steps, any clearance body compares with (at least 1).
   int straight_count_ = 1;
+  /// The vehicle's powers at the last few speeds asked for (the PSO's particles often sit at the
+  /// same bound): made once per speed, the same values as made each time.
+  static constexpr std::size_t kSpeedMemo = 4;
+  mutable EnergyModel::SpeedPowers speed_memo_[kSpeedMemo];
+  mutable std::size_t speed_memo_used_ = 0, speed_memo_next_ = 0;
+  const EnergyModel::SpeedPowers& powersAt(double speed) const;
   /// Whether the body stays beyond `reach` of every candidate up to speed_bound over n steps.
   bool beyondReach(const std::vector<Vec2>& path, const Vec2& from, int n, double reach) const;
 };
