@@ -692,5 +692,58 @@ TEST(E2CoopFitness, SkippingTheBodiesBeyondReachChangesNoValue) {
   EXPECT_GT(touched, 100);  // the near bodies do count
 }
 
+TEST(E2CoopFitness, SkippingTheBodiesWhoseBoxesAreApartChangesNoValue) {
+  // Members near and far, straight on or curving with a turning prediction, some sharing a path,
+  // a lingering one (never skipped): every candidate scores the same to the bit with and without
+  // the bounding-box shortcut, and the shortcut is taken.
+  const auto field = singleObstacle();
+  Rng rng(9);
+  FitnessOptions o;
+  o.horizon = 8;
+  o.clearance_weight = 8.0;
+  o.cruise_speed = 10.0;
+  Clearances c;
+  std::vector<std::vector<Vec2>> paths(30), turning(30);
+  for (std::size_t j = 0; j < paths.size(); ++j) {
+    Clearances::Body b;
+    const double r = 3.0 + 60.0 * rng.uniform(), a = rng.uniform(-M_PI, M_PI);
+    b.start = Vec2(30, 0) + r * Vec2(std::cos(a), std::sin(a));
+    const Vec2 v = rng.uniform(0, 12) * Vec2(std::cos(rng.uniform(-M_PI, M_PI)),
+                                             std::sin(rng.uniform(-M_PI, M_PI)));
+    const int steps = j % 4 == 0 ? 40 : 8;
+    for (int h = 1; h <= steps; ++h) paths[j].push_back(b.start + v * (0.2 * h));
+    b.path = j % 5 == 4 ? &paths[j - 1] : &paths[j];  // some share the one before's path
+    if (j % 5 == 4) b.start = c.bodies.back().start;
+    b.separation = j % 4 == 0 ? 16.0 : 2.5;
+    b.straight_on = j % 2 == 0;
+    if (j % 3 == 1) {
+      for (int h = 1; h <= steps; ++h) turning[j].push_back(b.start + v * (0.2 * h) + Vec2(0, 0.05 * h * h));
+      b.turning_path = &turning[j];
+    }
+    if (j == 7) {
+      b.straight_on = true;
+      b.linger_speed = 4.0;
+      b.linger_band = 5.0;
+      b.linger_weight = 0.25;
+    }
+    c.bodies.push_back(b);
+  }
+  FitnessOptions every = o;
+  every.skip_apart_bodies = false;
+  const ArcFitness shortcut(field, {30, 0}, 0.0, field.value({30, 0}), 2.0, 0.2, o, &c);
+  const ArcFitness reference(field, {30, 0}, 0.0, field.value({30, 0}), 2.0, 0.2, every, &c);
+  int touched = 0;
+  for (int k = 0; k < 2000; ++k) {
+    const double omega = rng.uniform(-M_PI, M_PI), kappa = rng.uniform(-0.2, 0.2);
+    const double speed = rng.uniform(0.5, 12.0);
+    const double expected = reference.clearanceTerm(omega, kappa, speed);
+    EXPECT_EQ(shortcut.clearanceTerm(omega, kappa, speed), expected) << k;
+    touched += expected > 0.0;
+  }
+  EXPECT_EQ(reference.bodiesSkippedApart(), 0u);
+  EXPECT_GT(shortcut.bodiesSkippedApart(), 2000u);  // about one body in three, or more
+  EXPECT_GT(touched, 100);
+}
+
 }  // namespace
 }  // namespace e2coop

@@ -35,40 +35,50 @@ EnvironmentField EnvironmentField::fromSwarm(const std::vector<UavState>& member
   double reach = 0.0;
   for (const auto& m : members) reach = std::max(reach, (m.position - field.leader_).norm());
   const double swarm_range = std::max(params.swarm_range_factor * reach, plateau);
-  field.sources_.push_back(
-      {field.leader_, params.moving_leader ? Vec2(direction * mean_speed) : Vec2(Vec2::Zero()),
-       mean_speed, plateau, swarm_range, false, params.continuous});
+  field.add({field.leader_, params.moving_leader ? Vec2(direction * mean_speed) : Vec2(Vec2::Zero()),
+             mean_speed, plateau, swarm_range, false, params.continuous});
 
   for (const auto& o : obstacles) {
     const double strength = std::max(o.velocity.norm(), mean_speed);
     const double inner = params.forbiddenRadius(o.radius);
     const double outer = std::max(params.obstacle_range, inner);
     const Vec2 velocity = params.moving_obstacles ? o.velocity : Vec2(Vec2::Zero());
-    field.sources_.push_back(
-        {o.position, velocity, strength, inner, outer, true, params.continuous});
+    field.add({o.position, velocity, strength, inner, outer, true, params.continuous});
   }
   return field;
 }
 
-void EnvironmentField::addSource(const FieldSource& source) { sources_.push_back(source); }
+void EnvironmentField::addSource(const FieldSource& source) { add(source); }
+
+void EnvironmentField::add(const FieldSource& source) {
+  sources_.push_back(source);
+  Constants c;
+  c.outer2 = source.outer * source.outer;
+  c.inner2 = source.inner * source.inner;
+  c.offset = source.strength / (source.outer * source.outer);
+  c.plateau = source.strength / (source.inner * source.inner);
+  constants_.push_back(c);
+}
 
 namespace {
 
 /// The field's value at q and time t, the forbidden depth, and with kGradient its gradient: one
 /// sum for valueAndGradient and valueAndDepth, so that both give the same value to the bit.
-template <bool kGradient>
-double fieldSum(const std::vector<FieldSource>& sources, const Vec2& q, double t, Vec2* gradient,
-                double* forbidden_depth) {
+template <bool kGradient, class Constants>
+double fieldSum(const std::vector<FieldSource>& sources, const std::vector<Constants>& constants,
+                const Vec2& q, double t, Vec2* gradient, double* forbidden_depth) {
   double phi = 0.0;
   if constexpr (kGradient) gradient->setZero();
   double depth = 0.0;
-  for (const auto& s : sources) {
+  for (std::size_t i = 0; i < sources.size(); ++i) {
+    const FieldSource& s = sources[i];
+    const Constants& c = constants[i];
     const Vec2 d = q - (s.center + s.velocity * t);
     const double r2 = d.squaredNorm();
-    if (r2 > s.outer * s.outer) continue;
-    if (s.continuous) phi -= s.strength / (s.outer * s.outer);
-    if (r2 <= s.inner * s.inner) {
-      phi += s.strength / (s.inner * s.inner);  // plateau: flat, no gradient
+    if (r2 > c.outer2) continue;
+    if (s.continuous) phi -= c.offset;
+    if (r2 <= c.inner2) {
+      phi += c.plateau;  // plateau: flat, no gradient
       if (s.forbidden) depth = std::max(depth, 1.0 - std::sqrt(r2) / s.inner);
       continue;
     }
@@ -86,11 +96,11 @@ double fieldSum(const std::vector<FieldSource>& sources, const Vec2& q, double t
 
 double EnvironmentField::valueAndGradient(const Vec2& q, Vec2& gradient, double t,
                                           double* forbidden_depth) const {
-  return fieldSum<true>(sources_, q, t, &gradient, forbidden_depth);
+  return fieldSum<true>(sources_, constants_, q, t, &gradient, forbidden_depth);
 }
 
 double EnvironmentField::valueAndDepth(const Vec2& q, double t, double* forbidden_depth) const {
-  return fieldSum<false>(sources_, q, t, nullptr, forbidden_depth);
+  return fieldSum<false>(sources_, constants_, q, t, nullptr, forbidden_depth);
 }
 
 double EnvironmentField::value(const Vec2& q, double t) const {

@@ -88,6 +88,15 @@ class EnvironmentField {
 
  private:
   std::vector<FieldSource> sources_;
+  /// Per source, what every sample uses, made once when the source is added (the same values
+  /// as made at each sample).
+  struct Constants {
+    double outer2 = 0.0, inner2 = 0.0;  ///< m^2
+    double offset = 0.0;   ///< strength / outer^2, taken off a continuous source (else 0, unused)
+    double plateau = 0.0;  ///< strength / inner^2, the value within the inner radius
+  };
+  std::vector<Constants> constants_;
+  void add(const FieldSource& source);
   Vec2 leader_{0, 0};
 };
 

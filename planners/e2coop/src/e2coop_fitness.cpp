@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 #include "e2coop/arc.hpp"
 
@@ -19,6 +20,24 @@ double closestOnSegment2(const Vec2& a0, const Vec2& a1, const Vec2& b0, const V
 
 /// The longest path, in steps, the clearance term compares (a straight-on body's).
 constexpr int kMaxSteps = 64;
+
+/// Grows [lo, hi] over `from` and points[0..n).
+template <class Points>
+void growBox(Vec2& lo, Vec2& hi, const Vec2& from, const Points& points, int n) {
+  lo = lo.cwiseMin(from);
+  hi = hi.cwiseMax(from);
+  for (int h = 0; h < n; ++h) {
+    lo = lo.cwiseMin(points[std::size_t(h)]);
+    hi = hi.cwiseMax(points[std::size_t(h)]);
+  }
+}
+
+/// True when two boxes are farther apart than `clear` along x or y.
+bool apart(const Vec2& lo_a, const Vec2& hi_a, const Vec2& lo_b, const Vec2& hi_b, double clear) {
+  return (lo_b - hi_a).cwiseMax(lo_a - hi_b).maxCoeff() > clear;
+}
+
+constexpr double kHuge = std::numeric_limits<double>::infinity();
 
 }  // namespace
 
@@ -47,6 +66,25 @@ ArcFitness::ArcFitness(const EnvironmentField& field, const Vec2& start, double 
     for (const auto& body : clearances_->bodies)
       if (body.path != nullptr && body.straight_on)
         straight_count_ = std::max(straight_count_, std::min(int(body.path->size()), kMaxSteps));
+  if (clearances_ != nullptr) {
+    const int horizon = std::min(std::max(1, options_.horizon), kMaxSteps);
+    boxes_.assign(clearances_->bodies.size(), BodyBox{});
+    for (std::size_t j = 0; j < clearances_->bodies.size(); ++j) {
+      const Clearances::Body& body = clearances_->bodies[j];
+      if (body.path == nullptr) continue;
+      BodyBox& box = boxes_[j];
+      box.lo = box.turning_lo = Vec2(kHuge, kHuge);
+      box.hi = box.turning_hi = Vec2(-kHuge, -kHuge);
+      growBox(box.lo, box.hi, body.start, *body.path,
+              std::min(int(body.path->size()), body.straight_on ? kMaxSteps : horizon));
+      if (body.turning_path != nullptr)
+        growBox(box.turning_lo, box.turning_hi, body.start, *body.turning_path,
+                std::min(int(body.turning_path->size()), horizon));
+      // A body adds to the term only when the candidate comes within its separation; a lingering
+      // one may add at any distance (clearanceTerm).
+      box.skippable = !(body.linger_speed > 0.0 && body.linger_weight > 0.0);
+    }
+  }
   if (clearances_ != nullptr && options_.speed_bound > 0.0 && duration_ > 0.0) {
     const int horizon = std::min(std::max(1, options_.horizon), kMaxSteps);
     beyond_.assign(clearances_->bodies.size(), 0);
@@ -194,8 +232,13 @@ double ArcFitness::clearanceTerm(double omega, double kappa, double speed) const
   // from (0: not beyond the first step), then straight on (computed when a body asks for it).
   const Arc arc{start_, omega, kappa, length * horizon};
   Vec2 curved[kMaxSteps], straight[kMaxSteps], trended[kMaxSteps];
-  for (int h = 1; h <= horizon; ++h) curved[h - 1] = arcPoint(arc, length * h);
-  bool straight_done = false, trended_done = false;
+  bool curved_done = false, straight_done = false, trended_done = false;
+  auto curvedPath = [&]() -> const Vec2* {  // made when a body or a wall first asks for it
+    if (!curved_done)
+      for (int h = 1; h <= horizon; ++h) curved[h - 1] = arcPoint(arc, length * h);
+    curved_done = true;
+    return curved;
+  };
   // With `trend`, the candidate keeps changing its speed as it did in its first step (slowing down
   // or speeding up at that rate) until the band's limit (options' speed_trend). Only the first
   // `count` points are built (the longest path a body asks for).
@@ -258,12 +301,45 @@ double ArcFitness::clearanceTerm(double omega, double kappa, double speed) const
   Vec2 cached_start(0, 0);
   int cached_n = -1;
   const bool cull = !beyond_.empty() && speed <= options_.speed_bound;
+  // The bounding boxes of the candidate's paths (each with its start), made when first asked for:
+  // a body whose boxes are farther than its separation from them adds exactly nothing.
+  struct OwnBox {
+    const Vec2* path = nullptr;
+    Vec2 lo, hi;
+  };
+  OwnBox own_boxes[3];
+  auto ownBox = [&](const Vec2* path, int count) -> const OwnBox& {
+    for (auto& b : own_boxes) {
+      if (b.path == path) return b;
+      if (b.path == nullptr) {
+        b.path = path;
+        b.lo = Vec2(kHuge, kHuge);
+        b.hi = Vec2(-kHuge, -kHuge);
+        growBox(b.lo, b.hi, start_, path, count);
+        return b;
+      }
+    }
+    return own_boxes[0];  // not reached: three paths at most
+  };
   for (std::size_t j = 0; j < clearances_->bodies.size(); ++j) {
     const Clearances::Body& body = clearances_->bodies[j];
     if (body.path == nullptr || (cull && beyond_[j] != 0)) continue;
     const std::vector<Vec2>& path = *body.path;
     const int n = std::min(int(path.size()), body.straight_on ? kMaxSteps : horizon);
-    const Vec2* own = body.straight_on ? straightPath(body.speed_trend) : curved;
+    const Vec2* own = body.straight_on ? straightPath(body.speed_trend) : curvedPath();
+    if (options_.skip_apart_bodies && boxes_[j].skippable) {
+      const double clear = body.separation * (1.0 + 1e-9) + 1e-9;  // rounding never flips it
+      const OwnBox& mine = ownBox(own, body.straight_on ? straight_count_ : horizon);
+      bool skip = apart(mine.lo, mine.hi, boxes_[j].lo, boxes_[j].hi, clear);
+      if (skip && body.turning_path != nullptr) {
+        const OwnBox& curving = ownBox(curvedPath(), horizon);
+        skip = apart(curving.lo, curving.hi, boxes_[j].turning_lo, boxes_[j].turning_hi, clear);
+      }
+      if (skip) {
+        ++skipped_apart_;
+        continue;
+      }
+    }
     if (body.path != cached_path || own != cached_own || n != cached_n ||
         body.start != cached_start) {
       Vec2 a = start_, b = body.start;
@@ -309,6 +385,7 @@ double ArcFitness::clearanceTerm(double omega, double kappa, double speed) const
     if (body.turning_path != nullptr) {
       const std::vector<Vec2>& turning = *body.turning_path;
       const int m = std::min(int(turning.size()), horizon);
+      curvedPath();
       Vec2 a2 = start_, b2 = body.start;
       for (int h = 0; h < m; ++h) {
         closest2 = std::min(closest2, closestOnSegment2(a2, curved[h], b2, turning[std::size_t(h)]));
@@ -320,7 +397,8 @@ double ArcFitness::clearanceTerm(double omega, double kappa, double speed) const
     const double x = shortfall(closest2);
     sum += body.weight * x * x;
   }
-  if (options_.static_margin > 0.0) {
+  if (options_.static_margin > 0.0 && !clearances_->walls.empty()) {
+    curvedPath();
     const double inv_margin = 1.0 / options_.static_margin;
     for (const auto& wall : clearances_->walls) {
       for (int h = 0; h < horizon; ++h) {

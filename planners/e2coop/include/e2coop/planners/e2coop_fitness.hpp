@@ -83,6 +83,9 @@ struct FitnessOptions {
   /// reach from every candidate that slow (a bound from the start point: the candidate is within
   /// speed_bound t of it at time t), which cannot add to it; a faster candidate sees every body.
   double speed_bound = 0.0;
+  /// The clearance term skips a body whose bounding box is farther than its separation from the
+  /// candidate's (it adds exactly nothing); false evaluates every body (for tests).
+  bool skip_apart_bodies = true;
 };
 
 /// What a member keeps clear of while it plans (not in the paper; E2COOP-SPEC leaves members'
@@ -179,6 +182,8 @@ class ArcFitness {
   /// depth (fraction of D_s), in [-1, 0).
   double edgeResponse(const Vec2& q, double t) const;
 
+  /// How many times the clearance term has skipped a body for its bounding box so far.
+  std::size_t bodiesSkippedApart() const { return skipped_apart_; }
   /// How many clearance bodies no candidate up to speed_bound can reach (skipped by the term).
   std::size_t bodiesBeyondReach() const {
     return std::size_t(std::count(beyond_.begin(), beyond_.end(), char(1)));
@@ -200,6 +205,16 @@ class ArcFitness {
   double cruise_power_ = 0.0;    ///< W: straight flight at cruise speed
   /// Per clearance body: true when no candidate up to speed_bound can come within its reach.
   std::vector<char> beyond_;
+  /// Per clearance body: the bounding boxes of its path and of its turning path (each with its
+  /// start, over the steps the term compares), and whether a candidate whose own paths' boxes are
+  /// farther than its separation from them may skip it (not for a lingering body: see the
+  /// constructor).
+  struct BodyBox {
+    Vec2 lo = Vec2::Zero(), hi = Vec2::Zero(), turning_lo = Vec2::Zero(), turning_hi = Vec2::Zero();
+    bool skippable = false;
+  };
+  std::vector<BodyBox> boxes_;
+  mutable std::size_t skipped_apart_ = 0;
   /// The longest straight-on path, in steps, any clearance body compares with (at least 1).
   int straight_count_ = 1;
   /// The vehicle's powers at the last few speeds asked for (the PSO's particles often sit at the
