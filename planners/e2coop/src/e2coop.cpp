@@ -462,17 +462,23 @@ E2Coop::Shielded E2Coop::shieldArc(const UavState& member, const Arc& planned,
   // now is coming no closer than need be: each candidate's value is the least margin its best
   // escape from the threats keeps. The planned arc stays unless it gives up more than
   // shield_lost_tolerance against the best; else the best by score within that of the best.
-  auto value = [&](const Arc& arc) {
+  // A candidate whose arc alone keeps less than `floor` has a value below it (its margin is at most
+  // the arc's), and that value is returned as the arc's; the search for its best escape stops at
+  // the arc's margin, which it cannot exceed.
+  auto value = [&](const Arc& arc, double floor) {
     const safeguard::AfterArc after = safeguard::flyArc(arc, open, dt);
+    if (after.margin < floor) return after.margin;
     return std::min(after.margin, safeguard::bestEscape(after.state, after.scene, family,
-                                                        std::numeric_limits<double>::infinity()));
+                                                        std::numeric_limits<double>::infinity(),
+                                                        after.margin));
   };
   std::vector<double> values(candidates.size(), -std::numeric_limits<double>::infinity());
-  double best_value = value(planned);
+  double best_value = value(planned, -std::numeric_limits<double>::infinity());
   const double planned_value = best_value;
   for (std::size_t k = 0; k < candidates.size(); ++k) {
     if (conflicts(candidates[k].second, true) != Conflict::None) continue;
-    values[k] = value(candidates[k].second);
+    // Below the best so far less the tolerance, a value can neither be the best nor be chosen.
+    values[k] = value(candidates[k].second, best_value - params_.shield_lost_tolerance);
     best_value = std::max(best_value, values[k]);
   }
   const double enough = best_value - params_.shield_lost_tolerance;

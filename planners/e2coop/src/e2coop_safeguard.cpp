@@ -88,15 +88,33 @@ double tailMargin(const Vec2& p, double heading, double speed, double t, const S
   return least;
 }
 
-/// The least margin over one stretch of the turn, [t0, t1], sampled kSubsteps times.
-double turnMargin(const State& state, double rate, double t0, double t1, const Scene& scene,
-                  const Family& family) {
+/// The points of one turn (`turned`), the last one made kept: the next stretch starts there and
+/// the straight flight after it too, when their times are the same to the bit.
+struct Turn {
+  const State& state;
+  double rate;
+  double last_t = std::numeric_limits<double>::quiet_NaN();
+  Vec2 last{0, 0};
+  Vec2 at(double t) {
+    if (t != last_t) {
+      last = turned(state, rate, t);
+      last_t = t;
+    }
+    return last;
+  }
+};
+
+/// The least margin over one stretch of the turn, [t0, t1], sampled kSubsteps times. Once it is
+/// known to be below `floor` (at or below, with `or_equal`), any value that is.
+double turnMargin(Turn& turn, double t0, double t1, const Scene& scene, const Family& family,
+                  double floor = -kInf, bool or_equal = false) {
   double least = kInf;
-  Vec2 a = turned(state, rate, t0);
+  Vec2 a = turn.at(t0);
   for (int k = 1; k <= kSubsteps; ++k) {
+    if (least < floor || (or_equal && least <= floor)) return least;
     const double ta = t0 + (t1 - t0) * double(k - 1) / kSubsteps;
     const double tb = t0 + (t1 - t0) * double(k) / kSubsteps;
-    const Vec2 b = turned(state, rate, tb);
+    const Vec2 b = turn.at(tb);
     for (const auto& o : scene.threats) {
       const Vec2 r0 = a - (o.position + o.velocity * ta);
       const Vec2 r1 = b - (o.position + o.velocity * tb);
@@ -127,17 +145,18 @@ double escapeMargin(const State& state, const Scene& scene, double rate, double 
   const double dt = std::max(family.time_step, 1e-3);
   double least = family.wall_horizon > 0.0 ? buildingMargin(state.position, scene) : kInf;
   double t = 0.0;
+  Turn turn{state, rate};
   while (t < tau - 1e-12) {
     const double t1 = std::min(tau, t + dt);
-    least = std::min(least, turnMargin(state, rate, t, t1, scene, family));
+    least = std::min(least, turnMargin(turn, t, t1, scene, family));
     t = t1;
   }
   const double heading = state.heading + rate * tau;
-  return std::min(least, tailMargin(turned(state, rate, tau), heading, state.speed, tau, scene,
-                                    family));
+  return std::min(least, tailMargin(turn.at(tau), heading, state.speed, tau, scene, family));
 }
 
-double bestEscape(const State& state, const Scene& scene, const Family& family, double enough) {
+double bestEscape(const State& state, const Scene& scene, const Family& family, double enough,
+                  double cap) {
   if (scene.empty()) return kInf;
   const double dt = std::max(family.time_step, 1e-3);
   const bool stop = std::isfinite(enough);
@@ -150,17 +169,20 @@ double bestEscape(const State& state, const Scene& scene, const Family& family, 
     // The turn's least margin so far only falls as tau grows: once it is below what is needed
     // (or no better than the best), no longer turn at this rate can do better.
     double turning = start;
+    Turn turn{state, rate};
     for (int step = 0;; ++step) {
       const double tau = dt * step;
       if (tau > longest + 1e-9) break;
+      // The stretch's margin only decides whether to go on: it may stop short once it does.
       if (step > 0)
-        turning = std::min(turning, turnMargin(state, rate, tau - dt, tau, scene, family));
+        turning = std::min(turning, turnMargin(turn, tau - dt, tau, scene, family,
+                                               stop ? enough : best, !stop));
       if (stop ? turning < enough : turning <= best) break;
       const double margin =
-          std::min(turning, tailMargin(turned(state, rate, tau), state.heading + rate * tau,
+          std::min(turning, tailMargin(turn.at(tau), state.heading + rate * tau,
                                        state.speed, tau, scene, family, stop ? enough : best));
       best = std::max(best, margin);
-      if (stop && best >= enough) return best;
+      if ((stop && best >= enough) || best >= cap) return best;
       if (std::abs(rate) <= 1e-12 || !(state.speed > 0.0)) break;  // tau does not matter
     }
   }

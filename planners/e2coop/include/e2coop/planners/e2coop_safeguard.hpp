@@ -95,8 +95,10 @@ double escapeMargin(const State& state, const Scene& scene, double rate, double 
 /// The largest least margin over the family's manoeuvres from `state`. With a finite `enough` it
 /// stops at the first manoeuvre keeping a margin of at least `enough` and returns that margin, or
 /// some value below `enough` when none does: bestEscape(...) >= 0 with enough = 0 says whether an
-/// escape exists. Infinite with no threats.
-double bestEscape(const State& state, const Scene& scene, const Family& family, double enough);
+/// escape exists. Infinite with no threats. Once a manoeuvre keeps at least `cap`, that margin
+/// (for a caller that takes the least of the result and `cap`).
+double bestEscape(const State& state, const Scene& scene, const Family& family, double enough,
+                  double cap = std::numeric_limits<double>::infinity());
 
 /// The state after flying `arc` (its end point and end heading, at speed arc.length / dt), the
 /// scene moved on by dt, and the least margin kept from threats and walls while flying it.
