@@ -198,6 +198,36 @@ void killGroup(pid_t pid) {
   ::kill(pid, SIGKILL);
 }
 
+/// Forks a child that runs child_main(its end of `fds`, the parent's pid, the signal mask to
+/// restore) and never returns; the parent keeps fds[0], made non-blocking and kept from later
+/// children. Returns the child's pid; throws (both ends closed) when the fork fails.
+template <class ChildMain>
+pid_t forkChild(int fds[2], const ChildMain& child_main) {
+  std::cout.flush();
+  std::cerr.flush();
+  std::fflush(nullptr);
+  const pid_t parent = ::getpid();
+  pid_t pid = -1;
+  {
+    BlockStopRequest blocked;
+    pid = ::fork();
+    if (pid == 0) {
+      ::close(fds[0]);
+      child_main(fds[1], parent, blocked.saved());
+    }
+  }
+  ::close(fds[1]);
+  if (pid < 0) {
+    const std::string why = std::strerror(errno);
+    ::close(fds[0]);
+    throw std::runtime_error("fork failed: " + why);
+  }
+  ::setpgid(pid, pid);  // also here, so a kill of the group cannot race the child's own call
+  ::fcntl(fds[0], F_SETFL, ::fcntl(fds[0], F_GETFL) | O_NONBLOCK);
+  remember(fds[0]);
+  return pid;
+}
+
 }  // namespace
 
 const char* tag(MessageKind kind) {
@@ -279,28 +309,9 @@ struct ProcessPool::Impl {
     int fds[2];
     if (::pipe2(fds, O_CLOEXEC) != 0)
       throw std::runtime_error(std::string("pipe failed: ") + std::strerror(errno));
-    std::cout.flush();
-    std::cerr.flush();
-    std::fflush(nullptr);
-    const pid_t parent = ::getpid();
-    pid_t pid = -1;
-    {
-      BlockStopRequest blocked;
-      pid = ::fork();
-      if (pid == 0) {
-        ::close(fds[0]);
-        childMain(task.work, fds[1], parent, blocked.saved());
-      }
-    }
-    ::close(fds[1]);
-    if (pid < 0) {
-      const std::string why = std::strerror(errno);
-      ::close(fds[0]);
-      throw std::runtime_error("fork failed: " + why);
-    }
-    ::setpgid(pid, pid);  // also here, so a kill of the group cannot race the child's own call
-    ::fcntl(fds[0], F_SETFL, ::fcntl(fds[0], F_GETFL) | O_NONBLOCK);
-    remember(fds[0]);
+    const pid_t pid = forkChild(fds, [&task](int fd, pid_t parent, const sigset_t& mask) {
+      childMain(task.work, fd, parent, mask);
+    });
     Running r;
     r.task = std::move(task);
     r.pid = pid;
@@ -528,29 +539,9 @@ struct Worker::Impl {
     int fds[2];
     if (::socketpair(AF_UNIX, SOCK_STREAM | SOCK_CLOEXEC, 0, fds) != 0)
       throw std::runtime_error(std::string("socketpair failed: ") + std::strerror(errno));
-    std::cout.flush();
-    std::cerr.flush();
-    std::fflush(nullptr);
-    const pid_t parent = ::getpid();
-    pid_t child = -1;
-    {
-      BlockStopRequest blocked;
-      child = ::fork();
-      if (child == 0) {
-        ::close(fds[0]);
-        workerMain(serve, fds[1], parent, blocked.saved());
-      }
-    }
-    ::close(fds[1]);
-    if (child < 0) {
-      const std::string why = std::strerror(errno);
-      ::close(fds[0]);
-      throw std::runtime_error("fork failed: " + why);
-    }
-    ::setpgid(child, child);
-    ::fcntl(fds[0], F_SETFL, ::fcntl(fds[0], F_GETFL) | O_NONBLOCK);
-    remember(fds[0]);
-    pid = child;
+    pid = forkChild(fds, [this](int child_fd, pid_t parent, const sigset_t& mask) {
+      workerMain(serve, child_fd, parent, mask);
+    });
     fd = fds[0];
     pending.clear();
     ++started;
