@@ -56,6 +56,11 @@ class Conformance : public ::testing::TestWithParam<std::string> {
     setup_ = omplx::makeSwarmSetup(scenario_);
     planner_ = omplx::plannerAllocator(registry().get(GetParam()), GetParam())(
         setup_->getSpaceInformation());
+    // OMPL's planners replan under a wall-clock budget per step: 5 ms by default, which on a
+    // loaded machine (the suite runs two tests at a time) has left SORRTstar without a way to the
+    // goal in the flight's 40 s. The suite checks conformance, not speed: a budget that holds
+    // under load.
+    if (planner_->params().hasParam("time_budget_ms")) planner_->params().setParam("time_budget_ms", "20");
     setup_->setPlanner(planner_);
     setup_->setup();
   }

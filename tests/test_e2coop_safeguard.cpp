@@ -120,6 +120,44 @@ TEST(Safeguard, AStepAlongAnEscapeLeavesTheRestOfIt) {
   }
 }
 
+TEST(Safeguard, SmallerKeepDistancesNeverLoseAnEscape) {
+  // The shield asks its margin-free tier first and skips the strict tier's search for an arc
+  // without an escape there (E2Coop::shieldArc): that rests on every margin growing, rounding
+  // included, when the keep distances (threats', walls', buildings') shrink. Random scenes near the
+  // boundary, where the answers differ: never an escape with the larger keeps and none without.
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  const Family f = family();
+  int strict = 0, loose = 0;
+  for (int k = 0; k < 400; ++k) {
+    Scene scene;
+    const int threats = 1 + k % 3;
+    for (int j = 0; j < threats; ++j)
+      scene.threats.push_back({{40.0 * u(rng), 40.0 * u(rng)}, {8.0 * u(rng), 8.0 * u(rng)},
+                               8.0 + 4.0 * std::abs(u(rng))});
+    if (k % 2 == 0) scene.walls.push_back({{0, 25.0 + 10.0 * u(rng)}, {0, -1}, 2.0});
+    if (k % 4 == 0) {
+      scene.buildings = [](const Vec2& p) { return std::abs(p.y() + 30.0); };
+      scene.building_keep = 2.0;
+    }
+    Scene bare = scene;
+    const double margin = 0.5 * std::abs(u(rng));
+    for (auto& o : bare.threats) o.keep -= margin;
+    for (auto& w : bare.walls) w.keep -= margin;
+    bare.building_keep -= margin;
+    const double speed = 6.0 + 4.0 * std::abs(u(rng));
+    const Arc arc{{0, 0}, u(rng) * kPi, 0.05 * u(rng), speed * f.time_step};
+    const bool in_scene = keepsEscape(arc, scene, f), in_bare = keepsEscape(arc, bare, f);
+    if (in_scene) {
+      EXPECT_TRUE(in_bare) << "case " << k;
+    }
+    strict += in_scene;
+    loose += in_bare && !in_scene;
+  }
+  EXPECT_GT(strict, 20);  // both answers occur
+  EXPECT_GT(loose, 0);    // and the margin matters somewhere
+}
+
 TEST(Safeguard, FlyingAlongWithAnObstacleKeepsItsDistance) {
   // Same velocity: the distance never changes, whatever the horizon (no finite cut-off).
   const State s{{0, 0}, 0.0, 10.0};

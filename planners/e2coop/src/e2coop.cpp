@@ -445,11 +445,25 @@ E2Coop::Shielded E2Coop::shieldArc(const UavState& member, const Arc& planned,
   bare.building_keep -= params_.shield_margin;
   const safeguard::Scene open = scene.threatsOnly();
   const safeguard::Scene* tiers[] = {&scene, &bare, &open};
+  // `bare` only lowers keep distances (shield_margin >= 0), so every margin in it is at least the
+  // same margin in `scene`, rounding included: an arc without an escape in `bare` has none in
+  // `scene`. Each candidate's `bare` answer is found once, first, and spares the `scene` search of
+  // the arcs it rules out.
+  std::vector<signed char> bare_keeps(candidates.size(), -1);
+  auto keepsBare = [&](std::size_t k) {
+    if (bare_keeps[k] < 0)
+      bare_keeps[k] = safeguard::keepsEscape(candidates[k].second, bare, family) ? 1 : 0;
+    return bare_keeps[k] == 1;
+  };
   for (const safeguard::Scene* tier : tiers) {
     if (tier == &open && scene.walls.empty()) break;
     const Arc* yielding = nullptr;
-    for (const auto& c : candidates) {
-      if (!safeguard::keepsEscape(c.second, *tier, family)) continue;
+    for (std::size_t k = 0; k < candidates.size(); ++k) {
+      const auto& c = candidates[k];
+      const bool keeps = tier == &bare    ? keepsBare(k)
+                         : tier == &scene ? keepsBare(k) && safeguard::keepsEscape(c.second, scene, family)
+                                          : safeguard::keepsEscape(c.second, *tier, family);
+      if (!keeps) continue;
       // Escapes judged on the buildings' true distance keep off them; the others are kept from
       // heading towards them by the conflict test.
       const Conflict conflict = conflicts(c.second, tier == &open || !tier->buildings);
