@@ -303,8 +303,9 @@ TEST(Worker, ACrashIsThatRequestsOutcomeAndTheNextCallStartsAnother) {
   ASSERT_TRUE(worker.call("echo x", kNever, 1.0).ok());
   const pid_t first = pid_t(worker.pid());
   const Outcome crashed = worker.call("crash", kNever, 1.0);
+  // Under AddressSanitizer (abort_on_error) the crash is reported, then the worker aborts.
   EXPECT_EQ(crashed.status, Status::Crashed);
-  EXPECT_EQ(crashed.signal, SIGSEGV);
+  EXPECT_TRUE(crashed.signal == SIGSEGV || crashed.signal == SIGABRT) << crashed.describe();
   EXPECT_FALSE(alive(first));  // reaped, not a zombie
   const Outcome next = worker.call("echo y", kNever, 1.0);
   ASSERT_EQ(next.status, Status::Completed) << next.describe();

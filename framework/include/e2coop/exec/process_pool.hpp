@@ -166,7 +166,9 @@ Outcome runIsolated(const std::function<int(Channel&)>& work, double time_limit_
 /// request's outcome (Crashed, Failed with the error message), the next call starts a new worker;
 /// a stop (the `stop` predicate) is the child's stopRequested() for that request only, and a
 /// request still running `stop_grace_s` later is killed with its worker (Stopped). The worker dies
-/// with its parent (and with this object) like any child of the pool.
+/// with its parent (and with this object) like any child of the pool; as Linux ties that to the
+/// thread that forked it, a worker started by a thread that has since ended is gone too, and the
+/// next call starts another (correct, only slower: call from a long-lived thread).
 class Worker {
  public:
   /// Runs in the child for each request (one line); it answers through the channel (progress,
