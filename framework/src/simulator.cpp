@@ -1,5 +1,6 @@
 #include "e2coop/simulator.hpp"
 
+#include "e2coop/box.hpp"
 #include "e2coop/feasibility.hpp"
 #include "e2coop/reference_flight.hpp"
 
@@ -9,7 +10,6 @@
 #include <cmath>
 #include <map>
 #include <stdexcept>
-#include <tuple>
 
 #include "e2coop/arc.hpp"
 #include "e2coop/errors.hpp"
@@ -142,26 +142,8 @@ void continued(const Arc& arc, std::size_t turning, std::size_t samples, std::ve
 struct Predicted {
   Vec2 start = Vec2::Zero();  ///< where the other member is now
   std::vector<Vec2> path;  ///< at t = (k + 1) dt
-  Vec2 lo = Vec2::Zero(), hi = Vec2::Zero();  ///< the bounding box of start and path (and so of
-                                              ///< the path between samples)
+  Box box;  ///< of start and path (and so of the path between samples)
 };
-
-/// The bounding box of `points` and `from`.
-std::pair<Vec2, Vec2> boxOf(const Vec2& from, const std::vector<Vec2>& points) {
-  Vec2 lo = from, hi = from;
-  for (const Vec2& p : points) {
-    lo = lo.cwiseMin(p);
-    hi = hi.cwiseMax(p);
-  }
-  return {lo, hi};
-}
-
-/// True when two boxes are farther apart than `clear` along x or y: nothing in one comes within
-/// `clear` of anything in the other.
-bool apart(const Vec2& lo_a, const Vec2& hi_a, const Vec2& lo_b, const Vec2& hi_b, double clear) {
-  const Vec2 gap = (lo_b - hi_a).cwiseMax(lo_a - hi_b);
-  return gap.maxCoeff() > clear;
-}
 
 /// `enough(cost so far)` is asked after each building and each other member: once it says true,
 /// the cost so far is returned (every term is >= 0, so the whole cost is at least that: a search
@@ -225,17 +207,13 @@ std::vector<const Predicted*> nearAny(const std::vector<const std::vector<Vec2>*
     centre[k] = 0.5 * (lo + hi);
     for (const auto* p : paths) spread[k] = std::max(spread[k], ((*p)[k] - centre[k]).norm());
   }
-  Vec2 lo = me, hi = me;
-  for (const auto* p : paths) {
-    const auto [l, h] = boxOf(me, *p);
-    lo = lo.cwiseMin(l);
-    hi = hi.cwiseMax(h);
-  }
+  Box box;
+  for (const auto* p : paths) box.add(Box::of(me, *p, int(samples)));
   std::vector<const Predicted*> near;
   near.reserve(others.size());
   const double clear = separation * (1.0 + 1e-9) + 1e-9;  // a hair beyond: rounding never flips it
   for (const Predicted* other : others) {
-    if (apart(lo, hi, other->lo, other->hi, clear)) continue;  // the cheap test first
+    if (box.apartFrom(other->box, clear)) continue;  // the cheap test first
     bool close = false;
     Vec2 a = me, b = other->start;
     double grown = 0.0;
@@ -303,7 +281,7 @@ Arc separatedArc(std::size_t i, const Arc& desired, const std::vector<Arc>& expe
       Predicted& p = cache.paths[j];
       p.start = o.start;
       continued(o, 1, std::size_t(samples), p.path);
-      std::tie(p.lo, p.hi) = boxOf(p.start, p.path);
+      p.box = Box::of(p.start, p.path, samples);
       cache.from[j] = o;
       cache.made[j] = 1;
     }
@@ -315,16 +293,9 @@ Arc separatedArc(std::size_t i, const Arc& desired, const std::vector<Arc>& expe
   // The desired arc first, against every member within reach: most steps it is clear.
   std::vector<Vec2> desired_path;
   continued(desired, kTurnSteps, n_samples, desired_path);
-  // Clear when every term is 0 (those of members whose boxes are apart are): the first positive
-  // one settles it.
-  std::vector<const Predicted*> beside;
-  {
-    const auto [lo, hi] = boxOf(me, desired_path);
-    const double clear = separation * (1.0 + 1e-9) + 1e-9;
-    for (const Predicted* other : all)
-      if (!apart(lo, hi, other->lo, other->hi, clear)) beside.push_back(other);
-  }
-  if (crowding(desired, beside, separation, n_samples, buildings, desired_path,
+  // Clear when every term of the members near it is 0: the first positive one settles it.
+  if (crowding(desired, nearAny({&desired_path}, me, all, separation, n_samples), separation,
+               n_samples, buildings, desired_path,
                [](double cost) { return cost > 0.0; }) == 0.0)
     return desired;
   const double max_turn = g.max_turn_rate_deg * M_PI / 180.0 * dt;

@@ -193,6 +193,18 @@ bool readAvailable(Running& r) {
   return readLines(r.fd, r.pending, [&r](std::string_view l) { deliver(r, l); });
 }
 
+/// How a child that ended by itself ended, from its wait status: a signal of its own is a crash;
+/// an exit is Completed only with status 0 after an `end` message.
+void fromWaitStatus(Outcome& o, int status) {
+  if (WIFSIGNALED(status)) {
+    o.status = Outcome::Status::Crashed;
+    o.signal = WTERMSIG(status);
+  } else {
+    o.exit_code = WEXITSTATUS(status);
+    o.status = o.exit_code == 0 && o.ended ? Outcome::Status::Completed : Outcome::Status::Failed;
+  }
+}
+
 void killGroup(pid_t pid) {
   ::kill(-pid, SIGKILL);
   ::kill(pid, SIGKILL);
@@ -353,12 +365,8 @@ struct ProcessPool::Impl {
     if (r.killed && WIFSIGNALED(status) && WTERMSIG(status) == SIGKILL) {
       o.status = r.killed_for_limit ? Outcome::Status::TimedOut : Outcome::Status::Stopped;
       o.signal = SIGKILL;
-    } else if (WIFSIGNALED(status)) {
-      o.status = Outcome::Status::Crashed;
-      o.signal = WTERMSIG(status);
     } else {
-      o.exit_code = WEXITSTATUS(status);
-      o.status = o.exit_code == 0 && o.ended ? Outcome::Status::Completed : Outcome::Status::Failed;
+      fromWaitStatus(o, status);
     }
   }
 
@@ -594,10 +602,8 @@ Worker::Worker(Serve serve) : impl_(std::make_unique<Impl>()) { impl_->serve = s
 
 Worker::~Worker() { impl_->reap(true); }
 
-bool Worker::running() const { return impl_->pid > 0; }
 long Worker::pid() const { return impl_->pid; }
 std::size_t Worker::started() const { return impl_->started; }
-void Worker::end() { impl_->reap(true); }
 
 Outcome Worker::call(const std::string& request, const std::function<bool()>& stop,
                      double stop_grace_s, const std::function<void(const Message&)>& on_message) {
@@ -627,14 +633,7 @@ Outcome Worker::call(const std::string& request, const std::function<bool()>& st
       }
       if (!open) {  // the worker ended during the request
         if (!w.pending.empty()) deliver(o, on_message, w.pending);
-        const int status = w.reap(false);
-        if (WIFSIGNALED(status)) {
-          o.status = Outcome::Status::Crashed;
-          o.signal = WTERMSIG(status);
-        } else {
-          o.status = Outcome::Status::Failed;
-          o.exit_code = WEXITSTATUS(status);
-        }
+        fromWaitStatus(o, w.reap(false));  // no `end` came: Crashed or Failed
         break;
       }
       const auto now = Clock::now();

@@ -142,6 +142,56 @@ void addStep(std::string& line, const Simulator& sim) {
 constexpr std::size_t kBatchSteps = 64;
 constexpr double kBatchSeconds = 0.02;
 
+/// A flight as a worker's request: "SEED HEADING x0 y0 x1 y1 ..." (the seed in decimal, the rest
+/// hexadecimal, exact).
+std::string flightRequest(unsigned long seed, double heading, const std::vector<Vec2>& positions) {
+  std::string request = std::to_string(seed);
+  addHex(request, heading);
+  for (const Vec2& p : positions) {
+    addHex(request, p.x());
+    addHex(request, p.y());
+  }
+  return request;
+}
+
+/// The worker's side of flightRequest: flies it with `local` (the worker's copy), streams the steps
+/// (progress, in batches), then the metrics; returns the end's payload, "1" when a stop request
+/// ended the flight.
+std::string flyRequest(const SwarmSpaceInformation& si, LocalPlanner& local, const std::string& name,
+                       const std::string& type, const std::string& request, exec::Channel& channel) {
+  const std::size_t space = std::min(request.find(' '), request.size());
+  const unsigned long seed = std::strtoul(request.substr(0, space).c_str(), nullptr, 10);
+  const std::vector<double> v = readNumbers(std::string_view(request).substr(space));
+  const std::size_t n = v.empty() ? 0 : (v.size() - 1) / 2;
+  if (n < 1 || v.size() != 1 + 2 * n) throw std::invalid_argument("a malformed flight request");
+  std::vector<Vec2> at;
+  for (std::size_t i = 0; i < n; ++i) at.emplace_back(v[1 + 2 * i], v[2 + 2 * i]);
+  std::string batch;
+  std::size_t steps = 0;
+  auto last = std::chrono::steady_clock::now();
+  auto flush = [&] {
+    channel.progress(batch);
+    batch.clear();
+    steps = 0;
+    last = std::chrono::steady_clock::now();
+  };
+  bool stopped = false;
+  const Flight flight = fly(
+      scenarioFrom(si, at, v[0]), local, seed, name, type, [] { return exec::stopRequested(); },
+      [&](const Simulator& sim) {
+        if (!batch.empty()) batch += ';';
+        addStep(batch, sim);
+        if (++steps >= kBatchSteps ||
+            std::chrono::duration<double>(std::chrono::steady_clock::now() - last).count() >=
+                kBatchSeconds)
+          flush();
+      },
+      stopped);
+  if (!batch.empty()) flush();
+  channel.metrics(encodeMetrics(flight.metrics));
+  return stopped ? "1" : "0";
+}
+
 }  // namespace
 
 SwarmPlanner::~SwarmPlanner() = default;
@@ -196,63 +246,22 @@ ob::PlannerStatus SwarmPlanner::solve(const ob::PlannerTerminationCondition& ptc
       failure = e.what();
     }
   } else {
-    // A worker process flies one flight per request "SEED HEADING x0 y0 x1 y1 ..." (the seed in
-    // decimal, the rest hexadecimal),
-    // with the local planner's parameters of the moment it was forked: a worker whose parameters
-    // are no longer the planner's is replaced. It streams the steps (progress, in batches), then
-    // the metrics and the end ("1" when the termination condition stopped the flight); an
-    // exception of the local planner is its error message and ends the worker.
+    // A worker process flies one flight per request (flightRequest) with the local planner's
+    // parameters of the moment it was forked: a worker whose parameters are no longer the
+    // planner's is replaced. It streams the steps, then the metrics and the end ("1" when the
+    // termination condition stopped the flight); an exception of the local planner is its error
+    // message and ends the worker.
     const std::vector<double> parameters = localParameters();
     if (!worker_ || parameters.size() != worker_parameters_.size() ||
         std::memcmp(parameters.data(), worker_parameters_.data(),
                     parameters.size() * sizeof(double)) != 0) {
       worker_ = std::make_unique<exec::Worker>(
-          [this, swarm](const std::string& request, exec::Channel& channel) -> std::string {
-            const std::size_t space = request.find(' ');
-            const unsigned long seed = std::strtoul(request.substr(0, space).c_str(), nullptr, 10);
-            const std::vector<double> v =
-                readNumbers(std::string_view(request).substr(std::min(space, request.size())));
-            const std::size_t n = v.empty() ? 0 : (v.size() - 1) / 2;
-            if (n < 1 || v.size() != 1 + 2 * n)
-              throw std::invalid_argument("a malformed flight request");
-            std::vector<Vec2> at;
-            for (std::size_t i = 0; i < n; ++i) at.emplace_back(v[1 + 2 * i], v[2 + 2 * i]);
-            std::string batch;
-            std::size_t steps = 0;
-            auto last = std::chrono::steady_clock::now();
-            auto flush = [&] {
-              channel.progress(batch);
-              batch.clear();
-              steps = 0;
-              last = std::chrono::steady_clock::now();
-            };
-            bool child_stopped = false;
-            const Flight flight = fly(
-                scenarioFrom(*swarm, at, v[0]), *local_, seed, getName(),
-                type_, [] { return exec::stopRequested(); },
-                [&](const Simulator& sim) {
-                  if (!batch.empty()) batch += ';';
-                  std::string step;
-                  addStep(step, sim);
-                  batch += step;
-                  if (++steps >= kBatchSteps ||
-                      std::chrono::duration<double>(std::chrono::steady_clock::now() - last).count() >=
-                          kBatchSeconds)
-                    flush();
-                },
-                child_stopped);
-            if (!batch.empty()) flush();
-            channel.metrics(encodeMetrics(flight.metrics));
-            return child_stopped ? "1" : "0";
+          [this, swarm](const std::string& request, exec::Channel& channel) {
+            return flyRequest(*swarm, *local_, getName(), type_, request, channel);
           });
       worker_parameters_ = parameters;
     }
-    std::string request = std::to_string(seed_);
-    addHex(request, heading);
-    for (const Vec2& p : positions) {
-      addHex(request, p.x());
-      addHex(request, p.y());
-    }
+    const std::string request = flightRequest(seed_, heading, positions);
     bool ended = false;
     const exec::Outcome outcome = worker_->call(
         request, [&ptc] { return bool(ptc) || exec::stopRequested(); }, grace_s_,

@@ -5,6 +5,7 @@
 #include <limits>
 
 #include "e2coop/arc.hpp"
+#include "e2coop/box.hpp"
 
 namespace e2coop {
 namespace {
@@ -20,24 +21,6 @@ double closestOnSegment2(const Vec2& a0, const Vec2& a1, const Vec2& b0, const V
 
 /// The longest path, in steps, the clearance term compares (a straight-on body's).
 constexpr int kMaxSteps = 64;
-
-/// Grows [lo, hi] over `from` and points[0..n).
-template <class Points>
-void growBox(Vec2& lo, Vec2& hi, const Vec2& from, const Points& points, int n) {
-  lo = lo.cwiseMin(from);
-  hi = hi.cwiseMax(from);
-  for (int h = 0; h < n; ++h) {
-    lo = lo.cwiseMin(points[std::size_t(h)]);
-    hi = hi.cwiseMax(points[std::size_t(h)]);
-  }
-}
-
-/// True when two boxes are farther apart than `clear` along x or y.
-bool apart(const Vec2& lo_a, const Vec2& hi_a, const Vec2& lo_b, const Vec2& hi_b, double clear) {
-  return (lo_b - hi_a).cwiseMax(lo_a - hi_b).maxCoeff() > clear;
-}
-
-constexpr double kHuge = std::numeric_limits<double>::infinity();
 
 }  // namespace
 
@@ -73,13 +56,11 @@ ArcFitness::ArcFitness(const EnvironmentField& field, const Vec2& start, double 
       const Clearances::Body& body = clearances_->bodies[j];
       if (body.path == nullptr) continue;
       BodyBox& box = boxes_[j];
-      box.lo = box.turning_lo = Vec2(kHuge, kHuge);
-      box.hi = box.turning_hi = Vec2(-kHuge, -kHuge);
-      growBox(box.lo, box.hi, body.start, *body.path,
-              std::min(int(body.path->size()), body.straight_on ? kMaxSteps : horizon));
+      box.path = Box::of(body.start, *body.path,
+                         std::min(int(body.path->size()), body.straight_on ? kMaxSteps : horizon));
       if (body.turning_path != nullptr)
-        growBox(box.turning_lo, box.turning_hi, body.start, *body.turning_path,
-                std::min(int(body.turning_path->size()), horizon));
+        box.turning = Box::of(body.start, *body.turning_path,
+                              std::min(int(body.turning_path->size()), horizon));
       // A body adds to the term only when the candidate comes within its separation; a lingering
       // one may add at any distance (clearanceTerm).
       box.skippable = !(body.linger_speed > 0.0 && body.linger_weight > 0.0);
@@ -233,9 +214,14 @@ double ArcFitness::clearanceTerm(double omega, double kappa, double speed) const
   const Arc arc{start_, omega, kappa, length * horizon};
   Vec2 curved[kMaxSteps], straight[kMaxSteps], trended[kMaxSteps];
   bool curved_done = false, straight_done = false, trended_done = false;
+  // Each path's bounding box (with the start), made with it when bodies may be skipped by boxes.
+  Box curved_box, straight_box, trended_box;
+  const bool boxes = options_.skip_apart_bodies;
   auto curvedPath = [&]() -> const Vec2* {  // made when a body or a wall first asks for it
-    if (!curved_done)
+    if (!curved_done) {
       for (int h = 1; h <= horizon; ++h) curved[h - 1] = arcPoint(arc, length * h);
+      if (boxes) curved_box = Box::of(start_, curved, horizon);
+    }
     curved_done = true;
     return curved;
   };
@@ -283,13 +269,22 @@ double ArcFitness::clearanceTerm(double omega, double kappa, double speed) const
                          options_.max_speed >= options_.min_speed;
   auto straightPath = [&](bool trend) -> const Vec2* {
     if (trend && can_trend) {
-      if (!trended_done) manoeuvre(true, trended, straight_count_);
+      if (!trended_done) {
+        manoeuvre(true, trended, straight_count_);
+        if (boxes) trended_box = Box::of(start_, trended, straight_count_);
+      }
       trended_done = true;
       return trended;
     }
-    if (!straight_done) manoeuvre(false, straight, straight_count_);
+    if (!straight_done) {
+      manoeuvre(false, straight, straight_count_);
+      if (boxes) straight_box = Box::of(start_, straight, straight_count_);
+    }
     straight_done = true;
     return straight;
+  };
+  auto boxOf = [&](const Vec2* own) -> const Box& {
+    return own == curved ? curved_box : own == straight ? straight_box : trended_box;
   };
   double sum = 0.0;
   // The squared closest distance over each step between the candidate's path and a body's, kept
@@ -301,40 +296,19 @@ double ArcFitness::clearanceTerm(double omega, double kappa, double speed) const
   Vec2 cached_start(0, 0);
   int cached_n = -1;
   const bool cull = !beyond_.empty() && speed <= options_.speed_bound;
-  // The bounding boxes of the candidate's paths (each with its start), made when first asked for:
-  // a body whose boxes are farther than its separation from them adds exactly nothing.
-  struct OwnBox {
-    const Vec2* path = nullptr;
-    Vec2 lo, hi;
-  };
-  OwnBox own_boxes[3];
-  auto ownBox = [&](const Vec2* path, int count) -> const OwnBox& {
-    for (auto& b : own_boxes) {
-      if (b.path == path) return b;
-      if (b.path == nullptr) {
-        b.path = path;
-        b.lo = Vec2(kHuge, kHuge);
-        b.hi = Vec2(-kHuge, -kHuge);
-        growBox(b.lo, b.hi, start_, path, count);
-        return b;
-      }
-    }
-    return own_boxes[0];  // not reached: three paths at most
-  };
   for (std::size_t j = 0; j < clearances_->bodies.size(); ++j) {
     const Clearances::Body& body = clearances_->bodies[j];
     if (body.path == nullptr || (cull && beyond_[j] != 0)) continue;
     const std::vector<Vec2>& path = *body.path;
     const int n = std::min(int(path.size()), body.straight_on ? kMaxSteps : horizon);
     const Vec2* own = body.straight_on ? straightPath(body.speed_trend) : curvedPath();
-    if (options_.skip_apart_bodies && boxes_[j].skippable) {
+    // A body whose boxes are farther than its separation from the candidate's adds exactly
+    // nothing.
+    if (boxes && boxes_[j].skippable) {
       const double clear = body.separation * (1.0 + 1e-9) + 1e-9;  // rounding never flips it
-      const OwnBox& mine = ownBox(own, body.straight_on ? straight_count_ : horizon);
-      bool skip = apart(mine.lo, mine.hi, boxes_[j].lo, boxes_[j].hi, clear);
-      if (skip && body.turning_path != nullptr) {
-        const OwnBox& curving = ownBox(curvedPath(), horizon);
-        skip = apart(curving.lo, curving.hi, boxes_[j].turning_lo, boxes_[j].turning_hi, clear);
-      }
+      bool skip = boxOf(own).apartFrom(boxes_[j].path, clear);
+      if (skip && body.turning_path != nullptr)
+        skip = boxOf(curvedPath()).apartFrom(boxes_[j].turning, clear);
       if (skip) {
         ++skipped_apart_;
         continue;

@@ -187,10 +187,8 @@ class Worker {
   Outcome call(const std::string& request, const std::function<bool()>& stop, double stop_grace_s,
                const std::function<void(const Message&)>& on_message = {});
 
-  bool running() const;
-  long pid() const;              ///< the worker's process id, -1 when none runs
-  std::size_t started() const;   ///< how many worker processes this object has started
-  void end();                    ///< kills and reaps the worker now; the next call starts another
+  long pid() const;             ///< the worker's process id, -1 when none runs
+  std::size_t started() const;  ///< how many worker processes this object has started
 
  private:
   struct Impl;

@@ -28,6 +28,7 @@
 #include <limits>
 #include <vector>
 
+#include "e2coop/box.hpp"
 #include "e2coop/energy.hpp"
 #include "e2coop/field.hpp"
 #include "e2coop/types.hpp"
@@ -210,7 +211,7 @@ class ArcFitness {
   /// farther than its separation from them may skip it (not for a lingering body: see the
   /// constructor).
   struct BodyBox {
-    Vec2 lo = Vec2::Zero(), hi = Vec2::Zero(), turning_lo = Vec2::Zero(), turning_hi = Vec2::Zero();
+    Box path, turning;
     bool skippable = false;
   };
   std::vector<BodyBox> boxes_;
