@@ -1,5 +1,5 @@
-# libFuzzer targets for the three user-file loaders (scenario with overrides, planner
-# configuration, benchmark file with its matrix). Built only with -DE2COOP_FUZZ=ON and clang;
+# libFuzzer targets for the user-file loaders (scenario with overrides, planner configuration,
+# benchmark file with its matrix) and the `--set` arguments. Built only with -DE2COOP_FUZZ=ON and clang;
 # scripts/fuzz.sh configures such a build (with the sanitizers and coverage on the whole project
 # through CMAKE_CXX_FLAGS, so the framework's code is instrumented too) and runs them.
 #
@@ -20,12 +20,12 @@ find_package(yaml-cpp REQUIRED)  # already found by the project; harmless again 
 set(E2COOP_FUZZ_FLAGS -fsanitize=fuzzer,address,undefined -fno-sanitize-recover=all
     -fno-omit-frame-pointer -g)
 
-foreach(target fuzz_scenario fuzz_planner_config fuzz_bench_spec)
+foreach(target fuzz_scenario fuzz_planner_config fuzz_bench_spec fuzz_set)
   add_executable(${target} ${target}.cpp)
-  target_link_libraries(${target} PRIVATE e2coop_framework)
+  target_link_libraries(${target} PRIVATE e2coop_framework e2coop_core_e2coop)
   target_compile_features(${target} PRIVATE cxx_std_17)
   target_compile_options(${target} PRIVATE ${E2COOP_FUZZ_FLAGS})
   target_link_options(${target} PRIVATE ${E2COOP_FUZZ_FLAGS})
   set_target_properties(${target} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
 endforeach()
-add_custom_target(fuzz DEPENDS fuzz_scenario fuzz_planner_config fuzz_bench_spec)
+add_custom_target(fuzz DEPENDS fuzz_scenario fuzz_planner_config fuzz_bench_spec fuzz_set)

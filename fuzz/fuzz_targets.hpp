@@ -14,6 +14,10 @@
 //   bench_spec:      a benchmark file as it is; its matrix is expanded and each of the first points'
 //                    overrides (with the file's `set:`) is applied to a built-in scenario, as
 //                    `e2coop bench` does.
+//   set:             `--set` arguments, one per line (at most kMaxSetArguments), as `e2coop run`
+//                    takes them: split (splitSetArguments), the scenario's applied to a built-in
+//                    scenario with every section, the planner's to a real E2Coop planner
+//                    (instantiate, as `run` builds it).
 
 #include <algorithm>
 #include <cstddef>
@@ -28,11 +32,14 @@
 #include "e2coop/bench.hpp"
 #include "e2coop/errors.hpp"
 #include "e2coop/planner_config.hpp"
+#include "e2coop/planners/e2coop_planner.hpp"
+#include "e2coop/registry.hpp"
 #include "e2coop/scenario.hpp"
 
 namespace e2coop::fuzz {
 
 constexpr std::size_t kMaxOverrides = 8;
+constexpr std::size_t kMaxSetArguments = 16;
 constexpr std::size_t kMaxBenchPointsReplayed = 4;
 constexpr const char* kFile = "fuzz.yaml";
 
@@ -124,6 +131,49 @@ inline void loadBenchSpecInput(std::string_view data) {
       if (what.find_first_of("\n\r") != std::string::npos) throw;
     }
   }
+}
+
+/// The scenario `--set` arguments are applied to: every section present, so that an assignment
+/// meets a real value at most of the paths a user can name.
+constexpr const char* kSetScenario =
+    "name: set_target\n"
+    "time_step: 0.1\n"
+    "max_time: 60\n"
+    "swarm: {count: 3, formation: circle, radius: 10, center: [0, 0], heading_deg: 0, speed: 8,\n"
+    "        destination: [300, 0], uav_radius: 0.3, vehicle: quad_consumer}\n"
+    "obstacles:\n"
+    "  - {position: [150, 0], speed: 5, heading_deg: 180, radius: 1}\n"
+    "  - {intercept_distance: 100, velocity: [0, -5]}\n"
+    "static_obstacles:\n"
+    "  - {type: box, center: [80, 40], size: [10, 10, 30], yaw_deg: 30}\n"
+    "  - {type: cylinder, center: [120, -30], radius: 5, height: 50}\n"
+    "sensing: {detection_range: 60, avoid_distance: 40}\n"
+    "safety: {d_obs: 10, d_v2v: 1}\n"
+    "guidance: {lookahead: 15, goal_tolerance: 4, max_turn_rate_deg: 45}\n";
+
+/// The registry and configuration of the planner `--set planner.*` arguments go to.
+struct SetPlanner {
+  PlannerRegistry registry;
+  PlannerConfig config;
+  SetPlanner() {
+    registry.add<E2CoopPlanner>("e2coop/E2Coop", "E2Coop", "fuzz");
+    config = parsePlannerConfig("planner_configs: {E2Coop: {type: e2coop/E2Coop}}\n", "fuzz");
+  }
+};
+
+inline void loadSetInput(std::string_view data) {
+  std::vector<std::string> arguments;
+  for (std::size_t pos = 0; pos < data.size() && arguments.size() < kMaxSetArguments;) {
+    const std::size_t eol = std::min(data.find('\n', pos), data.size());
+    if (eol > pos) arguments.emplace_back(data.substr(pos, eol - pos));
+    pos = eol + 1;
+  }
+  const SetArguments split = splitSetArguments("run", arguments);
+  const Scenario sc = parseScenario(kSetScenario, kFile, split.scenario);
+  (void)sc.initialPositions();
+  for (const ObstacleSpec& o : sc.obstacles) (void)o.velocity();
+  static const SetPlanner planner;
+  (void)instantiate(planner.config, "E2Coop", planner.registry, split.planner);
 }
 
 }  // namespace e2coop::fuzz

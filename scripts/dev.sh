@@ -26,6 +26,7 @@ packages=(
   libgtest-dev libbenchmark-dev
   python3 python3-matplotlib sqlite3
   cppcheck
+  time perl                              # scripts/probe.sh: peak memory of a probe (GNU time)
   clang libclang-rt-14-dev               # scripts/fuzz.sh: clang++ and libFuzzer
 )
 
@@ -60,11 +61,12 @@ sanitize() {
   cmake -S . -B build-asan -DCMAKE_BUILD_TYPE=RelWithDebInfo -DE2COOP_SANITIZE=ON \
     -DE2COOP_BUILD_BENCHMARKS=OFF >/dev/null
   cmake --build build-asan -j "$jobs"
-  # The installed-package check builds outside the tree without the sanitizers; it runs in `test`.
+  # The installed-package check builds outside the tree without the sanitizers, and the probe scan
+  # checks time and memory a sanitized binary cannot keep; both run in `test`.
   (cd build-asan && ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 \
     LSAN_OPTIONS="suppressions=$here/tests/sanitizers/lsan.supp" \
     UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
-    ctest --output-on-failure -j "$jobs" -E install_and_examples)
+    ctest --output-on-failure -j "$jobs" -E "install_and_examples|probe_scan")
 }
 
 case "${1:-run}" in

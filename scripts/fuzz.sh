@@ -1,13 +1,13 @@
 #!/usr/bin/env bash
-# Fuzzes the three user-file loaders (scenario with --set overrides, planner configuration,
-# benchmark file with its matrix) with libFuzzer under ASan and UBSan.
+# Fuzzes the user-file loaders (scenario with --set overrides, planner configuration, benchmark
+# file with its matrix) and the `--set` arguments (fuzz_set) with libFuzzer under ASan and UBSan.
 #
 #   bash scripts/fuzz.sh [SECONDS_PER_TARGET]     default 20 s per target (CI); longer by hand
 #
 # Configures a separate clang build (FUZZ_BUILD_DIR, default build-fuzz/) of the project with
 # -DE2COOP_FUZZ=ON and the sanitizers plus coverage on every target, builds fuzz_scenario,
-# fuzz_planner_config and fuzz_bench_spec, and runs each from the seeds in fuzz/corpus/<target>/
-# and the past findings in fuzz/regressions/<target>/. Exits 1 on any finding: a crash, a sanitizer
+# fuzz_planner_config, fuzz_bench_spec and fuzz_set, and runs each from the seeds in
+# fuzz/corpus/<target>/ and the past findings in fuzz/regressions/<target>/. Exits 1 on any finding: a crash, a sanitizer
 # report, an exception other than a one-line InputError, a hang (-timeout) or an allocation past
 # -rss_limit_mb. The input that did it is left in FUZZ_BUILD_DIR/artifacts/<target>/: add it to
 # fuzz/regressions/<target>/ under a name saying what it exercises (tests/test_fuzz_regressions.cpp
@@ -22,7 +22,7 @@ seconds="${1:-20}"
 build_dir="${FUZZ_BUILD_DIR:-build-fuzz}"
 case "$build_dir" in /*) ;; *) build_dir="$here/$build_dir" ;; esac
 jobs="$(nproc 2>/dev/null || echo 2)"
-targets=(fuzz_scenario fuzz_planner_config fuzz_bench_spec)
+targets=(fuzz_scenario fuzz_planner_config fuzz_bench_spec fuzz_set)
 
 if ! [[ "$seconds" =~ ^[0-9]+$ ]] || [ "$seconds" -lt 1 ]; then
   echo "usage: bash scripts/fuzz.sh [SECONDS_PER_TARGET]" >&2

@@ -69,6 +69,12 @@ add_test(NAME install_and_examples
          COMMAND bash ${PROJECT_SOURCE_DIR}/scripts/check_install.sh ${PROJECT_BINARY_DIR})
 set_tests_properties(install_and_examples PROPERTIES TIMEOUT 900)
 
+# The command under hostile probes (issue 15): bad input exits 2 with one line, output failures 1,
+# nothing is left half-written, inputs that used to blow up stay within time and memory.
+add_test(NAME probe_scan COMMAND bash ${PROJECT_SOURCE_DIR}/scripts/probe.sh
+                                 ${PROJECT_BINARY_DIR}/bin/e2coop)
+set_tests_properties(probe_scan PROPERTIES TIMEOUT 600)
+
 # E2Coop single-robot mode (core and OMPL face).
 e2coop_test(test_e2coop_single)
 e2coop_test(test_fuzz_regressions)

@@ -186,11 +186,11 @@ TEST(Bench, AnInterruptedRunResumesWithoutRedoingOrDuplicatingPoints) {
   ASSERT_EQ(bench(file, out), 0);
   const auto kept = fs::last_write_time(out + "/logs/resume_0000.log");
   fs::remove(out + "/logs/resume_0001.log");                  // as if interrupted before point 1
-  write(out + "/logs/resume_0001.log.tmp.12345", "partial");  // and left a partial file
+  write(out + "/logs/.resume_0001.log.tmp.a1B2c3d4e5F6", "partial");  // and left a partial file
   ASSERT_EQ(bench(file, out), 0);
   EXPECT_EQ(fs::last_write_time(out + "/logs/resume_0000.log"), kept);  // not redone
   EXPECT_TRUE(fs::exists(out + "/logs/resume_0001.log"));
-  EXPECT_FALSE(fs::exists(out + "/logs/resume_0001.log.tmp.12345"));
+  EXPECT_FALSE(fs::exists(out + "/logs/.resume_0001.log.tmp.a1B2c3d4e5F6"));
   EXPECT_EQ(sql(out + "/results.db", "SELECT COUNT(*) FROM runs"), "8\n");
 }
 

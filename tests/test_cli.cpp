@@ -2,11 +2,13 @@
 // status, standard output and standard error kept apart, and the files it writes with --out.
 
 #include <gtest/gtest.h>
+#include <fcntl.h>
 #include <sys/stat.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
 #include <algorithm>
+#include <csignal>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -116,6 +118,14 @@ bool hasTempLeftovers(const std::string& dir) {
     if (e.path().filename().string().find(".tmp.") != std::string::npos) return true;
   }
   return false;
+}
+
+/// The entries of `dir` but the filesystem's lost+found and the output directory's lock.
+std::size_t entryCount(const std::string& dir) {
+  std::size_t n = 0;
+  for (const auto& e : fs::directory_iterator(dir))
+    n += e.path().filename() != "lost+found" && e.path().filename() != ".lock";
+  return n;
 }
 
 // --- successful runs --------------------------------------------------------------------------
@@ -402,6 +412,32 @@ TEST(CliBadInput, BenchFileValuesCheckedAtLoadTime) {
   fs::remove(limit);
 }
 
+// Found by scripts/probe.sh: a planner value given to bench by --set was not checked at all
+// (`--set planner.lambda1=abc` or a misspelt parameter changed nothing and exited 0), and
+// `planner.particles=1e9` flew with 1 particle (OMPL reads integer parameters with std::stoi).
+// Every planner.* value is checked against the planners that declare it before anything flies.
+TEST(CliBadInput, BenchPlannerValuesAreCheckedBeforeAnythingFlies) {
+  const std::string head = "scenario: " + kDemo + "\nplanners: [FFPSO, PPSO]\nruns: 1\n";
+  const std::string plain = writeTemp("bench_plain.yaml", head);
+  expectBadInput({"bench", plain, "--set", "planner.lambda1=abc"},
+                 {"--set: planner.lambda1: a finite number, got 'abc'"});
+  expectBadInput({"bench", plain, "--set", "planner.particles=1e9"},
+                 {"--set: planner.particles: a value planner 'FFPSO' accepts (range [1, 1000], an "
+                  "integer), got 1000000000"});
+  expectBadInput({"bench", plain, "--set", "planner.particles=2.5"}, {"an integer), got 2.5"});
+  expectBadInput({"bench", plain, "--set", "planner.particlez=30"},
+                 {"--set: planner.particlez: a parameter of one of the planners benched (did you "
+                  "mean 'particles'?)"});
+  expectBadInput({"bench", plain, "--set", "swarm.count"}, {"bench: --set: expected KEY=VALUE"});
+  const std::string in_file = writeTemp("bench_set_range.yaml", head + "set: {planner.particles: 0}\n");
+  expectBadInput({"bench", in_file}, {in_file + ": set.planner.particles: a value planner 'FFPSO'"});
+  const std::string sweep =
+      writeTemp("bench_sweep_range.yaml", head + "sweep: {planner.particles: [10, 5000]}\n");
+  expectBadInput({"bench", sweep}, {sweep + ": sweep.planner.particles: a value planner 'FFPSO'",
+                                    "got 5000"});
+  for (const auto& f : {plain, in_file, sweep}) fs::remove(f);
+}
+
 TEST(CliBadInput, PlannersCommandChecksTheConfig) {
   const std::string config =
       writeTemp("planners_list_nope.yaml", "planner_configs: {X: {type: e2coop/Nope}}\n");
@@ -467,7 +503,8 @@ TEST(CliFaults, APlannerThatCrashesTheProcessEndsRunWithAMessageAndNoOutput) {
             std::string::npos)
       << r.err;
   EXPECT_NE(r.err.find("nothing was written"), std::string::npos) << r.err;
-  EXPECT_FALSE(fs::exists(out + "/metrics.json"));
+  // Not a file, not a temporary: the crashed flight's staged files are removed by the command.
+  EXPECT_EQ(entryCount(out), 0u);
   EXPECT_TRUE(r.out.empty()) << r.out;
 }
 
@@ -478,7 +515,7 @@ TEST(CliFaults, APlannerThatNeverReturnsIsStoppedAtTheTimeLimit) {
   EXPECT_NE(r.err.find("did not finish"), std::string::npos) << r.err;
   EXPECT_NE(r.err.find("within --time-limit 0.5 s"), std::string::npos) << r.err;
   EXPECT_EQ(lineCount(r.err), 1u) << r.err;
-  EXPECT_FALSE(fs::exists(out + "/metrics.json"));
+  EXPECT_EQ(entryCount(out), 0u);
 }
 
 TEST(CliFaults, APlannerThatThrowsEndsRunWithItsMessage) {
@@ -545,11 +582,6 @@ TEST(CliOutput, AnOutThatIsAFileIsBadOutputBeforeFlying) {
   fs::remove(file);
 }
 
-std::size_t entryCount(const std::string& dir) {
-  std::size_t n = 0;
-  for (const auto& e : fs::directory_iterator(dir)) n += e.path().filename() != "lost+found";
-  return n;
-}
 
 // A full disk while the flight's files are written leaves none of them (nor a temporary): a small
 // tmpfs that holds trajectory.csv but not the rest, or, where no tmpfs can be mounted, a file size
@@ -583,6 +615,44 @@ TEST(CliOutput, AFullDiskLeavesNoFlightFileBehind) {
   }
   if (mounted) std::system(("umount " + quote(mount)).c_str());
   fs::remove_all(mount);
+}
+
+// A long flight's samples go to disk while it flies (issue 15.4: they were all kept in memory,
+// 1.3 GB after 20 s of this flight), and an interrupt leaves neither a file nor a temporary.
+TEST(CliOutput, ALongFlightStreamsItsSamplesToDiskAndAnInterruptLeavesNothing) {
+  const std::string out = tempPath("long_flight");
+  const std::string err = tempPath("long_flight_stderr");
+  const pid_t pid = ::fork();
+  ASSERT_GE(pid, 0);
+  if (pid == 0) {
+    const int fd = ::open(err.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+    ::dup2(fd, 2);
+    const int null = ::open("/dev/null", O_WRONLY);
+    ::dup2(null, 1);
+    ::execl(kBinary.c_str(), kBinary.c_str(), "run", kFront.c_str(), "--planner", "FFPSO",
+            "--set", "swarm.count=20", "--set", "swarm.destination=[1000000,0]", "--set",
+            "max_time=200000", "--out", out.c_str(), static_cast<char*>(nullptr));
+    ::_exit(127);
+  }
+  // Wait for the staged trajectory to pass 4 MiB on disk (about a million samples).
+  std::uintmax_t staged = 0;
+  for (int k = 0; k < 1200 && staged < (4u << 20); ++k) {
+    ::usleep(50000);
+    std::error_code ec;
+    for (const auto& e : fs::directory_iterator(out, ec))
+      if (e.path().filename().string().rfind(".trajectory.csv.tmp.", 0) == 0)
+        staged = std::max(staged, e.file_size(ec));
+  }
+  EXPECT_GE(staged, std::uintmax_t(4u << 20)) << "no staged trajectory grew in " << out;
+  EXPECT_FALSE(fs::exists(out + "/trajectory.csv"));
+  ::kill(pid, SIGINT);
+  int status = 0;
+  ASSERT_EQ(::waitpid(pid, &status, 0), pid);
+  ASSERT_TRUE(WIFEXITED(status));
+  EXPECT_EQ(WEXITSTATUS(status), 130) << readFile(err);
+  EXPECT_EQ(entryCount(out), 0u) << "files left in " << out;
+  fs::remove_all(out);
+  fs::remove(err);
 }
 
 TEST(CliRun, VersionIsTheFrameworkVersion) {

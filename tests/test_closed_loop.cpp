@@ -143,6 +143,59 @@ sensing: {detection_range: 50, avoid_distance: 30}
 safety: {d_obs: 5, d_v2v: 0.5}
 )";
 
+/// Keeps what it is handed, in order.
+struct RecordingSink final : SampleSink {
+  std::vector<TrajectorySample> trajectory_samples;
+  std::vector<ObstacleSample> obstacle_samples;
+  void trajectory(const TrajectorySample& s) override { trajectory_samples.push_back(s); }
+  void obstacle(const ObstacleSample& s) override { obstacle_samples.push_back(s); }
+};
+
+// A streamed flight (Simulator::streamSamplesTo, as `e2coop run --out` flies) hands over exactly
+// the samples a kept flight holds, each once and in order, the start's included, and flies the
+// same flight; a sink set mid-flight gets the samples kept so far first.
+TEST(Simulator, StreamedSamplesAreTheKeptOnesAndTheFlightIsTheSame) {
+  static PlannerRegistry registry;
+  static PluginLoader loader;
+  loader.load("e2coop_planners", registry);
+  const Scenario s = loadScenario(scenarioPath("obstacle_on_side"));
+  const auto config = loadPlannerConfig(std::string(E2COOP_SOURCE_DIR) + "/benchmarks/planners.yaml");
+  auto kept_planner = instantiate(config, "E2Coop", registry);
+  const Flight kept = Simulator(s, *kept_planner, 3).run();
+  ASSERT_GT(kept.trajectory.size(), 100u);
+  ASSERT_GT(kept.obstacles.size(), 10u);
+  auto same = [](const TrajectorySample& a, const TrajectorySample& b) {
+    return a.t == b.t && a.uav == b.uav && a.state.position == b.state.position &&
+           a.state.heading == b.state.heading && a.state.speed == b.state.speed &&
+           a.mode == b.mode;
+  };
+  for (const int switch_at : {0, 17}) {  // streamed from the start; from step 17 on
+    auto planner = instantiate(config, "E2Coop", registry);
+    Simulator sim(s, *planner, 3);
+    RecordingSink sink;
+    for (int k = 0; k < switch_at; ++k) sim.step();
+    sim.streamSamplesTo(&sink);
+    while (sim.step()) {
+    }
+    const Flight streamed = sim.finish();
+    EXPECT_TRUE(streamed.trajectory.empty());
+    EXPECT_TRUE(streamed.obstacles.empty());
+    ASSERT_EQ(sink.trajectory_samples.size(), kept.trajectory.size()) << switch_at;
+    ASSERT_EQ(sink.obstacle_samples.size(), kept.obstacles.size()) << switch_at;
+    for (std::size_t k = 0; k < kept.trajectory.size(); ++k)
+      ASSERT_TRUE(same(sink.trajectory_samples[k], kept.trajectory[k])) << switch_at << " " << k;
+    for (std::size_t k = 0; k < kept.obstacles.size(); ++k) {
+      ASSERT_EQ(sink.obstacle_samples[k].t, kept.obstacles[k].t);
+      ASSERT_EQ(sink.obstacle_samples[k].obstacle, kept.obstacles[k].obstacle);
+      ASSERT_EQ(sink.obstacle_samples[k].position, kept.obstacles[k].position);
+    }
+    EXPECT_EQ(streamed.metrics.turning_energy, kept.metrics.turning_energy);
+    EXPECT_EQ(streamed.metrics.flight_energy, kept.metrics.flight_energy);
+    EXPECT_EQ(streamed.metrics.min_obstacle_distance, kept.metrics.min_obstacle_distance);
+    EXPECT_EQ(streamed.metrics.steps, kept.metrics.steps);
+  }
+}
+
 TEST(Simulator, WithoutObstaclesTheNominalGuidanceFliesStraightToTheDestination) {
   const Scenario s = parseScenario(kBase, "rules.yaml");
   FakePlanner planner;

@@ -8,9 +8,13 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <csignal>
 #include <filesystem>
 #include <fstream>
+#include <functional>
+#include <string>
+#include <vector>
 
 #include "e2coop/errors.hpp"
 #include "e2coop/exec/process_pool.hpp"
@@ -142,6 +146,91 @@ TEST(WriteFilesTogether, AllOrNothing) {
   EXPECT_EQ(readFile(dir + "/b.csv"), files[1].second);
 }
 
+TEST(StagedFile, AppearsOnlyWhenCommittedWithEveryPieceInOrder) {
+  const std::string dir = temp("staged");
+  std::string expected;
+  {
+    StagedFile a(dir + "/a.csv"), b(dir + "/b.csv");
+    for (int k = 0; k < 200000; ++k) {  // many small pieces past the 1 MiB block
+      const std::string row = std::to_string(k) + ",x\n";
+      a.append(row);
+      expected += row;
+    }
+    const std::string big(3 << 20, 'z');  // one piece larger than a block
+    a.append(big);
+    expected += big;
+    b.append("");
+    EXPECT_FALSE(fs::exists(dir + "/a.csv"));
+    EXPECT_EQ(entries(dir), 2u);  // the two temporaries, hidden
+    for (const auto& e : fs::directory_iterator(dir))
+      EXPECT_TRUE(isTemporaryName(e.path().filename().string())) << e.path();
+    commitTogether({&a, &b});
+    EXPECT_THROW(a.append("late"), OutputError);
+  }
+  EXPECT_EQ(readFile(dir + "/a.csv"), expected);
+  EXPECT_EQ(readFile(dir + "/b.csv"), "");
+  EXPECT_EQ(entries(dir), 2u);
+  {
+    StagedFile c(dir + "/c.csv");
+    c.append("never committed");
+  }
+  EXPECT_EQ(entries(dir), 2u);  // destroyed uncommitted: nothing behind
+}
+
+TEST(StagedFile, AFullDiskWhileAppendingOrCommittingLeavesNothingAndNamesTheFile) {
+  const std::string dir = temp("staged_full");
+  // While appending: a block written out fails (EFBIG as on a full disk).
+  EXPECT_EQ(withFileSizeLimit(4096,
+                              [&] {
+                                try {
+                                  StagedFile f(dir + "/trajectory.csv");
+                                  for (int k = 0; k < 100000; ++k) f.append("0123456789abcdef\n");
+                                } catch (const OutputError& e) {
+                                  return std::string(e.what()).find(dir + "/trajectory.csv") !=
+                                                 std::string::npos
+                                             ? 0
+                                             : 1;
+                                }
+                                return 2;
+                              }),
+            0);
+  EXPECT_EQ(entries(dir), 0u);
+  // While committing: the second file's last bytes do not fit; neither file appears.
+  EXPECT_EQ(withFileSizeLimit(4096,
+                              [&] {
+                                try {
+                                  StagedFile a(dir + "/a.csv"), b(dir + "/b.csv");
+                                  a.append("small");
+                                  b.append(std::string(5000, 'y'));
+                                  commitTogether({&a, &b});
+                                } catch (const OutputError& e) {
+                                  return std::string(e.what()).find("b.csv") != std::string::npos
+                                             ? 0
+                                             : 1;
+                                }
+                                return 2;
+                              }),
+            0);
+  EXPECT_EQ(entries(dir), 0u);
+}
+
+TEST(RemoveTemporaries, RemovesOnlyThisProjectsTemporaries) {
+  const std::string dir = temp("temporaries");
+  for (const char* name :
+       {".trajectory.csv.tmp.AbC123xyz789", ".results.db.tmp.Xy12ab", ".local_x.log.tmp.abcdef"})
+    std::ofstream(dir + "/" + std::string(name)) << "left by an interrupted run";
+  const std::vector<std::string> kept = {"notes.tmp.txt", "trajectory.csv", ".hidden.tmp.",
+                                         ".a.tmp.has-dash", "data.tmp.abcdef", ".x.tmp.abc"};
+  for (const std::string& name : kept) std::ofstream(dir + "/" + name) << "the user's";
+  removeTemporaries(dir);
+  std::vector<std::string> left;
+  for (const auto& e : fs::directory_iterator(dir)) left.push_back(e.path().filename().string());
+  std::sort(left.begin(), left.end());
+  std::vector<std::string> want = kept;
+  std::sort(want.begin(), want.end());
+  EXPECT_EQ(left, want);
+}
+
 TEST(ReadFile, AnEmptyFileIsEmptyAndAMissingOneIsNamed) {
   const std::string dir = temp("read");
   std::ofstream(dir + "/empty").close();
@@ -171,7 +260,7 @@ TEST(DirectoryLock, IsExclusiveAndNotHeldByWorkers) {
     } catch (const InputError& e) {
       const std::string what = e.what();
       EXPECT_NE(what.find(dir), std::string::npos) << what;
-      EXPECT_NE(what.find("another e2coop bench or campaign is using"), std::string::npos) << what;
+      EXPECT_NE(what.find("another e2coop command is using"), std::string::npos) << what;
       EXPECT_EQ(what.find('\n'), std::string::npos);
     }
     // A worker has no descriptor of DIR/.lock open (it closed the one it was forked with).

@@ -28,6 +28,7 @@ const std::map<std::string, Loader>& loaders() {
       {"scenario", fuzz::loadScenarioInput},
       {"planner_config", fuzz::loadPlannerConfigInput},
       {"bench_spec", fuzz::loadBenchSpecInput},
+      {"set", fuzz::loadSetInput},
   };
   return table;
 }

@@ -202,7 +202,7 @@ TEST(BenchRunner, ASecondBenchIntoALockedDirectoryIsRefused) {
   const BenchRunResult r = runBench(spec(), config(), localRegistry(), o);
   EXPECT_TRUE(refused);
   EXPECT_NE(message.find(o.out), std::string::npos) << message;
-  EXPECT_NE(message.find("another e2coop bench or campaign is using"), std::string::npos) << message;
+  EXPECT_NE(message.find("another e2coop command is using"), std::string::npos) << message;
   EXPECT_EQ(r.results.size(), 3u);
   EXPECT_TRUE(lockIsFree(o.out));
   // Another run's temporary (as if it were writing now) is left alone while it holds the lock.

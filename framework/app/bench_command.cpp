@@ -64,10 +64,8 @@ BenchOptions parseBench(const std::vector<std::string>& args) {
     } else if (a == "--plot") {
       o.plot = true;
     } else if (a == "--set") {
-      const std::string& kv = value(i);
-      if (kv.find('=') == std::string::npos || kv.find('=') == 0)
-        badOption("--set", "KEY=VALUE, got '" + kv + "'");
-      o.set.push_back(kv);
+      o.set.push_back(value(i));
+      (void)splitSetArguments("bench", {o.set.back()});  // KEY=VALUE, planner.* a number
     } else if (a == "--seed") {
       o.seed = nonNegativeInteger("bench", "--seed", value(i));
     } else if (a == "--shard") {
@@ -120,12 +118,6 @@ int bench(const std::vector<std::string>& args) {
 
   const std::size_t matrix = expandMatrix(spec).size();
   const std::size_t points = shard(expandMatrix(spec), o.shard_k, o.shard_n).size();
-  std::cerr << "e2coop bench " << spec.name << ": " << points << " matrix points"
-            << (o.shard_n > 1 ? " (shard " + std::to_string(o.shard_k) + "/" +
-                                    std::to_string(o.shard_n) + " of " + std::to_string(matrix) + ")"
-                              : "")
-            << " x " << spec.planners.size() << " planners x " << spec.runs << " runs, " << o.jobs
-            << " jobs\n";
 
   const exec::StopSignals stop_signals;  // Ctrl-C and SIGTERM: keep finished logs, stop the rest
   std::unique_ptr<Progress> progress;
@@ -141,6 +133,14 @@ int bench(const std::vector<std::string>& args) {
       progress->advance();
     }
   };
+  run.on_start = [&] {  // the input is good: say what will run
+    std::cerr << "e2coop bench " << spec.name << ": " << points << " matrix points"
+              << (o.shard_n > 1 ? " (shard " + std::to_string(o.shard_k) + "/" +
+                                      std::to_string(o.shard_n) + " of " + std::to_string(matrix) + ")"
+                                : "")
+              << " x " << spec.planners.size() << " planners x " << spec.runs << " runs, " << o.jobs
+              << " jobs\n";
+  };
   run.on_note = [](const std::string& note) { std::cerr << "\ne2coop bench: " << note << "\n"; };
   const BenchRunResult r = runBench(spec, config, PlannerRegistry::global(), run);
   if (progress) progress->finish();
@@ -153,10 +153,19 @@ int bench(const std::vector<std::string>& args) {
               << " matrix points done; run the same command again to resume\n";
     return 130;
   }
+  if (r.results.empty()) {  // every point failed (each has its note above)
+    std::cerr << "e2coop: bench: none of the " << r.points
+              << " matrix points finished (see the notes above); no results.db or summary.csv "
+                 "was written\n";
+    return r.bad_input > 0 ? 2 : 1;
+  }
   std::cout << benchTable(spec, r.results);
   std::printf("\n%zu matrix points in %.1f s; logs in %s, %s, %s\n", r.results.size(), r.wall_s,
               r.logs.c_str(), r.database.c_str(), r.summary.c_str());
-  std::fflush(stdout);
+  if (r.failures > 0)
+    std::cerr << "e2coop: bench: " << r.failures << " of " << r.points
+              << " matrix points failed (see the notes above) and are not in the results; the "
+                 "same command runs them again\n";
   if (o.plot) {
     const std::string script = plotScript();
     if (script.empty()) throw std::runtime_error("plot_bench.py not found");

@@ -145,9 +145,10 @@ int planners(const std::vector<std::string>& args) {
 
 int main(int argc, char** argv) {
   const int status = dispatch(argc, argv);
-  // Whatever the command printed must have reached standard output.
+  // Whatever the command printed must have reached standard output (a command that failed has
+  // said why already; one message is enough).
   const std::string command = argc > 1 ? argv[1] : "e2coop";
-  if (!flushStandardOutput(command) && status == kOk) return kFailure;
+  if (status == kOk && !flushStandardOutput(command)) return kFailure;
   return status;
 }
 

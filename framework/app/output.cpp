@@ -2,6 +2,7 @@
 
 #include <unistd.h>
 
+#include <algorithm>
 #include <cerrno>
 #include <cmath>
 #include <cstdio>
@@ -9,6 +10,7 @@
 #include <filesystem>
 #include <fstream>
 #include <limits>
+#include <memory>
 #include <sstream>
 #include <stdexcept>
 
@@ -30,40 +32,98 @@ std::string real(double v) {
 
 }  // namespace
 
-std::string trajectoryCsv(const Flight& flight) {
-  std::ostringstream os;
-  os << "t,uav,x,y,heading,speed,mode\n";
-  for (const auto& s : flight.trajectory) {
-    os << real(s.t) << ',' << s.uav << ',' << real(s.state.position.x()) << ','
-       << real(s.state.position.y()) << ',' << real(s.state.heading) << ',' << real(s.state.speed)
-       << ',' << toString(s.mode) << '\n';
+namespace {
+
+constexpr const char* kTrajectoryHeader = "t,uav,x,y,heading,speed,mode\n";
+constexpr const char* kObstaclesHeader = "t,obstacle,x,y\n";
+
+void appendRow(std::string& out, const TrajectorySample& s) {
+  out += real(s.t);
+  out += ',';
+  out += std::to_string(s.uav);
+  for (double v : {s.state.position.x(), s.state.position.y(), s.state.heading, s.state.speed}) {
+    out += ',';
+    out += real(v);
   }
-  return os.str();
+  out += ',';
+  out += toString(s.mode);
+  out += '\n';
+}
+
+void appendRow(std::string& out, const ObstacleSample& s) {
+  out += real(s.t);
+  out += ',';
+  out += std::to_string(s.obstacle);
+  out += ',';
+  out += real(s.position.x());
+  out += ',';
+  out += real(s.position.y());
+  out += '\n';
+}
+
+}  // namespace
+
+std::string trajectoryCsv(const Flight& flight) {
+  std::string csv = kTrajectoryHeader;
+  for (const auto& s : flight.trajectory) appendRow(csv, s);
+  return csv;
 }
 
 std::string obstaclesCsv(const Flight& flight) {
-  std::ostringstream os;
-  os << "t,obstacle,x,y\n";
-  for (const auto& s : flight.obstacles) {
-    os << real(s.t) << ',' << s.obstacle << ',' << real(s.position.x()) << ','
-       << real(s.position.y()) << '\n';
-  }
-  return os.str();
+  std::string csv = kObstaclesHeader;
+  for (const auto& s : flight.obstacles) appendRow(csv, s);
+  return csv;
+}
+
+FlightFiles::FlightFiles(const std::string& dir)
+    : dir_(dir),
+      trajectory_(std::make_unique<StagedFile>(dir + "/trajectory.csv")),
+      obstacles_(std::make_unique<StagedFile>(dir + "/obstacles.csv")) {
+  trajectory_->append(kTrajectoryHeader);
+  obstacles_->append(kObstaclesHeader);
+}
+
+FlightFiles::~FlightFiles() = default;
+
+void FlightFiles::trajectory(const TrajectorySample& sample) {
+  row_.clear();
+  appendRow(row_, sample);
+  trajectory_->append(row_);
+}
+
+void FlightFiles::obstacle(const ObstacleSample& sample) {
+  row_.clear();
+  appendRow(row_, sample);
+  obstacles_->append(row_);
+}
+
+void FlightFiles::commit(const Flight& flight, const std::vector<FieldSnapshot>& snapshots) {
+  for (const auto& s : flight.trajectory) trajectory(s);  // samples kept in the flight, if any
+  for (const auto& s : flight.obstacles) obstacle(s);
+  std::vector<std::unique_ptr<StagedFile>> others;
+  auto stage = [&](const std::string& path, const std::string& content) {
+    others.push_back(std::make_unique<StagedFile>(path));
+    others.back()->append(content);
+    return others.back().get();
+  };
+  std::vector<StagedFile*> files;
+  for (const auto& snap : snapshots)
+    for (const auto& [path, content] : fieldSnapshotFiles(dir_, snap))
+      files.push_back(stage(path, content));
+  files.push_back(trajectory_.get());
+  files.push_back(obstacles_.get());
+  // metrics.json last: its presence says the flight's outputs are complete.
+  files.push_back(stage(dir_ + "/metrics.json", toJson(flight.metrics) + "\n"));
+  commitTogether(files);  // all of them or none
 }
 
 void writeFlight(const std::string& dir, const Flight& flight,
                  const std::vector<FieldSnapshot>& snapshots) {
   std::error_code ec;
   std::filesystem::create_directories(dir, ec);
-  if (ec) throw std::runtime_error("cannot create directory " + dir + ": " + ec.message());
-  std::vector<std::pair<std::string, std::string>> files;
-  for (const auto& snap : snapshots)
-    for (auto& file : fieldSnapshotFiles(dir, snap)) files.push_back(std::move(file));
-  files.emplace_back(dir + "/trajectory.csv", trajectoryCsv(flight));
-  files.emplace_back(dir + "/obstacles.csv", obstaclesCsv(flight));
-  // metrics.json last: its presence says the flight's outputs are complete.
-  files.emplace_back(dir + "/metrics.json", toJson(flight.metrics) + "\n");
-  writeFilesTogether(files);  // all of them or none
+  if (ec) throw OutputError("cannot create directory " + dir + ": " + ec.message());
+  FlightFiles files(dir);
+  files.commit(flight, snapshots);
 }
 
 FieldSnapshot fieldSnapshot(const Simulator& simulator, const Scenario& scenario,
@@ -111,7 +171,12 @@ std::vector<std::pair<std::string, std::string>> fieldSnapshotFiles(const std::s
   const double margin = 40.0;
   lo -= Vec2(margin, margin);
   hi += Vec2(margin, margin);
-  const int nx = 240, ny = int(std::ceil(nx * (hi.y() - lo.y()) / (hi.x() - lo.x())));
+  // At most kCells intervals along the longer side, cells square: the file is bounded (about
+  // 58,000 points) however far apart the scene's members and obstacles are.
+  constexpr int kCells = 240;
+  const double w = hi.x() - lo.x(), h = hi.y() - lo.y();
+  const int nx = w >= h ? kCells : std::max(1, int(std::ceil(kCells * w / h)));
+  const int ny = w >= h ? std::max(1, int(std::ceil(kCells * h / w))) : kCells;
   std::ostringstream csv;
   csv << "x,y,phi\n";
   for (int j = 0; j <= ny; ++j) {

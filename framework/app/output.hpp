@@ -2,6 +2,7 @@
 // Output files of a flight, each written to a temporary name and renamed, so that an interrupted
 // run never leaves a half-written file.
 
+#include <memory>
 #include <string>
 #include <utility>
 #include <vector>
@@ -38,8 +39,27 @@ void writeFieldSnapshot(const std::string& dir, const FieldSnapshot& snapshot);
 std::vector<std::pair<std::string, std::string>> fieldSnapshotFiles(const std::string& dir,
                                                                     const FieldSnapshot& snapshot);
 
+/// A flight's files in DIR (an existing directory), the samples streamed into trajectory.csv and
+/// obstacles.csv as the simulator makes them (Simulator::streamSamplesTo), so that a long flight
+/// needs no memory for them: nothing appears in DIR until commit(), and then metrics.json,
+/// trajectory.csv, obstacles.csv and the field files of `snapshots` all together or none
+/// (commitTogether). Destroyed uncommitted, it leaves nothing behind. Errors throw OutputError.
+class FlightFiles : public SampleSink {
+ public:
+  explicit FlightFiles(const std::string& dir);
+  ~FlightFiles() override;
+  void trajectory(const TrajectorySample& sample) override;
+  void obstacle(const ObstacleSample& sample) override;
+  /// Adds the samples still kept in `flight` (if it was not streamed) and commits every file.
+  void commit(const Flight& flight, const std::vector<FieldSnapshot>& snapshots = {});
+
+ private:
+  std::string dir_, row_;
+  std::unique_ptr<StagedFile> trajectory_, obstacles_;
+};
+
 /// DIR/metrics.json, DIR/trajectory.csv, DIR/obstacles.csv and the field files of `snapshots`
-/// (DIR is created if missing), all together or none (writeFilesTogether).
+/// (DIR is created if missing), all together or none: FlightFiles of a flight kept in memory.
 void writeFlight(const std::string& dir, const Flight& flight,
                  const std::vector<FieldSnapshot>& snapshots = {});
 

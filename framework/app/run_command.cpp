@@ -5,6 +5,7 @@
 #include <cmath>
 #include <cstdio>
 #include <iostream>
+#include <memory>
 #include <stdexcept>
 
 #include "cli.hpp"
@@ -33,6 +34,7 @@ struct RunOptions {
 
 RunOptions parseRun(const std::vector<std::string>& args) {
   RunOptions o;
+  std::vector<std::string> set;  // the --set arguments, split once all are read
   auto value = [&](std::size_t& i) -> const std::string& {
     if (i + 1 >= args.size()) badArgument("run", args[i], "a value after it");
     return args[++i];
@@ -70,23 +72,7 @@ RunOptions parseRun(const std::vector<std::string>& args) {
     } else if (a == "--seed") {
       o.seed = nonNegativeInteger("run", "--seed", value(i));
     } else if (a == "--set") {
-      const std::string& kv = value(i);
-      const auto eq = kv.find('=');
-      if (eq == std::string::npos || eq == 0)
-        badArgument("run", "--set", "KEY=VALUE, got '" + kv + "'");
-      const std::string key = kv.substr(0, eq), val = kv.substr(eq + 1);
-      if (key.rfind("planner.", 0) == 0) {
-        try {
-          std::size_t used = 0;
-          const double d = std::stod(val, &used);
-          if (used != val.size() || !std::isfinite(d)) throw std::invalid_argument(val);
-          o.planner_overrides.emplace_back(key.substr(8), d);
-        } catch (const std::exception&) {
-          throw InputError("--set", key, "a finite number, got '" + val + "'");
-        }
-      } else {
-        o.scenario_overrides.push_back(kv);
-      }
+      set.push_back(value(i));
     } else if (!a.empty() && a[0] == '-') {
       badArgument("run", a,
                   "one of --planner --config --seed --out --json --set --field-at --time-limit");
@@ -96,6 +82,9 @@ RunOptions parseRun(const std::vector<std::string>& args) {
       badArgument("run", a, "a single scenario file (already have '" + o.scenario + "')");
     }
   }
+  SetArguments split = splitSetArguments("run", set);
+  o.scenario_overrides = std::move(split.scenario);
+  o.planner_overrides = std::move(split.planner);
   if (o.scenario.empty()) badArgument("run", "SCENARIO", "a scenario file");
   if (o.planner.empty()) badArgument("run", "--planner", "a planner name from the configuration");
   if (o.config.empty()) o.config = defaultPlannerConfig();
@@ -116,14 +105,25 @@ int run(const std::vector<std::string>& args) {
   loadPlugins(config);
   const auto& entry = config.find(o.planner);
   auto planner = instantiate(config, o.planner, PlannerRegistry::global(), o.planner_overrides);
-  // An output directory that cannot be made is bad input, found before anything flies.
-  if (!o.out.empty()) createOutputDirectory(o.out, "run");
+  // An output directory that cannot be made is bad input, found before anything flies; it is this
+  // command's until it returns, so what an interrupted run left there can go.
+  std::unique_ptr<DirectoryLock> lock;
+  if (!o.out.empty()) {
+    lock = std::make_unique<DirectoryLock>(o.out, "run");
+    removeTemporaries(o.out);
+  }
 
   // The flight, its files and its report, in a child process: a planner module that crashes or
   // overruns --time-limit ends the command with a message instead of a core dump or a hang, and
   // leaves no output behind (the files are written, atomically, only after the flight).
   auto fly = [&]() -> int {
     Simulator simulator(scenario, *planner, o.seed);
+    // The samples go straight to the output's staged files: a long flight needs no memory for them.
+    std::unique_ptr<FlightFiles> files;
+    if (!o.out.empty()) {
+      files = std::make_unique<FlightFiles>(o.out);
+      simulator.streamSamplesTo(files.get());
+    }
     // Step by step, keeping the swarm's snapshot at each requested time for the field files.
     std::vector<FieldSnapshot> snapshots;
     std::vector<double> pending = o.field_at;
@@ -147,7 +147,7 @@ int run(const std::vector<std::string>& args) {
     if (exec::stopRequested()) throw Stopped{};
     if (!o.out.empty()) {
       try {
-        writeFlight(o.out, flight, snapshots);  // all files or none
+        files->commit(flight, snapshots);  // all files or none
       } catch (const std::exception& e) {
         std::cerr << "e2coop: run: --out " << o.out << ": " << e.what()
                   << "; nothing was written\n";
@@ -181,6 +181,10 @@ int run(const std::vector<std::string>& args) {
           return kStoppedStatus;  // the parent says why
         } catch (const InputError&) {
           return reportError(std::current_exception());
+        } catch (const OutputError& e) {  // a sample that could not be written (e.g. a full disk)
+          std::cerr << "e2coop: run: --out " << o.out << ": " << e.what()
+                    << "; nothing was written\n";
+          return kFailure;
         } catch (const std::exception& e) {
           std::cerr << "e2coop: run: " << who << " failed while flying " << o.scenario << ": "
                     << e.what() << "; nothing was written\n";
@@ -188,6 +192,8 @@ int run(const std::vector<std::string>& args) {
         }
       },
       o.time_limit, exec::stopRequested, 2.0);
+  // A flight that crashed or was stopped from outside did not remove its staged files itself.
+  if (!o.out.empty()) removeTemporaries(o.out);
   using Status = exec::Outcome::Status;
   const bool stopped = (outcome.status == Status::Failed && outcome.exit_code == kStoppedStatus) ||
                        outcome.status == Status::Stopped || outcome.status == Status::TimedOut;

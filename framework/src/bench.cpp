@@ -213,6 +213,7 @@ BenchSpec parseBenchSpec(const std::string& yaml, const std::string& file,
       spec.set.push_back(key + "=" + value);
     }
   }
+  spec.set_from_file = spec.set.size();
   if (const YAML::Node sweep = root["sweep"]) {
     if (!sweep.IsMap()) throw InputError(file, "sweep", "expected a mapping KEY: [values]");
     for (const auto& kv : sweep) {

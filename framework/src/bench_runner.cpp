@@ -3,6 +3,7 @@
 #include <stdlib.h>
 
 #include <algorithm>
+#include <cctype>
 #include <cerrno>
 #include <chrono>
 #include <cmath>
@@ -11,6 +12,8 @@
 #include <cstring>
 #include <filesystem>
 #include <map>
+#include <memory>
+#include <set>
 #include <sstream>
 
 #include "e2coop/errors.hpp"
@@ -18,6 +21,8 @@
 #include "e2coop/files.hpp"
 #include "e2coop/metrics.hpp"
 #include "e2coop/ompl/benchmark.hpp"
+#include "e2coop/params.hpp"
+#include "e2coop/planner_config.hpp"
 #include "e2coop/scenario.hpp"
 
 namespace e2coop {
@@ -85,6 +90,58 @@ std::string shellQuote(const std::string& s) {
   std::string out = "'";
   for (char c : s) out += c == '\'' ? std::string("'\\''") : std::string(1, c);
   return out + "'";
+}
+
+/// The planner.* values of the bench, checked before anything flies, as omplx::benchmarkPoint
+/// applies them: each goes to the planners that declare the parameter and must be valid for every
+/// one of them (in range, an integer where one is needed); a parameter that none of them declares
+/// is a mistake (a misspelt name would otherwise change nothing, silently). Throws InputError
+/// naming the file (or --set) and the key.
+void checkPlannerValues(const BenchSpec& spec, const std::vector<BenchPoint>& points,
+                        const PlannerConfig& config, const PlannerRegistry& registry) {
+  std::vector<std::unique_ptr<LocalPlanner>> planners;
+  for (const auto& name : spec.planners) planners.push_back(instantiate(config, name, registry));
+  auto check = [&](const std::string& file, const std::string& where, const std::string& key,
+                   double value) {
+    bool declared = false;
+    std::vector<std::string> names;
+    for (std::size_t i = 0; i < planners.size(); ++i) {
+      for (const ParamSpec& p : planners[i]->paramSpecs()) {
+        names.push_back(p.name);
+        if (p.name != key) continue;
+        declared = true;
+        try {
+          checkParamValue(p, value);
+        } catch (const std::exception&) {
+          char given[40];
+          std::snprintf(given, sizeof given, "%.17g", value);
+          throw InputError(file, where,
+                           "a value planner '" + spec.planners[i] + "' accepts (range [" +
+                               p.format(p.min) + ", " + p.format(p.max) + "]" +
+                               (p.integer ? ", an integer" : "") + "), got " + given);
+        }
+      }
+    }
+    if (!declared) {
+      const std::string hint = nearestName(key, names);
+      throw InputError(file, where,
+                       "a parameter of one of the planners benched" +
+                           (hint.empty() ? std::string() : " (did you mean '" + hint + "'?)"));
+    }
+  };
+  for (std::size_t i = 0; i < spec.set.size(); ++i) {
+    const std::string& kv = spec.set[i];
+    if (kv.rfind("planner.", 0) != 0) continue;
+    const auto eq = kv.find('=');
+    const std::string key = kv.substr(8, eq - 8);
+    const bool from_file = i < spec.set_from_file;
+    check(from_file ? spec.file : "--set", from_file ? "set.planner." + key : "planner." + key, key,
+          std::stod(kv.substr(eq + 1)));  // a number: checked when the spec and --set were read
+  }
+  std::set<std::pair<std::string, double>> seen;
+  for (const BenchPoint& p : points)
+    for (const auto& [key, value] : p.plannerOverrides())
+      if (seen.emplace(key, value).second) check(spec.file, "sweep.planner." + key, key, value);
 }
 
 /// The scenario overrides of a point: the spec's `set:` (without planner.*) and the sweep's.
@@ -183,10 +240,11 @@ double benchPointTimeLimit(const BenchSpec& spec) {
 
 BenchRunResult runBench(const BenchSpec& spec, const PlannerConfig& config,
                         const PlannerRegistry& registry, const BenchRunOptions& options) {
-  for (const auto& name : spec.planners) instantiate(config, name, registry);
   const std::vector<BenchPoint> all = expandMatrix(spec);
   const std::vector<BenchPoint> points = shard(all, options.shard_k, options.shard_n);
+  checkPlannerValues(spec, points, config, registry);
   for (const auto& p : points) loadScenario(spec.scenario, scenarioOverrides(spec, p));
+  if (options.on_start) options.on_start();
 
   BenchRunResult result;
   result.matrix_points = all.size();
@@ -263,16 +321,35 @@ BenchRunResult runBench(const BenchSpec& spec, const PlannerConfig& config,
     if (::mkdtemp(scratch.data()) == nullptr)
       throw std::runtime_error("cannot write " + result.database + ": " + std::strerror(errno));
     const std::string tmp = (fs::path(scratch) / "results.db").string();
+    // Its error output is read (the last line names the cause, e.g. a full disk); stdout dropped.
     const std::string command = shellQuote(statisticsTool(options.statistics_tool)) + log_args +
-                                " -d " + shellQuote(tmp) + " >/dev/null 2>&1";
+                                " -d " + shellQuote(tmp) + " 2>&1 >/dev/null";
+    std::string said;
+    int status = -1;
+    if (FILE* pipe = ::popen(command.c_str(), "r")) {
+      char buf[4096];
+      for (std::size_t n; (n = std::fread(buf, 1, sizeof buf, pipe)) > 0;) {
+        said.append(buf, n);
+        if (said.size() > 65536) said.erase(0, said.size() - 65536);
+      }
+      status = ::pclose(pipe);
+    }
     std::error_code ec;
-    if (std::system(command.c_str()) != 0 || !fs::exists(tmp)) {
+    if (status != 0 || !fs::exists(tmp)) {
       fs::remove_all(scratch, ec);
-      throw std::runtime_error("ompl_benchmark_statistics failed: " + command);
+      while (!said.empty() && std::isspace(static_cast<unsigned char>(said.back()))) said.pop_back();
+      const std::string last = said.substr(said.find_last_of('\n') == std::string::npos
+                                               ? 0
+                                               : said.find_last_of('\n') + 1);
+      throw OutputError("cannot write " + result.database + ": ompl_benchmark_statistics failed" +
+                        (last.empty() ? std::string() : " (" + quoteInput(last) + ")"));
     }
     fs::rename(tmp, result.database, ec);
     fs::remove_all(scratch, ec);
-    if (ec) throw std::runtime_error("cannot write " + result.database + ": " + ec.message());
+    if (ec) throw OutputError("cannot write " + result.database + ": " + ec.message());
+  } else {
+    result.database.clear();  // nothing finished: no database and no summary
+    return result;
   }
   result.summary = (fs::path(options.out) / "summary.csv").string();
   writeFileAtomically(result.summary, benchSummaryCsv(spec, result.results));

@@ -6,13 +6,17 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
+#include <algorithm>
+#include <cctype>
 #include <cerrno>
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <memory>
 #include <random>
 #include <stdexcept>
+#include <utility>
 
 #include "e2coop/errors.hpp"
 #include "e2coop/exec/process_pool.hpp"
@@ -42,89 +46,109 @@ std::string randomSuffix() {
   return s;
 }
 
-/// Writes `content` to a new temporary file next to `path`, synced; returns its name. Throws
-/// std::runtime_error naming `path`, with nothing left behind.
-std::string writeTemporary(const std::string& path, const std::string& content) {
-  const std::string stem =
-      (fs::path(directoryOf(path)) / ("." + fs::path(path).filename().string() + ".tmp.")).string();
-  std::string tmp;
-  int fd = -1;
-  for (int attempt = 0; attempt < 100 && fd < 0; ++attempt) {
-    tmp = stem + randomSuffix();
-    fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_NOFOLLOW | O_CLOEXEC, 0644);
-    if (fd < 0 && errno != EEXIST) break;
-  }
-  if (fd < 0) throw std::runtime_error("cannot write " + path + ": " + why());
-  auto fail = [&](const std::string& reason) {
-    ::close(fd);
-    ::unlink(tmp.c_str());
-    throw std::runtime_error("cannot write " + path + ": " + reason);
-  };
-  const char* data = content.data();
-  std::size_t left = content.size();
-  while (left > 0) {
-    const ssize_t n = ::write(fd, data, left);
-    if (n < 0 && errno == EINTR) continue;
-    if (n <= 0) fail(n < 0 ? why() : "short write");
-    data += n;
-    left -= std::size_t(n);
-  }
-  if (::fsync(fd) != 0) fail(why());
-  if (::close(fd) != 0) {
-    const std::string reason = why();
-    ::unlink(tmp.c_str());
-    throw std::runtime_error("cannot write " + path + ": " + reason);
-  }
-  return tmp;
-}
-
 /// fsync of a directory, so that a rename in it survives a crash. Filesystems that cannot sync a
 /// directory (EINVAL) are let be.
 void syncDirectory(const std::string& dir, const std::string& path) {
   const int fd = ::open(dir.c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC);
-  if (fd < 0) throw std::runtime_error("cannot write " + path + ": cannot open " + dir + ": " + why());
+  if (fd < 0) throw OutputError("cannot write " + path + ": cannot open " + dir + ": " + why());
   const int rc = ::fsync(fd);
   const std::string reason = rc != 0 ? why() : "";
   const int err = errno;
   ::close(fd);
   if (rc != 0 && err != EINVAL && err != EROFS)
-    throw std::runtime_error("cannot write " + path + ": cannot sync " + dir + ": " + reason);
+    throw OutputError("cannot write " + path + ": cannot sync " + dir + ": " + reason);
 }
 
 }  // namespace
+
+StagedFile::StagedFile(std::string path) : path_(std::move(path)) {
+  const std::string stem = (fs::path(directoryOf(path_)) /
+                            ("." + fs::path(path_).filename().string() + ".tmp."))
+                               .string();
+  for (int attempt = 0; attempt < 100 && fd_ < 0; ++attempt) {
+    temporary_ = stem + randomSuffix();
+    fd_ = ::open(temporary_.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_NOFOLLOW | O_CLOEXEC, 0644);
+    if (fd_ < 0 && errno != EEXIST) break;
+  }
+  if (fd_ < 0) throw OutputError("cannot write " + path_ + ": " + why());
+}
+
+StagedFile::~StagedFile() {
+  if (fd_ >= 0) ::close(fd_);
+  if (!temporary_.empty()) ::unlink(temporary_.c_str());
+}
+
+void StagedFile::append(std::string_view data) {
+  constexpr std::size_t kBlock = std::size_t(1) << 20;
+  if (fd_ < 0) throw OutputError("cannot write " + path_ + ": already committed");
+  if (buffer_.size() + data.size() < kBlock) {
+    buffer_.append(data);
+    return;
+  }
+  flush();
+  writeOut(data);  // a large piece goes out as it is, not through the buffer
+}
+
+void StagedFile::flush() {
+  writeOut(buffer_);
+  buffer_.clear();
+}
+
+void StagedFile::writeOut(std::string_view data) {
+  while (!data.empty()) {
+    const ssize_t n = ::write(fd_, data.data(), data.size());
+    if (n < 0 && errno == EINTR) continue;
+    if (n <= 0) throw OutputError("cannot write " + path_ + ": " + (n < 0 ? why() : "short write"));
+    data.remove_prefix(std::size_t(n));
+  }
+}
+
+void StagedFile::finish() {
+  flush();
+  if (::fsync(fd_) != 0) throw OutputError("cannot write " + path_ + ": " + why());
+  const int fd = fd_;
+  fd_ = -1;
+  if (::close(fd) != 0) throw OutputError("cannot write " + path_ + ": " + why());
+}
+
+void commitTogether(const std::vector<StagedFile*>& files) {
+  std::vector<std::string> renamed;
+  try {
+    for (StagedFile* f : files) f->finish();
+    for (StagedFile* f : files) {
+      if (std::rename(f->temporary_.c_str(), f->path_.c_str()) != 0)
+        throw OutputError("cannot write " + f->path_ + ": cannot rename " + f->temporary_ + ": " +
+                          why());
+      f->temporary_.clear();
+      renamed.push_back(f->path_);
+    }
+    std::vector<std::string> synced;
+    for (StagedFile* f : files) {
+      const std::string dir = directoryOf(f->path_);
+      if (std::find(synced.begin(), synced.end(), dir) != synced.end()) continue;
+      syncDirectory(dir, f->path_);
+      synced.push_back(dir);
+    }
+  } catch (...) {
+    // The temporaries go with their StagedFiles; what was renamed already goes now.
+    for (const auto& r : renamed) ::unlink(r.c_str());
+    throw;
+  }
+}
 
 void writeFileAtomically(const std::string& path, const std::string& content) {
   writeFilesTogether({{path, content}});
 }
 
 void writeFilesTogether(const std::vector<std::pair<std::string, std::string>>& files) {
-  std::vector<std::string> temporaries, renamed;
-  auto undo = [&] {
-    for (const auto& t : temporaries) ::unlink(t.c_str());
-    for (const auto& r : renamed) ::unlink(r.c_str());
-  };
-  try {
-    for (const auto& [path, content] : files) temporaries.push_back(writeTemporary(path, content));
-    for (std::size_t i = 0; i < files.size(); ++i) {
-      const std::string& path = files[i].first;
-      if (std::rename(temporaries[i].c_str(), path.c_str()) != 0)
-        throw std::runtime_error("cannot write " + path + ": cannot rename " + temporaries[i] +
-                                 ": " + why());
-      temporaries[i].clear();
-      renamed.push_back(path);
-    }
-    std::vector<std::string> synced;
-    for (const auto& [path, content] : files) {
-      const std::string dir = directoryOf(path);
-      bool done = false;
-      for (const auto& d : synced) done = done || d == dir;
-      if (!done) syncDirectory(dir, path);
-      synced.push_back(dir);
-    }
-  } catch (...) {
-    undo();
-    throw;
+  std::vector<std::unique_ptr<StagedFile>> staged;
+  std::vector<StagedFile*> all;
+  for (const auto& [path, content] : files) {
+    staged.push_back(std::make_unique<StagedFile>(path));
+    staged.back()->append(content);
+    all.push_back(staged.back().get());
   }
+  commitTogether(all);
 }
 
 std::string readFile(const std::string& path) {
@@ -137,11 +161,19 @@ std::string readFile(const std::string& path) {
   return text;
 }
 
+bool isTemporaryName(const std::string& name) {
+  const std::size_t at = name.rfind(".tmp.");
+  if (name.empty() || name[0] != '.' || at == std::string::npos) return false;
+  const std::string suffix = name.substr(at + 5);  // mkdtemp's 6 characters or randomSuffix's 12
+  return suffix.size() >= 6 && suffix.size() <= 12 &&
+         std::all_of(suffix.begin(), suffix.end(),
+                     [](unsigned char c) { return std::isalnum(c) != 0; });
+}
+
 void removeTemporaries(const std::string& dir) {
   std::error_code ec;
   for (const auto& entry : fs::directory_iterator(dir, ec))
-    if (entry.path().filename().string().find(".tmp.") != std::string::npos)
-      fs::remove_all(entry.path(), ec);
+    if (isTemporaryName(entry.path().filename().string())) fs::remove_all(entry.path(), ec);
 }
 
 std::uint64_t fnv1a64(std::string_view data, std::uint64_t hash) {
@@ -189,7 +221,7 @@ DirectoryLock::DirectoryLock(const std::string& dir, const std::string& command)
     fd_ = -1;
     throw InputError(command, "--out " + dir,
                      err == EWOULDBLOCK
-                         ? "another e2coop bench or campaign is using this directory (it holds " +
+                         ? "another e2coop command is using this directory (it holds " +
                                path + "); wait for it to finish or use another --out"
                          : "cannot lock the directory (" + path + "): " + std::strerror(err));
   }

@@ -3,6 +3,7 @@
 #include <yaml-cpp/yaml.h>
 
 #include <algorithm>
+#include <cctype>
 #include <cerrno>
 #include <cmath>
 #include <cstdio>
@@ -166,6 +167,33 @@ std::unique_ptr<LocalPlanner> instantiate(
     apply(config.file, "planner_configs." + name + "." + key, key, value);
   for (const auto& [key, value] : overrides) apply("--set", "planner." + key, key, value);
   return planner;
+}
+
+SetArguments splitSetArguments(const std::string& command,
+                               const std::vector<std::string>& assignments) {
+  SetArguments out;
+  for (const std::string& kv : assignments) {
+    const auto eq = kv.find('=');
+    if (eq == std::string::npos || eq == 0)
+      throw InputError(command, "--set", "expected KEY=VALUE, got '" + quoteInput(kv) + "'");
+    const std::string key = kv.substr(0, eq), value = kv.substr(eq + 1);
+    if (key.rfind("planner.", 0) != 0) {
+      out.scenario.push_back(kv);
+      continue;
+    }
+    double d = 0.0;
+    std::size_t used = 0;
+    try {
+      d = std::stod(value, &used);
+    } catch (const std::exception&) {
+      used = 0;
+    }
+    if (value.empty() || used != value.size() || !std::isfinite(d) ||
+        std::isspace(static_cast<unsigned char>(value[0])))
+      throw InputError("--set", quoteInput(key), "a finite number, got '" + quoteInput(value) + "'");
+    out.planner.emplace_back(key.substr(8), d);
+  }
+  return out;
 }
 
 }  // namespace e2coop

@@ -106,6 +106,8 @@ const ReferenceFlight& referenceFlight(const Scenario& scenario, std::uint64_t s
   NoPlanner planner;
   Simulator simulator(reference, planner, seed);
   simulator.setReferenceEnergy(false);  // the reference of the reference is itself
+  DiscardSamples discard;               // only its energies and time are wanted
+  simulator.streamSamplesTo(&discard);
   const Flight flight = simulator.run();
   auto r = std::make_unique<ReferenceFlight>();
   r->flight_energy = flight.metrics.flight_energy;

@@ -367,10 +367,32 @@ class Simulator::Recorder {
 
   void samples(double t, const std::vector<UavState>& members, const std::vector<Mode>& modes,
                const std::vector<ObstacleState>& obstacles) {
-    for (std::size_t i = 0; i < members.size(); ++i)
-      flight_.trajectory.push_back({t, int(i), members[i], modes[i]});
-    for (std::size_t j = 0; j < obstacles.size(); ++j)
-      flight_.obstacles.push_back({t, int(j), obstacles[j].position});
+    for (std::size_t i = 0; i < members.size(); ++i) {
+      const TrajectorySample sample{t, int(i), members[i], modes[i]};
+      if (sink_) {
+        sink_->trajectory(sample);
+      } else {
+        flight_.trajectory.push_back(sample);
+      }
+    }
+    for (std::size_t j = 0; j < obstacles.size(); ++j) {
+      const ObstacleSample sample{t, int(j), obstacles[j].position};
+      if (sink_) {
+        sink_->obstacle(sample);
+      } else {
+        flight_.obstacles.push_back(sample);
+      }
+    }
+  }
+
+  void streamTo(SampleSink* sink) {
+    sink_ = sink;
+    if (!sink_) return;
+    // Each kind in its own time order (a sink keeps the two kinds apart, as the files do).
+    for (const auto& sample : flight_.trajectory) sink_->trajectory(sample);
+    for (const auto& sample : flight_.obstacles) sink_->obstacle(sample);
+    flight_.trajectory = {};
+    flight_.obstacles = {};
   }
 
   void motion(std::size_t i, const Arc& arc, double jump, const StepEnergy& e, bool avoiding,
@@ -536,6 +558,7 @@ class Simulator::Recorder {
   }
 
   const Scenario& scenario_;
+  SampleSink* sink_ = nullptr;  ///< null: samples are kept in flight_
   std::vector<UavMetrics> uavs_;
   std::vector<double> plan_times_us_;
   std::map<Key, SafetyEpisode> open_;
@@ -745,6 +768,8 @@ void Simulator::updateThreats() {
       if (!passed[i]) modes_[i] = Mode::Avoiding;
   }
 }
+
+void Simulator::streamSamplesTo(SampleSink* sink) { recorder_->streamTo(sink); }
 
 void Simulator::record() { recorder_->samples(time_, members_, modes_, obstacles_); }
 

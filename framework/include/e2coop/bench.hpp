@@ -24,6 +24,9 @@ struct BenchSpec {
   std::uint64_t seed = 1;
   double time_limit = 60.0;  ///< s of wall time per run before OMPL records a timeout
   std::vector<std::string> set;  ///< overrides applied to every point (KEY=VALUE)
+  /// How many of `set`'s entries are the file's `set:`; the ones after them came from the
+  /// command's --set (for messages that name where a value came from).
+  std::size_t set_from_file = 0;
   std::vector<BenchSweep> sweep;
 };
 

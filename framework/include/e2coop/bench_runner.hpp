@@ -20,6 +20,9 @@ struct BenchRunOptions {
   std::string out;  ///< the output directory (logs/, results.db, summary.csv)
   int jobs = 1;     ///< worker processes
   int shard_k = 1, shard_n = 1;  ///< run every n-th point, starting at k - 1 (1-based)
+  /// Called once the bench's input is checked (the planners, their planner.* values, every
+  /// point's scenario) and before the output directory is touched.
+  std::function<void()> on_start;
   /// Called once before the workers start (points already done when resuming, points in this
   /// shard), then after each finished point.
   std::function<void(std::size_t, std::size_t)> on_progress;
@@ -45,7 +48,7 @@ struct BenchRunResult {
   int failures = 0;   ///< points whose worker failed (crashed, threw, timed out)
   int bad_input = 0;  ///< of those, bad input (a scenario override or configuration)
   bool interrupted = false;
-  std::string logs, database, summary;  ///< paths
+  std::string logs, database, summary;  ///< paths; database and summary empty when no point finished
   double wall_s = 0.0;
 };
 

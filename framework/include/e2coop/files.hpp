@@ -4,6 +4,7 @@
 // commands out of one output directory.
 
 #include <cstdint>
+#include <stdexcept>
 #include <string>
 #include <string_view>
 #include <utility>
@@ -11,23 +12,64 @@
 
 namespace e2coop {
 
+/// A file that could not be written (disk full, permissions, a vanished directory): what() names
+/// the file and why.
+struct OutputError : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+
+/// A file written piece by piece under a temporary name next to `path` (".NAME.tmp.XXXXXX",
+/// created with O_EXCL|O_NOFOLLOW), which appears under `path` only when committed
+/// (commitTogether); destroyed uncommitted, it leaves nothing behind. For outputs too large to
+/// hold in memory (a long flight's trajectory). Errors throw OutputError naming `path`.
+class StagedFile {
+ public:
+  explicit StagedFile(std::string path);
+  ~StagedFile();
+  StagedFile(const StagedFile&) = delete;
+  StagedFile& operator=(const StagedFile&) = delete;
+
+  /// Appends `data` (buffered; written out in blocks of about 1 MiB).
+  void append(std::string_view data);
+  const std::string& path() const { return path_; }
+
+ private:
+  friend void commitTogether(const std::vector<StagedFile*>& files);
+  void flush();
+  void writeOut(std::string_view data);
+  /// Flushes, syncs and closes the temporary (before the rename).
+  void finish();
+
+  std::string path_, temporary_, buffer_;
+  int fd_ = -1;
+};
+
+/// Renames every staged file over its target so that they appear together or not at all: each is
+/// flushed and synced first, then each is renamed, then the directories are synced; when anything
+/// fails, every temporary and every file renamed so far is removed, and OutputError names the file
+/// and why.
+void commitTogether(const std::vector<StagedFile*>& files);
+
 /// Writes `content` to `path` atomically: to a new file with an unpredictable name in the
 /// target's directory (".NAME.tmp.XXXXXX", created with O_EXCL|O_NOFOLLOW, so a planted file or
 /// symlink is never written through), synced, renamed over `path`, then the directory synced. On
-/// any failure the temporary is removed and std::runtime_error names `path` and why.
+/// any failure the temporary is removed and OutputError names `path` and why.
 void writeFileAtomically(const std::string& path, const std::string& content);
 
-/// Writes every (path, content) so that they appear together or not at all: every temporary is
-/// written and synced first, then each is renamed; when anything fails, every temporary and every
-/// file renamed so far is removed, and std::runtime_error names the file and why.
+/// Writes every (path, content) so that they appear together or not at all (commitTogether of
+/// StagedFiles holding the contents).
 void writeFilesTogether(const std::vector<std::pair<std::string, std::string>>& files);
 
 /// The whole file as text (an empty file is ""). Throws std::runtime_error naming the file when it
 /// cannot be read.
 std::string readFile(const std::string& path);
 
-/// Removes what an interrupted writer left in `dir`: every entry whose name holds ".tmp.". Safe
-/// only while holding the directory's DirectoryLock (nobody else is writing there).
+/// Whether `name` (a file name, no directory) is one of this project's temporaries:
+/// ".NAME.tmp.XXXXXX" with 6 to 12 letters or digits after the last ".tmp.".
+bool isTemporaryName(const std::string& name);
+/// Removes what an interrupted writer left in `dir`: every entry with a temporary's name
+/// (isTemporaryName). Safe only while holding the directory's DirectoryLock (nobody else is
+/// writing there).
 void removeTemporaries(const std::string& dir);
 
 /// FNV-1a, 64 bits, of `data`, continuing from `hash`.
@@ -38,7 +80,7 @@ std::string hex64(std::uint64_t value);
 /// An exclusive lock on an output directory for a whole run: flock(LOCK_EX|LOCK_NB) on DIR/.lock,
 /// held by this process only (O_CLOEXEC, and closed in the children the exec layer forks). Creates
 /// DIR when missing. Throws InputError("COMMAND", "--out DIR", ...): DIR cannot be created or is
-/// not a directory, or another e2coop bench or campaign is using it.
+/// not a directory, or another e2coop command (bench, campaign, run --out) is using it.
 class DirectoryLock {
  public:
   DirectoryLock(const std::string& dir, const std::string& command);

@@ -49,4 +49,16 @@ std::unique_ptr<LocalPlanner> instantiate(
     const PlannerConfig& config, const std::string& name, const PlannerRegistry& registry,
     const std::vector<std::pair<std::string, double>>& overrides = {});
 
+/// `--set KEY=VALUE` arguments, as `e2coop run` and `e2coop bench` take them: KEY planner.NAME goes
+/// to the planner (its VALUE a finite number), any other KEY to the scenario (the loader checks
+/// it). Throws InputError, one line:
+///   COMMAND: --set: expected KEY=VALUE, got 'x'
+///   --set: planner.NAME: a finite number, got 'x'
+struct SetArguments {
+  std::vector<std::string> scenario;                         ///< KEY=VALUE, in the given order
+  std::vector<std::pair<std::string, double>> planner;       ///< (NAME, value), in the given order
+};
+SetArguments splitSetArguments(const std::string& command,
+                               const std::vector<std::string>& assignments);
+
 }  // namespace e2coop

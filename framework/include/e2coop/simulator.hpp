@@ -34,8 +34,25 @@ struct ObstacleSample {
 
 struct Flight {
   FlightMetrics metrics;
+  /// Every sample of the flight, unless they were streamed (Simulator::streamSamplesTo).
   std::vector<TrajectorySample> trajectory;
   std::vector<ObstacleSample> obstacles;
+};
+
+/// Where a flight's samples go when they are not kept in the Flight: a long flight's samples need
+/// not fit in memory (Simulator::streamSamplesTo). Each sample is handed over once, in time order.
+class SampleSink {
+ public:
+  virtual ~SampleSink() = default;
+  virtual void trajectory(const TrajectorySample& sample) = 0;
+  virtual void obstacle(const ObstacleSample& sample) = 0;
+};
+
+/// Drops every sample: for flights of which only the metrics are wanted.
+class DiscardSamples final : public SampleSink {
+ public:
+  void trajectory(const TrajectorySample&) override {}
+  void obstacle(const ObstacleSample&) override {}
 };
 
 /// The shared NOMINAL guidance: steer toward the formation slot ahead of the swarm centre with
@@ -102,6 +119,10 @@ class Simulator {
   /// are measured (on by default; the reference flight itself, which needs only its energy, turns
   /// both off).
   void setReferenceEnergy(bool on) { reference_energy_ = on; }
+  /// Hands every sample from now on to `sink` instead of keeping it in the Flight (the samples
+  /// kept so far are handed over first); null keeps them again. `sink` must outlive the
+  /// simulator's stepping. Samples are never read back: the flight is the same either way.
+  void streamSamplesTo(SampleSink* sink);
   /// Distance of the swarm centre to the destination, m.
   double distanceToGoal() const;
   /// Total turning energy so far, J.

@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cctype>
 #include <cmath>
+#include <cstdio>
 #include <sstream>
 
 #include "e2coop/errors.hpp"
@@ -63,6 +64,19 @@ std::string experimentName(const BenchSpec& spec, const BenchPoint& point) {
   return name;
 }
 
+/// A number as the text OMPL's setParam takes exactly: an integral value without exponent or
+/// decimal point (OMPL reads integer parameters with std::stoi, which takes "1e+09" for 1), any
+/// other with 17 significant digits.
+std::string paramText(double v) {
+  char buf[48];
+  if (v == std::floor(v) && std::abs(v) < 1e15) {
+    std::snprintf(buf, sizeof buf, "%.0f", v);
+  } else {
+    std::snprintf(buf, sizeof buf, "%.17g", v);
+  }
+  return buf;
+}
+
 }  // namespace
 
 const char* omplVersion() { return E2COOP_OMPL_VERSION; }
@@ -71,16 +85,17 @@ std::string benchmarkPoint(const BenchSpec& spec, const BenchPoint& point,
                            const PlannerConfig& config, const PlannerRegistry& registry) {
   // `set:` entries apply to every point: planner.KEY to the planners, the rest to the scenario.
   std::vector<std::string> overrides;
-  std::vector<std::pair<std::string, std::string>> planner_set;
+  std::vector<std::pair<std::string, double>> planner_values;
   for (const auto& kv : spec.set) {
     if (kv.rfind("planner.", 0) == 0) {
       const auto eq = kv.find('=');
-      planner_set.emplace_back(kv.substr(8, eq - 8), kv.substr(eq + 1));
+      planner_values.emplace_back(kv.substr(8, eq - 8), std::stod(kv.substr(eq + 1)));
     } else {
       overrides.push_back(kv);
     }
   }
   for (const auto& o : point.scenarioOverrides()) overrides.push_back(o);
+  for (const auto& v : point.plannerOverrides()) planner_values.push_back(v);
   const Scenario scenario = loadScenario(spec.scenario, overrides);
   auto setup = makeSwarmSetup(scenario);
 
@@ -88,19 +103,13 @@ std::string benchmarkPoint(const BenchSpec& spec, const BenchPoint& point,
   for (const auto& [key, value] : point.values) benchmark.addExperimentParameter(parameterName(key), typeOf(value), value);
   for (const auto& name : spec.planners) {
     ob::PlannerPtr planner = instantiateOmpl(config, name, registry, setup->getSpaceInformation());
-    for (const auto& [key, value] : planner_set) {
-      // Only planners that declare the parameter take it (a comparison sets E2Coop's alone).
-      if (planner->params().hasParam(key) && !planner->params().setParam(key, value))
-        throw InputError(spec.file, "set.planner." + key,
-                         "a value planner '" + name + "' accepts, got " + value);
-    }
-    for (const auto& [key, value] : point.plannerOverrides()) {
-      std::ostringstream text;
-      text.precision(17);
-      text << value;
-      if (!planner->params().setParam(key, text.str()))
-        throw InputError(spec.file, "sweep.planner." + key,
-                         "a value planner '" + name + "' accepts, got " + text.str());
+    // Only planners that declare a parameter take it (a comparison sets E2Coop's alone); the
+    // values were checked against them before anything flew (checkPlannerValues, bench_runner).
+    for (const auto& [key, value] : planner_values) {
+      const std::string text = paramText(value);
+      if (planner->params().hasParam(key) && !planner->params().setParam(key, text))
+        throw InputError(spec.file, "planner." + key,
+                         "a value planner '" + name + "' accepts, got " + text);
     }
     // Each flight in its own process: a module that crashes or never returns costs one failed run
     // (Crash, Timeout), not the sweep.

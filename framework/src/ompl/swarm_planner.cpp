@@ -47,6 +47,8 @@ Flight fly(const Scenario& scenario, LocalPlanner& local, unsigned long seed, co
            const std::string& type, const std::function<bool()>& stop,
            const std::function<void(const Simulator&)>& on_step, bool& stopped) {
   Simulator sim(scenario, local, seed);
+  DiscardSamples discard;  // the path is made from on_step's states; the samples are not needed
+  sim.streamSamplesTo(&discard);
   on_step(sim);
   while (!sim.finished()) {
     if (stop()) {
