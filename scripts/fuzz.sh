@@ -3,6 +3,8 @@
 # file with its matrix) and the `--set` arguments (fuzz_set) with libFuzzer under ASan and UBSan.
 #
 #   bash scripts/fuzz.sh [SECONDS_PER_TARGET]     default 20 s per target (CI); longer by hand
+#   FUZZ_RUNS=1000000 bash scripts/fuzz.sh       a number of executions per target instead of a time
+#   FUZZ_TARGETS="fuzz_set fuzz_scenario" ...    only these targets
 #
 # Configures a separate clang build (FUZZ_BUILD_DIR, default build-fuzz/) of the project with
 # -DE2COOP_FUZZ=ON and the sanitizers plus coverage on every target, builds fuzz_scenario,
@@ -23,6 +25,18 @@ build_dir="${FUZZ_BUILD_DIR:-build-fuzz}"
 case "$build_dir" in /*) ;; *) build_dir="$here/$build_dir" ;; esac
 jobs="$(nproc 2>/dev/null || echo 2)"
 targets=(fuzz_scenario fuzz_planner_config fuzz_bench_spec fuzz_set)
+if [ -n "${FUZZ_TARGETS:-}" ]; then
+  read -r -a chosen <<<"$FUZZ_TARGETS"
+  for t in "${chosen[@]}"; do
+    case " ${targets[*]} " in *" $t "*) ;; *) echo "fuzz.sh: FUZZ_TARGETS: unknown target '$t' (one of ${targets[*]})" >&2; exit 2 ;; esac
+  done
+  targets=("${chosen[@]}")
+fi
+run_budget="${FUZZ_RUNS:-}"
+if [ -n "$run_budget" ] && { ! [[ "$run_budget" =~ ^[0-9]+$ ]] || [ "$run_budget" -lt 1 ]; }; then
+  echo "fuzz.sh: FUZZ_RUNS: expected a positive number of executions, got '$run_budget'" >&2
+  exit 2
+fi
 
 if ! [[ "$seconds" =~ ^[0-9]+$ ]] || [ "$seconds" -lt 1 ]; then
   echo "usage: bash scripts/fuzz.sh [SECONDS_PER_TARGET]" >&2
@@ -80,9 +94,15 @@ for target in "${targets[@]}"; do
   dict=()
   [ -f "fuzz/dictionaries/$name.dict" ] && dict=("-dict=fuzz/dictionaries/$name.dict")
   log="$build_dir/$target.log"
-  echo "fuzz.sh: $target for ${seconds} s (log: $log)"
+  budget=(-max_total_time="$seconds")
+  what="${seconds} s"
+  if [ -n "$run_budget" ]; then
+    budget=(-runs="$run_budget")
+    what="$run_budget runs"
+  fi
+  echo "fuzz.sh: $target for $what (log: $log)"
   status=0
-  "$fuzz_bin/$target" "${inputs[@]}" "${dict[@]}" -max_total_time="$seconds" -timeout=5 \
+  "$fuzz_bin/$target" "${inputs[@]}" "${dict[@]}" "${budget[@]}" -timeout=5 \
     -rss_limit_mb=2048 -max_len=4096 -print_final_stats=1 -artifact_prefix="$artifacts" \
     >"$log" 2>&1 || status=$?
   runs="$(sed -n 's/^stat::number_of_executed_units: *//p' "$log" | tail -1)"
@@ -101,4 +121,4 @@ if [ ${#failed[@]} -gt 0 ]; then
   echo "fuzz.sh: findings in ${failed[*]}" >&2
   exit 1
 fi
-echo "fuzz.sh: ${#targets[@]} targets, ${seconds} s each, no finding"
+echo "fuzz.sh: ${#targets[@]} targets, ${what} each, no finding"

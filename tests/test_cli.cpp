@@ -655,6 +655,37 @@ TEST(CliOutput, ALongFlightStreamsItsSamplesToDiskAndAnInterruptLeavesNothing) {
   fs::remove(err);
 }
 
+// Found by scripts/probe.sh: a bench whose point logs did not fit on the disk exited 1 with no
+// e2coop: line (only a note that the sweep goes on) and printed an empty table naming a results.db
+// that was never written.
+TEST(CliOutput, ABenchOnAFullDiskSaysSoInOneLineAndWritesNoEmptyResults) {
+  const std::string mount = tempPath("bench_tmpfs");
+  fs::create_directories(mount);
+  if (std::system(("mount -t tmpfs -o size=8k tmpfs " + quote(mount) + " 2>/dev/null").c_str()) != 0) {
+    fs::remove_all(mount);
+    GTEST_SKIP() << "no tmpfs can be mounted here (not root)";
+  }
+  const std::string file = writeTemp("bench_full.yaml", "name: full\nscenario: " + kFront +
+                                                            "\nplanners: [FFPSO]\nruns: 1\n");
+  const std::string out = mount + "/out";
+  const Result r = runCli({"bench", file, "--out", out, "--jobs", "1"});
+  EXPECT_EQ(r.status, 1) << r.err;
+  std::size_t ours = 0;
+  for (const auto& line : lines(r.err)) ours += line.rfind("e2coop:", 0) == 0;
+  EXPECT_EQ(ours, 1u) << r.err;
+  EXPECT_NE(r.err.find("e2coop: bench: none of the 1 matrix points finished"), std::string::npos)
+      << r.err;
+  EXPECT_NE(r.err.find("No space left on device"), std::string::npos) << r.err;  // the point's note
+  EXPECT_TRUE(r.out.empty()) << r.out;
+  EXPECT_FALSE(fs::exists(out + "/summary.csv"));
+  EXPECT_FALSE(fs::exists(out + "/results.db"));
+  EXPECT_FALSE(hasTempLeftovers(out));
+  EXPECT_FALSE(hasTempLeftovers(out + "/logs"));
+  std::system(("umount " + quote(mount)).c_str());
+  fs::remove_all(mount);
+  fs::remove(file);
+}
+
 TEST(CliRun, VersionIsTheFrameworkVersion) {
   const Result r = runCli({"--version"});
   EXPECT_EQ(r.status, 0);
