@@ -383,8 +383,9 @@ probe "item4: long 20-member flight" resource --status 1 --max-rss 100 --max-tim
   --only-lock "$WORK/item4_long" -- \
   "$BIN" run "$FRONT" --planner FFPSO --set swarm.count=20 --set 'swarm.destination=[1000000,0]' \
   --set max_time=200000 --time-limit 5 --out "$WORK/item4_long"
-# The --field-at grid grew with the scenario's extent: two members 100 km apart gave a 314 MB CSV.
-printf 'name: far_apart\nmax_time: 4\nswarm: {count: 2, radius: 50000, destination: [400, 0]}\n' \
+# The --field-at grid grew with the scenario's extent: two members 100 km apart, one north of the
+# other (a scene taller than wide), gave a 464 MB CSV.
+printf 'name: far_apart\nmax_time: 4\nswarm: {formation: members, members: [[0, 0], [0, 100000]], destination: [400, 0]}\n' \
   >"$WORK/far_apart.yaml"
 check_field_size() {
   local f big="" any=0
@@ -398,7 +399,7 @@ check_field_size() {
 }
 probe "item4: --field-at, members 100 km apart" resource --max-rss 300 --max-time 20 \
   --check check_field_size -- \
-  "$BIN" run "$WORK/far_apart.yaml" --planner E2Coop --field-at 1 --out "$WORK/item4_field"
+  "$BIN" run "$WORK/far_apart.yaml" --planner FFPSO --field-at 1 --out "$WORK/item4_field"
 
 # --- issue 15 item 5: bad values that failed late -------------------------------------------------
 probe "item5: --set swarm.speed=1e308" bad-input --msg swarm.speed -- \

@@ -14,6 +14,7 @@
 #include <fstream>
 #include <initializer_list>
 #include <regex>
+#include <set>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -684,6 +685,34 @@ TEST(CliOutput, ABenchOnAFullDiskSaysSoInOneLineAndWritesNoEmptyResults) {
   std::system(("umount " + quote(mount)).c_str());
   fs::remove_all(mount);
   fs::remove(file);
+}
+
+// Issue 15 item 4: the --field-at grid grew with the scene's height (two members 100 km apart, one
+// north of the other, wrote a 464 MB CSV); it is at most 241 points along the longer side.
+TEST(CliOutput, TheFieldGridIsBoundedHoweverFarApartTheMembersAre) {
+  const std::string scenario = writeTemp(
+      "tall.yaml",
+      "max_time: 2\nswarm: {formation: members, members: [[0, 0], [0, 100000]], destination: [400, 0]}\n");
+  const std::string out = tempPath("tall_out");
+  const Result r = runCli({"run", scenario, "--planner", "FFPSO", "--field-at", "1", "--out", out});
+  ASSERT_EQ(r.status, 0) << r.err;
+  std::set<std::string> xs, ys;
+  std::ifstream csv(out + "/field_1.0.csv");
+  std::string line;
+  std::getline(csv, line);
+  EXPECT_EQ(line, "x,y,phi");
+  std::size_t points = 0;
+  while (std::getline(csv, line)) {
+    const auto a = line.find(','), b = line.find(',', a + 1);
+    xs.insert(line.substr(0, a));
+    ys.insert(line.substr(a + 1, b - a - 1));
+    ++points;
+  }
+  EXPECT_EQ(ys.size(), 241u);  // the longer side: 240 intervals
+  EXPECT_LE(xs.size(), 241u);
+  EXPECT_EQ(points, xs.size() * ys.size());
+  fs::remove_all(out);
+  fs::remove(scenario);
 }
 
 TEST(CliRun, VersionIsTheFrameworkVersion) {
