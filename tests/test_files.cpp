@@ -96,21 +96,25 @@ int withFileSizeLimit(rlim_t limit, const std::function<int()>& body) {
   return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
 }
 
+/// Whether `write`, run with files limited to `limit` bytes, fails with an error that names
+/// `name`: 0 when it does, 1 when the error names something else, 2 when it does not fail.
+int failsNaming(rlim_t limit, const std::string& name, const std::function<void()>& write) {
+  return withFileSizeLimit(limit, [&] {
+    try {
+      write();
+    } catch (const std::runtime_error& e) {  // OutputError is one
+      return std::string(e.what()).find(name) != std::string::npos ? 0 : 1;
+    }
+    return 2;
+  });
+}
+
 TEST(WriteFileAtomically, AFullDiskLeavesNoTemporaryAndNamesTheFile) {
   const std::string dir = temp("full");
   const std::string target = dir + "/metrics.json";
-  EXPECT_EQ(withFileSizeLimit(100,
-                              [&] {
-                                try {
-                                  writeFileAtomically(target, std::string(1000, 'x'));
-                                } catch (const std::runtime_error& e) {
-                                  return std::string(e.what()).find(target) != std::string::npos
-                                             ? 0
-                                             : 1;
-                                }
-                                return 2;
-                              }),
-            0);
+  EXPECT_EQ(failsNaming(100, target, [&] {
+    writeFileAtomically(target, std::string(1000, 'x'));
+  }), 0);
   EXPECT_EQ(entries(dir), 0u);
   // A directory that is a file: nothing is written, the message names the file.
   const std::string file = dir + "/plain";
@@ -128,18 +132,9 @@ TEST(WriteFilesTogether, AllOrNothing) {
   const std::string dir = temp("together");
   const std::vector<std::pair<std::string, std::string>> files = {
       {dir + "/a.csv", "small"}, {dir + "/b.csv", std::string(1000, 'y')}, {dir + "/c.json", "{}"}};
-  EXPECT_EQ(withFileSizeLimit(100,
-                              [&] {
-                                try {
-                                  writeFilesTogether(files);
-                                } catch (const std::runtime_error& e) {
-                                  return std::string(e.what()).find("b.csv") != std::string::npos
-                                             ? 0
-                                             : 1;
-                                }
-                                return 2;
-                              }),
-            0);
+  EXPECT_EQ(failsNaming(100, "b.csv", [&] {
+    writeFilesTogether(files);
+  }), 0);
   EXPECT_EQ(entries(dir), 0u);
   writeFilesTogether(files);
   EXPECT_EQ(entries(dir), 3u);
@@ -180,37 +175,18 @@ TEST(StagedFile, AppearsOnlyWhenCommittedWithEveryPieceInOrder) {
 TEST(StagedFile, AFullDiskWhileAppendingOrCommittingLeavesNothingAndNamesTheFile) {
   const std::string dir = temp("staged_full");
   // While appending: a block written out fails (EFBIG as on a full disk).
-  EXPECT_EQ(withFileSizeLimit(4096,
-                              [&] {
-                                try {
-                                  StagedFile f(dir + "/trajectory.csv");
-                                  for (int k = 0; k < 100000; ++k) f.append("0123456789abcdef\n");
-                                } catch (const OutputError& e) {
-                                  return std::string(e.what()).find(dir + "/trajectory.csv") !=
-                                                 std::string::npos
-                                             ? 0
-                                             : 1;
-                                }
-                                return 2;
-                              }),
-            0);
+  EXPECT_EQ(failsNaming(4096, dir + "/trajectory.csv", [&] {
+    StagedFile f(dir + "/trajectory.csv");
+    for (int k = 0; k < 100000; ++k) f.append("0123456789abcdef\n");
+  }), 0);
   EXPECT_EQ(entries(dir), 0u);
   // While committing: the second file's last bytes do not fit; neither file appears.
-  EXPECT_EQ(withFileSizeLimit(4096,
-                              [&] {
-                                try {
-                                  StagedFile a(dir + "/a.csv"), b(dir + "/b.csv");
-                                  a.append("small");
-                                  b.append(std::string(5000, 'y'));
-                                  commitTogether({&a, &b});
-                                } catch (const OutputError& e) {
-                                  return std::string(e.what()).find("b.csv") != std::string::npos
-                                             ? 0
-                                             : 1;
-                                }
-                                return 2;
-                              }),
-            0);
+  EXPECT_EQ(failsNaming(4096, "b.csv", [&] {
+    StagedFile a(dir + "/a.csv"), b(dir + "/b.csv");
+    a.append("small");
+    b.append(std::string(5000, 'y'));
+    commitTogether({&a, &b});
+  }), 0);
   EXPECT_EQ(entries(dir), 0u);
 }
 
