@@ -618,13 +618,11 @@ TEST(CliOutput, AFullDiskLeavesNoFlightFileBehind) {
   fs::remove_all(mount);
 }
 
-// A long flight's samples go to disk while it flies (issue 15.4: they were all kept in memory,
-// 1.3 GB after 20 s of this flight), and an interrupt leaves neither a file nor a temporary.
-TEST(CliOutput, ALongFlightStreamsItsSamplesToDiskAndAnInterruptLeavesNothing) {
-  const std::string out = tempPath("long_flight");
-  const std::string err = tempPath("long_flight_stderr");
+/// Starts `e2coop run` on a flight that never ends (20 members, a destination 1000 km away) with
+/// --out `out` and stderr to `err`, and waits until its staged trajectory has passed 4 MiB on disk
+/// (about a million samples). Returns the command's pid and the staged file's size.
+std::pair<pid_t, std::uintmax_t> startLongFlight(const std::string& out, const std::string& err) {
   const pid_t pid = ::fork();
-  ASSERT_GE(pid, 0);
   if (pid == 0) {
     const int fd = ::open(err.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
     ::dup2(fd, 2);
@@ -635,15 +633,24 @@ TEST(CliOutput, ALongFlightStreamsItsSamplesToDiskAndAnInterruptLeavesNothing) {
             "max_time=200000", "--out", out.c_str(), static_cast<char*>(nullptr));
     ::_exit(127);
   }
-  // Wait for the staged trajectory to pass 4 MiB on disk (about a million samples).
   std::uintmax_t staged = 0;
-  for (int k = 0; k < 1200 && staged < (4u << 20); ++k) {
+  for (int k = 0; pid > 0 && k < 1200 && staged < (4u << 20); ++k) {
     ::usleep(50000);
     std::error_code ec;
     for (const auto& e : fs::directory_iterator(out, ec))
       if (e.path().filename().string().rfind(".trajectory.csv.tmp.", 0) == 0)
         staged = std::max(staged, e.file_size(ec));
   }
+  return {pid, staged};
+}
+
+// A long flight's samples go to disk while it flies (issue 15.4: they were all kept in memory,
+// 1.3 GB after 20 s of this flight), and an interrupt leaves neither a file nor a temporary.
+TEST(CliOutput, ALongFlightStreamsItsSamplesToDiskAndAnInterruptLeavesNothing) {
+  const std::string out = tempPath("long_flight");
+  const std::string err = tempPath("long_flight_stderr");
+  const auto [pid, staged] = startLongFlight(out, err);
+  ASSERT_GT(pid, 0);
   EXPECT_GE(staged, std::uintmax_t(4u << 20)) << "no staged trajectory grew in " << out;
   EXPECT_FALSE(fs::exists(out + "/trajectory.csv"));
   ::kill(pid, SIGINT);
@@ -652,6 +659,47 @@ TEST(CliOutput, ALongFlightStreamsItsSamplesToDiskAndAnInterruptLeavesNothing) {
   ASSERT_TRUE(WIFEXITED(status));
   EXPECT_EQ(WEXITSTATUS(status), 130) << readFile(err);
   EXPECT_EQ(entryCount(out), 0u) << "files left in " << out;
+  fs::remove_all(out);
+  fs::remove(err);
+}
+
+// kill -9 of the command: its flight dies with it (no orphan keeps writing), and the staged files it
+// left are hidden temporaries that the next run into the directory removes before it flies.
+TEST(CliOutput, AKilledRunLeavesOnlyHiddenTemporariesThatTheNextRunRemoves) {
+  const std::string out = tempPath("killed_flight");
+  const std::string err = tempPath("killed_flight_stderr");
+  const auto [pid, staged] = startLongFlight(out, err);
+  ASSERT_GT(pid, 0);
+  ASSERT_GE(staged, std::uintmax_t(4u << 20)) << "no staged trajectory grew in " << out;
+  ::kill(pid, SIGKILL);
+  int status = 0;
+  ASSERT_EQ(::waitpid(pid, &status, 0), pid);
+  // The flight's process (a child of the killed one) stops with it: the staged file stops growing.
+  std::uintmax_t before = 0, after = 0;
+  auto stagedSize = [&] {
+    std::uintmax_t size = 0;
+    std::error_code ec;
+    for (const auto& e : fs::directory_iterator(out, ec))
+      if (e.path().filename().string().rfind(".trajectory.csv.tmp.", 0) == 0)
+        size += e.file_size(ec);
+    return size;
+  };
+  ::usleep(300000);
+  before = stagedSize();
+  ::usleep(700000);
+  after = stagedSize();
+  EXPECT_EQ(before, after) << "the flight went on writing after its command was killed";
+  EXPECT_FALSE(fs::exists(out + "/trajectory.csv"));
+  EXPECT_FALSE(fs::exists(out + "/metrics.json"));
+  // Only hidden temporaries (and the lock) are left; the next run cleans them and writes its own.
+  for (const auto& e : fs::directory_iterator(out)) {
+    const std::string name = e.path().filename().string();
+    EXPECT_TRUE(name == ".lock" || name.find(".tmp.") != std::string::npos) << name;
+  }
+  const Result r = runCli({"run", kDemo, "--planner", "FFPSO", "--out", out});
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_FALSE(hasTempLeftovers(out));
+  EXPECT_EQ(entryCount(out), 3u);  // metrics.json, trajectory.csv, obstacles.csv
   fs::remove_all(out);
   fs::remove(err);
 }
