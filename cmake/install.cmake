@@ -6,6 +6,7 @@ include(CMakePackageConfigHelpers)
 set(E2COOP_INSTALL_PLUGIN_DIR ${CMAKE_INSTALL_LIBDIR}/e2coop/plugins)
 set(E2COOP_INSTALL_BINDIR ${CMAKE_INSTALL_BINDIR})
 set(E2COOP_INSTALL_CMAKEDIR ${CMAKE_INSTALL_LIBDIR}/cmake/e2coop)
+set(E2COOP_INSTALL_DATA_DIR ${CMAKE_INSTALL_DATADIR}/e2coop)
 
 # Installed binaries find the framework library relative to themselves.
 set_target_properties(e2coop PROPERTIES INSTALL_RPATH "$ORIGIN/../${CMAKE_INSTALL_LIBDIR}")
@@ -39,14 +40,14 @@ install(FILES cmake/E2CoopPlugin.cmake DESTINATION ${E2COOP_INSTALL_CMAKEDIR})
 
 install(DIRECTORY framework/include/ planners/common/include/ planners/e2coop/include/
         DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
-install(FILES benchmarks/planners.yaml DESTINATION ${CMAKE_INSTALL_DATADIR}/e2coop)
-install(DIRECTORY benchmarks/scenarios DESTINATION ${CMAKE_INSTALL_DATADIR}/e2coop)
+install(FILES benchmarks/planners.yaml DESTINATION ${E2COOP_INSTALL_DATA_DIR})
+install(DIRECTORY benchmarks/scenarios DESTINATION ${E2COOP_INSTALL_DATA_DIR})
 
 install(EXPORT e2coopTargets NAMESPACE e2coop:: DESTINATION ${E2COOP_INSTALL_CMAKEDIR})
 configure_package_config_file(cmake/e2coopConfig.cmake.in
   ${PROJECT_BINARY_DIR}/e2coopConfig.cmake
   INSTALL_DESTINATION ${E2COOP_INSTALL_CMAKEDIR}
-  PATH_VARS E2COOP_INSTALL_PLUGIN_DIR E2COOP_INSTALL_BINDIR)
+  PATH_VARS E2COOP_INSTALL_PLUGIN_DIR E2COOP_INSTALL_BINDIR E2COOP_INSTALL_DATA_DIR)
 write_basic_package_version_file(${PROJECT_BINARY_DIR}/e2coopConfigVersion.cmake
   COMPATIBILITY SameMinorVersion)
 install(FILES ${PROJECT_BINARY_DIR}/e2coopConfig.cmake ${PROJECT_BINARY_DIR}/e2coopConfigVersion.cmake

@@ -30,4 +30,31 @@ listing="$("$prefix/bin/e2coop" planners --config "$here/examples/custom_planner
 grep -q "example/Evade" <<<"$listing" || { echo "example/Evade not listed" >&2; exit 1; }
 "$prefix/bin/e2coop" run "$prefix/share/e2coop/scenarios/obstacle_in_front.yaml" --planner Evade \
   --config "$here/examples/custom_planner_plugin/planners.yaml"
+echo "== the package's paths, at the prefix and in a relocated copy of it"
+mkdir -p "$work/paths"
+cat >"$work/paths/CMakeLists.txt" <<'EOF'
+cmake_minimum_required(VERSION 3.16)
+project(e2coop_paths NONE)
+find_package(e2coop REQUIRED)
+file(WRITE "${CMAKE_BINARY_DIR}/paths.txt"
+     "${e2coop_PLUGIN_DIR}\n${e2coop_COMMAND}\n${e2coop_DATA_DIR}\n")
+EOF
+cp -a "$prefix" "$work/moved"
+for root in "$prefix" "$work/moved"; do
+  rm -rf "$work/paths/build"
+  cmake -S "$work/paths" -B "$work/paths/build" -DCMAKE_PREFIX_PATH="$root" >/dev/null
+  { read -r plugin_dir; read -r command; read -r data_dir; } <"$work/paths/build/paths.txt"
+  for path in "$plugin_dir" "$command" "$data_dir"; do
+    case "$(realpath -m "$path")" in
+      "$(realpath "$root")"/*) ;;
+      *) echo "find_package(e2coop) from $root gave $path, outside the prefix" >&2; exit 1 ;;
+    esac
+  done
+  [ -f "$plugin_dir/e2coop_planners.e2coop-plugin" ] || { echo "no modules in $plugin_dir" >&2; exit 1; }
+  [ -x "$command" ] || { echo "$command is not the command" >&2; exit 1; }
+  { [ -f "$data_dir/planners.yaml" ] && [ -d "$data_dir/scenarios" ]; } ||
+    { echo "no planners.yaml and scenarios/ in $data_dir" >&2; exit 1; }
+  "$command" run "$data_dir/scenarios/demo_single.yaml" --planner E2Coop --json >/dev/null
+  echo "$root: $plugin_dir, $command, $data_dir"
+done
 echo "install check: OK"
