@@ -61,6 +61,8 @@ class Conformance : public ::testing::TestWithParam<std::string> {
     // goal in the flight's 40 s. The suite checks conformance, not speed: a budget that holds
     // under load.
     if (planner_->params().hasParam("time_budget_ms")) planner_->params().setParam("time_budget_ms", "20");
+    // A fixed seed: each solve would otherwise draw its own from OMPL's RNG (seeded by time).
+    planner_->params().setParam("seed", "1");
     setup_->setPlanner(planner_);
     setup_->setup();
   }
@@ -92,6 +94,19 @@ TEST_P(Conformance, SolvesClearsAndSolvesAgain) {
   EXPECT_FALSE(setup_->haveSolutionPath());
   ASSERT_EQ(setup_->solve(60.0), ob::PlannerStatus::EXACT_SOLUTION);
   EXPECT_GT(setup_->getSolutionPath().getStateCount(), 10u);
+}
+
+// Issue 16 item 3: the planner data are the flown path, start to end, each state joined to the
+// next, the last a goal vertex when the swarm reached the goal.
+TEST_P(Conformance, ThePlannerDataAreTheFlownPath) {
+  ASSERT_TRUE(setup_->solve(60.0));
+  const auto& path = setup_->getSolutionPath();
+  ob::PlannerData data(setup_->getSpaceInformation());
+  planner_->getPlannerData(data);
+  ASSERT_EQ(data.numVertices(), path.getStateCount());
+  EXPECT_EQ(data.numEdges(), path.getStateCount() - 1);
+  EXPECT_EQ(data.numStartVertices(), 1u);
+  EXPECT_EQ(data.numGoalVertices(), setup_->haveExactSolutionPath() ? 1u : 0u);
 }
 
 TEST_P(Conformance, EveryDeclaredParameterIsSetAndReadBackThroughParams) {

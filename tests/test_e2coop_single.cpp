@@ -3,6 +3,7 @@
 // as in OMPL's optimal-planning demo), selected by name from the registry.
 #include <gtest/gtest.h>
 
+#include <ompl/base/PlannerData.h>
 #include <ompl/base/ProblemDefinition.h>
 #include <ompl/base/SpaceInformation.h>
 #include <ompl/base/goals/GoalRegion.h>
@@ -10,10 +11,15 @@
 #include <ompl/base/spaces/SE2StateSpace.h>
 #include <ompl/geometric/PathGeometric.h>
 #include <ompl/util/Console.h>
+#include <ompl/util/RandomNumbers.h>
+#include <sys/wait.h>
+#include <unistd.h>
 
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <set>
+#include <string>
 
 #include "e2coop/arc.hpp"
 #include "e2coop/ompl/swarm_planner.hpp"
@@ -172,7 +178,9 @@ struct Demo {
   ob::PlannerPtr planner;
 };
 
-Demo makeDemo(bool se2, bool with_clearance = true) {
+/// The demo problem with E2Coop; `fixed_seed`: the planner flies seed 1 (else each solve draws its
+/// seed from OMPL's RNG).
+Demo makeDemo(bool se2, bool with_clearance = true, bool fixed_seed = true) {
   ompl::msg::setLogLevel(ompl::msg::LOG_WARN);
   Demo d;
   ob::StateSpacePtr space;
@@ -205,6 +213,7 @@ Demo makeDemo(bool se2, bool with_clearance = true) {
   // Selected by name, where the demo allocates RRT*.
   d.planner = omplx::plannerAllocator(registry().get("e2coop/E2Coop"), "E2Coop")(d.si);
   d.planner->setProblemDefinition(d.pdef);
+  if (fixed_seed) d.planner->params().setParam("seed", "1");
   d.planner->setup();
   return d;
 }
@@ -293,9 +302,11 @@ TEST(E2CoopSingleOmpl, AOneMillisecondTerminationConditionReturnsPromptly) {
     ob::PlannerStatus status;
     const double t = solveTimed(d, 0.001, status);
     EXPECT_LT(t, 0.05);
-    EXPECT_TRUE(status == ob::PlannerStatus::TIMEOUT ||
+    // Stopped with a path (at least the start), it is an approximate solution, as OMPL's are.
+    EXPECT_TRUE(status == ob::PlannerStatus::APPROXIMATE_SOLUTION ||
                 status == ob::PlannerStatus::EXACT_SOLUTION)
         << status.asString();
+    EXPECT_TRUE(d.pdef->hasSolution());
   }
 }
 
@@ -309,6 +320,81 @@ TEST(E2CoopSingleOmpl, DeclaresTheSingleRobotParameters) {
   ASSERT_TRUE(d.planner->params().setParam("step_fraction", "0.03"));
   ASSERT_EQ(d.planner->solve(10.0), ob::PlannerStatus::EXACT_SOLUTION);
   expectValidPathToGoal(d);
+}
+
+// Issue 16 item 3: the planner data are the path's states, start to goal, each joined to the
+// next (OMPL's Benchmark logs their count as the graph states; they were 0).
+TEST(E2CoopSingleOmpl, ThePlannerDataAreThePathFromStartToGoal) {
+  const Demo d = makeDemo(false);
+  ASSERT_EQ(d.planner->solve(10.0), ob::PlannerStatus::EXACT_SOLUTION);
+  const auto* path = d.pdef->getSolutionPath()->as<og::PathGeometric>();
+  ob::PlannerData data(d.si);
+  d.planner->getPlannerData(data);
+  ASSERT_EQ(data.numVertices(), path->getStateCount());
+  EXPECT_EQ(data.numEdges(), path->getStateCount() - 1);
+  ASSERT_EQ(data.numStartVertices(), 1u);
+  ASSERT_EQ(data.numGoalVertices(), 1u);
+  EXPECT_EQ(d.si->distance(data.getStartVertex(0).getState(), path->getState(0)), 0.0);
+  const auto last = static_cast<unsigned>(path->getStateCount() - 1);
+  EXPECT_EQ(d.si->distance(data.getGoalVertex(0).getState(), path->getState(last)), 0.0);
+  for (unsigned k = 1; k < data.numVertices(); ++k) EXPECT_TRUE(data.edgeExists(k - 1, k)) << k;
+  d.planner->clear();
+  ob::PlannerData empty(d.si);
+  d.planner->getPlannerData(empty);
+  EXPECT_EQ(empty.numVertices(), 0u);
+}
+
+// Issue 16 item 2: each solve draws its seed from the planner's ompl::RNG (runs of a Benchmark
+// differ; ompl::RNG::setSeed makes them reproducible) unless the "seed" parameter fixes it.
+TEST(E2CoopSingleOmpl, EachSolveDrawsItsSeedFromOmplsRngUnlessTheParameterFixesIt) {
+  const Demo d = makeDemo(false, true, false);
+  auto* swarm = dynamic_cast<omplx::SwarmPlanner*>(d.planner.get());
+  ASSERT_NE(swarm, nullptr);
+  std::set<unsigned long> drawn;
+  for (int k = 0; k < 4; ++k) {
+    d.planner->clear();
+    d.pdef->clearSolutionPaths();
+    ASSERT_TRUE(d.planner->solve(10.0));
+    drawn.insert(swarm->seed());
+  }
+  EXPECT_EQ(drawn.size(), 4u);
+  ASSERT_TRUE(d.planner->params().setParam("seed", "7"));
+  for (int k = 0; k < 2; ++k) {
+    d.planner->clear();
+    d.pdef->clearSolutionPaths();
+    ASSERT_TRUE(d.planner->solve(10.0));
+    EXPECT_EQ(swarm->seed(), 7u);
+  }
+  // The same OMPL seed, the same sequence of seeds: two fresh processes, each seeding OMPL first.
+  auto firstSeeds = [] {
+    int fds[2];
+    if (::pipe(fds) != 0) return std::string("pipe failed");
+    const pid_t pid = ::fork();
+    if (pid == 0) {
+      ::close(fds[0]);
+      ompl::RNG::setSeed(4242);
+      const Demo fresh = makeDemo(false, true, false);
+      std::string out;
+      for (int k = 0; k < 3; ++k) {
+        fresh.planner->clear();
+        fresh.pdef->clearSolutionPaths();
+        (void)fresh.planner->solve(10.0);
+        out += std::to_string(dynamic_cast<omplx::SwarmPlanner*>(fresh.planner.get())->seed()) + " ";
+      }
+      (void)!::write(fds[1], out.data(), out.size());
+      ::_exit(0);
+    }
+    ::close(fds[1]);
+    std::string out;
+    char buf[256];
+    for (ssize_t n; (n = ::read(fds[0], buf, sizeof buf)) > 0;) out.append(buf, std::size_t(n));
+    ::close(fds[0]);
+    ::waitpid(pid, nullptr, 0);
+    return out;
+  };
+  const std::string a = firstSeeds(), b = firstSeeds();
+  EXPECT_FALSE(a.empty());
+  EXPECT_EQ(a, b);
 }
 
 TEST(E2CoopSingleOmpl, RefusesOtherSpacesAndGoalsItCannotSample) {

@@ -198,7 +198,7 @@ ob::PlannerStatus E2CoopOmplPlanner::solveOrdinary(const ob::PlannerTerminationC
   const std::string status_text = toString(result.status);
   single_result_ = std::move(result);
   if (exact) {
-    pdef_->addSolutionPath(path, false, 0.0, getName());
+    addSolution(path, true, 0.0);
     return ob::PlannerStatus::EXACT_SOLUTION;
   }
 
@@ -217,13 +217,12 @@ ob::PlannerStatus E2CoopOmplPlanner::solveOrdinary(const ob::PlannerTerminationC
   }
   auto cut = std::make_shared<og::PathGeometric>(si_);
   for (std::size_t k = 0; k <= closest; ++k) cut->append(states[k]);
-  pdef_->addSolutionPath(cut, true, best, getName());
+  addSolution(cut, false, best);
   if (motion_failed)
     OMPL_WARN("%s: a motion of the plan failed checkMotion; approximate solution", getName().c_str());
   else
     OMPL_INFORM("%s: plan ended (%s); approximate solution", getName().c_str(), status_text.c_str());
-  if (single_result_->status == SingleStatus::Stopped) return ob::PlannerStatus::TIMEOUT;
-  return ob::PlannerStatus::APPROXIMATE_SOLUTION;
+  return ob::PlannerStatus::APPROXIMATE_SOLUTION;  // stopped by the condition or not, as OMPL's
 }
 
 }  // namespace e2coop::plugins

@@ -15,11 +15,11 @@
 //  - Returns og::PathGeometric from the start; every motion passes si->checkMotion. EXACT_SOLUTION
 //    when the last state satisfies the goal: the robot flies onto the target position (the core's
 //    tolerance is the goal's threshold) and, when that state does not satisfy the goal yet (SE2 yaw),
-//    the target state itself is appended if the motion to it is valid. APPROXIMATE_SOLUTION, with the path cut
-//    at the state closest to the goal, when the plan is blocked, runs over its length limit, or a
-//    motion fails checkMotion. TIMEOUT when the termination condition stops it (the partial path is
-//    added as an approximate solution). INVALID_START, UNRECOGNIZED_GOAL_TYPE, or ABORT (another
-//    state space) with an error message otherwise.
+//    the target state itself is appended if the motion to it is valid. APPROXIMATE_SOLUTION, with
+//    the path cut at the state closest to the goal, when the plan is blocked, runs over its length
+//    limit, a motion fails checkMotion, or the termination condition stops it (as OMPL's planners
+//    do). INVALID_START, UNRECOGNIZED_GOAL_TYPE, or ABORT (another state space) with an error
+//    message otherwise.
 
 #include <memory>
 #include <optional>

@@ -9,6 +9,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <functional>
+#include <limits>
 #include <sstream>
 #include <stdexcept>
 #include <string_view>
@@ -114,7 +115,7 @@ SwarmPlanner::SwarmPlanner(const ob::SpaceInformationPtr& si, std::unique_ptr<Lo
     params()[spec.name].setRangeSuggestion(spec.rangeString());
   }
   params().declareParam<unsigned long>(
-      "seed", [this](unsigned long s) { seed_ = s; }, [this] { return seed_; });
+      "seed", [this](unsigned long s) { setSeed(s); }, [this] { return seed_; });
   addPlannerProgressProperty("turning energy so far REAL", [this] { return number(progress_energy_); });
   addPlannerProgressProperty("distance to destination REAL",
                              [this] { return number(progress_distance_); });
@@ -204,8 +205,17 @@ std::vector<double> SwarmPlanner::localParameters() const {
   return values;
 }
 
+void SwarmPlanner::addSolution(const std::shared_ptr<og::PathGeometric>& path, bool exact,
+                               double difference) {
+  pdef_->addSolutionPath(path, !exact, difference, getName());
+  path_ = path;
+  path_exact_ = exact;
+}
+
 ob::PlannerStatus SwarmPlanner::solve(const ob::PlannerTerminationCondition& ptc) {
   checkValidity();
+  seed_ = fixed_seed_ ? *fixed_seed_
+                      : static_cast<unsigned long>(rng_.uniformInt(0, std::numeric_limits<int>::max()));
   const auto swarm = std::dynamic_pointer_cast<SwarmSpaceInformation>(si_);
   if (!swarm) return solveOrdinary(ptc);
   const ob::State* start = pis_.nextStart();
@@ -306,13 +316,15 @@ ob::PlannerStatus SwarmPlanner::solve(const ob::PlannerTerminationCondition& ptc
   }
   metrics_ = metrics;
   const bool reached = metrics_->reached_goal;
-  pdef_->addSolutionPath(path, !reached, reached ? 0.0 : remaining, getName());
-  if (reached) return ob::PlannerStatus::EXACT_SOLUTION;
-  return stopped ? ob::PlannerStatus::TIMEOUT : ob::PlannerStatus::APPROXIMATE_SOLUTION;
+  addSolution(path, reached, reached ? 0.0 : remaining);
+  (void)stopped;  // stopped or not, a path that does not reach the goal is an approximate solution
+  return reached ? ob::PlannerStatus::EXACT_SOLUTION : ob::PlannerStatus::APPROXIMATE_SOLUTION;
 }
 
 void SwarmPlanner::clear() {
   ob::Planner::clear();
+  path_.reset();
+  path_exact_ = false;
   metrics_.reset();
   progress_energy_ = 0.0;
   progress_distance_ = 0.0;
@@ -320,6 +332,19 @@ void SwarmPlanner::clear() {
 
 void SwarmPlanner::getPlannerData(ob::PlannerData& data) const {
   ob::Planner::getPlannerData(data);
+  if (path_ && !path_->getStates().empty()) {
+    const std::vector<ob::State*>& states = path_->getStates();
+    data.addStartVertex(ob::PlannerDataVertex(states.front()));
+    for (std::size_t k = 1; k < states.size(); ++k) {
+      const ob::PlannerDataVertex v(states[k]);
+      if (k + 1 == states.size() && path_exact_) {
+        data.addGoalVertex(v);
+      } else {
+        data.addVertex(v);
+      }
+      data.addEdge(ob::PlannerDataVertex(states[k - 1]), v);
+    }
+  }
   if (!metrics_) return;
   const auto& fields = scalarMetricFields();
   const auto values = scalarMetricValues(*metrics_);

@@ -5,9 +5,14 @@
 // planning step). The flight's metrics are planner-data properties ("turning_energy REAL", ...),
 // live progress is reported as "turning energy so far REAL" and "distance to destination REAL"
 // (not "turning energy": ompl_benchmark_statistics would make it the column turning_energy), and every
-// parameter the local planner declares is an OMPL parameter (params()), plus "seed".
+// parameter the local planner declares is an OMPL parameter (params()), plus "seed". The planner
+// data are the path's states, start to end, each joined to the next; the last is a goal vertex when
+// the path reaches the goal. A solve stopped by its termination condition with a path returns
+// APPROXIMATE_SOLUTION, as OMPL's planners do (TIMEOUT only when there is no path).
 
 #include <ompl/base/Planner.h>
+#include <ompl/geometric/PathGeometric.h>
+#include <ompl/util/RandomNumbers.h>
 
 #include <atomic>
 #include <memory>
@@ -40,8 +45,15 @@ class SwarmPlanner : public ompl::base::Planner {
   LocalPlanner& localPlanner() { return *local_; }
   /// The last flight's metrics (empty before the first solve and after clear()).
   const std::optional<FlightMetrics>& lastMetrics() const { return metrics_; }
+  /// The seed of the last solve (or of the running one). Each solve draws its seed from the
+  /// planner's ompl::RNG, as OMPL's planners draw their samples (so ompl::RNG::setSeed makes a
+  /// benchmark reproducible, and its runs differ), unless the "seed" parameter or setSeed() fixed
+  /// it; then every solve flies with that seed.
   unsigned long seed() const { return seed_; }
-  void setSeed(unsigned long seed) { seed_ = seed; }
+  void setSeed(unsigned long seed) {
+    fixed_seed_ = seed;
+    seed_ = seed;
+  }
 
   /// Isolation (off by default): each solve() flies in a child process, a worker that flies
   /// solve after solve (exec::Worker; a new one when the local planner's parameters changed), so
@@ -62,13 +74,22 @@ class SwarmPlanner : public ompl::base::Planner {
   /// Problems that are not a swarm scenario. The base class cannot plan them (returns
   /// UNRECOGNIZED_GOAL_TYPE after an error message); E2Coop overrides it with its single-robot mode.
   virtual ompl::base::PlannerStatus solveOrdinary(const ompl::base::PlannerTerminationCondition& ptc);
+  /// Adds `path` to the problem definition as the solve's solution (approximate unless `exact`,
+  /// `difference` from the goal) and keeps it for getPlannerData().
+  void addSolution(const std::shared_ptr<ompl::geometric::PathGeometric>& path, bool exact,
+                   double difference);
 
  private:
   std::vector<double> localParameters() const;
 
   std::unique_ptr<LocalPlanner> local_;
   std::string type_;
-  unsigned long seed_ = 1;
+  ompl::RNG rng_;                            ///< draws each solve's seed unless one is fixed
+  std::optional<unsigned long> fixed_seed_;  ///< the "seed" parameter, once set
+  unsigned long seed_ = 0;                   ///< the seed of the last (or running) solve
+  /// The path of the last solve, for getPlannerData (its states are the data's vertices).
+  std::shared_ptr<ompl::geometric::PathGeometric> path_;
+  bool path_exact_ = false;
   std::optional<FlightMetrics> metrics_;
   bool isolated_ = false;
   double grace_s_ = 2.0;
