@@ -291,23 +291,25 @@ probe "item1: same --out, another planner" bad-input --msg "$WORK/item1" -- \
 probe "item1: same bench again (a resume)" ok -- "$BIN" bench "$WORK/empty_ffpso.yaml" --out "$WORK/item1" --jobs 1
 
 # --- issue 15 item 2: two benches into one --out at the same time --------------------------------
-# Each used to delete the other's in-flight logs; one of them must be refused (exit 2, a message),
-# the other finish (exit 0), and no temporary may be left.
-bench_file "$WORK/race.yaml" probe_race "$ROOT/$FRONT" FFPSO 2 $'sweep:\n  obstacles[0].speed: [2, 4, 6]\n'
+# Each used to delete the other's in-flight logs; the second must be refused (exit 2, a message),
+# the first finish (exit 0), and no temporary may be left. The second starts once the first holds
+# the directory (its logs/experiment.txt is written under the lock) and still has points to fly.
+bench_file "$WORK/race.yaml" probe_race "$ROOT/$FRONT" FFPSO 2 \
+  $'sweep:\n  obstacles[0].speed: [1, 2, 3, 4, 5, 6, 7, 8, 9, 10]\n'
 run_cmd race_a "$TIMEOUT" "" "$BIN" bench "$WORK/race.yaml" --out "$WORK/item2" --jobs 1 &
 BACKGROUND+=($!)
-run_cmd race_b "$TIMEOUT" "" "$BIN" bench "$WORK/race.yaml" --out "$WORK/item2" --jobs 1 &
-BACKGROUND+=($!)
+for _ in $(seq 300); do [[ -f $WORK/item2/logs/experiment.txt ]] && break; sleep 0.1; done
+run_cmd race_b "$TIMEOUT" "" "$BIN" bench "$WORK/race.yaml" --out "$WORK/item2" --jobs 1
 wait "${BACKGROUND[@]}"
 BACKGROUND=()
 race_a=$(cat "$WORK/race_a.rc") race_b=$(cat "$WORK/race_b.rc")
 reasons=""
 if [[ $race_a -eq 0 && $race_b -eq 2 ]]; then
   reasons+=$(check_message "$WORK/race_b.err")
-elif [[ $race_a -eq 2 && $race_b -eq 0 ]]; then
-  reasons+=$(check_message "$WORK/race_a.err")
+  grep -q 'another e2coop command is using this directory' "$WORK/race_b.err" ||
+    reasons+="the refusal does not say the directory is in use; "
 else
-  reasons+="exits $race_a and $race_b (expected one 0 and one 2; times $(cat "$WORK/race_a.time") s, $(cat "$WORK/race_b.time") s); "
+  reasons+="exits $race_a and $race_b (expected 0 for the first, 2 for the second; times $(cat "$WORK/race_a.time") s, $(cat "$WORK/race_b.time") s); "
 fi
 reasons+=$(check_out "$WORK/item2" 0)
 [[ -f $WORK/item2/results.db ]] || reasons+="no results.db; "
