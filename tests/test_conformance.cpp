@@ -1,6 +1,6 @@
 // One conformance suite that every registered planner type passes (OMPL's own test habit), through
 // its OMPL face: solve, clear and solve again; every declared parameter set and read back through
-// params(); out-of-range values rejected; a 1 ms termination condition honoured; a member starting
+// params(); out-of-range values rejected; a termination condition honoured; a member starting
 // in collision gives INVALID_START; same seed, same path.
 #include <gtest/gtest.h>
 
@@ -8,7 +8,6 @@
 #include <ompl/geometric/PathGeometric.h>
 #include <ompl/util/Console.h>
 
-#include <chrono>
 #include <cmath>
 #include <sstream>
 
@@ -147,14 +146,13 @@ TEST_P(Conformance, OutOfRangeValuesAreRejected) {
   }
 }
 
-TEST_P(Conformance, AOneMillisecondTerminationConditionReturnsPromptly) {
-  const auto t0 = std::chrono::steady_clock::now();
-  const auto status = setup_->solve(0.001);
-  const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  EXPECT_LT(elapsed, 0.5);  // one planning step at most after the deadline
-  EXPECT_TRUE(status == ob::PlannerStatus::TIMEOUT ||
-              status == ob::PlannerStatus::APPROXIMATE_SOLUTION)
-      << status.asString();
+// A termination condition is honoured when the planner stops at its next step: counted in steps
+// flown, not in seconds, so that a loaded machine cannot fail it (the time a budget overruns by is
+// a benchmark's figure, not a test's).
+TEST_P(Conformance, AnAlreadyTrueTerminationConditionStopsTheFlightAtItsFirstStep) {
+  const auto status = setup_->solve(ob::plannerAlwaysTerminatingCondition());
+  EXPECT_EQ(status, ob::PlannerStatus::APPROXIMATE_SOLUTION) << status.asString();
+  EXPECT_LE(setup_->getSolutionPath().getStateCount(), 2u);  // the start, one step at most
 }
 
 TEST_P(Conformance, AMemberStartingInCollisionIsAnInvalidStart) {
@@ -201,17 +199,33 @@ TEST_P(Conformance, FlyingInAChildProcessGivesTheSameFlight) {
   EXPECT_EQ(toJson(*swarm->lastMetrics(), false), metrics_a);
 }
 
-TEST_P(Conformance, AnIsolatedFlightHonoursAOneMillisecondTerminationCondition) {
-  dynamic_cast<omplx::SwarmPlanner&>(*planner_).setIsolated(true);
-  const auto t0 = std::chrono::steady_clock::now();
-  const auto status = setup_->solve(0.001);
-  const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  EXPECT_LT(elapsed, 1.0);  // the stop request, then one planning step at most
-  // The quick planners may finish this short flight before the stop request reaches the child.
-  EXPECT_TRUE(status == ob::PlannerStatus::TIMEOUT ||
-              status == ob::PlannerStatus::APPROXIMATE_SOLUTION ||
-              status == ob::PlannerStatus::EXACT_SOLUTION)
-      << status.asString();
+/// A flight that no planner finishes quickly: 20 km to go, 10,000 steps at the least.
+const char* kLongFlight = R"(
+name: long_flight
+time_step: 0.2
+max_time: 2400
+swarm: {count: 3, radius: 8, speed: 10, destination: [20000, 0]}
+obstacles: [{position: [60, 1], speed: 0, heading_deg: 180}]
+sensing: {detection_range: 50, avoid_distance: 30}
+safety: {d_obs: 5, d_v2v: 0.5}
+)";
+
+// In a child process the stop is a signal the parent sends at its first look at the condition;
+// the child stops at its next step. Counted in steps: a flight that ignored it would fly all of
+// its 10,000 (minutes for OMPL's planners) or be killed after the grace (TIMEOUT).
+TEST_P(Conformance, AnIsolatedFlightStopsSoonAfterItsTerminationCondition) {
+  const Scenario long_flight = parseScenario(kLongFlight, "long_flight.yaml");
+  const auto setup = omplx::makeSwarmSetup(long_flight);
+  const auto planner = omplx::plannerAllocator(registry().get(GetParam()), GetParam())(
+      setup->getSpaceInformation());
+  if (planner->params().hasParam("time_budget_ms")) planner->params().setParam("time_budget_ms", "20");
+  planner->params().setParam("seed", "1");
+  dynamic_cast<omplx::SwarmPlanner&>(*planner).setIsolated(true, /*grace_s=*/60.0);
+  setup->setPlanner(planner);
+  setup->setup();
+  const auto status = setup->solve(ob::plannerAlwaysTerminatingCondition());
+  EXPECT_EQ(status, ob::PlannerStatus::APPROXIMATE_SOLUTION) << status.asString();
+  EXPECT_LT(setup->getSolutionPath().getStateCount(), 1000u);
 }
 
 INSTANTIATE_TEST_SUITE_P(EveryRegisteredType, Conformance, ::testing::ValuesIn(allTypes()),

@@ -296,17 +296,15 @@ TEST(E2CoopSingleOmpl, SameSeedSamePath) {
   EXPECT_EQ(a, coordinates(d));
 }
 
-TEST(E2CoopSingleOmpl, AOneMillisecondTerminationConditionReturnsPromptly) {
+// Counted in steps, not seconds (see the conformance suite): stopped at its first step, with the
+// start as its path, it is an approximate solution, as OMPL's planners' are.
+TEST(E2CoopSingleOmpl, AnAlreadyTrueTerminationConditionStopsAtTheFirstStep) {
   for (bool with_clearance : {true, false}) {
     const Demo d = makeDemo(false, with_clearance);
-    ob::PlannerStatus status;
-    const double t = solveTimed(d, 0.001, status);
-    EXPECT_LT(t, 0.05);
-    // Stopped with a path (at least the start), it is an approximate solution, as OMPL's are.
-    EXPECT_TRUE(status == ob::PlannerStatus::APPROXIMATE_SOLUTION ||
-                status == ob::PlannerStatus::EXACT_SOLUTION)
-        << status.asString();
-    EXPECT_TRUE(d.pdef->hasSolution());
+    const ob::PlannerStatus status = d.planner->solve(ob::plannerAlwaysTerminatingCondition());
+    EXPECT_EQ(status, ob::PlannerStatus::APPROXIMATE_SOLUTION) << status.asString();
+    ASSERT_TRUE(d.pdef->hasSolution());
+    EXPECT_LE(d.pdef->getSolutionPath()->as<og::PathGeometric>()->getStateCount(), 2u);
   }
 }
 

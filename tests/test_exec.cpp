@@ -353,6 +353,28 @@ TEST(Worker, ARequestThatIgnoresItsStopIsKilledAfterTheGraceWithItsWorker) {
   EXPECT_EQ(worker.started(), 2u);
 }
 
+// A stop that is due before the worker has read the request is this request's stop: the parent
+// signals only after the worker's `begin`. (Signalled earlier, the worker cleared it with the last
+// request's and flew on until the grace killed it: a loaded machine that let the worker read late
+// turned a stopped flight into a killed one.) Here the worker is held (SIGSTOP) across the call's
+// first looks at the condition, which is true from the start.
+TEST(Worker, AStopDueBeforeTheWorkerReadsTheRequestStillStopsIt) {
+  exec::Worker worker = testWorker();
+  ASSERT_TRUE(worker.call("echo x", kNever, 1.0).ok());
+  const pid_t pid = pid_t(worker.pid());
+  ASSERT_EQ(::kill(pid, SIGSTOP), 0);
+  std::thread resume([pid] {
+    std::this_thread::sleep_for(std::chrono::milliseconds(100));
+    ::kill(pid, SIGCONT);
+  });
+  const Outcome o = worker.call("wait", [] { return true; }, 30.0);
+  resume.join();
+  EXPECT_EQ(o.status, Status::Completed) << o.describe();
+  EXPECT_EQ(o.result, "stopped");
+  EXPECT_TRUE(o.asked_to_stop);
+  EXPECT_EQ(worker.pid(), pid);  // the same worker, not killed
+}
+
 TEST(Worker, AWorkerKilledWhileIdleIsReplacedAtTheNextCall) {
   exec::Worker worker = testWorker();
   ASSERT_TRUE(worker.call("echo x", kNever, 1.0).ok());

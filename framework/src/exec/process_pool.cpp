@@ -480,6 +480,9 @@ Outcome runIsolated(const std::function<int(Channel&)>& work, double time_limit_
 
 namespace {
 
+/// The line a worker sends when it starts serving a request (not a message of the request).
+constexpr const char* kBegin = "begin";
+
 /// The worker's side: one request line at a time, each answered through the channel and closed
 /// by its `end`; end of file on the socket (the parent closed it, or is gone) ends the process.
 [[noreturn]] void workerMain(const Worker::Serve& serve, int fd, pid_t parent, const sigset_t& mask) {
@@ -504,6 +507,8 @@ namespace {
     // parent sends a request only after the last one's `end`, and a signal it sent before is
     // handled before the read that returned this request.
     clearStopRequest();
+    // From here on a stop signal is this request's: the parent signals only after this line.
+    if (!writeAll(fd, std::string(kBegin) + '\n')) exitChild(1);
     try {
       const std::string result = serve(request, channel);
       if (!channel.end(result)) exitChild(1);
@@ -622,11 +627,19 @@ Outcome Worker::call(const std::string& request, const std::function<bool()>& st
   }
   Outcome o;
   auto kill_at = Clock::time_point::max();
+  // The stop signal waits for the worker's `begin` of this request: one that came before it
+  // would be cleared with the last request's (workerMain) and the flight would not stop.
+  bool begun = false, signalled = false;
   try {
     for (;;) {
       pollfd p{w.fd, POLLIN, 0};
       ::poll(&p, 1, 5);
-      const bool open = readLines(w.fd, w.pending, [&](std::string_view l) { deliver(o, on_message, l); });
+      const bool open = readLines(w.fd, w.pending, [&](std::string_view l) {
+        if (l == kBegin)
+          begun = true;
+        else
+          deliver(o, on_message, l);
+      });
       if (o.ended) {
         o.status = Outcome::Status::Completed;
         break;
@@ -639,9 +652,12 @@ Outcome Worker::call(const std::string& request, const std::function<bool()>& st
       const auto now = Clock::now();
       if (!o.asked_to_stop && stop && stop()) {
         o.asked_to_stop = true;
-        ::kill(w.pid, SIGUSR1);
         kill_at = now + std::chrono::duration_cast<Clock::duration>(
                             std::chrono::duration<double>(std::max(0.0, stop_grace_s)));
+      }
+      if (o.asked_to_stop && begun && !signalled) {
+        signalled = true;
+        ::kill(w.pid, SIGUSR1);
       }
       if (now >= kill_at) {
         w.reap(true);
