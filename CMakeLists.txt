@@ -51,10 +51,20 @@ find_package(Threads REQUIRED)
 find_package(Boost 1.74 REQUIRED)  # headers only: Boost.DLL
 find_package(ompl REQUIRED)
 
-# OMPL's CMake config defines no imported target: wrap it in one of our own.
+# OMPL's CMake config defines no imported target: wrap it in one of our own. Its paths are the
+# build's only: the installed package (e2coop::ompl) takes them from the consumer's own
+# find_package(ompl) (cmake/e2coopConfig.cmake.in), so that an application and e2coop use the one
+# OMPL the application found, not the paths of the machine e2coop was built on.
 add_library(e2coop_ompl_deps INTERFACE)
-target_include_directories(e2coop_ompl_deps SYSTEM INTERFACE ${OMPL_INCLUDE_DIRS})
-target_link_libraries(e2coop_ompl_deps INTERFACE ${OMPL_LIBRARIES})
+foreach(dir ${OMPL_INCLUDE_DIRS})
+  target_include_directories(e2coop_ompl_deps SYSTEM INTERFACE $<BUILD_INTERFACE:${dir}>)
+endforeach()
+foreach(lib ${OMPL_LIBRARIES})
+  target_link_libraries(e2coop_ompl_deps INTERFACE $<BUILD_INTERFACE:${lib}>)
+endforeach()
+# GCC and Clang: __FILE__ (in OMPL's message macros, in assert) relative to the source tree, so
+# that messages carry no path of the machine the project was built on.
+add_compile_options(-fmacro-prefix-map=${PROJECT_SOURCE_DIR}/=)
 # OMPL_VERSION is empty in Debian's build of config.h; the version the logs report comes from here.
 set(E2COOP_OMPL_VERSION "${OMPL_VERSION}")
 

@@ -57,4 +57,35 @@ for root in "$prefix" "$work/moved"; do
   "$command" run "$data_dir/scenarios/demo_single.yaml" --planner E2Coop --json >/dev/null
   echo "$root: $plugin_dir, $command, $data_dir"
 done
+echo "== e2coop::ompl is the consumer's OMPL: no OMPL path of the build machine in the package"
+if grep -n "ompl-1\|libompl" "$prefix"/lib/cmake/e2coop/e2coopTargets*.cmake; then
+  echo "the exported targets name an OMPL path of the build machine" >&2; exit 1
+fi
+mkdir -p "$work/other_ompl/fake" "$work/other_ompl/app"
+cat >"$work/other_ompl/fake/omplConfig.cmake" <<'EOF'
+# An OMPL built from source somewhere else, as find_package(ompl) would describe it.
+set(OMPL_FOUND TRUE)
+set(OMPL_INCLUDE_DIRS /opt/ompl-source/include/ompl-1.5)
+set(OMPL_LIBRARIES /opt/ompl-source/lib/libompl.so)
+EOF
+cat >"$work/other_ompl/app/CMakeLists.txt" <<'EOF'
+cmake_minimum_required(VERSION 3.16)
+project(e2coop_other_ompl NONE)
+find_package(e2coop REQUIRED)
+get_target_property(inc e2coop::ompl INTERFACE_INCLUDE_DIRECTORIES)
+get_target_property(lib e2coop::ompl INTERFACE_LINK_LIBRARIES)
+file(WRITE "${CMAKE_BINARY_DIR}/ompl.txt" "${inc}\n${lib}\n")
+EOF
+cmake -S "$work/other_ompl/app" -B "$work/other_ompl/build" -DCMAKE_PREFIX_PATH="$prefix" \
+  -Dompl_DIR="$work/other_ompl/fake" >/dev/null
+{ read -r inc; read -r lib; } <"$work/other_ompl/build/ompl.txt"
+case ";$inc;" in *";/opt/ompl-source/include/ompl-1.5;"*) ok=1 ;; *) ok=0 ;; esac
+case "$inc" in *"/usr/include/ompl"*) ok=0 ;; esac
+[ "$ok" = 1 ] && [ "$lib" = /opt/ompl-source/lib/libompl.so ] ||
+  { echo "e2coop::ompl is '$inc' '$lib', not the consumer's OMPL" >&2; exit 1; }
+echo "e2coop::ompl: $inc, $lib"
+echo "== no path of the source tree in the installed programs and libraries (messages included)"
+if grep -rl --binary-files=binary -F "$here/" "$prefix/bin" "$prefix/lib"; then
+  echo "the files above carry the source tree's path ($here)" >&2; exit 1
+fi
 echo "install check: OK"

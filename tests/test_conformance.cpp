@@ -7,6 +7,7 @@
 #include <ompl/base/PlannerData.h>
 #include <ompl/geometric/PathGeometric.h>
 #include <ompl/util/Console.h>
+#include <ompl/util/Exception.h>
 
 #include <cmath>
 #include <sstream>
@@ -93,6 +94,12 @@ TEST_P(Conformance, SolvesClearsAndSolvesAgain) {
   EXPECT_FALSE(setup_->haveSolutionPath());
   ASSERT_EQ(setup_->solve(60.0), ob::PlannerStatus::EXACT_SOLUTION);
   EXPECT_GT(setup_->getSolutionPath().getStateCount(), 10u);
+}
+
+// The goal type it recognises is the one the swarm scenario poses (SwarmGoal, a GoalRegion).
+TEST_P(Conformance, RecognisesTheSwarmGoalAsAGoalRegion) {
+  EXPECT_EQ(planner_->getSpecs().recognizedGoal, ob::GOAL_REGION);
+  EXPECT_TRUE(setup_->getGoal()->hasType(planner_->getSpecs().recognizedGoal));
 }
 
 // Issue 16 item 3: the planner data are the flown path, start to end, each state joined to the
@@ -307,9 +314,9 @@ TEST(SwarmPlanner, RefusesAProblemThatIsNotASwarmScenario) {
   g[1] = 0.9;
   pdef->setStartAndGoalStates(s, g);
   planner->setProblemDefinition(pdef);
-  planner->setup();
   ompl::msg::setLogLevel(ompl::msg::LOG_NONE);
-  EXPECT_EQ(planner->solve(1.0), ob::PlannerStatus::UNRECOGNIZED_GOAL_TYPE);
+  EXPECT_THROW(planner->setup(), ompl::Exception);  // refused before solve(), as OMPL refuses
+  EXPECT_THROW(planner->solve(1.0), ompl::Exception);
 }
 
 }  // namespace

@@ -11,6 +11,7 @@
 #include <ompl/base/spaces/SE2StateSpace.h>
 #include <ompl/geometric/PathGeometric.h>
 #include <ompl/util/Console.h>
+#include <ompl/util/Exception.h>
 #include <ompl/util/RandomNumbers.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -409,8 +410,15 @@ TEST(E2CoopSingleOmpl, RefusesOtherSpacesAndGoalsItCannotSample) {
   g = std::vector<double>{0.9, 0.9, 0.9};
   pdef->setStartAndGoalStates(s, g);
   planner->setProblemDefinition(pdef);
-  planner->setup();
-  EXPECT_EQ(planner->solve(1.0), ob::PlannerStatus::ABORT);
+  // Refused in setup(), as OMPL's planners refuse a space they cannot plan in.
+  try {
+    planner->setup();
+    ADD_FAILURE() << "setup() accepted a RealVector(3) problem";
+  } catch (const ompl::Exception& e) {
+    EXPECT_NE(std::string(e.what()).find("RealVector"), std::string::npos) << e.what();
+  }
+  EXPECT_FALSE(planner->isSetup());
+  EXPECT_EQ(planner->getSpecs().recognizedGoal, ob::GOAL_SAMPLEABLE_REGION);
 
   struct Half : ob::GoalRegion {
     explicit Half(const ob::SpaceInformationPtr& si) : ob::GoalRegion(si) {}

@@ -68,15 +68,21 @@ void E2CoopOmplPlanner::clear() {
   single_result_.reset();
 }
 
+std::string E2CoopOmplPlanner::ordinaryRefusal(const ob::StateSpace& space) const {
+  const auto* rv = dynamic_cast<const ob::RealVectorStateSpace*>(&space);
+  if (dynamic_cast<const ob::SE2StateSpace*>(&space) || (rv && rv->getDimension() == 2)) return {};
+  return getName() + ": the single-robot mode plans in a 2-D RealVectorStateSpace or an "
+                     "SE2StateSpace (got '" + space.getName() + "')";
+}
+
 ob::PlannerStatus E2CoopOmplPlanner::solveOrdinary(const ob::PlannerTerminationCondition& ptc) {
   single_result_.reset();
   Planar planar;
   const ob::StateSpace* space = si_->getStateSpace().get();
   planar.se2 = dynamic_cast<const ob::SE2StateSpace*>(space);
   planar.rv = dynamic_cast<const ob::RealVectorStateSpace*>(space);
-  if (!planar.se2 && !(planar.rv && planar.rv->getDimension() == 2)) {
-    OMPL_ERROR("%s: the single-robot mode plans in a 2-D RealVectorStateSpace or an SE2StateSpace "
-               "(got '%s')", getName().c_str(), space->getName().c_str());
+  if (const std::string why = ordinaryRefusal(*space); !why.empty()) {
+    OMPL_ERROR("%s", why.c_str());
     return ob::PlannerStatus::ABORT;
   }
   const ob::RealVectorBounds& bounds =

@@ -50,6 +50,7 @@ class E2CoopOmplPlanner : public omplx::SwarmPlanner {
  protected:
   ompl::base::PlannerStatus solveOrdinary(
       const ompl::base::PlannerTerminationCondition& ptc) override;
+  std::string ordinaryRefusal(const ompl::base::StateSpace& space) const override;
 
  private:
   std::optional<SingleResult> single_result_;

@@ -2,6 +2,7 @@
 
 #include <ompl/base/PlannerData.h>
 #include <ompl/geometric/PathGeometric.h>
+#include <ompl/util/Exception.h>
 
 #include <atomic>
 #include <chrono>
@@ -119,6 +120,24 @@ SwarmPlanner::SwarmPlanner(const ob::SpaceInformationPtr& si, std::unique_ptr<Lo
   addPlannerProgressProperty("turning energy so far REAL", [this] { return number(progress_energy_); });
   addPlannerProgressProperty("distance to destination REAL",
                              [this] { return number(progress_distance_); });
+}
+
+std::string SwarmPlanner::ordinaryRefusal(const ob::StateSpace& space) const {
+  return getName() + ": this planner flies swarm scenarios (an e2coop SwarmSpaceInformation), not a '" +
+         space.getName() + "' problem";
+}
+
+void SwarmPlanner::setup() {
+  ob::Planner::setup();
+  const bool swarm = std::dynamic_pointer_cast<SwarmSpaceInformation>(si_) != nullptr;
+  specs_.recognizedGoal = swarm ? ob::GOAL_REGION : ob::GOAL_SAMPLEABLE_REGION;
+  if (!swarm) {
+    const std::string why = ordinaryRefusal(*si_->getStateSpace());
+    if (!why.empty()) {
+      setup_ = false;
+      throw ompl::Exception(why);
+    }
+  }
 }
 
 ob::PlannerStatus SwarmPlanner::solveOrdinary(const ob::PlannerTerminationCondition&) {

@@ -38,6 +38,10 @@ class SwarmPlanner : public ompl::base::Planner {
                const std::string& name, const std::string& type);
   ~SwarmPlanner() override;
 
+  /// Refuses (ompl::Exception, as OMPL's planners refuse a space they cannot plan in) a problem
+  /// that is neither a swarm scenario nor one solveOrdinary() plans; sets the goal type it
+  /// recognises: GOAL_REGION on a swarm scenario (its SwarmGoal), GOAL_SAMPLEABLE_REGION otherwise.
+  void setup() override;
   ompl::base::PlannerStatus solve(const ompl::base::PlannerTerminationCondition& ptc) override;
   void clear() override;
   void getPlannerData(ompl::base::PlannerData& data) const override;
@@ -74,6 +78,8 @@ class SwarmPlanner : public ompl::base::Planner {
   /// Problems that are not a swarm scenario. The base class cannot plan them (returns
   /// UNRECOGNIZED_GOAL_TYPE after an error message); E2Coop overrides it with its single-robot mode.
   virtual ompl::base::PlannerStatus solveOrdinary(const ompl::base::PlannerTerminationCondition& ptc);
+  /// Why solveOrdinary() cannot plan in `space` (empty when it can). The base class plans none.
+  virtual std::string ordinaryRefusal(const ompl::base::StateSpace& space) const;
   /// Adds `path` to the problem definition as the solve's solution (approximate unless `exact`,
   /// `difference` from the goal) and keeps it for getPlannerData().
   void addSolution(const std::shared_ptr<ompl::geometric::PathGeometric>& path, bool exact,
