@@ -127,7 +127,7 @@ TEST(E2CoopSingleCore, StopsWhenAskedAndRejectsBadProblems) {
 
 TEST(E2CoopSingleCore, ParametersAreDeclaredOnce) {
   const auto& specs = E2CoopSingle::parameters().specs();
-  EXPECT_EQ(specs.size(), 11u);
+  EXPECT_EQ(specs.size(), 16u);
   for (const auto& s : specs) {
     EXPECT_FALSE(E2Coop::parameters().has(s.name)) << s.name;  // no clash with the swarm's
     EXPECT_GE(s.default_value, s.min) << s.name;
@@ -394,6 +394,80 @@ TEST(E2CoopSingleOmpl, EachSolveDrawsItsSeedFromOmplsRngUnlessTheParameterFixesI
   const std::string a = firstSeeds(), b = firstSeeds();
   EXPECT_FALSE(a.empty());
   EXPECT_EQ(a, b);
+}
+
+// Issue 16: OMPL's narrow passages with E2Coop's defaults. A wall across the unit square at
+// x = 0.48..0.52 with one gap, from (0.05, 0.05) to (0.95, 0.95); seeds 1 to 5, every exact path
+// valid by PathGeometric::check(). The paper's straight pull (guide 0) fails all of them.
+class WallChecker : public ob::StateValidityChecker {
+ public:
+  WallChecker(const ob::SpaceInformationPtr& si, double gap, double gap_y, bool with_clearance)
+      : ob::StateValidityChecker(si), gap_(gap), gap_y_(gap_y), with_clearance_(with_clearance) {}
+  bool isValid(const ob::State* s) const override { return distance(s) > 0.0; }
+  double clearance(const ob::State* s) const override {
+    return with_clearance_ ? distance(s) : ob::StateValidityChecker::clearance(s);
+  }
+
+ private:
+  static double box(double x, double y, double x0, double y0, double x1, double y1) {
+    const double dx = std::max({x0 - x, 0.0, x - x1}), dy = std::max({y0 - y, 0.0, y - y1});
+    if (dx > 0.0 || dy > 0.0) return std::hypot(dx, dy);
+    return -std::min({x - x0, x1 - x, y - y0, y1 - y});
+  }
+  double distance(const ob::State* s) const {
+    const auto* v = s->as<ob::RealVectorStateSpace::StateType>()->values;
+    return std::min(box(v[0], v[1], 0.48, -1.0, 0.52, gap_y_ - 0.5 * gap_),
+                    box(v[0], v[1], 0.48, gap_y_ + 0.5 * gap_, 0.52, 2.0));
+  }
+  double gap_, gap_y_;
+  bool with_clearance_;
+};
+
+/// How many of seeds 1..5 E2Coop (defaults, or with `guide`) solves exactly through the wall.
+int solvedThroughTheWall(double gap, double gap_y, bool with_clearance, const char* guide = nullptr) {
+  ompl::msg::setLogLevel(ompl::msg::LOG_NONE);
+  auto space = std::make_shared<ob::RealVectorStateSpace>(2);
+  space->setBounds(0.0, 1.0);
+  auto si = std::make_shared<ob::SpaceInformation>(space);
+  si->setStateValidityChecker(std::make_shared<WallChecker>(si, gap, gap_y, with_clearance));
+  si->setStateValidityCheckingResolution(0.002);  // finer than the wall and the gap
+  si->setup();
+  int solved = 0;
+  for (int seed = 1; seed <= 5; ++seed) {
+    auto pdef = std::make_shared<ob::ProblemDefinition>(si);
+    ob::ScopedState<> start(space), goal(space);
+    start[0] = start[1] = 0.05;
+    goal[0] = goal[1] = 0.95;
+    pdef->setStartAndGoalStates(start, goal);
+    auto planner = omplx::plannerAllocator(registry().get("e2coop/E2Coop"), "E2Coop")(si);
+    planner->params().setParam("seed", std::to_string(seed));
+    if (guide) planner->params().setParam("guide", guide);
+    planner->setProblemDefinition(pdef);
+    planner->setup();
+    const auto status = planner->solve(10.0);
+    if (status != ob::PlannerStatus::EXACT_SOLUTION) {
+      std::printf("gap %g at y %g, seed %d: %s\n", gap, gap_y, seed, status.asString().c_str());
+      continue;
+    }
+    auto path = pdef->getSolutionPath()->as<og::PathGeometric>();
+    EXPECT_TRUE(path->check()) << "gap " << gap << " at y " << gap_y << ", seed " << seed;
+    if (path->check()) ++solved;
+  }
+  return solved;
+}
+
+TEST(E2CoopSingleOmpl, SolvesNarrowPassagesWithItsDefaults) {
+  for (const bool with_clearance : {true, false}) {
+    SCOPED_TRACE(with_clearance ? "with clearance" : "validity only");
+    EXPECT_EQ(solvedThroughTheWall(0.04, 0.5, with_clearance), 5);  // on the straight line
+    EXPECT_EQ(solvedThroughTheWall(0.04, 0.2, with_clearance), 5);  // off it
+    EXPECT_EQ(solvedThroughTheWall(0.10, 0.8, with_clearance), 5);
+  }
+}
+
+TEST(E2CoopSingleOmpl, ThePapersStraightPullMissesTheNarrowPassage) {
+  // guide 0 is the paper's behaviour, one setting away: it orbits in front of the wall.
+  EXPECT_EQ(solvedThroughTheWall(0.04, 0.5, true, "0"), 0);
 }
 
 TEST(E2CoopSingleOmpl, RefusesOtherSpacesAndGoalsItCannotSample) {

@@ -153,6 +153,12 @@ ob::PlannerStatus E2CoopOmplPlanner::solveOrdinary(const ob::PlannerTerminationC
     planar.set(work, q, yaw0);
     return si_->isValid(work);
   };
+  ob::State* from = si_->allocState();
+  problem.motion = [&](const Vec2& a, const Vec2& b) {
+    planar.set(from, a, yaw0);
+    planar.set(work, b, yaw0);
+    return si_->checkMotion(from, work);
+  };
   problem.start = start_position;
   problem.goal = planar.position(target);
   problem.start_heading =
@@ -168,6 +174,7 @@ ob::PlannerStatus E2CoopOmplPlanner::solveOrdinary(const ob::PlannerTerminationC
                  valuesOf(E2CoopSingle::parameters(), localPlanner()));
   SingleResult result = core.plan(problem, seed(), [&] { return ptc.eval(); });
   si_->freeState(work);
+  si_->freeState(from);
   if (result.status == SingleStatus::BadProblem) {
     OMPL_ERROR("%s: %s", getName().c_str(), result.message.c_str());
     si_->freeState(target);

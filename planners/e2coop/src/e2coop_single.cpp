@@ -2,7 +2,10 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <limits>
+#include <queue>
+#include <utility>
 
 #include "e2coop/arc.hpp"
 
@@ -84,6 +87,9 @@ class Oracle {
     for (int k = 0; k < rays; ++k) {
       const Vec2 d = unit(2.0 * M_PI * k / rays);
       for (double r = dr; r <= std::min(limit, best) + 1e-12; r += dr) {
+        // The bounds are not obstacles: a checker that also refuses states outside them (OMPL's
+        // demos do) must not make walls of them.
+        if (!inBounds(q + r * d)) break;
         if (free(q + r * d)) continue;
         double lo = r - dr, hi = r;
         for (int i = 0; i < 8; ++i) {
@@ -157,7 +163,20 @@ const ParamTable<E2CoopSingleParams>& E2CoopSingle::parameters() {
           .add("nominal_turn_deg", &P::nominal_turn_deg, 45.0, 1.0, 180.0,
                "deg: largest heading change of a nominal step toward the goal")
           .add("max_length_factor", &P::max_length_factor, 5.0, 1.0, 1000.0,
-               "the plan stops once longer than this times the start-goal distance plus 10 steps");
+               "the plan stops once longer than this times the start-goal distance (the guide "
+               "route's length, when longer) plus 10 steps")
+          .add("guide", &P::guide, 1, 0, 1,
+               "1: a grid route to the goal leads the goal-side source and the steps, with an "
+               "adaptive step in tight places; 0: the paper's straight pull toward the goal")
+          .add("guide_cell_steps", &P::guide_cell_steps, 0.5, 0.05, 100.0,
+               "the guide grid's cell in steps (at most 1000 x 1000 cells: larger on vast bounds)")
+          .add("guide_lookahead_steps", &P::guide_lookahead_steps, 3.0, 0.5, 1000.0,
+               "steps: nominal and tight-place steps aim this far ahead along the guide route")
+          .add("min_step_steps", &P::min_step_steps, 0.0625, 0.001, 1.0,
+               "steps: the shortest step in a tight place (the step is halved down to this)")
+          .add("stall_steps", &P::stall_steps, 10, 1, 100000,
+               "guide: after this many steps without progress along the route the robot follows "
+               "the route until its clearance is D_a again");
   return table;
 }
 
@@ -169,7 +188,192 @@ void E2CoopSingle::configure(const E2CoopParams& e2coop, const Params& single) {
   params_ = single;
 }
 
-EnvironmentField E2CoopSingle::field(const SingleProblem& problem, const Vec2& p,
+std::vector<Vec2> E2CoopSingle::guideRoute(const SingleProblem& problem) const {
+  const Oracle oracle(problem, params_);
+  const Vec2 size = problem.upper - problem.lower;
+  if (!(size.x() > 0.0) || !(size.y() > 0.0) || !size.allFinite()) return {};
+  const double cell = std::max(params_.guide_cell_steps * problem.step,
+                               std::max(size.x(), size.y()) / 1000.0);
+  const int nx = std::max(1, int(std::ceil(size.x() / cell)));
+  const int ny = std::max(1, int(std::ceil(size.y() / cell)));
+  auto index = [nx](int i, int j) { return std::size_t(j) * std::size_t(nx) + std::size_t(i); };
+  auto centre = [&](int i, int j) {
+    return Vec2(std::min(problem.lower.x() + (i + 0.5) * cell, problem.upper.x()),
+                std::min(problem.lower.y() + (j + 0.5) * cell, problem.upper.y()));
+  };
+  auto cellOf = [&](const Vec2& q, int& i, int& j) {
+    i = std::clamp(int(std::floor((q.x() - problem.lower.x()) / cell)), 0, nx - 1);
+    j = std::clamp(int(std::floor((q.y() - problem.lower.y()) / cell)), 0, ny - 1);
+  };
+  int si, sj, gi, gj;
+  cellOf(problem.start, si, sj);
+  cellOf(problem.goal, gi, gj);
+  const std::size_t count = std::size_t(nx) * std::size_t(ny);
+  // A cell's free state and cost factor (1 in the open, up to 3 nearer than d_s to an obstacle).
+  const double d_s = params_.safety_steps * problem.step;
+  std::vector<float> factor(count, 0.0f);  // 0: not free
+  for (int j = 0; j < ny; ++j)
+    for (int i = 0; i < nx; ++i) {
+      const Vec2 q = centre(i, j);
+      double f = 0.0;
+      if (oracle.free(q)) {
+        f = 1.0;
+        if (problem.clearance) {
+          const double c = problem.clearance(q);
+          if (c < d_s) f = 1.0 + 2.0 * (1.0 - std::max(c, 0.0) / d_s);
+        }
+      }
+      factor[index(i, j)] = float(f);
+    }
+  factor[index(si, sj)] = std::max(factor[index(si, sj)], 1.0f);
+  factor[index(gi, gj)] = std::max(factor[index(gi, gj)], 1.0f);
+
+  std::vector<double> cost(count, kInf);
+  std::vector<std::int64_t> parent(count, -1);
+  using Entry = std::pair<double, std::size_t>;  // f = g + h, cell
+  std::priority_queue<Entry, std::vector<Entry>, std::greater<Entry>> open;
+  const Vec2 goal_centre = centre(gi, gj);
+  cost[index(si, sj)] = 0.0;
+  open.push({(centre(si, sj) - goal_centre).norm(), index(si, sj)});
+  const std::size_t target = index(gi, gj);
+  bool found = false;
+  while (!open.empty()) {
+    const auto [f, at] = open.top();
+    open.pop();
+    if (at == target) {
+      found = true;
+      break;
+    }
+    const int i = int(at % std::size_t(nx)), j = int(at / std::size_t(nx));
+    const Vec2 a = centre(i, j);
+    if (f - (a - goal_centre).norm() > cost[at] + 1e-12 * cell) continue;  // a stale entry
+    for (int dj = -1; dj <= 1; ++dj)
+      for (int di = -1; di <= 1; ++di) {
+        if (di == 0 && dj == 0) continue;
+        const int ii = i + di, jj = j + dj;
+        if (ii < 0 || jj < 0 || ii >= nx || jj >= ny) continue;
+        const std::size_t to = index(ii, jj);
+        if (factor[to] == 0.0f) continue;
+        const Vec2 b = centre(ii, jj);
+        if (!oracle.free(0.5 * (a + b))) continue;
+        const double g = cost[at] + (b - a).norm() * 0.5 * (double(factor[at]) + double(factor[to]));
+        if (g < cost[to]) {
+          cost[to] = g;
+          parent[to] = std::int64_t(at);
+          open.push({g + (b - goal_centre).norm(), to});
+        }
+      }
+  }
+  if (!found) return {};
+  std::vector<Vec2> cells;
+  for (std::int64_t at = std::int64_t(target); at >= 0; at = parent[std::size_t(at)])
+    cells.push_back(centre(int(std::size_t(at) % std::size_t(nx)), int(std::size_t(at) / std::size_t(nx))));
+  std::reverse(cells.begin(), cells.end());
+  // The start and the goal themselves instead of their cells' centres.
+  cells.front() = problem.start;
+  if (cells.size() == 1) cells.push_back(problem.goal);
+  else cells.back() = problem.goal;
+  // Shortened: from each kept point, the farthest later point the straight line reaches free (at
+  // a quarter cell spacing), where no cell on the way costs more than the open.
+  auto lineFree = [&](const Vec2& a, const Vec2& b) {
+    const int n = std::max(2, int(std::ceil(4.0 * (b - a).norm() / cell)));
+    for (int k = 1; k < n; ++k) {
+      const Vec2 q = a + (b - a) * (double(k) / n);
+      if (!oracle.free(q)) return false;
+      int i, j;
+      cellOf(q, i, j);
+      if (factor[index(i, j)] > 1.0f) return false;
+    }
+    return true;
+  };
+  std::vector<Vec2> route{cells.front()};
+  std::size_t from = 0;
+  while (from + 1 < cells.size()) {
+    std::size_t next = from + 1;
+    for (std::size_t k = cells.size() - 1; k > from + 1; --k)
+      if (lineFree(cells[from], cells[k])) {
+        next = k;
+        break;
+      }
+    route.push_back(cells[next]);
+    from = next;
+  }
+  return route;
+}
+
+namespace {
+
+/// A route as a polyline with arc length, and the robot's progress along it.
+class RouteFollower {
+ public:
+  explicit RouteFollower(std::vector<Vec2> route) : points_(std::move(route)) {
+    along_.push_back(0.0);
+    for (std::size_t k = 1; k < points_.size(); ++k)
+      along_.push_back(along_.back() + (points_[k] - points_[k - 1]).norm());
+  }
+  bool empty() const { return points_.size() < 2; }
+  double length() const { return along_.empty() ? 0.0 : along_.back(); }
+  /// The progress moves to the point of the route nearest p, searched from `back` behind the
+  /// current progress on, when that point is within `tolerance` of p and `visible` from it; else
+  /// it stays (a robot away from the route, round an obstacle or across a wall from it, makes no
+  /// progress along it).
+  template <class Visible>
+  void update(const Vec2& p, double back, double tolerance, const Visible& visible) {
+    double best = kInf, best_s = progress_;
+    const double from = std::max(0.0, progress_ - back);
+    for (std::size_t k = 1; k < points_.size(); ++k) {
+      if (along_[k] < from) continue;
+      const Vec2 a = points_[k - 1], d = points_[k] - a;
+      const double len = d.norm();
+      double t = len > 0.0 ? std::clamp((p - a).dot(d) / (len * len), 0.0, 1.0) : 0.0;
+      if (along_[k - 1] + t * len < from) t = len > 0.0 ? (from - along_[k - 1]) / len : 0.0;
+      const double dist = (a + t * d - p).norm();
+      if (dist < best) {
+        best = dist;
+        best_s = along_[k - 1] + t * len;
+      }
+    }
+    if (best <= tolerance && visible(p, at(best_s))) progress_ = best_s;
+  }
+  /// The route's point at arc length s (clamped to the route).
+  Vec2 at(double s) const {
+    s = std::clamp(s, 0.0, length());
+    for (std::size_t k = 1; k < points_.size(); ++k)
+      if (along_[k] >= s) {
+        const double len = along_[k] - along_[k - 1];
+        const double t = len > 0.0 ? (s - along_[k - 1]) / len : 1.0;
+        return points_[k - 1] + t * (points_[k] - points_[k - 1]);
+      }
+    return points_.back();
+  }
+  /// The route's point `ahead` past the progress (its end at most).
+  Vec2 ahead(double ahead) const { return at(progress_ + ahead); }
+  /// Where a robot at p aims, at most `ahead` along the route: the progress point itself when p is
+  /// farther than `ahead` from it (back to the route first), else the farthest of the points
+  /// `ahead`, `ahead` / 2, ... / 8 past the progress that is `visible` from p (the progress point
+  /// when none is).
+  template <class Visible>
+  Vec2 aim(const Vec2& p, double ahead, const Visible& visible) const {
+    const Vec2 here = at(progress_);
+    if ((p - here).norm() > ahead) return here;
+    for (double a = ahead; a >= ahead / 8.0; a *= 0.5) {
+      const Vec2 q = at(progress_ + a);
+      if (visible(p, q)) return q;
+    }
+    return here;
+  }
+  /// The way left: along the route from the progress, plus the way back to it.
+  double toGo(const Vec2& p) const { return length() - progress_ + (p - at(progress_)).norm(); }
+
+ private:
+  std::vector<Vec2> points_;
+  std::vector<double> along_;
+  double progress_ = 0.0;
+};
+
+}  // namespace
+
+EnvironmentField E2CoopSingle::field(const SingleProblem& problem, const Vec2& p, const Vec2& aim,
                                      std::vector<ClearanceDisc>* discs_out) const {
   const Oracle oracle(problem, params_);
   const double step = problem.step;
@@ -183,7 +387,7 @@ EnvironmentField E2CoopSingle::field(const SingleProblem& problem, const Vec2& p
 
   EnvironmentField field;
   // Goal-side, swarm-like source.
-  const Vec2 to_goal = problem.goal - p;
+  const Vec2 to_goal = aim - p;
   const double dist = to_goal.norm();
   const Vec2 u = dist > 1e-12 * step ? Vec2(to_goal / dist) : Vec2(Vec2::Zero());
   const double advance = std::min(params_.leader_advance_steps * step, dist);
@@ -308,6 +512,15 @@ SingleResult E2CoopSingle::plan(const SingleProblem& problem, std::uint64_t seed
   // A step is valid when its end is in the bounds and its chord is free at L / 8 spacing.
   auto stepValid = [&](const Vec2& a, const Vec2& b) {
     if (!b.allFinite() || !oracle.inBounds(b)) return false;
+    if (problem.motion) return problem.motion(a, b);
+    const int n = std::max(2, int(std::ceil(8.0 * (b - a).norm() / step)));
+    for (int k = 1; k <= n; ++k)
+      if (!oracle.free(a + (b - a) * (double(k) / n))) return false;
+    return true;
+  };
+
+  // The straight line from a to b is free at L / 8 spacing (the bounds aside).
+  auto chordFree = [&](const Vec2& a, const Vec2& b) {
     const int n = std::max(2, int(std::ceil(8.0 * (b - a).norm() / step)));
     for (int k = 1; k <= n; ++k)
       if (!oracle.free(a + (b - a) * (double(k) / n))) return false;
@@ -319,12 +532,42 @@ SingleResult E2CoopSingle::plan(const SingleProblem& problem, std::uint64_t seed
   Arc previous{p, heading, 0.0, 0.0};
   result.points.push_back(p);
   result.headings.push_back(heading);
+  RouteFollower route(params_.guide != 0 ? guideRoute(problem) : std::vector<Vec2>{});
+  result.guided = !route.empty();
   const double max_length =
-      params_.max_length_factor * (problem.goal - problem.start).norm() + 10.0 * step;
+      params_.max_length_factor * std::max((problem.goal - problem.start).norm(), route.length()) +
+      10.0 * step;
+  const double d_s = params_.safety_steps * step;
+  const double lookahead = params_.guide_lookahead_steps * step;
+  const double advance = params_.leader_advance_steps * step;
+  const double min_step = params_.min_step_steps * step;
   double previous_clearance = kInf;
+  // Stall detection (guide only): the best progress along the route, the steps since it last grew
+  // by half a step, and whether the robot follows the route until it is clear of obstacles.
+  double best_to_go = kInf, best_dist = kInf;
+  int stalled_for = 0;
+  bool following = false;
   for (;;) {
     const Vec2 to_goal = problem.goal - p;
     const double dist = to_goal.norm();
+    if (!route.empty()) {
+      route.update(p, 2.0 * step, d_a, chordFree);
+      // Progress is toward the goal or along the route (the field may take the other side of an
+      // obstacle than the route does).
+      const double to_go = route.toGo(p);
+      const bool closer = dist < best_dist - 0.5 * step, along = to_go < best_to_go - 0.5 * step;
+      best_dist = std::min(best_dist, dist);
+      best_to_go = std::min(best_to_go, to_go);
+      if (closer || along) {
+        stalled_for = 0;
+      } else if (++stalled_for >= params_.stall_steps) {
+        following = true;
+      }
+    }
+    // Where the steps aim: the goal, or with the guide a point of the route ahead.
+    // Where a tight or following step aims: a point of the route ahead.
+    const Vec2 carrot = route.empty() ? problem.goal : route.aim(p, lookahead, chordFree);
+    const Vec2 to_carrot = carrot - p;
     if (dist <= problem.goal_tolerance) {
       result.status = SingleStatus::Reached;
       break;
@@ -339,8 +582,35 @@ SingleResult E2CoopSingle::plan(const SingleProblem& problem, std::uint64_t seed
       result.message = "the path got longer than max_length_factor allows";
       break;
     }
-    const double course = std::atan2(to_goal.y(), to_goal.x());
     const double clearance = oracle.clearance(p);
+    if (following && clearance >= d_a) {  // clear again: E2Coop's own arcs
+      following = false;
+      stalled_for = 0;
+      best_to_go = route.toGo(p);
+      best_dist = dist;
+    }
+    // The paper's pull toward the goal; the route's while following it.
+    const Vec2 pull = following ? to_carrot : to_goal;
+    const double course = pull.squaredNorm() > 0.0 ? std::atan2(pull.y(), pull.x())
+                                                   : std::atan2(to_goal.y(), to_goal.x());
+    const double route_course = to_carrot.squaredNorm() > 0.0
+                                    ? std::atan2(to_carrot.y(), to_carrot.x())
+                                    : course;
+    // A tight place (guide only: the field's forbidden area is here, or the robot stalled and is
+    // not yet clear of obstacles): step along the route, the step halved until it is valid.
+    auto tightStep = [&](Arc& out) {
+      if (route.empty() || !(clearance < d_s || following)) return false;
+      const double reach = to_carrot.norm();
+      if (!(reach > 0.0)) return false;
+      for (double len = std::min(step, reach); len >= min_step * (1.0 - 1e-12); len *= 0.5) {
+        const Arc cand{p, route_course, 0.0, len};
+        if (stepValid(p, arcEnd(cand))) {
+          out = cand;
+          return true;
+        }
+      }
+      return false;
+    };
     Arc arc;
     Mode mode = Mode::Nominal;
     const bool last = dist <= step && stepValid(p, problem.goal);
@@ -353,15 +623,20 @@ SingleResult E2CoopSingle::plan(const SingleProblem& problem, std::uint64_t seed
       bool avoid = !stepValid(p, arcEnd(nominal));
       if (!avoid && clearance < d_a) {
         Vec2 b = Vec2::Zero();
-        const bool behind = !oracle.boundary(p, oracle.reach(), b) || (b - p).dot(to_goal) <= 0.0;
+        const bool behind = !oracle.boundary(p, oracle.reach(), b) || (b - p).dot(pull) <= 0.0;
         avoid = !(behind && clearance > previous_clearance);
       }
       if (!avoid) {
         arc = nominal;
+      } else if (tightStep(arc)) {
+        mode = Mode::Avoiding;
+        ++result.avoiding_steps;
+        ++result.tight_steps;
       } else {
         mode = Mode::Avoiding;
         ++result.avoiding_steps;
-        const EnvironmentField f = field(problem, p);
+        const EnvironmentField f =
+            following ? field(problem, p, route.ahead(advance)) : field(problem, p);
         // The robot's level, or inside a forbidden area the level just outside its edge.
         double level = f.value(p);
         for (const auto& s : f.sources()) {

@@ -32,6 +32,21 @@
 //        toward the goal keeps its level and the contours lead on past the obstacle.
 //    The robot's level is Phi(p), or inside a forbidden area the level just outside its edge.
 //
+// The guide (departure from the paper, `guide` = 1; 0 is the paper's straight pull toward the goal).
+// A reactive field planner pulled straight at the goal is stopped by walls and misses narrow
+// passages. With the guide, the plan first searches a route on a grid of cell `guide_cell_steps` L
+// over the bounds (A*, 8-neighbours, a cell free when its centre and the midpoints to its
+// neighbours are free; with a clearance function a cell nearer than d_s to an obstacle costs up to
+// three times its length, so the route keeps off walls where there is room), shortened where the
+// straight line between its points is free. Then the goal-side source sits `leader_advance_steps`
+// L ahead along the route instead of toward the goal, nominal steps aim `guide_lookahead_steps` L
+// ahead along it, and where the clearance is below d_s (the field's forbidden area covers a
+// passage narrower than 2 d_s) the robot steps along the route, its step halved down to
+// `min_step_steps` L until the step is valid (the adaptive step). So does a robot that made no
+// progress along the route for `stall_steps` steps (an orbit in front of a wall whose opening the
+// field closes), until its clearance is D_a again. Without a route (none on the
+// grid) the plan pulls straight at the goal, as with guide 0.
+//
 // E2Coop's length parameters (edge_width, max_curvature, obstacle_range, leader_plateau) are in
 // metres of the swarm, where one step is 2 m (10 m/s for 0.2 s); here they are scaled by L / 2 m, so
 // the same values describe the same geometry measured in steps; E2Coop's course limit is raised to
@@ -65,6 +80,11 @@ struct E2CoopSingleParams {
   double course_deviation_deg;  ///< E2Coop's max_course_deviation_deg is raised to this
   double nominal_turn_deg;      ///< largest heading change of a nominal step
   double max_length_factor;     ///< stop after this many times the start-goal distance (+ 10 steps)
+  int guide;                    ///< 1: follow a grid route to the goal (see above); 0: the paper's straight pull
+  double guide_cell_steps;      ///< the guide grid's cell, in steps
+  double guide_lookahead_steps; ///< nominal and tight steps aim this far ahead along the route
+  double min_step_steps;        ///< the shortest step of a tight place, in steps
+  int stall_steps;              ///< steps without progress along the route before following it
 };
 
 /// The planning problem, in the problem's own units.
@@ -73,6 +93,10 @@ struct SingleProblem {
   std::function<double(const Vec2&)> clearance;
   /// Validity of a position. Optional; at least one of the two must be given.
   std::function<bool(const Vec2&)> valid;
+  /// Validity of the straight motion from a (valid) to b. Optional: when given, a step is valid
+  /// when its end is in the bounds and this holds (the OMPL face passes its checkMotion, so that
+  /// every step is a motion OMPL accepts); else when its chord is free at L / 8 spacing.
+  std::function<bool(const Vec2&, const Vec2&)> motion;
   Vec2 start{0, 0};
   double start_heading = 0.0;  ///< rad
   Vec2 goal{1, 1};
@@ -100,6 +124,8 @@ struct SingleResult {
   double length = 0.0;           ///< sum of arc lengths
   int avoiding_steps = 0;
   int replaced_arcs = 0;         ///< planned arcs that were invalid and replaced from the fan
+  int tight_steps = 0;           ///< steps along the guide route in tight places
+  bool guided = false;           ///< the plan followed a guide route
 };
 
 /// One obstacle disc recovered from the clearance (see the header comment).
@@ -126,7 +152,15 @@ class E2CoopSingle {
 
   /// The environment field at robot position p, heading toward `goal` (exposed for tests).
   EnvironmentField field(const SingleProblem& problem, const Vec2& p,
+                         std::vector<ClearanceDisc>* discs = nullptr) const {
+    return field(problem, p, problem.goal, discs);
+  }
+  /// The same, the goal-side source heading toward `aim` (a point of the guide route).
+  EnvironmentField field(const SingleProblem& problem, const Vec2& p, const Vec2& aim,
                          std::vector<ClearanceDisc>* discs = nullptr) const;
+  /// The guide route from problem.start to problem.goal (start and goal included); empty when the
+  /// grid has none. Exposed for tests.
+  std::vector<Vec2> guideRoute(const SingleProblem& problem) const;
 
  private:
   E2CoopParams e2coop_;
