@@ -306,7 +306,19 @@ TEST(E2CoopSingleOmpl, AnAlreadyTrueTerminationConditionStopsAtTheFirstStep) {
     EXPECT_EQ(status, ob::PlannerStatus::APPROXIMATE_SOLUTION) << status.asString();
     ASSERT_TRUE(d.pdef->hasSolution());
     EXPECT_LE(d.pdef->getSolutionPath()->as<og::PathGeometric>()->getStateCount(), 2u);
+    // The progress property is the distance left: about the start's sqrt(2) from the goal.
+    const double left =
+        std::stod(d.planner->getPlannerProgressProperties().at("distance to destination REAL")());
+    EXPECT_GT(left, 1.3);
+    EXPECT_LT(left, 1.5);
   }
+}
+
+TEST(E2CoopSingleOmpl, ItsProgressIsTheDistanceLeft) {
+  const Demo d = makeDemo(false);
+  ASSERT_EQ(d.planner->solve(10.0), ob::PlannerStatus::EXACT_SOLUTION);
+  EXPECT_EQ(std::stod(d.planner->getPlannerProgressProperties().at("distance to destination REAL")()),
+            0.0);
 }
 
 TEST(E2CoopSingleOmpl, DeclaresTheSingleRobotParameters) {

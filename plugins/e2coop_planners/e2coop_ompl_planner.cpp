@@ -153,6 +153,9 @@ ob::PlannerStatus E2CoopOmplPlanner::solveOrdinary(const ob::PlannerTerminationC
     planar.set(work, q, yaw0);
     return si_->isValid(work);
   };
+  // Progress: the distance to the target (no energy model for an OMPL robot: the energy stays 0).
+  problem.on_step = [this, &problem](const Vec2& q) { setProgress(0.0, (problem.goal - q).norm()); };
+  setProgress(0.0, (planar.position(target) - start_position).norm());
   ob::State* from = si_->allocState();
   problem.motion = [&](const Vec2& a, const Vec2& b) {
     planar.set(from, a, yaw0);

@@ -703,6 +703,7 @@ SingleResult E2CoopSingle::plan(const SingleProblem& problem, std::uint64_t seed
     previous = arc;
     previous_clearance = clearance;
     result.points.push_back(p);
+    if (problem.on_step) problem.on_step(p);
     result.headings.push_back(heading);
   }
   return result;

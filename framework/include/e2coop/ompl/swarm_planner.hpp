@@ -84,6 +84,11 @@ class SwarmPlanner : public ompl::base::Planner {
   /// `difference` from the goal) and keeps it for getPlannerData().
   void addSolution(const std::shared_ptr<ompl::geometric::PathGeometric>& path, bool exact,
                    double difference);
+  /// The progress properties of a solve under way (read by OMPL's progress thread).
+  void setProgress(double energy, double distance) {
+    progress_energy_ = energy;
+    progress_distance_ = distance;
+  }
 
  private:
   std::vector<double> localParameters() const;

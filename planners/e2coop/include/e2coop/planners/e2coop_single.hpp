@@ -97,6 +97,8 @@ struct SingleProblem {
   /// when its end is in the bounds and this holds (the OMPL face passes its checkMotion, so that
   /// every step is a motion OMPL accepts); else when its chord is free at L / 8 spacing.
   std::function<bool(const Vec2&, const Vec2&)> motion;
+  /// Called with each new point of the plan (progress reports). Optional.
+  std::function<void(const Vec2&)> on_step;
   Vec2 start{0, 0};
   double start_heading = 0.0;  ///< rad
   Vec2 goal{1, 1};
