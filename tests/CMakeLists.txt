@@ -26,6 +26,7 @@ e2coop_test(test_e2coop_safeguard)
 e2coop_test(test_closed_loop)
 e2coop_test(test_cli)
 e2coop_test(test_conformance)
+e2coop_test(test_ompl_citizen)
 e2coop_test(test_continuous)
 
 # Tests of the baseline and replanning cores (their folders' CMakeLists.txt define the libraries).

@@ -113,7 +113,7 @@ PlannerConfig parsePlannerConfig(const std::string& yaml, const std::string& fil
       if (key == "type") {
         if (!p.second.IsScalar() || p.second.Scalar().empty())
           throw InputError(file, base + ".type", "expected a planner type such as e2coop/E2Coop");
-        entry.type = p.second.Scalar();
+        entry.type = canonicalPlannerType(p.second.Scalar());
       } else {
         entry.params.emplace_back(key, numberAt(p.second, file, base + "." + key));
       }
@@ -169,6 +169,14 @@ std::unique_ptr<LocalPlanner> instantiate(
   return planner;
 }
 
+std::string canonicalPlannerType(const std::string& type) {
+  for (const char* prefix : {"ompl::geometric::", "geometric::"}) {
+    const std::string p(prefix);
+    if (type.size() > p.size() && type.compare(0, p.size(), p) == 0) return "ompl/" + type.substr(p.size());
+  }
+  return type;
+}
+
 SetArguments splitSetArguments(const std::string& command,
                                const std::vector<std::string>& assignments) {
   SetArguments out;
@@ -183,6 +191,10 @@ SetArguments splitSetArguments(const std::string& command,
     }
     double d = 0.0;
     std::size_t used = 0;
+    if (value == "true" || value == "false") {  // flags, as in a configuration file
+      out.planner.emplace_back(key.substr(8), value == "true" ? 1.0 : 0.0);
+      continue;
+    }
     try {
       d = std::stod(value, &used);
     } catch (const std::exception&) {

@@ -1,4 +1,7 @@
-// Module "e2coop_ompl": OMPL's geometric planners, receding-horizon, as "ompl/<Name>".
+// Module "e2coop_ompl": OMPL's geometric planners as "ompl/<Name>": receding-horizon in the swarm's
+// closed loop on a swarm scenario, and the plain OMPL planner on an ordinary OMPL problem.
+#include "e2coop/ompl/swarm_planner.hpp"
+#include "e2coop/ompl/swarm_space.hpp"
 #include "e2coop/planners/replanning.hpp"
 #include "e2coop/plugin.hpp"
 
@@ -10,10 +13,26 @@ void registerOmplPlanners(PlannerRegistry& registry) {
     // bit-reproducible (replanning.hpp, "Determinism").
     PlannerType type;
     type.name = "ompl/" + name;
-    type.description = "OMPL's " + name + ", receding-horizon replanning in a local Dubins/SE2 window";
+    type.description = "OMPL's " + name +
+                       ": receding-horizon replanning in a local Dubins/SE2 window on swarm "
+                       "scenarios, the plain planner on ordinary OMPL problems";
     type.module = "e2coop_ompl";
     type.create = [name] { return std::make_unique<ReplanningPlanner>(name); };
     type.deterministic = false;
+    // On an ordinary problem OMPL's planner itself, named after its configuration, with the OMPL
+    // parameters the configuration set (the replanning ones have no meaning there).
+    type.ompl = [name, type_name = type.name](const std::shared_ptr<ompl::base::SpaceInformation>& si,
+                                              const std::string& config_name,
+                                              std::unique_ptr<LocalPlanner> local)
+        -> std::shared_ptr<ompl::base::Planner> {
+      if (std::dynamic_pointer_cast<omplx::SwarmSpaceInformation>(si))
+        return std::make_shared<omplx::SwarmPlanner>(si, std::move(local), config_name, type_name);
+      auto planner = makeOmplPlanner(name, si);
+      planner->setName(config_name);
+      if (auto* replanning = dynamic_cast<ReplanningPlanner*>(local.get()))
+        replanning->core().applyOmplParams(*planner);
+      return planner;
+    };
     registry.add(std::move(type));
   }
 }

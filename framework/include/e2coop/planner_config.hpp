@@ -49,6 +49,10 @@ std::unique_ptr<LocalPlanner> instantiate(
     const PlannerConfig& config, const std::string& name, const PlannerRegistry& registry,
     const std::vector<std::pair<std::string, double>>& overrides = {});
 
+/// A planner type as the registry names it: MoveIt's and OMPL's C++ spellings of OMPL's geometric
+/// planners ("geometric::RRTstar", "ompl::geometric::RRTstar") are "ompl/RRTstar"; others as given.
+std::string canonicalPlannerType(const std::string& type);
+
 /// `--set KEY=VALUE` arguments, as `e2coop run` and `e2coop bench` take them: KEY planner.NAME goes
 /// to the planner (its VALUE a finite number), any other KEY to the scenario (the loader checks
 /// it). Throws InputError, one line:

@@ -466,6 +466,12 @@ void Replanning::setOmplParam(const std::string& name, double value) {
   throw std::invalid_argument("unknown OMPL parameter '" + name + "' of " + name_);
 }
 
+void Replanning::applyOmplParams(ob::Planner& planner) const {
+  for (std::size_t k = 0; k < ompl_specs_.size(); ++k)
+    if (ompl_set_[k])
+      planner.params().setParam(ompl_specs_[k].name, formatOmpl(ompl_specs_[k], ompl_values_[k]));
+}
+
 double Replanning::getOmplParam(const std::string& name) const {
   for (std::size_t k = 0; k < ompl_specs_.size(); ++k)
     if (ompl_specs_[k].name == name) return ompl_values_[k];
@@ -640,10 +646,7 @@ bool Replanning::attempt(std::size_t i, const SwarmView& view) {
   m.sampler_seed->store(m.rng.next());
 
   const ob::PlannerPtr planner = makeOmplPlanner(name_, m.si);
-  for (std::size_t k = 0; k < ompl_specs_.size(); ++k) {
-    if (ompl_set_[k])
-      planner->params().setParam(ompl_specs_[k].name, formatOmpl(ompl_specs_[k], ompl_values_[k]));
-  }
+  applyOmplParams(*planner);
   planner->setProblemDefinition(pdef);
   planner->setup();
   ob::PlannerTerminationCondition ptc =

@@ -155,6 +155,11 @@ class Replanning {
   /// Throws std::invalid_argument (unknown) or std::out_of_range (outside the range).
   void setOmplParam(const std::string& name, double value);
   double getOmplParam(const std::string& name) const;
+  /// Sets on `planner` (one of this type's OMPL planners, on any space) the OMPL parameters that
+  /// were set here, as OMPL's text; the others keep the planner's own defaults.
+  void applyOmplParams(ompl::base::Planner& planner) const;
+  /// The OMPL planner's name ("RRTstar").
+  const std::string& omplName() const { return name_; }
 
   const ReplanningStats& stats() const { return stats_; }
   /// The last plan of member i in world coordinates (empty when none), for plots and tests.

@@ -1,0 +1,129 @@
+// Issue 16: the planners in an ordinary OMPL application. A MoveIt-style configuration (type
+// geometric::RRTstar, parameters as strings, flags true/false) selects OMPL's own planners for an
+// ordinary problem, and E2Coop with them; creating them leaves OMPL's log level alone.
+#include <gtest/gtest.h>
+
+#include <ompl/base/ProblemDefinition.h>
+#include <ompl/base/ScopedState.h>
+#include <ompl/base/SpaceInformation.h>
+#include <ompl/base/spaces/RealVectorStateSpace.h>
+#include <ompl/geometric/PathGeometric.h>
+#include <ompl/geometric/planners/rrt/RRTstar.h>
+#include <ompl/util/Console.h>
+
+#include <cmath>
+#include <string>
+
+#include "e2coop/errors.hpp"
+#include "e2coop/ompl/swarm_planner.hpp"
+#include "e2coop/planner_config.hpp"
+#include "e2coop/plugin_loader.hpp"
+
+namespace e2coop {
+namespace {
+namespace ob = ompl::base;
+namespace og = ompl::geometric;
+
+const PlannerRegistry& registry() {
+  static PlannerRegistry r;
+  static bool loaded = [] {
+    PluginLoader loader;
+    loader.loadAll({}, r);
+    return true;
+  }();
+  (void)loaded;
+  return r;
+}
+
+/// MoveIt's ompl_planning.yaml style: geometric:: types, values as strings and flags.
+const char* kMoveItStyle = R"(
+planner_configs:
+  RRTstarkConfigDefault:
+    type: geometric::RRTstar
+    range: "0.1"
+    goal_bias: "0.05"
+    delay_collision_checking: true
+  RRTConnectkConfigDefault:
+    type: ompl::geometric::RRTConnect
+    range: 0.0
+  E2CoopDefault:
+    type: e2coop/E2Coop
+)";
+
+/// OMPL's optimal-planning demo: the unit square with a disc of radius 0.25 at (0.5, 0.5).
+ob::ProblemDefinitionPtr discProblem(ob::SpaceInformationPtr& si) {
+  auto space = std::make_shared<ob::RealVectorStateSpace>(2);
+  space->setBounds(0.0, 1.0);
+  si = std::make_shared<ob::SpaceInformation>(space);
+  si->setStateValidityChecker([](const ob::State* s) {
+    const auto* v = s->as<ob::RealVectorStateSpace::StateType>()->values;
+    return std::hypot(v[0] - 0.5, v[1] - 0.5) > 0.25;
+  });
+  si->setup();
+  auto pdef = std::make_shared<ob::ProblemDefinition>(si);
+  ob::ScopedState<> start(space), goal(space);
+  start[0] = start[1] = 0.0;
+  goal[0] = goal[1] = 1.0;
+  pdef->setStartAndGoalStates(start, goal, 0.05);
+  return pdef;
+}
+
+TEST(OmplCitizen, AMoveItStyleConfigurationIsAccepted) {
+  const PlannerConfig config = parsePlannerConfig(kMoveItStyle, "ompl_planning.yaml");
+  EXPECT_EQ(config.find("RRTstarkConfigDefault").type, "ompl/RRTstar");
+  EXPECT_EQ(config.find("RRTConnectkConfigDefault").type, "ompl/RRTConnect");
+  const auto& params = config.find("RRTstarkConfigDefault").params;
+  ASSERT_EQ(params.size(), 3u);
+  EXPECT_EQ(params[0], (std::pair<std::string, double>("range", 0.1)));
+  EXPECT_EQ(params[2], (std::pair<std::string, double>("delay_collision_checking", 1.0)));
+  EXPECT_EQ(canonicalPlannerType("e2coop/E2Coop"), "e2coop/E2Coop");
+  EXPECT_EQ(canonicalPlannerType("geometric::"), "geometric::");  // no name: left as written
+}
+
+TEST(OmplCitizen, OmplsOwnPlannersSolveAnOrdinaryProblemFromTheConfiguration) {
+  ompl::msg::setLogLevel(ompl::msg::LOG_NONE);
+  const PlannerConfig config = parsePlannerConfig(kMoveItStyle, "ompl_planning.yaml");
+  for (const char* name : {"RRTstarkConfigDefault", "RRTConnectkConfigDefault", "E2CoopDefault"}) {
+    SCOPED_TRACE(name);
+    ob::SpaceInformationPtr si;
+    const auto pdef = discProblem(si);
+    const ob::PlannerPtr planner = omplx::instantiateOmpl(config, name, registry(), si);
+    EXPECT_EQ(planner->getName(), name);
+    planner->setProblemDefinition(pdef);
+    planner->setup();
+    ASSERT_EQ(planner->solve(ob::timedPlannerTerminationCondition(1.0)),
+              ob::PlannerStatus::EXACT_SOLUTION);
+    EXPECT_TRUE(pdef->getSolutionPath()->as<og::PathGeometric>()->check());
+  }
+  // OMPL's RRTstar itself, with the configuration's parameters.
+  ob::SpaceInformationPtr si;
+  discProblem(si);
+  const ob::PlannerPtr rrt = omplx::instantiateOmpl(config, "RRTstarkConfigDefault", registry(), si);
+  ASSERT_NE(std::dynamic_pointer_cast<og::RRTstar>(rrt), nullptr);
+  EXPECT_EQ(rrt->params().getParams().at("range")->getValue(), "0.1");
+  EXPECT_EQ(rrt->params().getParams().at("delay_collision_checking")->getValue(), "1");
+  EXPECT_EQ(rrt->params().getParams().at("goal_bias")->getValue(), "0.05");
+}
+
+TEST(OmplCitizen, AFlagOnTheCommandLineIsTrueOrFalse) {
+  const SetArguments set = splitSetArguments("run", {"planner.delay_collision_checking=false",
+                                                     "planner.shield=true"});
+  ASSERT_EQ(set.planner.size(), 2u);
+  EXPECT_EQ(set.planner[0].second, 0.0);
+  EXPECT_EQ(set.planner[1].second, 1.0);
+  EXPECT_THROW(splitSetArguments("run", {"planner.shield=yes"}), InputError);
+}
+
+TEST(OmplCitizen, CreatingThePlannersLeavesOmplsLogLevelAlone) {
+  ompl::msg::setLogLevel(ompl::msg::LOG_DEBUG);
+  for (const std::string& type : registry().names()) {
+    ob::SpaceInformationPtr si;
+    discProblem(si);
+    const auto planner = omplx::plannerAllocator(registry().get(type), type)(si);
+    EXPECT_EQ(ompl::msg::getLogLevel(), ompl::msg::LOG_DEBUG) << type;
+  }
+  ompl::msg::setLogLevel(ompl::msg::LOG_WARN);
+}
+
+}  // namespace
+}  // namespace e2coop
