@@ -10,7 +10,7 @@ trap 'rm -rf "$work"' EXIT
 prefix="$work/prefix"
 
 cmake --install "$build" --prefix "$prefix" >/dev/null
-for example in embed_in_ompl_app custom_planner_plugin; do
+for example in embed_in_ompl_app custom_planner_plugin ompl_benchmark; do
   cmake -S "$here/examples/$example" -B "$work/$example" -DCMAKE_PREFIX_PATH="$prefix" \
     -DCMAKE_BUILD_TYPE=Release >/dev/null
   cmake --build "$work/$example" -j 2 >/dev/null
@@ -21,6 +21,23 @@ echo "== embedding: the swarm scenario as an OMPL problem, E2Coop chosen by name
   "$prefix/share/e2coop/scenarios/demo_single.yaml"
 echo "== embedding: OMPL's 2-D point robot, E2Coop chosen by name"
 "$work/embed_in_ompl_app/embed_in_ompl_app" "$here/examples/embed_in_ompl_app/planners.yaml" E2Coop
+
+echo "== an OMPL benchmark program: E2Coop, RRTstar and RRTConnect -> logs -> database -> PDF"
+"$work/ompl_benchmark/ompl_benchmark" "$work/bench" 3 0.3
+ompl_benchmark_statistics "$work/bench/disc.log" "$work/bench/wall.log" -d "$work/bench/results.db" >/dev/null
+ompl_benchmark_statistics -d "$work/bench/results.db" -p >/dev/null 2>&1
+[ -s "$work/bench/results.pdf" ] || { echo "no results.pdf" >&2; exit 1; }
+# Per problem: E2Coop's three runs solved exactly, with three different seeds and non-empty planner data.
+e2coop_runs="$(sqlite3 -batch "$work/bench/results.db" "SELECT e.name, COUNT(*), COUNT(DISTINCT r.seed),
+  MIN(r.graph_states), SUM(r.status = (SELECT value FROM enums WHERE name='status' AND description='Exact solution'))
+  FROM runs r JOIN plannerConfigs p ON r.plannerid = p.id JOIN experiments e ON r.experimentid = e.id
+  WHERE p.name LIKE '%E2Coop%' GROUP BY e.name ORDER BY e.name")"
+echo "$e2coop_runs"
+while IFS='|' read -r problem count seeds states exact; do
+  [ "$count" = 3 ] && [ "$seeds" = 3 ] && [ "$states" -gt 2 ] && [ "$exact" = 3 ] ||
+    { echo "E2Coop on $problem: $count runs, $seeds seeds, $states graph states, $exact exact" >&2; exit 1; }
+done <<<"$e2coop_runs"
+[ "$(wc -l <<<"$e2coop_runs")" = 2 ] || { echo "expected the disc and wall problems" >&2; exit 1; }
 
 echo "== out-of-tree module on E2COOP_PLUGIN_PATH"
 export E2COOP_PLUGIN_PATH="$work/custom_planner_plugin"

@@ -227,7 +227,9 @@ std::vector<double> SwarmPlanner::localParameters() const {
 void SwarmPlanner::addSolution(const std::shared_ptr<og::PathGeometric>& path, bool exact,
                                double difference) {
   pdef_->addSolutionPath(path, !exact, difference, getName());
-  path_ = path;
+  // A copy: the problem definition's path may be simplified in place (ompl::tools::Benchmark
+  // does), and the planner data are the flown path.
+  path_ = std::make_shared<og::PathGeometric>(*path);
   path_exact_ = exact;
 }
 
@@ -364,6 +366,8 @@ void SwarmPlanner::getPlannerData(ob::PlannerData& data) const {
       data.addEdge(ob::PlannerDataVertex(states[k - 1]), v);
     }
   }
+  // The seed the last solve flew with: a benchmark's run can be flown again with it.
+  if (path_) data.properties["seed INTEGER"] = std::to_string(seed_);
   if (!metrics_) return;
   const auto& fields = scalarMetricFields();
   const auto values = scalarMetricValues(*metrics_);

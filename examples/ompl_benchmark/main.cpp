@@ -1,0 +1,111 @@
+// E2Coop against OMPL's planners on ordinary OMPL problems, with OMPL's own benchmark tooling:
+// ompl::tools::Benchmark writes one log per problem; ompl_benchmark_statistics turns the logs into
+// the SQLite database Planner Arena reads (and a PDF of plots).
+//
+//   ompl_benchmark OUT_DIR [RUNS] [SECONDS]     defaults: 10 runs, 1 s per run
+//
+// Problems (unit square, a point robot in RealVector(2), start (0.05, 0.05), goal (0.95, 0.95)):
+//   disc    OMPL's optimal-planning demo: a disc of radius 0.25 at (0.5, 0.5)
+//   wall    a wall across the square at x = 0.48..0.52 with a gap of 0.04 at y = 0.5
+// Planners: E2Coop (by name from the installed modules, default parameters), RRTstar, RRTConnect.
+// ompl::RNG::setSeed(1) first: the benchmark is reproducible, and E2Coop draws each run's seed
+// from OMPL's RNG as OMPL's planners draw their samples, so its runs differ (the log's `seed`).
+#include <ompl/base/ScopedState.h>
+#include <ompl/base/StateValidityChecker.h>
+#include <ompl/base/spaces/RealVectorStateSpace.h>
+#include <ompl/geometric/SimpleSetup.h>
+#include <ompl/geometric/planners/rrt/RRTConnect.h>
+#include <ompl/geometric/planners/rrt/RRTstar.h>
+#include <ompl/tools/benchmark/Benchmark.h>
+#include <ompl/util/Console.h>
+#include <ompl/util/RandomNumbers.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdlib>
+#include <filesystem>
+#include <iostream>
+#include <string>
+
+#include "e2coop/errors.hpp"
+#include "e2coop/ompl/swarm_planner.hpp"
+#include "e2coop/plugin_loader.hpp"
+
+namespace ob = ompl::base;
+namespace og = ompl::geometric;
+
+/// Distance to the problem's obstacles (> 0 free), which E2Coop builds its field from.
+class Obstacles : public ob::StateValidityChecker {
+ public:
+  Obstacles(const ob::SpaceInformationPtr& si, bool wall) : ob::StateValidityChecker(si), wall_(wall) {}
+  bool isValid(const ob::State* s) const override { return clearance(s) > 0.0; }
+  double clearance(const ob::State* s) const override {
+    const auto* v = s->as<ob::RealVectorStateSpace::StateType>()->values;
+    if (!wall_) return std::hypot(v[0] - 0.5, v[1] - 0.5) - 0.25;
+    return std::min(box(v[0], v[1], 0.48, -1.0, 0.52, 0.48), box(v[0], v[1], 0.48, 0.52, 0.52, 2.0));
+  }
+
+ private:
+  static double box(double x, double y, double x0, double y0, double x1, double y1) {
+    const double dx = std::max({x0 - x, 0.0, x - x1}), dy = std::max({y0 - y, 0.0, y - y1});
+    if (dx > 0.0 || dy > 0.0) return std::hypot(dx, dy);
+    return -std::min({x - x0, x1 - x, y - y0, y1 - y});
+  }
+  bool wall_;
+};
+
+int main(int argc, char** argv) {
+  if (argc < 2 || argc > 4) {
+    std::cerr << "usage: ompl_benchmark OUT_DIR [RUNS] [SECONDS]\n";
+    return 2;
+  }
+  const std::filesystem::path out = argv[1];
+  const unsigned runs = argc > 2 ? unsigned(std::strtoul(argv[2], nullptr, 10)) : 10u;
+  const double seconds = argc > 3 ? std::strtod(argv[3], nullptr) : 1.0;
+  if (runs < 1 || !(seconds > 0.0)) {
+    std::cerr << "ompl_benchmark: RUNS must be a positive integer and SECONDS a positive number\n";
+    return 2;
+  }
+  std::filesystem::create_directories(out);
+  ompl::msg::setLogLevel(ompl::msg::LOG_WARN);
+  ompl::RNG::setSeed(1);
+  try {
+    e2coop::PlannerRegistry registry;
+    e2coop::PluginLoader loader;
+    loader.loadAll({"e2coop_planners"}, registry);
+    const e2coop::PlannerType& e2coop_type = registry.get("e2coop/E2Coop");
+
+    for (const bool wall : {false, true}) {
+      const std::string name = wall ? "wall" : "disc";
+      auto space = std::make_shared<ob::RealVectorStateSpace>(2);
+      space->setBounds(0.0, 1.0);
+      og::SimpleSetup setup(space);
+      setup.setStateValidityChecker(std::make_shared<Obstacles>(setup.getSpaceInformation(), wall));
+      setup.getSpaceInformation()->setStateValidityCheckingResolution(0.002);
+      ob::ScopedState<> start(space), goal(space);
+      start[0] = start[1] = 0.05;
+      goal[0] = goal[1] = 0.95;
+      setup.setStartAndGoalStates(start, goal);
+      setup.setup();
+
+      ompl::tools::Benchmark benchmark(setup, name);
+      const auto si = setup.getSpaceInformation();
+      benchmark.addPlanner(e2coop::omplx::plannerAllocator(e2coop_type, "E2Coop")(si));
+      benchmark.addPlanner(std::make_shared<og::RRTstar>(si));
+      benchmark.addPlanner(std::make_shared<og::RRTConnect>(si));
+      ompl::tools::Benchmark::Request request(seconds, 4096.0, runs);
+      request.displayProgress = false;
+      benchmark.benchmark(request);
+      const std::string log = (out / (name + ".log")).string();
+      if (!benchmark.saveResultsToFile(log.c_str())) {
+        std::cerr << "ompl_benchmark: cannot write " << log << "\n";
+        return 1;
+      }
+      std::cout << name << ": " << runs << " runs of E2Coop, RRTstar, RRTConnect -> " << log << "\n";
+    }
+  } catch (const e2coop::PluginError& e) {
+    std::cerr << "ompl_benchmark: " << e.what() << "\n";
+    return 3;
+  }
+  return 0;
+}
