@@ -9,6 +9,7 @@
 #include <ompl/base/goals/GoalRegion.h>
 #include <ompl/base/spaces/RealVectorStateSpace.h>
 #include <ompl/base/spaces/SE2StateSpace.h>
+#include <ompl/base/spaces/SE3StateSpace.h>
 #include <ompl/geometric/PathGeometric.h>
 #include <ompl/util/Console.h>
 #include <ompl/util/Exception.h>
@@ -482,9 +483,108 @@ TEST(E2CoopSingleOmpl, ThePapersStraightPullMissesTheNarrowPassage) {
   EXPECT_EQ(solvedThroughTheWall(0.04, 0.5, true, "0"), 0);
 }
 
+// Issue 16, a first step toward 3-D: RealVector(3) and SE3 problems, clearance from the checker.
+// The plan is E2Coop's 2-D one in a plane through the start-goal line (the horizontal one first,
+// then turned about the line), so a sphere is gone round and a slab that blocks the horizontal
+// plane is gone over.
+struct Solid {
+  bool slab = false;  ///< x in [0.4, 0.6], any y, z below 0.7; else a sphere r 0.25 at the centre
+  double clearance(double x, double y, double z) const {
+    if (!slab) return std::sqrt((x - 0.5) * (x - 0.5) + (y - 0.5) * (y - 0.5) + (z - 0.5) * (z - 0.5)) - 0.25;
+    const double dx = std::max({0.4 - x, 0.0, x - 0.6}), dz = std::max(0.0, z - 0.7);
+    if (dx > 0.0 || dz > 0.0) return std::hypot(dx, dz);
+    return -std::min({x - 0.4, 0.6 - x, 0.7 - z});
+  }
+};
+
+class SolidChecker : public ob::StateValidityChecker {
+ public:
+  SolidChecker(const ob::SpaceInformationPtr& si, bool se3, Solid solid)
+      : ob::StateValidityChecker(si), se3_(se3), solid_(solid) {}
+  bool isValid(const ob::State* s) const override { return clearance(s) > 0.0; }
+  double clearance(const ob::State* s) const override {
+    if (se3_) {
+      const auto* t = s->as<ob::SE3StateSpace::StateType>();
+      return solid_.clearance(t->getX(), t->getY(), t->getZ());
+    }
+    const auto* v = s->as<ob::RealVectorStateSpace::StateType>()->values;
+    return solid_.clearance(v[0], v[1], v[2]);
+  }
+
+ private:
+  bool se3_;
+  Solid solid_;
+};
+
+/// Solves the 3-D problem from (0.1, 0.1, 0.1) to (0.9, 0.9, 0.1) (the sphere: to (0.9, 0.9, 0.9)).
+ob::PlannerStatus solve3d(bool se3, Solid solid, std::shared_ptr<og::PathGeometric>& path) {
+  ompl::msg::setLogLevel(ompl::msg::LOG_NONE);
+  ob::StateSpacePtr space;
+  ob::RealVectorBounds bounds(3);
+  bounds.setLow(0.0);
+  bounds.setHigh(1.0);
+  if (se3) {
+    auto s = std::make_shared<ob::SE3StateSpace>();
+    s->setBounds(bounds);
+    space = s;
+  } else {
+    auto s = std::make_shared<ob::RealVectorStateSpace>(3);
+    s->setBounds(bounds);
+    space = s;
+  }
+  auto si = std::make_shared<ob::SpaceInformation>(space);
+  si->setStateValidityChecker(std::make_shared<SolidChecker>(si, se3, solid));
+  si->setup();
+  auto pdef = std::make_shared<ob::ProblemDefinition>(si);
+  ob::ScopedState<> start(space), goal(space);
+  const double gz = solid.slab ? 0.1 : 0.9;
+  if (se3) {
+    auto* a = start->as<ob::SE3StateSpace::StateType>();
+    auto* b = goal->as<ob::SE3StateSpace::StateType>();
+    a->setXYZ(0.1, 0.1, 0.1);
+    a->rotation().setIdentity();
+    b->setXYZ(0.9, 0.9, gz);
+    b->rotation().setIdentity();
+  } else {
+    start = std::vector<double>{0.1, 0.1, 0.1};
+    goal = std::vector<double>{0.9, 0.9, gz};
+  }
+  pdef->setStartAndGoalStates(start, goal, 1e-3);
+  auto planner = omplx::plannerAllocator(registry().get("e2coop/E2Coop"), "E2Coop")(si);
+  planner->params().setParam("seed", "1");
+  planner->setProblemDefinition(pdef);
+  planner->setup();
+  const ob::PlannerStatus status = planner->solve(10.0);
+  path = pdef->hasSolution() ? std::dynamic_pointer_cast<og::PathGeometric>(pdef->getSolutionPath())
+                             : nullptr;
+  return status;
+}
+
+TEST(E2CoopSingleOmpl, SolvesTheSphereInRealVector3AndSE3) {
+  for (const bool se3 : {false, true}) {
+    SCOPED_TRACE(se3 ? "SE3" : "RealVector(3)");
+    std::shared_ptr<og::PathGeometric> path;
+    ASSERT_EQ(solve3d(se3, Solid{false}, path), ob::PlannerStatus::EXACT_SOLUTION);
+    ASSERT_NE(path, nullptr);
+    EXPECT_TRUE(path->check());
+    std::printf("%s sphere: %zu states, length %.4f\n", se3 ? "SE3" : "R^3", path->getStateCount(),
+                path->length());
+  }
+}
+
+TEST(E2CoopSingleOmpl, GoesOverASlabThatBlocksTheHorizontalPlane) {
+  std::shared_ptr<og::PathGeometric> path;
+  ASSERT_EQ(solve3d(false, Solid{true}, path), ob::PlannerStatus::EXACT_SOLUTION);
+  EXPECT_TRUE(path->check());
+  double top = 0.0;
+  for (const auto* s : path->getStates())
+    top = std::max(top, s->as<ob::RealVectorStateSpace::StateType>()->values[2]);
+  EXPECT_GT(top, 0.7);  // over the slab
+}
+
 TEST(E2CoopSingleOmpl, RefusesOtherSpacesAndGoalsItCannotSample) {
   ompl::msg::setLogLevel(ompl::msg::LOG_NONE);
-  auto space = std::make_shared<ob::RealVectorStateSpace>(3);
+  auto space = std::make_shared<ob::RealVectorStateSpace>(4);
   space->setBounds(0.0, 1.0);
   auto si = std::make_shared<ob::SpaceInformation>(space);
   si->setStateValidityChecker([](const ob::State*) { return true; });
@@ -492,14 +592,14 @@ TEST(E2CoopSingleOmpl, RefusesOtherSpacesAndGoalsItCannotSample) {
   auto planner = omplx::plannerAllocator(registry().get("e2coop/E2Coop"), "E2Coop")(si);
   auto pdef = std::make_shared<ob::ProblemDefinition>(si);
   ob::ScopedState<> s(si), g(si);
-  s = std::vector<double>{0.1, 0.1, 0.1};
-  g = std::vector<double>{0.9, 0.9, 0.9};
+  s = std::vector<double>{0.1, 0.1, 0.1, 0.1};
+  g = std::vector<double>{0.9, 0.9, 0.9, 0.9};
   pdef->setStartAndGoalStates(s, g);
   planner->setProblemDefinition(pdef);
   // Refused in setup(), as OMPL's planners refuse a space they cannot plan in.
   try {
     planner->setup();
-    ADD_FAILURE() << "setup() accepted a RealVector(3) problem";
+    ADD_FAILURE() << "setup() accepted a RealVector(4) problem";
   } catch (const ompl::Exception& e) {
     EXPECT_NE(std::string(e.what()).find("RealVector"), std::string::npos) << e.what();
   }

@@ -1,7 +1,15 @@
 #pragma once
 // E2Coop's OMPL face. On a swarm scenario (an e2coop SwarmSpaceInformation) it is the framework's
-// SwarmPlanner, unchanged. On an ordinary OMPL problem in a 2-D RealVectorStateSpace or an
-// SE2StateSpace it runs E2Coop's single-robot mode (e2coop/planners/e2coop_single.hpp):
+// SwarmPlanner, unchanged. On an ordinary OMPL problem in a RealVectorStateSpace of 2 or 3
+// dimensions, an SE2StateSpace or an SE3StateSpace it runs E2Coop's single-robot mode
+// (e2coop/planners/e2coop_single.hpp); other spaces are refused by setup() (ompl::Exception):
+//
+//  - 3-D (a first step): the 2-D plan in a plane through the start and the start-goal line, the
+//    horizontal one first, then the planes turned about the line by 30 degrees (six in all) until
+//    one gives an exact solution (else the approximate path closest to the goal of all). Clearance
+//    and validity are the checker's at the plane's points (3-D clearance is a safe bound of the
+//    plane's), positions outside the 3-D bounds are invalid, SE3 states keep the start's rotation
+//    (the target state is appended at the end when the motion to it is valid).
 //
 //  - Needs: a start state, a goal that is a GoalState or a GoalSampleableRegion that can sample (the
 //    sampled state nearest the start is the target; the goal is reached when isSatisfied()), and a
