@@ -19,7 +19,8 @@ set_target_properties(${e2coop_modules} PROPERTIES INSTALL_RPATH "$ORIGIN/../.."
 set_target_properties(e2coop_ompl_deps PROPERTIES EXPORT_NAME ompl)
 set_target_properties(e2coop_framework PROPERTIES EXPORT_NAME framework)
 set_target_properties(e2coop_core PROPERTIES EXPORT_NAME core)
-install(TARGETS e2coop_core e2coop_framework e2coop_ompl_deps e2coop_planner_common
+set_target_properties(e2coop_e2coop_planner PROPERTIES INSTALL_RPATH "$ORIGIN")
+install(TARGETS e2coop_core e2coop_framework e2coop_ompl_deps e2coop_planner_common e2coop_e2coop_planner
         EXPORT e2coopTargets
         LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
         ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
@@ -39,6 +40,7 @@ install(TARGETS e2coop_plugin_manifest EXPORT e2coopTargets RUNTIME DESTINATION 
 install(FILES cmake/E2CoopPlugin.cmake DESTINATION ${E2COOP_INSTALL_CMAKEDIR})
 
 install(DIRECTORY framework/include/ planners/common/include/ planners/e2coop/include/
+                  plugins/e2coop_planners/include/
         DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
 install(FILES benchmarks/planners.yaml DESTINATION ${E2COOP_INSTALL_DATA_DIR})
 install(DIRECTORY benchmarks/scenarios DESTINATION ${E2COOP_INSTALL_DATA_DIR})

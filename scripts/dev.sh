@@ -51,7 +51,7 @@ build() {
 # cppcheck over the project's own sources (not the examples' or tests' fixtures), warnings fail.
 lint() {
   local includes=()
-  for dir in framework/include planners/*/include; do includes+=(-I "$dir"); done
+  for dir in framework/include planners/*/include plugins/e2coop_planners/include; do includes+=(-I "$dir"); done
   cppcheck --enable=warning,performance,portability --std=c++17 --language=c++ \
     --error-exitcode=1 --inline-suppr --quiet --suppress=missingIncludeSystem \
     "${includes[@]}" framework/src framework/app planners/*/src plugins

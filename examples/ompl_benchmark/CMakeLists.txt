@@ -8,4 +8,4 @@ set(CMAKE_CXX_STANDARD 17)
 find_package(ompl REQUIRED)
 find_package(e2coop REQUIRED)
 add_executable(ompl_benchmark main.cpp)
-target_link_libraries(ompl_benchmark PRIVATE e2coop::framework)
+target_link_libraries(ompl_benchmark PRIVATE e2coop::e2coop_planner)  # E2Coop, as OMPL links RRTstar

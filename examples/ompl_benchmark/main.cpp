@@ -7,7 +7,8 @@
 // Problems (unit square, a point robot in RealVector(2), start (0.05, 0.05), goal (0.95, 0.95)):
 //   disc    OMPL's optimal-planning demo: a disc of radius 0.25 at (0.5, 0.5)
 //   wall    a wall across the square at x = 0.48..0.52 with a gap of 0.04 at y = 0.5
-// Planners: E2Coop (by name from the installed modules, default parameters), RRTstar, RRTConnect.
+// Planners: E2Coop (its default parameters, made as OMPL's planners are: the installed
+// e2coop::e2coop_planner library's E2CoopOmplPlanner), RRTstar, RRTConnect.
 // ompl::RNG::setSeed(1) first: the benchmark is reproducible, and E2Coop draws each run's seed
 // from OMPL's RNG as OMPL's planners draw their samples, so its runs differ (the log's `seed`).
 #include <ompl/base/ScopedState.h>
@@ -27,9 +28,7 @@
 #include <iostream>
 #include <string>
 
-#include "e2coop/errors.hpp"
-#include "e2coop/ompl/swarm_planner.hpp"
-#include "e2coop/plugin_loader.hpp"
+#include "e2coop/ompl/e2coop_ompl_planner.hpp"
 
 namespace ob = ompl::base;
 namespace og = ompl::geometric;
@@ -69,12 +68,7 @@ int main(int argc, char** argv) {
   std::filesystem::create_directories(out);
   ompl::msg::setLogLevel(ompl::msg::LOG_WARN);
   ompl::RNG::setSeed(1);
-  try {
-    e2coop::PlannerRegistry registry;
-    e2coop::PluginLoader loader;
-    loader.loadAll({"e2coop_planners"}, registry);
-    const e2coop::PlannerType& e2coop_type = registry.get("e2coop/E2Coop");
-
+  {
     for (const bool wall : {false, true}) {
       const std::string name = wall ? "wall" : "disc";
       auto space = std::make_shared<ob::RealVectorStateSpace>(2);
@@ -90,7 +84,7 @@ int main(int argc, char** argv) {
 
       ompl::tools::Benchmark benchmark(setup, name);
       const auto si = setup.getSpaceInformation();
-      benchmark.addPlanner(e2coop::omplx::plannerAllocator(e2coop_type, "E2Coop")(si));
+      benchmark.addPlanner(std::make_shared<e2coop::omplx::E2CoopOmplPlanner>(si));
       benchmark.addPlanner(std::make_shared<og::RRTstar>(si));
       benchmark.addPlanner(std::make_shared<og::RRTConnect>(si));
       ompl::tools::Benchmark::Request request(seconds, 4096.0, runs);
@@ -103,9 +97,6 @@ int main(int argc, char** argv) {
       }
       std::cout << name << ": " << runs << " runs of E2Coop, RRTstar, RRTConnect -> " << log << "\n";
     }
-  } catch (const e2coop::PluginError& e) {
-    std::cerr << "ompl_benchmark: " << e.what() << "\n";
-    return 3;
   }
   return 0;
 }

@@ -1,4 +1,4 @@
-#include "e2coop_ompl_planner.hpp"
+#include "e2coop/ompl/e2coop_ompl_planner.hpp"
 
 #include <ompl/base/PlannerData.h>
 #include <ompl/base/goals/GoalSampleableRegion.h>
@@ -18,7 +18,7 @@
 
 #include "e2coop/planners/e2coop.hpp"
 
-namespace e2coop::plugins {
+namespace e2coop::omplx {
 namespace ob = ompl::base;
 namespace og = ompl::geometric;
 
@@ -104,10 +104,13 @@ struct Planar {
 
 E2CoopOmplPlanner::E2CoopOmplPlanner(const ob::SpaceInformationPtr& si, const std::string& name,
                                      std::unique_ptr<LocalPlanner> local)
-    : omplx::SwarmPlanner(si, std::move(local), name, "e2coop/E2Coop") {}
+    : SwarmPlanner(si, std::move(local), name, "e2coop/E2Coop") {}
+
+E2CoopOmplPlanner::E2CoopOmplPlanner(const ob::SpaceInformationPtr& si)
+    : E2CoopOmplPlanner(si, "E2Coop", std::make_unique<E2CoopPlanner>()) {}
 
 void E2CoopOmplPlanner::clear() {
-  omplx::SwarmPlanner::clear();
+  SwarmPlanner::clear();
   single_result_.reset();
 }
 
@@ -363,4 +366,4 @@ ob::PlannerStatus E2CoopOmplPlanner::solveOrdinary(const ob::PlannerTerminationC
   return ob::PlannerStatus::APPROXIMATE_SOLUTION;  // stopped by the condition or not, as OMPL's
 }
 
-}  // namespace e2coop::plugins
+}  // namespace e2coop::omplx

@@ -1,7 +1,7 @@
 // Registration of the "e2coop_planners" module (its entry point is in module.cpp).
 #include "e2coop/planners/e2coop_planner.hpp"
 #include "e2coop/registry.hpp"
-#include "e2coop_ompl_planner.hpp"
+#include "e2coop/ompl/e2coop_ompl_planner.hpp"
 
 namespace e2coop::plugins {
 
@@ -10,11 +10,11 @@ void registerE2CoopPlanners(PlannerRegistry& registry) {
                 "E2Coop: environment field + PSO of curvature energy and contour-following safety",
                 "e2coop_planners", [] { return std::make_unique<E2CoopPlanner>(); },
                 // Its OMPL face: the swarm closed loop on swarm scenarios, the single-robot mode
-                // on 2-D RealVector and SE2 problems (e2coop_ompl_planner.hpp), around the
+                // on 2-D RealVector and SE2 problems (e2coop/ompl/e2coop_ompl_planner.hpp), around the
                 // configured E2CoopPlanner (which declares every parameter of both).
                 [](const std::shared_ptr<ompl::base::SpaceInformation>& si, const std::string& name,
                    std::unique_ptr<LocalPlanner> local) -> std::shared_ptr<ompl::base::Planner> {
-                  return std::make_shared<E2CoopOmplPlanner>(si, name, std::move(local));
+                  return std::make_shared<omplx::E2CoopOmplPlanner>(si, name, std::move(local));
                 }});
 }
 

@@ -6,7 +6,7 @@
 //    single-robot mode.
 //  - The single-robot mode's (E2CoopSingle::parameters(), e2coop_single.hpp: avoid_steps, rays, ...)
 //    and its OMPL face's (faceParameters(): step_fraction). They configure the single-robot mode
-//    that E2Coop's OMPL face (plugins/e2coop_planners/e2coop_ompl_planner.hpp) runs on ordinary OMPL
+//    that E2Coop's OMPL face (plugins/e2coop_planners/include/e2coop/ompl/e2coop_ompl_planner.hpp) runs on ordinary OMPL
 //    problems. A swarm flight (`run`, `campaign`, or `bench` through the OMPL face on a swarm
 //    scenario) has no single-robot problem: they are accepted, kept and reported there, and change
 //    nothing of the flight. So a configuration file may set any of them for any command.

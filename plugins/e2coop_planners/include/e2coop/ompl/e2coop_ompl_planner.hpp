@@ -37,13 +37,16 @@
 #include "e2coop/planners/e2coop_planner.hpp"
 #include "e2coop/planners/e2coop_single.hpp"
 
-namespace e2coop::plugins {
+namespace e2coop::omplx {
 
 /// Every parameter is the local planner's (E2CoopPlanner, e2coop_planner.hpp: E2Coop's, the
 /// single-robot mode's and step_fraction), declared on params() by SwarmPlanner; the single-robot
 /// mode reads them back from it.
-class E2CoopOmplPlanner : public omplx::SwarmPlanner {
+class E2CoopOmplPlanner : public SwarmPlanner {
  public:
+  /// E2Coop with its default parameters, named "E2Coop", as OMPL's planners are made:
+  /// std::make_shared<e2coop::omplx::E2CoopOmplPlanner>(si) (link e2coop::e2coop_planner).
+  explicit E2CoopOmplPlanner(const ompl::base::SpaceInformationPtr& si);
   /// `local` is the type's planner, already configured (omplx::instantiateOmpl); it must declare
   /// E2CoopPlanner's parameters.
   E2CoopOmplPlanner(const ompl::base::SpaceInformationPtr& si, const std::string& name,
@@ -65,4 +68,4 @@ class E2CoopOmplPlanner : public omplx::SwarmPlanner {
   bool used_clearance_ = false;
 };
 
-}  // namespace e2coop::plugins
+}  // namespace e2coop::omplx
