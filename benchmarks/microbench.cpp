@@ -13,13 +13,19 @@
 #include <benchmark/benchmark.h>
 
 #include <ompl/base/PlannerTerminationCondition.h>
+#include <ompl/base/ScopedState.h>
+#include <ompl/base/StateValidityChecker.h>
+#include <ompl/base/spaces/RealVectorStateSpace.h>
 #include <ompl/geometric/SimpleSetup.h>
 #include <ompl/util/Console.h>
 
+#include <algorithm>
+#include <chrono>
 #include <cmath>
 
 #include "e2coop/local_planner.hpp"
 #include "e2coop/exec/process_pool.hpp"
+#include "e2coop/ompl/e2coop_ompl_planner.hpp"
 #include "e2coop/ompl/swarm_planner.hpp"
 #include "e2coop/ompl/swarm_space.hpp"
 #include "e2coop/planners/e2coop.hpp"
@@ -164,6 +170,68 @@ void BM_BenchFlight(benchmark::State& state, bool isolated) {
 }
 BENCHMARK_CAPTURE(BM_BenchFlight, in_process, false)->UseRealTime()->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(BM_BenchFlight, worker, true)->UseRealTime()->Unit(benchmark::kMillisecond);
+
+/// A wall across the unit square with a 0.04 gap at y = 0.5 (the narrow-passage problem of the
+/// single-robot tests), clearance from the checker (with_clearance) or validity only.
+class WallValidity : public ompl::base::StateValidityChecker {
+ public:
+  WallValidity(const ompl::base::SpaceInformationPtr& si, bool with_clearance)
+      : ompl::base::StateValidityChecker(si), with_clearance_(with_clearance) {}
+  bool isValid(const ompl::base::State* s) const override { return distance(s) > 0.0; }
+  double clearance(const ompl::base::State* s) const override {
+    return with_clearance_ ? distance(s) : 0.0;
+  }
+
+ private:
+  static double box(double x, double y, double x0, double y0, double x1, double y1) {
+    const double dx = std::max({x0 - x, 0.0, x - x1}), dy = std::max({y0 - y, 0.0, y - y1});
+    if (dx > 0.0 || dy > 0.0) return std::hypot(dx, dy);
+    return -std::min({x - x0, x1 - x, y - y0, y1 - y});
+  }
+  double distance(const ompl::base::State* s) const {
+    const auto* v = s->as<ompl::base::RealVectorStateSpace::StateType>()->values;
+    return std::min(box(v[0], v[1], 0.48, -1.0, 0.52, 0.48), box(v[0], v[1], 0.48, 0.52, 0.52, 2.0));
+  }
+  bool with_clearance_;
+};
+
+// Issue 16: how far past a 5 ms termination condition E2Coop's single-robot solve returns (the
+// condition is polled once per step; the guide route is searched before the first). Real time per
+// solve; counters: the mean and the largest overrun past the 5 ms, in ms.
+void BM_SingleSolveOverrun(benchmark::State& state) {
+  namespace ob = ompl::base;
+  ompl::msg::setLogLevel(ompl::msg::LOG_NONE);
+  auto space = std::make_shared<ob::RealVectorStateSpace>(2);
+  space->setBounds(0.0, 1.0);
+  auto si = std::make_shared<ob::SpaceInformation>(space);
+  si->setStateValidityChecker(std::make_shared<WallValidity>(si, state.range(0) != 0));
+  si->setStateValidityCheckingResolution(0.002);
+  si->setup();
+  auto pdef = std::make_shared<ob::ProblemDefinition>(si);
+  ob::ScopedState<> start(space), goal(space);
+  start[0] = start[1] = 0.05;
+  goal[0] = goal[1] = 0.95;
+  pdef->setStartAndGoalStates(start, goal);
+  auto planner = std::make_shared<omplx::E2CoopOmplPlanner>(si);
+  planner->params().setParam("seed", "1");
+  planner->setProblemDefinition(pdef);
+  planner->setup();
+  double total = 0.0, worst = 0.0;
+  for (auto _ : state) {
+    planner->clear();
+    pdef->clearSolutionPaths();
+    const auto t0 = std::chrono::steady_clock::now();
+    planner->solve(ob::timedPlannerTerminationCondition(0.005));
+    const double over =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count() - 0.005;
+    total += over;
+    worst = std::max(worst, over);
+  }
+  state.counters["overrun_ms"] = 1e3 * total / double(state.iterations());
+  state.counters["worst_overrun_ms"] = 1e3 * worst;
+}
+BENCHMARK(BM_SingleSolveOverrun)->Arg(1)->Arg(0)->ArgName("clearance")->UseRealTime()
+    ->Unit(benchmark::kMillisecond);
 
 }  // namespace
 
