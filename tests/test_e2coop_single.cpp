@@ -126,6 +126,29 @@ TEST(E2CoopSingleCore, StopsWhenAskedAndRejectsBadProblems) {
   EXPECT_EQ(core.plan(bad, 1).status, SingleStatus::BadProblem);
 }
 
+// A validity function that also refuses positions outside the bounds (OMPL's RigidBodyPlanning
+// demo checks satisfiesBounds): the rays stop at the bounds instead of taking them for walls. A goal
+// 0.01 from the edge was never reached (step limit) while the bounds were walls.
+TEST(E2CoopSingleCore, TheBoundsAreNoWallForTheRays) {
+  for (const int guide : {0, 1}) {
+    SingleProblem p;
+    p.valid = [](const Vec2& q) { return q.x() >= 0 && q.y() >= 0 && q.x() <= 1 && q.y() <= 1; };
+    p.start = {0.28, 0.18};
+    p.goal = {0.99, 0.69};
+    p.start_heading = std::atan2(0.51, 0.71);
+    p.step = 0.015 * std::sqrt(2.0);
+    p.lower = {0, 0};
+    p.upper = {1, 1};
+    E2CoopSingle core;
+    auto params = E2CoopSingle::parameters().defaults();
+    params.guide = guide;
+    core.configure(E2Coop::parameters().defaults(), params);
+    const auto r = core.plan(p, 1);
+    EXPECT_EQ(r.status, SingleStatus::Reached) << "guide " << guide << ": " << r.message;
+    EXPECT_LT(r.length, 1.0) << "guide " << guide;  // straight: 0.874
+  }
+}
+
 TEST(E2CoopSingleCore, ParametersAreDeclaredOnce) {
   const auto& specs = E2CoopSingle::parameters().specs();
   EXPECT_EQ(specs.size(), 16u);
