@@ -24,20 +24,32 @@ echo "== embedding: OMPL's 2-D point robot, E2Coop chosen by name"
 
 echo "== an OMPL benchmark program: E2Coop, RRTstar and RRTConnect -> logs -> database -> PDF"
 "$work/ompl_benchmark/ompl_benchmark" "$work/bench" 3 0.3
-ompl_benchmark_statistics "$work/bench/disc.log" "$work/bench/wall.log" -d "$work/bench/results.db" >/dev/null
+ompl_benchmark_statistics "$work/bench/disc.log" "$work/bench/wall.log" "$work/bench/closed.log" \
+  -d "$work/bench/results.db" >/dev/null
 ompl_benchmark_statistics -d "$work/bench/results.db" -p >/dev/null 2>&1
 [ -s "$work/bench/results.pdf" ] || { echo "no results.pdf" >&2; exit 1; }
 # Per problem: E2Coop's three runs solved exactly, with three different seeds and non-empty planner data.
 e2coop_runs="$(sqlite3 -batch "$work/bench/results.db" "SELECT e.name, COUNT(*), COUNT(DISTINCT r.seed),
   MIN(r.graph_states), SUM(r.status = (SELECT value FROM enums WHERE name='status' AND description='Exact solution'))
   FROM runs r JOIN plannerConfigs p ON r.plannerid = p.id JOIN experiments e ON r.experimentid = e.id
-  WHERE p.name LIKE '%E2Coop%' GROUP BY e.name ORDER BY e.name")"
+  WHERE p.name LIKE '%E2Coop%' AND e.name != 'closed' GROUP BY e.name ORDER BY e.name")"
 echo "$e2coop_runs"
 while IFS='|' read -r problem count seeds states exact; do
   [ "$count" = 3 ] && [ "$seeds" = 3 ] && [ "$states" -gt 2 ] && [ "$exact" = 3 ] ||
     { echo "E2Coop on $problem: $count runs, $seeds seeds, $states graph states, $exact exact" >&2; exit 1; }
 done <<<"$e2coop_runs"
 [ "$(wc -l <<<"$e2coop_runs")" = 2 ] || { echo "expected the disc and wall problems" >&2; exit 1; }
+# The closed problem: every planner's every run is an approximate solution, E2Coop's as RRTstar's.
+closed="$(sqlite3 -batch "$work/bench/results.db" "SELECT p.name, COUNT(*), SUM(r.status =
+  (SELECT value FROM enums WHERE name='status' AND description='Approximate solution'))
+  FROM runs r JOIN plannerConfigs p ON r.plannerid = p.id JOIN experiments e ON r.experimentid = e.id
+  WHERE e.name = 'closed' GROUP BY p.name ORDER BY p.name")"
+echo "$closed"
+while IFS='|' read -r planner count approximate; do
+  [ "$count" = 3 ] && [ "$approximate" = 3 ] ||
+    { echo "$planner on the closed problem: $approximate of $count approximate" >&2; exit 1; }
+done <<<"$closed"
+[ "$(wc -l <<<"$closed")" = 3 ] || { echo "expected three planners on the closed problem" >&2; exit 1; }
 
 echo "== out-of-tree module on E2COOP_PLUGIN_PATH"
 export E2COOP_PLUGIN_PATH="$work/custom_planner_plugin"
@@ -72,6 +84,15 @@ for root in "$prefix" "$work/moved"; do
   { [ -f "$data_dir/planners.yaml" ] && [ -d "$data_dir/scenarios" ]; } ||
     { echo "no planners.yaml and scenarios/ in $data_dir" >&2; exit 1; }
   "$command" run "$data_dir/scenarios/demo_single.yaml" --planner E2Coop --json >/dev/null
+  if [ "$root" != "$prefix" ]; then  # an OMPL application built against the relocated copy
+    rm -rf "$work/moved_bench"
+    cmake -S "$here/examples/ompl_benchmark" -B "$work/moved_bench" -DCMAKE_PREFIX_PATH="$root" \
+      -DCMAKE_BUILD_TYPE=Release >/dev/null
+    cmake --build "$work/moved_bench" -j 2 >/dev/null
+    "$work/moved_bench/ompl_benchmark" "$work/moved_bench/out" 1 0.1 >/dev/null
+    ldd "$work/moved_bench/ompl_benchmark" | grep -q "$(realpath "$root")/lib/libe2coop_e2coop_planner" ||
+      { echo "the application built against $root does not use its library" >&2; exit 1; }
+  fi
   echo "$root: $plugin_dir, $command, $data_dir"
 done
 echo "== e2coop::ompl is the consumer's OMPL: no OMPL path of the build machine in the package"

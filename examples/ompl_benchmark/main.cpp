@@ -7,6 +7,9 @@
 // Problems (unit square, a point robot in RealVector(2), start (0.05, 0.05), goal (0.95, 0.95)):
 //   disc    OMPL's optimal-planning demo: a disc of radius 0.25 at (0.5, 0.5)
 //   wall    a wall across the square at x = 0.48..0.52 with a gap of 0.04 at y = 0.5
+//   closed  the goal inside a closed ring (radius 0.15, 0.06 thick, round (0.95, 0.95) moved to
+//           (0.8, 0.8)): no planner solves it; each returns its closest approach, an approximate
+//           solution
 // Planners: E2Coop (its default parameters, made as OMPL's planners are: the installed
 // e2coop::e2coop_planner library's E2CoopOmplPlanner), RRTstar, RRTConnect.
 // ompl::RNG::setSeed(1) first: the benchmark is reproducible, and E2Coop draws each run's seed
@@ -33,15 +36,23 @@
 namespace ob = ompl::base;
 namespace og = ompl::geometric;
 
+enum class Problem { Disc, Wall, Closed };
+
 /// Distance to the problem's obstacles (> 0 free), which E2Coop builds its field from.
 class Obstacles : public ob::StateValidityChecker {
  public:
-  Obstacles(const ob::SpaceInformationPtr& si, bool wall) : ob::StateValidityChecker(si), wall_(wall) {}
+  Obstacles(const ob::SpaceInformationPtr& si, Problem problem)
+      : ob::StateValidityChecker(si), problem_(problem) {}
   bool isValid(const ob::State* s) const override { return clearance(s) > 0.0; }
   double clearance(const ob::State* s) const override {
     const auto* v = s->as<ob::RealVectorStateSpace::StateType>()->values;
-    if (!wall_) return std::hypot(v[0] - 0.5, v[1] - 0.5) - 0.25;
-    return std::min(box(v[0], v[1], 0.48, -1.0, 0.52, 0.48), box(v[0], v[1], 0.48, 0.52, 0.52, 2.0));
+    switch (problem_) {
+      case Problem::Disc: return std::hypot(v[0] - 0.5, v[1] - 0.5) - 0.25;
+      case Problem::Wall:
+        return std::min(box(v[0], v[1], 0.48, -1.0, 0.52, 0.48), box(v[0], v[1], 0.48, 0.52, 0.52, 2.0));
+      case Problem::Closed: return std::abs(std::hypot(v[0] - 0.8, v[1] - 0.8) - 0.15) - 0.03;
+    }
+    return 0.0;
   }
 
  private:
@@ -50,7 +61,7 @@ class Obstacles : public ob::StateValidityChecker {
     if (dx > 0.0 || dy > 0.0) return std::hypot(dx, dy);
     return -std::min({x - x0, x1 - x, y - y0, y1 - y});
   }
-  bool wall_;
+  Problem problem_;
 };
 
 int main(int argc, char** argv) {
@@ -69,16 +80,16 @@ int main(int argc, char** argv) {
   ompl::msg::setLogLevel(ompl::msg::LOG_WARN);
   ompl::RNG::setSeed(1);
   {
-    for (const bool wall : {false, true}) {
-      const std::string name = wall ? "wall" : "disc";
+    for (const Problem problem : {Problem::Disc, Problem::Wall, Problem::Closed}) {
+      const std::string name = problem == Problem::Disc ? "disc" : problem == Problem::Wall ? "wall" : "closed";
       auto space = std::make_shared<ob::RealVectorStateSpace>(2);
       space->setBounds(0.0, 1.0);
       og::SimpleSetup setup(space);
-      setup.setStateValidityChecker(std::make_shared<Obstacles>(setup.getSpaceInformation(), wall));
+      setup.setStateValidityChecker(std::make_shared<Obstacles>(setup.getSpaceInformation(), problem));
       setup.getSpaceInformation()->setStateValidityCheckingResolution(0.002);
       ob::ScopedState<> start(space), goal(space);
       start[0] = start[1] = 0.05;
-      goal[0] = goal[1] = 0.95;
+      goal[0] = goal[1] = problem == Problem::Closed ? 0.8 : 0.95;
       setup.setStartAndGoalStates(start, goal);
       setup.setup();
 
