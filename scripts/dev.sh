@@ -28,6 +28,7 @@ packages=(
   cppcheck
   time perl                              # scripts/probe.sh: peak memory of a probe (GNU time)
   clang libclang-rt-14-dev               # scripts/fuzz.sh: clang++ and libFuzzer
+  chromium                               # tests/browser: flight.html in a real browser
 )
 
 install_missing() {

@@ -699,7 +699,7 @@ TEST(CliOutput, AKilledRunLeavesOnlyHiddenTemporariesThatTheNextRunRemoves) {
   const Result r = runCli({"run", kDemo, "--planner", "FFPSO", "--out", out});
   ASSERT_EQ(r.status, 0) << r.err;
   EXPECT_FALSE(hasTempLeftovers(out));
-  EXPECT_EQ(entryCount(out), 3u);  // metrics.json, trajectory.csv, obstacles.csv
+  EXPECT_EQ(entryCount(out), 5u);  // metrics.json, trajectory.csv, obstacles.csv, viewer.json, flight.html
   fs::remove_all(out);
   fs::remove(err);
 }

@@ -22,6 +22,7 @@
 #include "e2coop/scenario.hpp"
 #include "e2coop/simulator.hpp"
 #include "output.hpp"
+#include "viewer.hpp"
 
 namespace e2coop::cli {
 namespace {
@@ -37,7 +38,8 @@ const char* kUsage =
     "       e2coop campaign [--count N] [--seed S] [--planners A,B,...] [--config PLANNERS.yaml]\n"
     "                       [--degraded] [--jobs J] [--out DIR] [--strict]\n"
     "       e2coop campaign --replay SEED --planner NAME [--degraded] [--out DIR]\n"
-    "       e2coop campaign --write-scenario SEED FILE [--degraded]\n";
+    "       e2coop campaign --write-scenario SEED FILE [--degraded]\n"
+    "       e2coop view DIR          (re)writes DIR/flight.html from a run --out directory\n";
 
 std::string executableDir() {
   std::error_code ec;
@@ -171,11 +173,12 @@ int dispatch(int argc, char** argv) {
     if (command == "planners") return planners(args);
     if (command == "bench") return bench(args);
     if (command == "campaign") return campaign(args);
+    if (command == "view") return viewCommand(args);
     if (command == "--version") {
       std::cout << "e2coop " << E2COOP_VERSION << "\n";
       return kOk;
     }
-    std::cerr << "e2coop: " << command << ": unknown command (expected run, bench, campaign or planners; see "
+    std::cerr << "e2coop: " << command << ": unknown command (expected run, bench, campaign, view or planners; see "
               << "e2coop --help)\n";
     return kBadInput;
   } catch (...) {

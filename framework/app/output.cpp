@@ -97,7 +97,8 @@ void FlightFiles::obstacle(const ObstacleSample& sample) {
   obstacles_->append(row_);
 }
 
-void FlightFiles::commit(const Flight& flight, const std::vector<FieldSnapshot>& snapshots) {
+void FlightFiles::commit(const Flight& flight, const std::vector<FieldSnapshot>& snapshots,
+                         const std::vector<std::pair<std::string, std::string>>& extra) {
   for (const auto& s : flight.trajectory) trajectory(s);  // samples kept in the flight, if any
   for (const auto& s : flight.obstacles) obstacle(s);
   std::vector<std::unique_ptr<StagedFile>> others;
@@ -110,6 +111,7 @@ void FlightFiles::commit(const Flight& flight, const std::vector<FieldSnapshot>&
   for (const auto& snap : snapshots)
     for (const auto& [path, content] : fieldSnapshotFiles(dir_, snap))
       files.push_back(stage(path, content));
+  for (const auto& [name, content] : extra) files.push_back(stage(dir_ + "/" + name, content));
   files.push_back(trajectory_.get());
   files.push_back(obstacles_.get());
   // metrics.json last: its presence says the flight's outputs are complete.

@@ -50,8 +50,10 @@ class FlightFiles : public SampleSink {
   ~FlightFiles() override;
   void trajectory(const TrajectorySample& sample) override;
   void obstacle(const ObstacleSample& sample) override;
-  /// Adds the samples still kept in `flight` (if it was not streamed) and commits every file.
-  void commit(const Flight& flight, const std::vector<FieldSnapshot>& snapshots = {});
+  /// Adds the samples still kept in `flight` (if it was not streamed) and commits every file,
+  /// with `extra` (file names in DIR and their content) among them.
+  void commit(const Flight& flight, const std::vector<FieldSnapshot>& snapshots = {},
+              const std::vector<std::pair<std::string, std::string>>& extra = {});
 
  private:
   std::string dir_, row_;

@@ -18,6 +18,7 @@
 #include "e2coop/scenario.hpp"
 #include "e2coop/simulator.hpp"
 #include "output.hpp"
+#include "viewer.hpp"
 
 namespace e2coop::cli {
 namespace {
@@ -120,9 +121,11 @@ int run(const std::vector<std::string>& args) {
     Simulator simulator(scenario, *planner, o.seed);
     // The samples go straight to the output's staged files: a long flight needs no memory for them.
     std::unique_ptr<FlightFiles> files;
+    std::unique_ptr<ViewerRecorder> viewer;  // flight.html's data, bounded in size
     if (!o.out.empty()) {
       files = std::make_unique<FlightFiles>(o.out);
       simulator.streamSamplesTo(files.get());
+      viewer = std::make_unique<ViewerRecorder>(scenario, o.planner, entry.type, *planner);
     }
     // Step by step, keeping the swarm's snapshot at each requested time for the field files.
     std::vector<FieldSnapshot> snapshots;
@@ -136,9 +139,11 @@ int run(const std::vector<std::string>& args) {
     };
     const auto t0 = std::chrono::steady_clock::now();
     take();
+    if (viewer) viewer->record(simulator);
     while (simulator.step()) {
       if (exec::stopRequested()) throw Stopped{};
       take();
+      if (viewer) viewer->record(simulator);
     }
     take();
     Flight flight = simulator.finish(o.planner, entry.type);
@@ -147,7 +152,10 @@ int run(const std::vector<std::string>& args) {
     if (exec::stopRequested()) throw Stopped{};
     if (!o.out.empty()) {
       try {
-        files->commit(flight, snapshots);  // all files or none
+        const std::string viewer_json = viewer->json();
+        files->commit(flight, snapshots,  // all files or none
+                      {{"viewer.json", viewer_json},
+                       {"flight.html", flightHtmlFrom(viewer_json, toJson(flight.metrics) + "\n")}});
       } catch (const std::exception& e) {
         std::cerr << "e2coop: run: --out " << o.out << ": " << e.what()
                   << "; nothing was written\n";
@@ -159,7 +167,8 @@ int run(const std::vector<std::string>& args) {
     } else {
       std::cout << summary(flight, scenario);
       if (!o.out.empty())
-        std::cout << "  outputs:  " << o.out << "/{metrics.json,trajectory.csv,obstacles.csv}\n";
+        std::cout << "  outputs:  " << o.out
+                  << "/{metrics.json,trajectory.csv,obstacles.csv,viewer.json,flight.html}\n";
     }
     return flushStandardOutput("run") ? kOk : kFailure;
   };

@@ -408,6 +408,10 @@ class Simulator::Recorder {
 
   void planTime(double seconds_per_member) { plan_times_us_.push_back(seconds_per_member * 1e6); }
 
+  std::pair<double, double> memberEnergy(std::size_t i) const {
+    return {uavs_[i].turning_energy, uavs_[i].flight_energy};
+  }
+
   double turningEnergy() const {
     double sum = 0.0;
     for (const auto& u : uavs_) sum += u.turning_energy;
@@ -918,5 +922,8 @@ double Simulator::distanceToGoal() const {
 }
 
 double Simulator::turningEnergy() const { return recorder_->turningEnergy(); }
+std::pair<double, double> Simulator::memberEnergy(std::size_t i) const {
+  return recorder_->memberEnergy(i);
+}
 
 }  // namespace e2coop

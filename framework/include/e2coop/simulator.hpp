@@ -6,6 +6,7 @@
 #include <cstdint>
 #include <memory>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "e2coop/energy.hpp"
@@ -127,6 +128,8 @@ class Simulator {
   double distanceToGoal() const;
   /// Total turning energy so far, J.
   double turningEnergy() const;
+  /// Member i's turning and flight energy so far, J.
+  std::pair<double, double> memberEnergy(std::size_t i) const;
 
   const std::vector<UavState>& members() const { return members_; }
   const std::vector<ObstacleState>& obstacles() const { return obstacles_; }

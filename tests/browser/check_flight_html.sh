@@ -1,0 +1,71 @@
+#!/usr/bin/env bash
+# Issue 17: DIR/flight.html in headless Chromium, as a user opens it: from a copied directory, no
+# network address in it, no script error, the scene drawn (an obstacle, a trajectory and a field
+# contour in their colours inside the scene), screenshots at two times differing where the members
+# moved, and `e2coop view DIR` rebuilding the same file. A Fig. 16 flight's file is under 2 MB.
+#   bash tests/browser/check_flight_html.sh BUILD_DIR [SCREENSHOT_DIR]
+set -euo pipefail
+here="$(cd "$(dirname "${BASH_SOURCE[0]}")/../.." && pwd)"
+build="$(cd "${1:?usage: check_flight_html.sh BUILD_DIR [SCREENSHOT_DIR]}" && pwd)"
+keep="${2:-}"
+e2coop="$build/bin/e2coop"
+browser="$(command -v chromium || command -v chromium-browser || true)"
+[ -n "$browser" ] || { echo "chromium not found (Debian: apt-get install chromium; scripts/dev.sh installs it)" >&2; exit 1; }
+python=/usr/bin/python3  # Debian's, with PIL (a dependency of python3-matplotlib)
+work="$(mktemp -d)"
+trap 'rm -rf "$work"' EXIT
+
+"$e2coop" run "$here/benchmarks/scenarios/demo_double.yaml" --planner E2Coop --out "$work/run" >/dev/null
+cp -r "$work/run" "$work/copied"  # it must open from anywhere
+page="$work/copied/flight.html"
+[ -s "$page" ] || { echo "no flight.html" >&2; exit 1; }
+if grep -Eo "(https?|wss?|ftp)://[^\"' )]*|//cdn[^\"' )]*" "$page" | head -3 | grep .; then
+  echo "flight.html names a network address" >&2; exit 1
+fi
+
+chrome() {  # chrome URL ARGS...: headless, no sandbox (root), fixed window
+  timeout 120 "$browser" --headless --no-sandbox --disable-gpu --hide-scrollbars --mute-audio \
+    --no-first-run --window-size=1280,1000 --enable-logging=stderr --v=0 "${@:2}" "$1"
+}
+for t in 2 35; do
+  chrome "file://$page#t=$t" --dump-dom >"$work/dom_$t.html" 2>"$work/log_$t.txt"
+  status="$(grep -o 'data-status="[^"]*"' "$work/dom_$t.html" || echo 'data-status="none"')"
+  [ "$status" = 'data-status="ok"' ] || { echo "t=$t: the page says $status" >&2; cat "$work/log_$t.txt" >&2; exit 1; }
+  if grep -E "Uncaught|CONSOLE.*(rror|ERROR)" "$work/log_$t.txt"; then
+    echo "t=$t: a script error on the console" >&2; exit 1
+  fi
+  chrome "file://$page#t=$t" --screenshot="$work/shot_$t.png" >/dev/null 2>&1
+  [ -s "$work/shot_$t.png" ] || { echo "t=$t: no screenshot" >&2; exit 1; }
+done
+scene="$(grep -o 'data-scene="[^"]*"' "$work/dom_35.html" | cut -d'"' -f2)"
+"$python" - "$work/shot_2.png" "$work/shot_35.png" "$scene" <<'PYEOF'
+import sys
+from PIL import Image
+early, late = (Image.open(p).convert("RGB") for p in sys.argv[1:3])
+x, y, w, h = (int(v) for v in sys.argv[3].split(","))
+box = (x + 2, y + 2, x + w - 2, y + h - 2)
+a, b = early.crop(box), late.crop(box)
+pa, pb = list(a.getdata()), list(b.getdata())
+moved = sum(1 for p, q in zip(pa, pb) if p != q)
+def near(pixels, rgb, tol=40):
+    return sum(1 for p in pixels if sum(abs(p[i] - rgb[i]) for i in range(3)) <= tol)
+found = {"obstacle": near(pb, (0xd6, 0x27, 0x28)), "trajectory": near(pb, (0x1f, 0x77, 0xb4)),
+         "contour": near(pb, (0x17, 0xbe, 0xcf))}
+print("scene", box, "pixels that differ between t=2 and t=35:", moved, "colours at t=35:", found)
+need = {"obstacle": 30, "trajectory": 200, "contour": 100}
+bad = [k for k in need if found[k] < need[k]]
+if moved < 1000 or bad:
+    sys.exit("the scene is not drawn as expected: differing %d, too few pixels of %s" % (moved, bad))
+PYEOF
+
+# e2coop view rebuilds the same page from the flight's files.
+rm "$work/run/flight.html"
+"$e2coop" view "$work/run" >/dev/null
+cmp "$work/run/flight.html" "$page" || { echo "e2coop view wrote another page" >&2; exit 1; }
+# A Fig. 16 flight's page is under 2 MB.
+"$e2coop" run "$here/benchmarks/scenarios/obstacle_in_front.yaml" --planner E2Coop --out "$work/fig16" >/dev/null
+size="$(stat -c %s "$work/fig16/flight.html")"
+echo "Fig. 16 flight.html: $size bytes"
+[ "$size" -lt 2000000 ] || { echo "the Fig. 16 page is $size bytes (limit 2 MB)" >&2; exit 1; }
+if [ -n "$keep" ]; then mkdir -p "$keep" && cp "$work/shot_2.png" "$work/shot_35.png" "$keep/"; fi
+echo "flight.html check: OK"
