@@ -72,10 +72,10 @@ set_tests_properties(install_and_examples PROPERTIES TIMEOUT 900)
 
 # The command under hostile probes (issue 15): bad input exits 2 with one line, output failures 1,
 # nothing is left half-written, inputs that used to blow up stay within time and memory.
-# Issue 17: flight.html in headless Chromium (scripts/dev.sh installs Debian's chromium).
-add_test(NAME flight_html_in_chromium
-         COMMAND bash ${PROJECT_SOURCE_DIR}/tests/browser/check_flight_html.sh ${PROJECT_BINARY_DIR})
-set_tests_properties(flight_html_in_chromium PROPERTIES TIMEOUT 600)
+# Issue 17: flight.html and report.html in headless Chromium (scripts/dev.sh installs chromium).
+add_test(NAME pages_in_chromium
+         COMMAND bash ${PROJECT_SOURCE_DIR}/tests/browser/check_pages_in_chromium.sh ${PROJECT_BINARY_DIR})
+set_tests_properties(pages_in_chromium PROPERTIES TIMEOUT 600)
 add_test(NAME probe_scan COMMAND bash ${PROJECT_SOURCE_DIR}/scripts/probe.sh
                                  ${PROJECT_BINARY_DIR}/bin/e2coop)
 set_tests_properties(probe_scan PROPERTIES TIMEOUT 600)

@@ -4,19 +4,23 @@
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
+#include <fstream>
 #include <iostream>
 #include <memory>
 #include <optional>
+#include <sstream>
 #include <thread>
 
 #include "cli.hpp"
 #include "e2coop/bench.hpp"
 #include "e2coop/bench_runner.hpp"
 #include "e2coop/errors.hpp"
+#include "e2coop/files.hpp"
 #include "e2coop/exec/process_pool.hpp"
 #include "e2coop/planner_config.hpp"
 #include "e2coop/plugin_loader.hpp"
 #include "progress.hpp"
+#include "viewer.hpp"
 
 namespace e2coop::cli {
 namespace fs = std::filesystem;
@@ -159,9 +163,17 @@ int bench(const std::vector<std::string>& args) {
                  "was written\n";
     return r.bad_input > 0 ? 2 : 1;
   }
+  // The report next to the summary, from it (viewer.hpp).
+  const std::string report = (fs::path(o.out) / "report.html").string();
+  {
+    std::ifstream in(r.summary, std::ios::binary);
+    std::ostringstream csv;
+    csv << in.rdbuf();
+    writeFileAtomically(report, benchReportHtml("E2Coop bench: " + spec.name, csv.str()));
+  }
   std::cout << benchTable(spec, r.results);
-  std::printf("\n%zu matrix points in %.1f s; logs in %s, %s, %s\n", r.results.size(), r.wall_s,
-              r.logs.c_str(), r.database.c_str(), r.summary.c_str());
+  std::printf("\n%zu matrix points in %.1f s; logs in %s, %s, %s, %s\n", r.results.size(), r.wall_s,
+              r.logs.c_str(), r.database.c_str(), r.summary.c_str(), report.c_str());
   if (r.failures > 0)
     std::cerr << "e2coop: bench: " << r.failures << " of " << r.points
               << " matrix points failed (see the notes above) and are not in the results; the "

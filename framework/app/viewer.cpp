@@ -327,6 +327,25 @@ std::string flightHtmlFrom(const std::string& viewer, const std::string& metrics
   return page;
 }
 
+std::string benchReportHtml(const std::string& title, const std::string& summary_csv) {
+  std::string csv;  // inline in a script element: no '<' can end it early
+  for (char c : summary_csv) csv += c == '<' ? std::string("&lt;") : std::string(1, c);
+  std::string escaped_title;
+  for (char c : title) {
+    if (c == '<') escaped_title += "&lt;";
+    else if (c == '&') escaped_title += "&amp;";
+    else escaped_title += c;
+  }
+  std::string page = kReportPage;
+  auto put = [&](const std::string& marker, const std::string& text) {
+    const auto at = page.find(marker);
+    if (at != std::string::npos) page.replace(at, marker.size(), text);
+  };
+  put("@TITLE@", escaped_title);
+  put("@SUMMARY_CSV@", csv);
+  return page;
+}
+
 int viewCommand(const std::vector<std::string>& args) {
   if (args.size() != 1 || args[0].empty() || args[0][0] == '-') {
     std::cerr << "e2coop: view: usage: e2coop view DIR (a directory written by e2coop run --out)\n";

@@ -76,6 +76,10 @@ std::string flightHtml(const std::string& dir);
 /// The same from the two files' content (`run --out` writes all of them together).
 std::string flightHtmlFrom(const std::string& viewer_json, const std::string& metrics_json);
 
+/// A bench's report.html from its summary.csv (named `title`): the plots and the savings table
+/// (viewer_page.hpp, kReportPage), self-contained like flight.html.
+std::string benchReportHtml(const std::string& title, const std::string& summary_csv);
+
 /// `e2coop view DIR`: (re)writes DIR/flight.html. Returns the exit status.
 int viewCommand(const std::vector<std::string>& args);
 

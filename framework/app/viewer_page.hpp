@@ -334,3 +334,130 @@ window.onerror = function (message, source, line) {
 )VIEWERPAGE";
 
 }  // namespace e2coop::cli
+
+namespace e2coop::cli {
+
+/// The page of a bench's report.html (viewer.hpp, benchReportHtml): @TITLE@ and @SUMMARY_CSV@
+/// (the bench's summary.csv) are replaced. Per metric a plot against the first swept value, one
+/// line per planner (and per value of any other swept key) with its runs' min-max band; the
+/// turning and avoidance energy savings of E2Coop against each other planner per point. The
+/// body's data-status is "ok" once drawn (or "error: ...").
+inline const char* const kReportPage = R"REPORTPAGE(<!DOCTYPE html>
+<html lang="en">
+<head>
+<meta charset="utf-8">
+<title>E2Coop bench report</title>
+<style>
+  body { font: 13px/1.4 sans-serif; margin: 0; color: #222; background: #fafafa; }
+  header { padding: 6px 12px; background: #263238; color: #eceff1; }
+  #plots { display: flex; flex-wrap: wrap; gap: 8px; padding: 8px; align-items: flex-start; }
+  canvas { background: #fff; border: 1px solid #ccc; }
+  table { border-collapse: collapse; margin: 8px 12px; font-size: 12px; }
+  td, th { border: 1px solid #ddd; padding: 2px 6px; text-align: right; }
+</style>
+</head>
+<body data-status="loading">
+<header><b>@TITLE@</b> <span id="subtitle"></span></header>
+<div id="plots"></div>
+<h3 style="margin: 4px 12px">Savings of E2Coop (mean over the runs of each point)</h3>
+<table id="savings"></table>
+<script type="text/csv" id="summary">@SUMMARY_CSV@</script>
+<script>
+"use strict";
+window.onerror = function (message, source, line) {
+  document.body.setAttribute("data-status", "error: " + message + " (line " + line + ")");
+};
+(function () {
+  const lines = document.getElementById("summary").textContent.trim().split("\n");
+  const head = lines[0].split(",");
+  const rows = lines.slice(1).map(function (l) {
+    const v = l.split(","), o = {};
+    head.forEach(function (h, i) { o[h] = (h === "planner") ? v[i] : (v[i] === "" ? NaN : Number(v[i])); });
+    return o;
+  });
+  const p0 = head.indexOf("point"), pl = head.indexOf("planner");
+  const keys = head.slice(p0 + 1, pl);  // the swept keys
+  const xkey = keys[0];
+  const others = keys.slice(1);
+  document.getElementById("subtitle").textContent = " (" + rows.length + " rows; swept: " + keys.join(", ") + ")";
+  const PALETTE = ["#1f77b4", "#ff7f0e", "#2ca02c", "#d62728", "#9467bd", "#8c564b", "#e377c2", "#7f7f7f"];
+  function seriesName(r) { return r.planner + others.map(function (k) { return " " + k + "=" + r[k]; }).join(""); }
+  const names = [];
+  rows.forEach(function (r) { const n = seriesName(r); if (names.indexOf(n) < 0) names.push(n); });
+  const metrics = [["turning_energy", "turning energy (J)"], ["avoidance_energy", "avoidance energy (J)"],
+    ["flight_energy", "flight energy (J)"], ["min_obstacle_distance", "closest to an obstacle (m)"],
+    ["min_uav_distance", "closest between members (m)"], ["time", "planning time per run (s)"],
+    ["reached_goal", "reached the goal (share)"], ["obstacle_violations", "obstacle violation steps"]];
+  const plots = document.getElementById("plots");
+  let drawn = 0;
+  for (const m of metrics) {
+    if (head.indexOf(m[0] + "_mean") < 0) continue;
+    const c = document.createElement("canvas");
+    c.width = 420; c.height = 300; c.setAttribute("data-metric", m[0]);
+    plots.appendChild(c);
+    const g = c.getContext("2d"), w = c.width, h = c.height, l = 60, r = 10, top = 24, bottom = 34;
+    let xlo = Infinity, xhi = -Infinity, lo = Infinity, hi = -Infinity;
+    rows.forEach(function (row) {
+      xlo = Math.min(xlo, row[xkey]); xhi = Math.max(xhi, row[xkey]);
+      [row[m[0] + "_min"], row[m[0] + "_max"], row[m[0] + "_mean"]].forEach(function (v) { if (isFinite(v)) { lo = Math.min(lo, v); hi = Math.max(hi, v); } });
+    });
+    if (!isFinite(lo)) { lo = 0; hi = 1; }
+    if (hi - lo < 1e-12) { hi = lo + 1; }
+    if (xhi - xlo < 1e-12) { xhi = xlo + 1; }
+    const X = function (x) { return l + (w - l - r) * (x - xlo) / (xhi - xlo); };
+    const Y = function (v) { return h - bottom - (h - top - bottom) * (v - lo) / (hi - lo); };
+    g.fillStyle = "#000"; g.font = "12px sans-serif";
+    g.fillText(m[1] + " against " + xkey, l, 14);
+    g.strokeStyle = "#888"; g.beginPath(); g.moveTo(l, top); g.lineTo(l, h - bottom); g.lineTo(w - r, h - bottom); g.stroke();
+    g.fillText(lo.toPrecision(3), 2, h - bottom); g.fillText(hi.toPrecision(3), 2, top + 8);
+    g.fillText(String(xlo), l, h - 18); g.fillText(String(xhi), w - r - 30, h - 18);
+    names.forEach(function (name, k) {
+      const pts = rows.filter(function (row) { return seriesName(row) === name; }).sort(function (a, b) { return a[xkey] - b[xkey]; });
+      const color = PALETTE[k % PALETTE.length];
+      g.fillStyle = color + "33";
+      g.beginPath();
+      pts.forEach(function (p, i) { const y = Y(p[m[0] + "_max"]); if (i === 0) g.moveTo(X(p[xkey]), y); else g.lineTo(X(p[xkey]), y); });
+      pts.slice().reverse().forEach(function (p) { g.lineTo(X(p[xkey]), Y(p[m[0] + "_min"])); });
+      g.closePath(); g.fill();
+      g.strokeStyle = color; g.lineWidth = 2.5;
+      g.beginPath();
+      pts.forEach(function (p, i) { const y = Y(p[m[0] + "_mean"]); if (i === 0) g.moveTo(X(p[xkey]), y); else g.lineTo(X(p[xkey]), y); });
+      g.stroke();
+      g.fillStyle = color; g.fillText(name, l + 8, top + 14 + 14 * k);
+    });
+    ++drawn;
+  }
+  // Savings: E2Coop's mean against each other planner's at the same point.
+  const table = document.getElementById("savings");
+  const e2 = names.filter(function (n) { return n.indexOf("E2Coop") === 0; });
+  function cell(tr, text, th) { const td = document.createElement(th ? "th" : "td"); td.textContent = text; tr.appendChild(td); }
+  if (e2.length > 0) {
+    const hr = document.createElement("tr");
+    cell(hr, keys.join(", "), true); cell(hr, "against", true); cell(hr, "turning energy saving", true);
+    cell(hr, "avoidance energy saving", true); table.appendChild(hr);
+    const points = {};
+    rows.forEach(function (row) { (points[row.point] = points[row.point] || []).push(row); });
+    Object.keys(points).forEach(function (p) {
+      const group = points[p], mine = group.filter(function (row) { return row.planner.indexOf("E2Coop") === 0; })[0];
+      if (!mine) return;
+      group.forEach(function (row) {
+        if (row === mine) return;
+        const tr = document.createElement("tr");
+        cell(tr, keys.map(function (k) { return row[k]; }).join(", ")); cell(tr, row.planner);
+        ["turning_energy_mean", "avoidance_energy_mean"].forEach(function (k) {
+          const s = isFinite(mine[k]) && isFinite(row[k]) && row[k] !== 0 ? (100 * (1 - mine[k] / row[k])).toFixed(1) + " %" : "-";
+          cell(tr, s);
+        });
+        table.appendChild(tr);
+      });
+    });
+  }
+  document.body.setAttribute("data-plots", String(drawn));
+  document.body.setAttribute("data-status", drawn > 0 ? "ok" : "error: no metric to plot");
+})();
+</script>
+</body>
+</html>
+)REPORTPAGE";
+
+}  // namespace e2coop::cli

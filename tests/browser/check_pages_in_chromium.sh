@@ -1,12 +1,14 @@
 #!/usr/bin/env bash
-# Issue 17: DIR/flight.html in headless Chromium, as a user opens it: from a copied directory, no
-# network address in it, no script error, the scene drawn (an obstacle, a trajectory and a field
-# contour in their colours inside the scene), screenshots at two times differing where the members
-# moved, and `e2coop view DIR` rebuilding the same file. A Fig. 16 flight's file is under 2 MB.
-#   bash tests/browser/check_flight_html.sh BUILD_DIR [SCREENSHOT_DIR]
+# Issue 17: the pages in headless Chromium, as a user opens them. DIR/flight.html of `run --out`:
+# from a copied directory, no network address in it, no script error, the scene drawn (an
+# obstacle, a trajectory and a field contour in their colours inside the scene), screenshots at two
+# times differing where the members moved, and `e2coop view DIR` rebuilding the same file; a Fig. 16
+# flight's file is under 2 MB. D/report.html of `bench --out D` (Fig. 16, obstacle in front): no
+# script error, every metric plotted (each planner's colour drawn), the savings table filled.
+#   bash tests/browser/check_pages_in_chromium.sh BUILD_DIR [SCREENSHOT_DIR]
 set -euo pipefail
 here="$(cd "$(dirname "${BASH_SOURCE[0]}")/../.." && pwd)"
-build="$(cd "${1:?usage: check_flight_html.sh BUILD_DIR [SCREENSHOT_DIR]}" && pwd)"
+build="$(cd "${1:?usage: check_pages_in_chromium.sh BUILD_DIR [SCREENSHOT_DIR]}" && pwd)"
 keep="${2:-}"
 e2coop="$build/bin/e2coop"
 browser="$(command -v chromium || command -v chromium-browser || true)"
@@ -67,5 +69,38 @@ cmp "$work/run/flight.html" "$page" || { echo "e2coop view wrote another page" >
 size="$(stat -c %s "$work/fig16/flight.html")"
 echo "Fig. 16 flight.html: $size bytes"
 [ "$size" -lt 2000000 ] || { echo "the Fig. 16 page is $size bytes (limit 2 MB)" >&2; exit 1; }
-if [ -n "$keep" ]; then mkdir -p "$keep" && cp "$work/shot_2.png" "$work/shot_35.png" "$keep/"; fi
 echo "flight.html check: OK"
+
+# The bench report of Fig. 16 (obstacle in front), two runs per point.
+"$e2coop" bench "$here/benchmarks/paper/fig16_front.yaml" --out "$work/bench" --runs 2 >/dev/null 2>&1
+report="$work/bench/report.html"
+[ -s "$report" ] || { echo "no report.html" >&2; exit 1; }
+if grep -Eo "(https?|wss?|ftp)://[^\"' )]*" "$report" | head -3 | grep .; then
+  echo "report.html names a network address" >&2; exit 1
+fi
+chrome "file://$report" --dump-dom >"$work/report_dom.html" 2>"$work/report_log.txt"
+grep -q 'data-status="ok"' "$work/report_dom.html" ||
+  { echo "the report says $(grep -o 'data-status="[^"]*"' "$work/report_dom.html")" >&2; exit 1; }
+if grep -E "Uncaught|CONSOLE.*(rror|ERROR)" "$work/report_log.txt"; then echo "a script error in the report" >&2; exit 1; fi
+plots="$(grep -o 'data-plots="[0-9]*"' "$work/report_dom.html" | grep -o '[0-9]*')"
+[ "${plots:-0}" -ge 6 ] || { echo "the report plots ${plots:-0} metrics (expected 6 or more)" >&2; exit 1; }
+savings="$(grep -o '[0-9.-]* %' "$work/report_dom.html" | wc -l)"
+[ "$savings" -ge 40 ] || { echo "the savings table has $savings figures (expected 2 x 22)" >&2; exit 1; }
+chrome "file://$report" --screenshot="$work/report.png" >/dev/null 2>&1
+"$python" - "$work/report.png" <<'PYEOF'
+import sys
+from PIL import Image
+pixels = list(Image.open(sys.argv[1]).convert("RGB").getdata())
+def near(rgb, tol=40):
+    return sum(1 for p in pixels if sum(abs(p[i] - rgb[i]) for i in range(3)) <= tol)
+found = {"E2Coop": near((0x1f, 0x77, 0xb4)), "FFPSO-paper": near((0xff, 0x7f, 0x0e)),
+         "PPSO-paper": near((0x2c, 0xa0, 0x2c))}
+print("report: pixels of each planner's colour:", found)
+if min(found.values()) < 500:
+    sys.exit("a planner's lines are missing from the report's plots")
+PYEOF
+echo "report.html check: $plots plots, $savings savings figures: OK"
+if [ -n "$keep" ]; then
+  mkdir -p "$keep" && cp "$work/shot_2.png" "$work/shot_35.png" "$work/report.png" "$keep/"
+fi
+
