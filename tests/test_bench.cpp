@@ -67,9 +67,13 @@ std::string benchFile(const std::string& name, const std::string& planners = "[E
 
 int bench(const std::string& file, const std::string& out, const std::string& extra = "") {
   int status = -1;
-  capture("E2COOP_PLUGIN_PATH=" + kFixtures + " " + kBinary + " bench " + file + " --out " + out +
-              " --jobs 2 " + extra + " 2>&1",
-          &status);
+  const std::string output =
+      capture("E2COOP_PLUGIN_PATH=" + kFixtures + " " + kBinary + " bench " + file + " --out " +
+                  out + " --jobs 2 " + extra + " 2>&1",
+              &status);
+  // What the command said, when it failed: these tests have failed now and then on a loaded
+  // machine for reasons the status alone does not tell.
+  if (status != 0) std::fprintf(stderr, "bench %s exited %d:\n%s\n", file.c_str(), status, output.c_str());
   return status;
 }
 
