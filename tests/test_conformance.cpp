@@ -35,7 +35,13 @@ PlannerRegistry& registry() {
   return r;
 }
 
-std::vector<std::string> allTypes() { return registry().names(); }
+/// Every type that flies swarm scenarios (the ordinary-only ones: tests/test_ompl_citizen.cpp).
+std::vector<std::string> allTypes() {
+  std::vector<std::string> names;
+  for (const std::string& name : registry().names())
+    if (registry().get(name).swarm) names.push_back(name);
+  return names;
+}
 
 /// Small and quick: three members, a standing obstacle on the way, 120 m to go.
 const char* kConformance = R"(

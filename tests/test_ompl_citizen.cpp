@@ -12,6 +12,7 @@
 #include <ompl/util/Console.h>
 
 #include <cmath>
+#include <cstdio>
 #include <string>
 
 #include "e2coop/errors.hpp"
@@ -103,6 +104,48 @@ TEST(OmplCitizen, OmplsOwnPlannersSolveAnOrdinaryProblemFromTheConfiguration) {
   EXPECT_EQ(rrt->params().getParams().at("range")->getValue(), "0.1");
   EXPECT_EQ(rrt->params().getParams().at("delay_collision_checking")->getValue(), "1");
   EXPECT_EQ(rrt->params().getParams().at("goal_bias")->getValue(), "0.05");
+}
+
+// OMPL's geometric planners left out of the swarm's closed loop plan ordinary problems (ompl/FMT,
+// ...): each gives a path on the disc problem, exact for all but the roadmap spanners (SPARS and
+// SPARStwo build their roadmap for the whole budget and may return an approximate one).
+TEST(OmplCitizen, OmplsOtherPlannersPlanOrdinaryProblemsOnly) {
+  ompl::msg::setLogLevel(ompl::msg::LOG_NONE);
+  int ordinary = 0;
+  for (const std::string& type : registry().names()) {
+    if (registry().get(type).swarm) continue;
+    ++ordinary;
+    SCOPED_TRACE(type);
+    ob::SpaceInformationPtr si;
+    const auto pdef = discProblem(si);
+    const ob::PlannerPtr planner = omplx::plannerAllocator(registry().get(type), type)(si);
+    planner->setProblemDefinition(pdef);
+    planner->setup();
+    const ob::PlannerStatus status = planner->solve(ob::timedPlannerTerminationCondition(1.0));
+    if (type.find("SPARS") == std::string::npos) {
+      EXPECT_EQ(status, ob::PlannerStatus::EXACT_SOLUTION) << status.asString();
+    } else {
+      EXPECT_TRUE(status == ob::PlannerStatus::EXACT_SOLUTION ||
+                  status == ob::PlannerStatus::APPROXIMATE_SOLUTION ||
+                  status == ob::PlannerStatus::TIMEOUT)
+          << status.asString();
+    }
+    if (status == ob::PlannerStatus::EXACT_SOLUTION) {
+      EXPECT_TRUE(pdef->getSolutionPath()->as<og::PathGeometric>()->check());
+    }
+  }
+  EXPECT_EQ(ordinary, 13);
+  // A configuration that names one for a swarm flight is refused, naming the file and the key.
+  const PlannerConfig config = parsePlannerConfig(
+      "planner_configs:\n  FMT: {type: geometric::FMT}\n", "planners.yaml");
+  try {
+    instantiate(config, "FMT", registry());
+    ADD_FAILURE() << "a swarm flight was given ompl/FMT";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("planners.yaml: planner_configs.FMT.type"), std::string::npos)
+        << e.what();
+  }
+  EXPECT_NE(instantiate(config, "FMT", registry(), {}, /*for_swarm=*/false), nullptr);
 }
 
 TEST(OmplCitizen, AFlagOnTheCommandLineIsTrueOrFalse) {

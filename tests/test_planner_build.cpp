@@ -101,7 +101,9 @@ TEST(PlannerBuild, SetPlannerOverridesAnOmplFaceParameterOnBothPaths) {
 }
 
 TEST(PlannerBuild, EveryListedParameterOfEveryTypeIsSettableThroughAConfig) {
-  for (const auto& [type_name, type] : registry().types()) {
+  for (const auto& [type_name, declared] : registry().types()) {
+    const PlannerType& type = registry().get(type_name);
+    if (!type.swarm) continue;  // ordinary OMPL problems only: tests/test_ompl_citizen.cpp
     const std::vector<ParamSpec> specs = plannerParameters(type);
     ASSERT_FALSE(specs.empty()) << type_name;
     std::string yaml = "planner_configs:\n  P:\n    type: " + type_name + "\n";

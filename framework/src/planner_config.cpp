@@ -140,9 +140,14 @@ const PlannerType& PlannerConfig::typeOf(const std::string& name,
 
 std::unique_ptr<LocalPlanner> instantiate(
     const PlannerConfig& config, const std::string& name, const PlannerRegistry& registry,
-    const std::vector<std::pair<std::string, double>>& overrides) {
+    const std::vector<std::pair<std::string, double>>& overrides, bool for_swarm) {
   const PlannerConfigEntry& entry = config.find(name);
-  auto planner = config.typeOf(name, registry).create();
+  const PlannerType& type = config.typeOf(name, registry);
+  if (for_swarm && !type.swarm)
+    throw InputError(config.file, "planner_configs." + name + ".type",
+                     "a planner that flies swarm scenarios; " + type.name +
+                         " plans ordinary OMPL problems only");
+  auto planner = type.create();
   const std::vector<ParamSpec>& specs = planner->paramSpecs();
   auto apply = [&](const std::string& file, const std::string& key, const std::string& param,
                    double value) {

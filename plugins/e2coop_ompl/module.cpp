@@ -1,5 +1,7 @@
 // Module "e2coop_ompl": OMPL's geometric planners as "ompl/<Name>": receding-horizon in the swarm's
 // closed loop on a swarm scenario, and the plain OMPL planner on an ordinary OMPL problem.
+#include <stdexcept>
+
 #include "e2coop/ompl/swarm_planner.hpp"
 #include "e2coop/ompl/swarm_space.hpp"
 #include "e2coop/planners/replanning.hpp"
@@ -27,6 +29,29 @@ void registerOmplPlanners(PlannerRegistry& registry) {
         -> std::shared_ptr<ompl::base::Planner> {
       if (std::dynamic_pointer_cast<omplx::SwarmSpaceInformation>(si))
         return std::make_shared<omplx::SwarmPlanner>(si, std::move(local), config_name, type_name);
+      auto planner = makeOmplPlanner(name, si);
+      planner->setName(config_name);
+      if (auto* replanning = dynamic_cast<ReplanningPlanner*>(local.get()))
+        replanning->core().applyOmplParams(*planner);
+      return planner;
+    };
+    registry.add(std::move(type));
+  }
+  for (const std::string& name : Replanning::ordinaryOnlyPlanners()) {
+    PlannerType type;
+    type.name = "ompl/" + name;
+    type.description = "OMPL's " + name + " on ordinary OMPL problems only (not flown in the swarm's "
+                       "closed loop)";
+    type.module = "e2coop_ompl";
+    type.create = [name] { return std::make_unique<ReplanningPlanner>(name); };
+    type.deterministic = false;
+    type.swarm = false;
+    type.ompl = [name, type_name = type.name](const std::shared_ptr<ompl::base::SpaceInformation>& si,
+                                              const std::string& config_name,
+                                              std::unique_ptr<LocalPlanner> local)
+        -> std::shared_ptr<ompl::base::Planner> {
+      if (std::dynamic_pointer_cast<omplx::SwarmSpaceInformation>(si))
+        throw std::invalid_argument(type_name + " plans ordinary OMPL problems only, not swarm scenarios");
       auto planner = makeOmplPlanner(name, si);
       planner->setName(config_name);
       if (auto* replanning = dynamic_cast<ReplanningPlanner*>(local.get()))

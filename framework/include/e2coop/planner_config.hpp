@@ -45,9 +45,11 @@ PlannerConfig parsePlannerConfig(const std::string& yaml, const std::string& fil
 ///   FILE: planner_configs.NAME.KEY: unknown parameter (did you mean 'k'?)
 ///   FILE: planner_configs.NAME.KEY: value V rejected (range [MIN, MAX])
 ///   --set: planner.KEY: ... (the same for an override)
+///   FILE: planner_configs.NAME.type: a planner that flies swarm scenarios (for a type that plans
+///   ordinary OMPL problems only, PlannerType::swarm false, unless `for_swarm` is false)
 std::unique_ptr<LocalPlanner> instantiate(
     const PlannerConfig& config, const std::string& name, const PlannerRegistry& registry,
-    const std::vector<std::pair<std::string, double>>& overrides = {});
+    const std::vector<std::pair<std::string, double>>& overrides = {}, bool for_swarm = true);
 
 /// A planner type as the registry names it: MoveIt's and OMPL's C++ spellings of OMPL's geometric
 /// planners ("geometric::RRTstar", "ompl::geometric::RRTstar") are "ompl/RRTstar"; others as given.

@@ -37,6 +37,9 @@ struct PlannerType {
   /// Same seed, same flight, bit for bit. False for planners that work under a wall-clock budget
   /// (OMPL's, replanning): the conformance suite then checks determinism of nothing but the rest.
   bool deterministic = true;
+  /// Flies swarm scenarios (run, bench, campaign; the closed loop). False for a type that plans
+  /// ordinary OMPL problems only (OMPL's planners left out of the closed loop).
+  bool swarm = true;
 };
 
 /// Every parameter `type` accepts (name, default, range, meaning), in declaration order: the

@@ -390,7 +390,8 @@ ob::PlannerAllocator plannerAllocator(const PlannerType& type, const std::string
 ob::PlannerPtr instantiateOmpl(const PlannerConfig& config, const std::string& name,
                                const PlannerRegistry& registry, const ob::SpaceInformationPtr& si,
                                const std::vector<std::pair<std::string, double>>& overrides) {
-  auto local = instantiate(config, name, registry, overrides);
+  const bool swarm = std::dynamic_pointer_cast<SwarmSpaceInformation>(si) != nullptr;
+  auto local = instantiate(config, name, registry, overrides, swarm);
   return plannerFor(config.typeOf(name, registry), name, std::move(local), si);
 }
 

@@ -48,6 +48,19 @@
 #include <ompl/geometric/planners/sbl/SBL.h>
 #include <ompl/geometric/planners/stride/STRIDE.h>
 #include <ompl/geometric/planners/pdst/PDST.h>
+#include <ompl/geometric/planners/cforest/CForest.h>
+#include <ompl/geometric/planners/rrt/pRRT.h>
+#include <ompl/geometric/planners/rlrt/BiRLRT.h>
+#include <ompl/geometric/planners/rlrt/RLRT.h>
+#include <ompl/geometric/planners/prm/SPARStwo.h>
+#include <ompl/geometric/planners/prm/SPARS.h>
+#include <ompl/geometric/planners/prm/LazyPRM.h>
+#include <ompl/geometric/planners/rrt/BiTRRT.h>
+#include <ompl/geometric/planners/rrt/LazyLBTRRT.h>
+#include <ompl/geometric/planners/rrt/LBTRRT.h>
+#include <ompl/geometric/planners/informedtrees/AITstar.h>
+#include <ompl/geometric/planners/fmt/BFMT.h>
+#include <ompl/geometric/planners/fmt/FMT.h>
 
 #include "e2coop/arc.hpp"
 #include "e2coop/energy.hpp"
@@ -113,6 +126,24 @@ const std::vector<std::pair<std::string, Factory>>& factories() {
   return list;
 }
 
+/// OMPL's other geometric planners that need nothing but the space information (but pSBL): left out of the
+/// closed loop (above, for those tried), they plan ordinary OMPL problems (the "ompl/<Name>" types
+/// with Replanning::flies() false).
+const std::vector<std::pair<std::string, Factory>>& ordinaryOnlyFactories() {
+  static const std::vector<std::pair<std::string, Factory>> list = {
+      {"FMT", make<og::FMT>()},           {"BFMT", make<og::BFMT>()},
+      {"AITstar", make<og::AITstar>()},   {"LBTRRT", make<og::LBTRRT>()},
+      {"LazyLBTRRT", make<og::LazyLBTRRT>()}, {"BiTRRT", make<og::BiTRRT>()},
+      {"LazyPRM", make<og::LazyPRM>()},   {"SPARS", make<og::SPARS>()},
+      {"SPARStwo", make<og::SPARStwo>()}, {"RLRT", make<og::RLRT>()},
+      {"BiRLRT", make<og::BiRLRT>()},     {"pRRT", make<og::pRRT>()},
+      {"CForest", make<og::CForest>()},
+      // Not pSBL: on OMPL's disc problem it aborts on an Eigen assertion (projection resize) in
+      // OMPL 1.5.2 as Debian builds it (asserts on).
+  };
+  return list;
+}
+
 const std::vector<std::string> kOptimising = {"RRTstar",   "InformedRRTstar", "BITstar",
                                               "ABITstar",  "PRMstar",         "LazyPRMstar",
                                               "SORRTstar", "RRTsharp",        "RRTXstatic",
@@ -129,6 +160,8 @@ std::string joinNames(const std::vector<std::string>& names) {
 ob::PlannerPtr makeOmplPlanner(const std::string& name, const ob::SpaceInformationPtr& si) {
   for (const auto& [n, f] : factories())
     if (n == name) return f(si);
+  for (const auto& [n, f] : ordinaryOnlyFactories())
+    if (n == name) return f(si);
   throw std::invalid_argument("unsupported OMPL planner '" + name + "'; supported: " +
                               joinNames(Replanning::supportedPlanners()));
 }
@@ -137,6 +170,15 @@ const std::vector<std::string>& Replanning::supportedPlanners() {
   static const std::vector<std::string> names = [] {
     std::vector<std::string> v;
     for (const auto& f : factories()) v.push_back(f.first);
+    return v;
+  }();
+  return names;
+}
+
+const std::vector<std::string>& Replanning::ordinaryOnlyPlanners() {
+  static const std::vector<std::string> names = [] {
+    std::vector<std::string> v;
+    for (const auto& f : ordinaryOnlyFactories()) v.push_back(f.first);
     return v;
   }();
   return names;
@@ -407,9 +449,12 @@ double curvatureBound(const ReplanningParams& p, double cruise) {
 Replanning::Replanning(std::string ompl_planner)
     : name_(std::move(ompl_planner)), params_(parameters().defaults()) {
   const auto& names = supportedPlanners();
-  if (std::find(names.begin(), names.end(), name_) == names.end()) {
+  const auto& ordinary = ordinaryOnlyPlanners();
+  flies_ = std::find(names.begin(), names.end(), name_) != names.end();
+  if (!flies_ && std::find(ordinary.begin(), ordinary.end(), name_) == ordinary.end()) {
     throw std::invalid_argument("unsupported OMPL planner '" + name_ + "'; supported: " +
-                                joinNames(names));
+                                joinNames(names) + "; on ordinary OMPL problems also " +
+                                joinNames(ordinary));
   }
   // Enumerate the planner's ParamSet on a probe space.
   auto si = std::make_shared<ob::SpaceInformation>(makeSpace(1, 10.0, 60.0));
@@ -484,6 +529,9 @@ const std::vector<Vec2>& Replanning::lastPlan(std::size_t i) const {
 }
 
 void Replanning::reset(const PlanningContext& context, std::uint64_t seed) {
+  if (!flies_)
+    throw std::logic_error("OMPL's " + name_ + " is not flown in the swarm's closed loop (left out: "
+                           "see replanning.cpp); it plans ordinary OMPL problems");
   context_ = context;
   seed_ = seed;
   stats_ = {};

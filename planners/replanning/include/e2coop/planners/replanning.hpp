@@ -135,6 +135,10 @@ class Replanning {
   static const std::vector<std::string>& supportedPlanners();
   /// Whether the planner optimises a cost (and then uses the EnergyObjective by default).
   static bool isOptimising(const std::string& name);
+  /// OMPL's other geometric planners, for ordinary OMPL problems only (not flown).
+  static const std::vector<std::string>& ordinaryOnlyPlanners();
+  /// Whether this planner flies in the closed loop (reset() of one that does not throws).
+  bool flies() const { return flies_; }
 
   /// Throws std::invalid_argument listing the supported names when `ompl_planner` is not one.
   explicit Replanning(std::string ompl_planner);
@@ -178,6 +182,7 @@ class Replanning {
   std::vector<ParamSpec> ompl_specs_;
   std::vector<double> ompl_values_;
   std::vector<bool> ompl_set_;
+  bool flies_ = true;
   std::vector<std::unique_ptr<Member>> members_;
   ReplanningStats stats_;
 };
