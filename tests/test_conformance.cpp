@@ -212,22 +212,14 @@ TEST_P(Conformance, FlyingInAChildProcessGivesTheSameFlight) {
   EXPECT_EQ(toJson(*swarm->lastMetrics(), false), metrics_a);
 }
 
-/// A flight that no planner finishes quickly: 20 km to go, 10,000 steps at the least.
-const char* kLongFlight = R"(
-name: long_flight
-time_step: 0.2
-max_time: 2400
-swarm: {count: 3, radius: 8, speed: 10, destination: [20000, 0]}
-obstacles: [{position: [60, 1], speed: 0, heading_deg: 180}]
-sensing: {detection_range: 50, avoid_distance: 30}
-safety: {d_obs: 5, d_v2v: 0.5}
-)";
-
 // In a child process the stop is a signal the parent sends at its first look at the condition;
 // the child stops at its next step. Counted in steps: a flight that ignored it would fly all of
 // its 10,000 (minutes for OMPL's planners) or be killed after the grace (TIMEOUT).
 TEST_P(Conformance, AnIsolatedFlightStopsSoonAfterItsTerminationCondition) {
-  const Scenario long_flight = parseScenario(kLongFlight, "long_flight.yaml");
+  // The conformance scene with 20 km to go: 10,000 steps at the least, no planner is quick.
+  Scenario long_flight = parseScenario(kConformance, "conformance.yaml");
+  long_flight.max_time = 2400;
+  long_flight.swarm.destination = Vec2(20000, 0);
   const auto setup = omplx::makeSwarmSetup(long_flight);
   const auto planner = omplx::plannerAllocator(registry().get(GetParam()), GetParam())(
       setup->getSpaceInformation());

@@ -8,6 +8,21 @@
 #include "e2coop/plugin.hpp"
 
 namespace e2coop::plugins {
+namespace {
+
+/// OMPL's planner `name` itself on an ordinary problem, named after its configuration, with the
+/// OMPL parameters the configuration set (the replanning ones have no meaning there).
+std::shared_ptr<ompl::base::Planner> plainPlanner(const std::string& name,
+                                                  const std::shared_ptr<ompl::base::SpaceInformation>& si,
+                                                  const std::string& config_name, LocalPlanner* local) {
+  auto planner = makeOmplPlanner(name, si);
+  planner->setName(config_name);
+  if (auto* replanning = dynamic_cast<ReplanningPlanner*>(local))
+    replanning->core().applyOmplParams(*planner);
+  return planner;
+}
+
+}  // namespace
 
 void registerOmplPlanners(PlannerRegistry& registry) {
   for (const std::string& name : Replanning::supportedPlanners()) {
@@ -21,19 +36,14 @@ void registerOmplPlanners(PlannerRegistry& registry) {
     type.module = "e2coop_ompl";
     type.create = [name] { return std::make_unique<ReplanningPlanner>(name); };
     type.deterministic = false;
-    // On an ordinary problem OMPL's planner itself, named after its configuration, with the OMPL
-    // parameters the configuration set (the replanning ones have no meaning there).
+    // On an ordinary problem OMPL's planner itself (plainPlanner).
     type.ompl = [name, type_name = type.name](const std::shared_ptr<ompl::base::SpaceInformation>& si,
                                               const std::string& config_name,
                                               std::unique_ptr<LocalPlanner> local)
         -> std::shared_ptr<ompl::base::Planner> {
       if (std::dynamic_pointer_cast<omplx::SwarmSpaceInformation>(si))
         return std::make_shared<omplx::SwarmPlanner>(si, std::move(local), config_name, type_name);
-      auto planner = makeOmplPlanner(name, si);
-      planner->setName(config_name);
-      if (auto* replanning = dynamic_cast<ReplanningPlanner*>(local.get()))
-        replanning->core().applyOmplParams(*planner);
-      return planner;
+      return plainPlanner(name, si, config_name, local.get());
     };
     registry.add(std::move(type));
   }
@@ -52,11 +62,7 @@ void registerOmplPlanners(PlannerRegistry& registry) {
         -> std::shared_ptr<ompl::base::Planner> {
       if (std::dynamic_pointer_cast<omplx::SwarmSpaceInformation>(si))
         throw std::invalid_argument(type_name + " plans ordinary OMPL problems only, not swarm scenarios");
-      auto planner = makeOmplPlanner(name, si);
-      planner->setName(config_name);
-      if (auto* replanning = dynamic_cast<ReplanningPlanner*>(local.get()))
-        replanning->core().applyOmplParams(*planner);
-      return planner;
+      return plainPlanner(name, si, config_name, local.get());
     };
     registry.add(std::move(type));
   }
