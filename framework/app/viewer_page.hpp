@@ -52,8 +52,9 @@ inline const char* const kViewerPage = R"VIEWERPAGE(<!DOCTYPE html>
 <div id="main">
   <canvas id="scene" width="760" height="620"></canvas>
   <div id="side">
-    <canvas id="energy" class="chart" width="460" height="300"></canvas>
-    <canvas id="distance" class="chart" width="460" height="300"></canvas>
+    <canvas id="energy" class="chart" width="460" height="200"></canvas>
+    <canvas id="flight_energy" class="chart" width="460" height="200"></canvas>
+    <canvas id="distance" class="chart" width="460" height="200"></canvas>
   </div>
 </div>
 <div id="tip"></div>
@@ -246,12 +247,13 @@ window.onerror = function (message, source, line) {
   for (let i = 0; i < N && N <= 40; ++i)
     energyLines.push({ values: D.turning.map(function (row) { return row[i]; }), color: "rgba(31,119,180,0.35)", width: 1 });
   energyLines.push({ values: total("turning"), color: "#1f77b4", width: 2.5, label: "turning energy, total" });
-  const flightTotal = total("flight");
-  const f0 = flightTotal[0];
-  const scaleFlight = Math.max(1, Math.abs(flightTotal[F - 1] - f0)) / Math.max(1e-9, Math.abs(total("turning")[F - 1]) || 1);
-  energyLines.push({ values: flightTotal.map(function (v) { return (v - f0) / scaleFlight; }), color: "#8c564b", width: 1.5,
-                     label: "flight energy / " + scaleFlight.toPrecision(3) });
-  const drawEnergy = chart("energy", "Energy so far: turning, per member and total; flight energy scaled", "J", energyLines, []);
+  const drawEnergy = chart("energy", "Turning energy so far: per member and total", "J", energyLines, []);
+  const flightLines = [];
+  for (let i = 0; i < N && N <= 40; ++i)
+    flightLines.push({ values: D.flight.map(function (row) { return row[i] / 1000; }), color: "rgba(140,86,75,0.35)", width: 1 });
+  flightLines.push({ values: total("flight").map(function (v) { return v / 1000; }), color: "#8c564b", width: 2.5,
+                     label: "flight energy, total" });
+  const drawFlight = chart("flight_energy", "Flight energy so far: per member and total", "kJ", flightLines, []);
   const drawDistance = chart("distance", "Closest distances at the steps (the metrics are continuous)", "m", [
     { values: D.closest_obstacle, color: COLORS.obstacle, width: 2, label: "to an obstacle" },
     { values: D.closest_member, color: COLORS.nominal, width: 2, label: "between members" }],
@@ -282,7 +284,7 @@ window.onerror = function (message, source, line) {
     frame = Math.max(0, Math.min(F - 1, f));
     slider.value = String(frame);
     clock.textContent = "t = " + T[frame].toFixed(1) + " s";
-    drawScene(frame); drawEnergy(frame); drawDistance(frame);
+    drawScene(frame); drawEnergy(frame); drawFlight(frame); drawDistance(frame);
   }
   function frameAt(t) { let f = 0; while (f + 1 < F && T[f + 1] <= t + 1e-9) ++f; return f; }
   slider.addEventListener("input", function () { show(Number(slider.value)); });
@@ -361,6 +363,7 @@ inline const char* const kReportPage = R"REPORTPAGE(<!DOCTYPE html>
 <div id="plots"></div>
 <h3 style="margin: 4px 12px">Savings of E2Coop (mean over the runs of each point)</h3>
 <table id="savings"></table>
+<div id="tip" style="position:absolute; pointer-events:none; background:rgba(255,255,255,0.95); border:1px solid #888; padding:4px 6px; display:none; font-size:12px"></div>
 <script type="text/csv" id="summary">@SUMMARY_CSV@</script>
 <script>
 "use strict";
@@ -396,6 +399,17 @@ window.onerror = function (message, source, line) {
     c.width = 420; c.height = 300; c.setAttribute("data-metric", m[0]);
     plots.appendChild(c);
     const g = c.getContext("2d"), w = c.width, h = c.height, l = 60, r = 10, top = 24, bottom = 34;
+    const marks = [];  // the plotted means, for the hover
+    c.addEventListener("mousemove", function (ev) {
+      const box = c.getBoundingClientRect(), x = ev.clientX - box.left, y = ev.clientY - box.top;
+      let best = null, bd = 12;
+      marks.forEach(function (mk) { const d = Math.hypot(mk.x - x, mk.y - y); if (d < bd) { bd = d; best = mk; } });
+      const tip = document.getElementById("tip");
+      if (!best) { tip.style.display = "none"; return; }
+      tip.style.display = "block"; tip.style.left = (ev.pageX + 12) + "px"; tip.style.top = (ev.pageY + 12) + "px";
+      tip.textContent = m[1] + " \u2014 " + best.text;
+    });
+    c.addEventListener("mouseleave", function () { document.getElementById("tip").style.display = "none"; });
     let xlo = Infinity, xhi = -Infinity, lo = Infinity, hi = -Infinity;
     rows.forEach(function (row) {
       xlo = Math.min(xlo, row[xkey]); xhi = Math.max(xhi, row[xkey]);
@@ -423,6 +437,13 @@ window.onerror = function (message, source, line) {
       g.beginPath();
       pts.forEach(function (p, i) { const y = Y(p[m[0] + "_mean"]); if (i === 0) g.moveTo(X(p[xkey]), y); else g.lineTo(X(p[xkey]), y); });
       g.stroke();
+      pts.forEach(function (p) {
+        const y = Y(p[m[0] + "_mean"]);
+        g.beginPath(); g.arc(X(p[xkey]), y, 2.5, 0, 2 * Math.PI); g.fillStyle = color; g.fill();
+        marks.push({ x: X(p[xkey]), y: y, text: name + ", " + xkey + " = " + p[xkey] + ": mean " +
+          Number(p[m[0] + "_mean"]).toPrecision(4) + " (min " + Number(p[m[0] + "_min"]).toPrecision(4) + ", max " +
+          Number(p[m[0] + "_max"]).toPrecision(4) + ", " + p.runs + " runs)" });
+      });
       g.fillStyle = color; g.fillText(name, l + 8, top + 14 + 14 * k);
     });
     ++drawn;
