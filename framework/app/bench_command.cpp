@@ -1,6 +1,7 @@
 // `e2coop bench`: an experiment matrix through OMPL's benchmark tooling, one log per matrix point,
 // in parallel worker processes, resumable, with results.db from ompl_benchmark_statistics and
 // summary.csv.
+#include <cctype>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
@@ -19,6 +20,10 @@
 #include "e2coop/exec/process_pool.hpp"
 #include "e2coop/planner_config.hpp"
 #include "e2coop/plugin_loader.hpp"
+#include "e2coop/registry.hpp"
+#include "e2coop/metrics.hpp"
+#include "e2coop/simulator.hpp"
+#include "e2coop/scenario.hpp"
 #include "progress.hpp"
 #include "viewer.hpp"
 
@@ -26,6 +31,79 @@ namespace e2coop::cli {
 namespace fs = std::filesystem;
 
 namespace {
+
+/// A file name from a planner's name: letters, digits, '-', '_' and '.' kept, others '_'.
+std::string fileSafe(const std::string& name) {
+  std::string out;
+  for (const unsigned char c : name)
+    out += (std::isalnum(c) || c == '-' || c == '_' || c == '.') ? char(c) : '_';
+  return out;
+}
+
+/// Run 0 of every finished point, for every planner, flown again in a child process (as the bench
+/// flew it: the point's scenario, the planner's configuration with the point's and `set:`'s
+/// planner values it declares, seed spec.seed) with the viewer's recorder: D/flights/POINT_PLANNER/
+/// {viewer.json, metrics.json, flight.html}. Returns "POINT_PLANNER" of those written; a flight
+/// that fails (a planner that throws, crashes or hangs) has none.
+std::vector<std::string> representativeFlights(const BenchSpec& spec, const PlannerConfig& config,
+                                               const std::vector<BenchPointResult>& results,
+                                               const std::string& out) {
+  std::vector<std::string> written;
+  std::vector<std::string> set_scenario;
+  std::vector<std::pair<std::string, double>> set_planner;
+  for (const auto& kv : spec.set) {
+    if (kv.rfind("planner.", 0) == 0) {
+      const auto eq = kv.find('=');
+      set_planner.emplace_back(kv.substr(8, eq - 8), std::stod(kv.substr(eq + 1)));
+    } else {
+      set_scenario.push_back(kv);
+    }
+  }
+  for (const BenchPointResult& result : results) {
+    const BenchPoint& point = result.point;
+    std::vector<std::string> overrides = set_scenario;
+    for (const auto& o : point.scenarioOverrides()) overrides.push_back(o);
+    std::vector<std::pair<std::string, double>> values = set_planner;
+    for (const auto& v : point.plannerOverrides()) values.push_back(v);
+    for (const std::string& name : spec.planners) {
+      const std::string key = point.label() + "_" + fileSafe(name);
+      const std::string dir = (fs::path(out) / "flights" / key).string();
+      const exec::Outcome outcome = exec::runIsolated(
+          [&](exec::Channel& channel) {
+            const Scenario scenario = loadScenario(spec.scenario, overrides);
+            std::unique_ptr<LocalPlanner> planner = instantiate(config, name, PlannerRegistry::global());
+            for (const auto& [k, v] : values)
+              for (const ParamSpec& p : planner->paramSpecs())
+                if (p.name == k) planner->setParam(k, v);
+            Simulator simulator(scenario, *planner, spec.seed);
+            DiscardSamples discard;
+            simulator.streamSamplesTo(&discard);
+            ViewerRecorder viewer(scenario, name, config.find(name).type, *planner);
+            viewer.record(simulator);
+            while (simulator.step()) {
+              if (exec::stopRequested()) return 1;
+              viewer.record(simulator);
+            }
+            const Flight flight = simulator.finish(name, config.find(name).type);
+            const std::string viewer_json = viewer.json(), metrics = toJson(flight.metrics) + "\n";
+            std::error_code ec;
+            fs::create_directories(dir, ec);
+            writeFilesTogether({{dir + "/viewer.json", viewer_json},
+                                {dir + "/metrics.json", metrics},
+                                {dir + "/flight.html", flightHtmlFrom(viewer_json, metrics)}});
+            channel.end();
+            return 0;
+          },
+          spec.time_limit, exec::stopRequested, exec::graceFor(spec.time_limit));
+      if (outcome.ok())
+        written.push_back(key);
+      else
+        std::cerr << "e2coop bench: no view of point " << point.label() << " for " << name << " ("
+                  << outcome.describe() << ")\n";
+    }
+  }
+  return written;
+}
 
 struct BenchOptions {
   std::string file, out;
@@ -163,13 +241,14 @@ int bench(const std::vector<std::string>& args) {
                  "was written\n";
     return r.bad_input > 0 ? 2 : 1;
   }
-  // The report next to the summary, from it (viewer.hpp).
+  // The report next to the summary, from it (viewer.hpp), with a view of run 0 of every point.
+  const std::vector<std::string> flights = representativeFlights(spec, config, r.results, o.out);
   const std::string report = (fs::path(o.out) / "report.html").string();
   {
     std::ifstream in(r.summary, std::ios::binary);
     std::ostringstream csv;
     csv << in.rdbuf();
-    writeFileAtomically(report, benchReportHtml("E2Coop bench: " + spec.name, csv.str()));
+    writeFileAtomically(report, benchReportHtml("E2Coop bench: " + spec.name, csv.str(), flights));
   }
   std::cout << benchTable(spec, r.results);
   std::printf("\n%zu matrix points in %.1f s; logs in %s, %s, %s, %s\n", r.results.size(), r.wall_s,

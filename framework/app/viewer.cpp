@@ -327,7 +327,8 @@ std::string flightHtmlFrom(const std::string& viewer, const std::string& metrics
   return page;
 }
 
-std::string benchReportHtml(const std::string& title, const std::string& summary_csv) {
+std::string benchReportHtml(const std::string& title, const std::string& summary_csv,
+                            const std::vector<std::string>& flights) {
   std::string csv;  // inline in a script element: no '<' can end it early
   for (char c : summary_csv) csv += c == '<' ? std::string("&lt;") : std::string(1, c);
   std::string escaped_title;
@@ -343,6 +344,9 @@ std::string benchReportHtml(const std::string& title, const std::string& summary
   };
   put("@TITLE@", escaped_title);
   put("@SUMMARY_CSV@", csv);
+  std::ostringstream views;
+  list(views, flights, [&](const std::string& f) { views << str(f); });
+  put("@FLIGHTS_JSON@", views.str());
   return page;
 }
 

@@ -78,7 +78,9 @@ std::string flightHtmlFrom(const std::string& viewer_json, const std::string& me
 
 /// A bench's report.html from its summary.csv (named `title`): the plots and the savings table
 /// (viewer_page.hpp, kReportPage), self-contained like flight.html.
-std::string benchReportHtml(const std::string& title, const std::string& summary_csv);
+/// `flights`: the "POINT_PLANNER" views in flights/ the report links to, one per point and planner.
+std::string benchReportHtml(const std::string& title, const std::string& summary_csv,
+                            const std::vector<std::string>& flights = {});
 
 /// `e2coop view DIR`: (re)writes DIR/flight.html. Returns the exit status.
 int viewCommand(const std::vector<std::string>& args);

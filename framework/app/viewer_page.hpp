@@ -364,7 +364,10 @@ inline const char* const kReportPage = R"REPORTPAGE(<!DOCTYPE html>
 <h3 style="margin: 4px 12px">Savings of E2Coop (mean over the runs of each point)</h3>
 <table id="savings"></table>
 <div id="tip" style="position:absolute; pointer-events:none; background:rgba(255,255,255,0.95); border:1px solid #888; padding:4px 6px; display:none; font-size:12px"></div>
+<h3 style="margin: 4px 12px">A flight of each point (run 0, as the bench flew it)</h3>
+<table id="views"></table>
 <script type="text/csv" id="summary">@SUMMARY_CSV@</script>
+<script type="application/json" id="flights">@FLIGHTS_JSON@</script>
 <script>
 "use strict";
 window.onerror = function (message, source, line) {
@@ -473,6 +476,38 @@ window.onerror = function (message, source, line) {
       });
     });
   }
+  // Links to the views of run 0 of each point: flights/POINT_PLANNER/flight.html.
+  const views = JSON.parse(document.getElementById("flights").textContent);
+  const vt = document.getElementById("views");
+  const byPoint = {};
+  rows.forEach(function (row) { byPoint[row.point] = byPoint[row.point] || row; });
+  const planners = [];
+  rows.forEach(function (row) { if (planners.indexOf(row.planner) < 0) planners.push(row.planner); });
+  const label = function (p) { return ("0000" + p).slice(-4); };
+  const safe = function (n) { return n.replace(/[^A-Za-z0-9._-]/g, "_"); };
+  let links = 0;
+  if (views.length > 0) {
+    const hr = document.createElement("tr");
+    cell(hr, keys.join(", "), true);
+    planners.forEach(function (p) { cell(hr, p, true); });
+    vt.appendChild(hr);
+    Object.keys(byPoint).forEach(function (p) {
+      const tr = document.createElement("tr");
+      cell(tr, keys.map(function (k) { return byPoint[p][k]; }).join(", "));
+      planners.forEach(function (name) {
+        const key = label(p) + "_" + safe(name), td = document.createElement("td");
+        if (views.indexOf(key) >= 0) {
+          const a = document.createElement("a");
+          a.href = "flights/" + key + "/flight.html"; a.textContent = "view"; td.appendChild(a); ++links;
+        } else {
+          td.textContent = "-";
+        }
+        tr.appendChild(td);
+      });
+      vt.appendChild(tr);
+    });
+  }
+  document.body.setAttribute("data-links", String(links));
   document.body.setAttribute("data-plots", String(drawn));
   document.body.setAttribute("data-status", drawn > 0 ? "ok" : "error: no metric to plot");
 })();

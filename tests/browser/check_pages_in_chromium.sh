@@ -99,7 +99,12 @@ print("report: pixels of each planner's colour:", found)
 if min(found.values()) < 500:
     sys.exit("a planner's lines are missing from the report's plots")
 PYEOF
-echo "report.html check: $plots plots, $savings savings figures: OK"
+links="$(grep -o 'data-links="[0-9]*"' "$work/report_dom.html" | grep -o '[0-9]*')"
+[ "${links:-0}" = 33 ] || { echo "the report links ${links:-0} flights (expected 11 points x 3 planners)" >&2; exit 1; }
+view="$work/bench/flights/0005_E2Coop/flight.html"
+chrome "file://$view" --dump-dom 2>/dev/null | grep -q 'data-status="ok"' ||
+  { echo "the view of point 5 does not open" >&2; exit 1; }
+echo "report.html check: $plots plots, $savings savings figures, $links flight views: OK"
 if [ -n "$keep" ]; then
   mkdir -p "$keep" && cp "$work/shot_2.png" "$work/shot_35.png" "$work/report.png" "$keep/"
 fi
