@@ -2,6 +2,7 @@
 
 #include <yaml-cpp/yaml.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -251,24 +252,30 @@ BenchSpec loadBenchSpec(const std::string& path) {
 
 std::vector<BenchPoint> expandMatrix(const BenchSpec& spec) {
   checkMatrixSize(spec.sweep, spec.file);  // also for a spec not read by parseBenchSpec
-  std::vector<BenchPoint> points(1);
-  for (const auto& s : spec.sweep) {
-    std::vector<BenchPoint> next;
-    for (const auto& p : points) {
-      for (const auto& v : s.values) {
-        BenchPoint q = p;
-        q.values.emplace_back(s.key, v);
-        next.push_back(std::move(q));
-      }
+  // Point i's value of each key is a digit of i in mixed radix (the last key varies fastest):
+  // each point is built once, with its values reserved (building the product key by key copied
+  // every partial point once per key, about 4.5 times the matrix's cells for 10 keys, which took
+  // the fuzzer's 5 s at the size limits on a loaded machine).
+  std::size_t count = 1;
+  for (const auto& s : spec.sweep) count *= s.values.size();
+  std::vector<BenchPoint> points(count);
+  for (std::size_t i = 0; i < count; ++i) {
+    BenchPoint& p = points[i];
+    p.index = i;
+    p.values.resize(spec.sweep.size());
+    std::size_t rest = i;
+    for (std::size_t k = spec.sweep.size(); k-- > 0;) {
+      const auto& s = spec.sweep[k];
+      p.values[k] = {s.key, s.values[rest % s.values.size()]};
+      rest /= s.values.size();
     }
-    points = std::move(next);
   }
-  for (std::size_t i = 0; i < points.size(); ++i) points[i].index = i;
   return points;
 }
 
 std::vector<BenchPoint> shard(const std::vector<BenchPoint>& points, int k, int n) {
   std::vector<BenchPoint> out;
+  out.reserve(points.size() / std::size_t(std::max(n, 1)) + 1);
   for (std::size_t i = 0; i < points.size(); ++i)
     if (int(i % std::size_t(n)) == k - 1) out.push_back(points[i]);
   return out;
