@@ -72,7 +72,8 @@ echo "Fig. 16 flight.html: $size bytes"
 echo "flight.html check: OK"
 
 # The bench report of Fig. 16 (obstacle in front), two runs per point.
-"$e2coop" bench "$here/benchmarks/paper/fig16_front.yaml" --out "$work/bench" --runs 2 >/dev/null 2>&1
+"$e2coop" bench "$here/benchmarks/paper/fig16_front.yaml" --out "$work/bench_run" --runs 2 >/dev/null 2>&1
+cp -r "$work/bench_run" "$work/bench"  # opened from a copy, links and all
 report="$work/bench/report.html"
 [ -s "$report" ] || { echo "no report.html" >&2; exit 1; }
 if grep -Eo "(https?|wss?|ftp)://[^\"' )]*" "$report" | head -3 | grep .; then
