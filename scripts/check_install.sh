@@ -23,7 +23,9 @@ echo "== embedding: OMPL's 2-D point robot, E2Coop chosen by name"
 "$work/embed_in_ompl_app/embed_in_ompl_app" "$here/examples/embed_in_ompl_app/planners.yaml" E2Coop
 
 echo "== an OMPL benchmark program: E2Coop, RRTstar and RRTConnect -> logs -> database -> PDF"
-"$work/ompl_benchmark/ompl_benchmark" "$work/bench" 3 0.3
+# 1 s per run: E2Coop needs about 20 ms for a problem, RRTstar takes the whole second; a loaded
+# machine (the suite runs two tests at a time, one of them Chromium) must not cut E2Coop short.
+"$work/ompl_benchmark/ompl_benchmark" "$work/bench" 3 1.0
 ompl_benchmark_statistics "$work/bench/disc.log" "$work/bench/wall.log" "$work/bench/closed.log" \
   -d "$work/bench/results.db" >/dev/null
 ompl_benchmark_statistics -d "$work/bench/results.db" -p >/dev/null 2>&1
