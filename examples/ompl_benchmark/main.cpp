@@ -100,6 +100,7 @@ int main(int argc, char** argv) {
       benchmark.addPlanner(std::make_shared<og::RRTConnect>(si));
       ompl::tools::Benchmark::Request request(seconds, 4096.0, runs);
       request.displayProgress = false;
+      request.saveConsoleOutput = false;  // no ompl_HOST_DATE.console file in the working directory
       benchmark.benchmark(request);
       const std::string log = (out / (name + ".log")).string();
       if (!benchmark.saveResultsToFile(log.c_str())) {
