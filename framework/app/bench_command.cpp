@@ -49,22 +49,10 @@ std::vector<std::string> representativeFlights(const BenchSpec& spec, const Plan
                                                const std::vector<BenchPointResult>& results,
                                                const std::string& out) {
   std::vector<std::string> written;
-  std::vector<std::string> set_scenario;
-  std::vector<std::pair<std::string, double>> set_planner;
-  for (const auto& kv : spec.set) {
-    if (kv.rfind("planner.", 0) == 0) {
-      const auto eq = kv.find('=');
-      set_planner.emplace_back(kv.substr(8, eq - 8), std::stod(kv.substr(eq + 1)));
-    } else {
-      set_scenario.push_back(kv);
-    }
-  }
   for (const BenchPointResult& result : results) {
     const BenchPoint& point = result.point;
-    std::vector<std::string> overrides = set_scenario;
-    for (const auto& o : point.scenarioOverrides()) overrides.push_back(o);
-    std::vector<std::pair<std::string, double>> values = set_planner;
-    for (const auto& v : point.plannerOverrides()) values.push_back(v);
+    const std::vector<std::string> overrides = pointScenarioOverrides(spec, point);
+    const std::vector<std::pair<std::string, double>> values = pointPlannerValues(spec, point);
     for (const std::string& name : spec.planners) {
       const std::string key = point.label() + "_" + fileSafe(name);
       const std::string dir = (fs::path(out) / "flights" / key).string();

@@ -273,6 +273,26 @@ std::vector<BenchPoint> expandMatrix(const BenchSpec& spec) {
   return points;
 }
 
+std::vector<std::string> pointScenarioOverrides(const BenchSpec& spec, const BenchPoint& point) {
+  std::vector<std::string> overrides;
+  for (const auto& kv : spec.set)
+    if (kv.rfind("planner.", 0) != 0) overrides.push_back(kv);
+  for (auto& o : point.scenarioOverrides()) overrides.push_back(std::move(o));
+  return overrides;
+}
+
+std::vector<std::pair<std::string, double>> pointPlannerValues(const BenchSpec& spec,
+                                                               const BenchPoint& point) {
+  std::vector<std::pair<std::string, double>> values;
+  for (const auto& kv : spec.set) {
+    if (kv.rfind("planner.", 0) != 0) continue;
+    const auto eq = kv.find('=');
+    values.emplace_back(kv.substr(8, eq - 8), std::stod(kv.substr(eq + 1)));
+  }
+  for (const auto& v : point.plannerOverrides()) values.push_back(v);
+  return values;
+}
+
 std::vector<BenchPoint> shard(const std::vector<BenchPoint>& points, int k, int n) {
   std::vector<BenchPoint> out;
   out.reserve(points.size() / std::size_t(std::max(n, 1)) + 1);

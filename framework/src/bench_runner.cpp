@@ -144,15 +144,6 @@ void checkPlannerValues(const BenchSpec& spec, const std::vector<BenchPoint>& po
       if (seen.emplace(key, value).second) check(spec.file, "sweep.planner." + key, key, value);
 }
 
-/// The scenario overrides of a point: the spec's `set:` (without planner.*) and the sweep's.
-std::vector<std::string> scenarioOverrides(const BenchSpec& spec, const BenchPoint& point) {
-  std::vector<std::string> overrides;
-  for (const auto& kv : spec.set)
-    if (kv.rfind("planner.", 0) != 0) overrides.push_back(kv);
-  for (const auto& s : point.scenarioOverrides()) overrides.push_back(s);
-  return overrides;
-}
-
 /// An identity from (key, value) parts: each a readable line, each hashed with its length.
 ExperimentIdentity identityOf(const std::vector<std::pair<std::string, std::string>>& parts) {
   ExperimentIdentity id;
@@ -243,7 +234,7 @@ BenchRunResult runBench(const BenchSpec& spec, const PlannerConfig& config,
   const std::vector<BenchPoint> all = expandMatrix(spec);
   const std::vector<BenchPoint> points = shard(all, options.shard_k, options.shard_n);
   checkPlannerValues(spec, points, config, registry);
-  for (const auto& p : points) loadScenario(spec.scenario, scenarioOverrides(spec, p));
+  for (const auto& p : points) loadScenario(spec.scenario, pointScenarioOverrides(spec, p));
   if (options.on_start) options.on_start();
 
   BenchRunResult result;

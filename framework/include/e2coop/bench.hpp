@@ -42,6 +42,13 @@ struct BenchPoint {
   std::string label() const;
 };
 
+/// What a point flies with: the scenario overrides (the spec's `set:` entries that are not
+/// planner.*, then the point's) and the planner values (the spec's planner.* `set:` entries, then
+/// the point's), in that order.
+std::vector<std::string> pointScenarioOverrides(const BenchSpec& spec, const BenchPoint& point);
+std::vector<std::pair<std::string, double>> pointPlannerValues(const BenchSpec& spec,
+                                                               const BenchPoint& point);
+
 /// Throws InputError naming the file and key.
 BenchSpec loadBenchSpec(const std::string& path);
 BenchSpec parseBenchSpec(const std::string& yaml, const std::string& file,

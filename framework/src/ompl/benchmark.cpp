@@ -84,19 +84,8 @@ const char* omplVersion() { return E2COOP_OMPL_VERSION; }
 std::string benchmarkPoint(const BenchSpec& spec, const BenchPoint& point,
                            const PlannerConfig& config, const PlannerRegistry& registry) {
   // `set:` entries apply to every point: planner.KEY to the planners, the rest to the scenario.
-  std::vector<std::string> overrides;
-  std::vector<std::pair<std::string, double>> planner_values;
-  for (const auto& kv : spec.set) {
-    if (kv.rfind("planner.", 0) == 0) {
-      const auto eq = kv.find('=');
-      planner_values.emplace_back(kv.substr(8, eq - 8), std::stod(kv.substr(eq + 1)));
-    } else {
-      overrides.push_back(kv);
-    }
-  }
-  for (const auto& o : point.scenarioOverrides()) overrides.push_back(o);
-  for (const auto& v : point.plannerOverrides()) planner_values.push_back(v);
-  const Scenario scenario = loadScenario(spec.scenario, overrides);
+  const std::vector<std::pair<std::string, double>> planner_values = pointPlannerValues(spec, point);
+  const Scenario scenario = loadScenario(spec.scenario, pointScenarioOverrides(spec, point));
   auto setup = makeSwarmSetup(scenario);
 
   ompl::tools::Benchmark benchmark(*setup, experimentName(spec, point));
