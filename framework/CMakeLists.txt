@@ -38,6 +38,7 @@ add_library(e2coop_framework SHARED
   src/planner_config.cpp
   src/plugin_loader.cpp
   src/registry.cpp
+  src/slurm.cpp
   src/scenario.cpp
   src/scenario_schema.cpp
   src/simulator.cpp

@@ -29,6 +29,7 @@ packages=(
   time perl                              # scripts/probe.sh: peak memory of a probe (GNU time)
   clang libclang-rt-14-dev               # scripts/fuzz.sh: clang++ and libFuzzer
   chromium                               # tests/browser: flight.html in a real browser
+  slurmctld slurmd slurm-client munge    # tests/slurm: a single-node cluster (scripts/slurm_local.sh)
 )
 
 install_missing() {

@@ -92,3 +92,9 @@ e2coop_test(test_runners)
 e2coop_test(test_feasibility)
 e2coop_test(test_measurement)
 e2coop_test(test_files)
+
+# Issue 18: bench and campaign through --slurm on a single-node cluster started for the test
+# (scripts/slurm_local.sh; scripts/dev.sh installs slurm and munge), equal to the local runs.
+add_test(NAME slurm_cluster
+         COMMAND bash ${PROJECT_SOURCE_DIR}/tests/slurm/check_slurm.sh ${PROJECT_BINARY_DIR})
+set_tests_properties(slurm_cluster PROPERTIES TIMEOUT 900)

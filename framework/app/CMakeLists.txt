@@ -1,6 +1,6 @@
 # The `e2coop` command.
 add_executable(e2coop main.cpp cli.cpp run_command.cpp output.cpp viewer.cpp bench_command.cpp
-                      campaign_command.cpp)
+                      campaign_command.cpp slurm_command.cpp)
 target_link_libraries(e2coop PRIVATE e2coop_framework e2coop_warnings)
 # The command loads its planners as modules; build them with it.
 get_property(e2coop_modules GLOBAL PROPERTY E2COOP_MODULES)

@@ -44,7 +44,8 @@ std::string fileSafe(const std::string& name) {
 /// flew it: the point's scenario, the planner's configuration with the point's and `set:`'s
 /// planner values it declares, seed spec.seed) with the viewer's recorder: D/flights/POINT_PLANNER/
 /// {viewer.json, metrics.json, flight.html}. Returns "POINT_PLANNER" of those written; a flight
-/// that fails (a planner that throws, crashes or hangs) has none.
+/// that fails (a planner that throws, crashes or hangs) has none. One already written (the
+/// directory is of the same experiment: a resumed run, or a shard flew it) is kept.
 std::vector<std::string> representativeFlights(const BenchSpec& spec, const PlannerConfig& config,
                                                const std::vector<BenchPointResult>& results,
                                                const std::string& out) {
@@ -56,6 +57,10 @@ std::vector<std::string> representativeFlights(const BenchSpec& spec, const Plan
     for (const std::string& name : spec.planners) {
       const std::string key = point.label() + "_" + fileSafe(name);
       const std::string dir = (fs::path(out) / "flights" / key).string();
+      if (fs::exists(fs::path(dir) / "flight.html")) {  // flown before (resumed, or by a shard)
+        written.push_back(key);
+        continue;
+      }
       const exec::Outcome outcome = exec::runIsolated(
           [&](exec::Channel& channel) {
             const Scenario scenario = loadScenario(spec.scenario, overrides);
@@ -100,6 +105,8 @@ struct BenchOptions {
   int runs = 0;  ///< 0: the file's
   std::optional<std::uint64_t> seed;  ///< the first run's seed; empty: the file's
   bool plot = false;
+  bool no_merge = false;  ///< --no-merge: the shard's logs only (a Slurm task)
+  bool merge = false;     ///< --merge: the results from the logs in --out; nothing flies
   std::vector<std::string> set;  ///< --set KEY=VALUE, added to the file's `set:`
 };
 
@@ -133,6 +140,10 @@ BenchOptions parseBench(const std::vector<std::string>& args) {
       o.runs = positive("--runs", value(i));
     } else if (a == "--plot") {
       o.plot = true;
+    } else if (a == "--merge") {
+      o.merge = true;
+    } else if (a == "--no-merge") {
+      o.no_merge = true;
     } else if (a == "--set") {
       o.set.push_back(value(i));
       (void)splitSetArguments("bench", {o.set.back()});  // KEY=VALUE, planner.* a number
@@ -146,7 +157,8 @@ BenchOptions parseBench(const std::vector<std::string>& args) {
       o.shard_n = positive("--shard", v.substr(slash + 1));
       if (o.shard_k > o.shard_n) badOption("--shard", "K <= N, got '" + v + "'");
     } else if (!a.empty() && a[0] == '-') {
-      badOption(a, "one of --out --jobs --shard --runs --seed --plot --set");
+      badOption(a, "one of --out --jobs --shard --runs --seed --plot --set --no-merge --merge "
+                   "--slurm --tasks --slurm-opt --slurm-script-only");
     } else if (o.file.empty()) {
       o.file = a;
     } else {
@@ -154,6 +166,8 @@ BenchOptions parseBench(const std::vector<std::string>& args) {
     }
   }
   if (o.file.empty()) badOption("BENCH", "a benchmark file");
+  if (o.merge && o.no_merge) badOption("--merge", "either --merge or --no-merge, not both");
+  if (o.merge && o.shard_n > 1) badOption("--merge", "no --shard with it (it merges every shard)");
   if (o.jobs == 0) o.jobs = int(std::max(1u, std::thread::hardware_concurrency()));
   return o;
 }
@@ -173,10 +187,46 @@ std::string shellQuote(const std::string& s) {
   return out + "'";
 }
 
+/// The results of a finished (or merged) sweep: the views, report.html, the table, the plots.
+int finishBench(const BenchOptions& o, const BenchSpec& spec, const PlannerConfig& config,
+                const BenchRunResult& r) {
+  // The report next to the summary, from it (viewer.hpp), with a view of run 0 of every point.
+  const std::vector<std::string> flights = representativeFlights(spec, config, r.results, o.out);
+  const std::string report = (fs::path(o.out) / "report.html").string();
+  {
+    std::ifstream in(r.summary, std::ios::binary);
+    std::ostringstream csv;
+    csv << in.rdbuf();
+    writeFileAtomically(report, benchReportHtml("E2Coop bench: " + spec.name, csv.str(), flights));
+  }
+  std::cout << benchTable(spec, r.results);
+  std::string took = "merged from the shards' logs";
+  if (!o.merge) {
+    char buf[64];
+    std::snprintf(buf, sizeof buf, "in %.1f s", r.wall_s);
+    took = buf;
+  }
+  std::printf("\n%zu matrix points %s; logs in %s, %s, %s, %s\n", r.results.size(), took.c_str(),
+              r.logs.c_str(), r.database.c_str(), r.summary.c_str(), report.c_str());
+  if (r.failures > 0)
+    std::cerr << "e2coop: bench: " << r.failures << " of " << r.points
+              << " matrix points failed (see the notes above) and are not in the results; the "
+                 "same command runs them again\n";
+  if (o.plot) {
+    const std::string script = plotScript();
+    if (script.empty()) throw std::runtime_error("plot_bench.py not found");
+    const std::string command = "/usr/bin/python3 " + shellQuote(script) + " " + shellQuote(o.out);
+    if (std::system(command.c_str()) != 0) throw std::runtime_error("plotting failed: " + command);
+  }
+  if (r.bad_input > 0) return 2;
+  return r.failures > 0 ? 1 : 0;
+}
+
 }  // namespace
 
-int bench(const std::vector<std::string>& args) {
-  BenchOptions o = parseBench(args);
+int bench(const std::vector<std::string>& all_args) {
+  const SlurmOptions slurm = takeSlurmOptions("bench", all_args);
+  BenchOptions o = parseBench(slurm.rest);
   BenchSpec spec = loadBenchSpec(o.file);
   if (o.runs > 0) spec.runs = o.runs;
   if (o.seed) spec.seed = *o.seed;
@@ -188,6 +238,11 @@ int bench(const std::vector<std::string>& args) {
 
   const std::size_t matrix = expandMatrix(spec).size();
   const std::size_t points = shard(expandMatrix(spec), o.shard_k, o.shard_n).size();
+  if (slurm.slurm) {  // checked here, as the tasks will be, and the directory claimed, then handed on
+    checkBench(spec, expandMatrix(spec), config, PlannerRegistry::global());
+    claimBenchDirectory(spec, config, PlannerRegistry::global(), o.out);
+    return submitToSlurm("bench", spec.name, slurm, o.out, matrix, matrix);
+  }
 
   const exec::StopSignals stop_signals;  // Ctrl-C and SIGTERM: keep finished logs, stop the rest
   std::unique_ptr<Progress> progress;
@@ -196,6 +251,7 @@ int bench(const std::vector<std::string>& args) {
   run.jobs = o.jobs;
   run.shard_k = o.shard_k;
   run.shard_n = o.shard_n;
+  run.merge = !o.no_merge;
   run.on_progress = [&](std::size_t done, std::size_t total) {
     if (!progress) {
       progress = std::make_unique<Progress>(total, done, "points");  // the first call: resumed
@@ -212,6 +268,10 @@ int bench(const std::vector<std::string>& args) {
               << " jobs\n";
   };
   run.on_note = [](const std::string& note) { std::cerr << "\ne2coop bench: " << note << "\n"; };
+  if (o.merge) {
+    const BenchRunResult r = mergeBench(spec, config, PlannerRegistry::global(), run);
+    return finishBench(o, spec, config, r);
+  }
   const BenchRunResult r = runBench(spec, config, PlannerRegistry::global(), run);
   if (progress) progress->finish();
   if (r.resumed > 0) std::cerr << "e2coop bench: resumed, " << r.resumed << " points were done\n";
@@ -229,30 +289,21 @@ int bench(const std::vector<std::string>& args) {
                  "was written\n";
     return r.bad_input > 0 ? 2 : 1;
   }
-  // The report next to the summary, from it (viewer.hpp), with a view of run 0 of every point.
-  const std::vector<std::string> flights = representativeFlights(spec, config, r.results, o.out);
-  const std::string report = (fs::path(o.out) / "report.html").string();
-  {
-    std::ifstream in(r.summary, std::ios::binary);
-    std::ostringstream csv;
-    csv << in.rdbuf();
-    writeFileAtomically(report, benchReportHtml("E2Coop bench: " + spec.name, csv.str(), flights));
+  if (o.no_merge) {  // a shard's logs (and views): the merge writes the results
+    representativeFlights(spec, config, r.results, o.out);
+    std::cout << benchTable(spec, r.results);
+    std::printf("\nshard %d/%d: %zu of %zu matrix points in %.1f s; logs in %s; merge every "
+                "shard's logs with: e2coop bench %s --out %s --merge\n",
+                o.shard_k, o.shard_n, r.results.size(), r.points, r.wall_s, r.logs.c_str(),
+                shellQuote(o.file).c_str(), shellQuote(o.out).c_str());
+    if (r.failures > 0)
+      std::cerr << "e2coop: bench: " << r.failures << " of " << r.points
+                << " matrix points failed (see the notes above); the same command runs them "
+                   "again\n";
+    if (r.bad_input > 0) return 2;
+    return r.failures > 0 ? 1 : 0;
   }
-  std::cout << benchTable(spec, r.results);
-  std::printf("\n%zu matrix points in %.1f s; logs in %s, %s, %s, %s\n", r.results.size(), r.wall_s,
-              r.logs.c_str(), r.database.c_str(), r.summary.c_str(), report.c_str());
-  if (r.failures > 0)
-    std::cerr << "e2coop: bench: " << r.failures << " of " << r.points
-              << " matrix points failed (see the notes above) and are not in the results; the "
-                 "same command runs them again\n";
-  if (o.plot) {
-    const std::string script = plotScript();
-    if (script.empty()) throw std::runtime_error("plot_bench.py not found");
-    const std::string command = "/usr/bin/python3 " + shellQuote(script) + " " + shellQuote(o.out);
-    if (std::system(command.c_str()) != 0) throw std::runtime_error("plotting failed: " + command);
-  }
-  if (r.bad_input > 0) return 2;
-  return r.failures > 0 ? 1 : 0;
+  return finishBench(o, spec, config, r);
 }
 
 }  // namespace e2coop::cli

@@ -37,6 +37,8 @@ struct CampaignOptions {
   std::string config, out, planner;
   bool degraded = false, strict = false;
   int jobs = 0;
+  int shard_k = 1, shard_n = 1;  ///< --shard K/N
+  bool no_merge = false, merge = false;  ///< --no-merge (a Slurm task), --merge
   bool replay = false, write = false;
   std::uint64_t replay_seed = 0;
   std::string write_file;
@@ -89,13 +91,30 @@ CampaignOptions parseCampaign(const std::vector<std::string>& args) {
       o.planner = value(i);
     } else if (a == "--out") {
       o.out = value(i);
+    } else if (a == "--shard") {
+      const std::string v = value(i);
+      const auto slash = v.find('/');
+      std::uint64_t k = 0, n = 0;
+      if (slash != std::string::npos) {
+        k = unsignedValue("--shard", v.substr(0, slash));
+        n = unsignedValue("--shard", v.substr(slash + 1));
+      }
+      if (k < 1 || n < 1 || k > n || n > 1000000)
+        badOption("--shard", "K/N with 1 <= K <= N, got '" + quoteInput(v) + "'");
+      o.shard_k = int(k);
+      o.shard_n = int(n);
+    } else if (a == "--no-merge") {
+      o.no_merge = true;
+    } else if (a == "--merge") {
+      o.merge = true;
     } else if (a == "--write-scenario") {
       o.write = true;
       o.replay_seed = unsignedValue("--write-scenario", value(i));
       o.write_file = value(i);
     } else {
       badOption(a, "one of --count --seed --planners --config --degraded --strict --jobs "
-                   "--replay --planner --out --write-scenario");
+                   "--replay --planner --out --write-scenario --shard --no-merge --merge --slurm "
+                   "--tasks --slurm-opt --slurm-script-only");
     }
   }
   // Case k flies seed + k: the last seed must not wrap around to 0.
@@ -107,6 +126,12 @@ CampaignOptions parseCampaign(const std::vector<std::string>& args) {
   if (o.replay && o.write) badOption("--replay", "either --replay or --write-scenario, not both");
   if (o.replay && o.planner.empty()) badOption("--planner", "a planner name with --replay");
   if (!o.replay && !o.planner.empty()) badOption("--planner", "--replay SEED with it");
+  if ((o.replay || o.write) && (o.shard_n > 1 || o.merge || o.no_merge))
+    badOption("--shard", "no --shard, --merge or --no-merge with --replay or --write-scenario");
+  if (o.merge && o.no_merge) badOption("--merge", "either --merge or --no-merge, not both");
+  if (o.merge && o.shard_n > 1) badOption("--merge", "no --shard with it (it merges every shard)");
+  if ((o.merge || o.no_merge) && o.out.empty())
+    badOption(o.merge ? "--merge" : "--no-merge", "--out DIR with it (where the shards journal)");
   if (o.config.empty()) o.config = defaultPlannerConfig();
   if (o.jobs == 0) o.jobs = int(std::max(1u, std::thread::hardware_concurrency()));
   return o;
@@ -150,8 +175,14 @@ int replay(const CampaignOptions& o) {
 
 }  // namespace
 
-int campaign(const std::vector<std::string>& args) {
-  const CampaignOptions o = parseCampaign(args);
+int campaign(const std::vector<std::string>& all_args) {
+  const SlurmOptions slurm = takeSlurmOptions("campaign", all_args);
+  const CampaignOptions o = parseCampaign(slurm.rest);
+  if (slurm.slurm && (o.replay || o.write))
+    badOption("--slurm", "a campaign to run (not --replay or --write-scenario)");
+  if (slurm.slurm && o.out.empty())
+    badOption("--slurm", "--out DIR with it: the directory, on a filesystem every node sees, the "
+                         "tasks journal into");
   if (o.write) {
     const fs::path parent = fs::path(o.write_file).parent_path();
     if (!parent.empty()) fs::create_directories(parent);
@@ -168,10 +199,31 @@ int campaign(const std::vector<std::string>& args) {
   run.degraded = o.degraded;
   run.jobs = o.jobs;
   run.out = o.out;
+  run.shard_k = o.shard_k;
+  run.shard_n = o.shard_n;
+  run.merge = !o.no_merge;
+  run.merge_only = o.merge;
+  if (slurm.slurm) {  // checked and the directory claimed here, then handed on
+    for (const auto& entry : config.planners)
+      if (run.planners.empty() ||
+          std::find(run.planners.begin(), run.planners.end(), entry.name) != run.planners.end())
+        instantiate(config, entry.name, PlannerRegistry::global());
+    for (const auto& name : run.planners) config.find(name);  // an unknown name: bad input
+    claimCampaignDirectory(run, config, PlannerRegistry::global());
+    return submitToSlurm("campaign", "", slurm, o.out, o.count, (o.count + 99) / 100);
+  }
   std::unique_ptr<Progress> progress;
   run.on_progress = [&](std::size_t done, std::size_t total) {
     if (!progress) {
-      std::cerr << "e2coop campaign: " << o.count << " cases x " << total / std::max<std::size_t>(1, o.count)
+      const std::size_t cases = total / std::max<std::size_t>(1, run.planners.empty()
+                                                                     ? config.planners.size()
+                                                                     : run.planners.size());
+      std::cerr << "e2coop campaign: " << cases << " cases"
+                << (o.shard_n > 1 ? " (shard " + std::to_string(o.shard_k) + "/" +
+                                        std::to_string(o.shard_n) + " of " +
+                                        std::to_string(o.count) + ")"
+                                  : "")
+                << " x " << total / std::max<std::size_t>(1, cases)
                 << " planners" << (o.degraded ? " (degraded)" : "") << ", " << o.jobs << " jobs"
                 << (done > 0 ? ", resuming: " + std::to_string(done) + " flights done" : "") << "\n";
       progress = std::make_unique<Progress>(total, done, "flights");
@@ -191,6 +243,13 @@ int campaign(const std::vector<std::string>& args) {
               << (o.out.empty() ? " (no --out: nothing kept)\n"
                                 : "; run the same command again to resume\n");
     return 130;
+  }
+  if (o.no_merge) {
+    std::cout << "e2coop campaign: shard " << o.shard_k << "/" << o.shard_n << ": "
+              << result.flights << " flights journaled in " << o.out
+              << "; merge every shard's journal with the same command and --merge instead of "
+                 "--shard and --no-merge\n";
+    return 0;
   }
   std::cout << campaignReport(run, result) << std::flush;
   if (!o.out.empty())

@@ -41,6 +41,22 @@ int reportError(const std::exception_ptr& error);
 /// pipe): a report that did not reach its reader is a failure.
 bool flushStandardOutput(const std::string& command);
 
+/// The --slurm options of bench and campaign (docs/slurm.md), taken out of a command's arguments.
+struct SlurmOptions {
+  bool slurm = false, script_only = false;
+  int tasks = 0;  ///< 0: the command's default
+  std::vector<std::string> sbatch;  ///< --slurm-opt values
+  std::vector<std::string> rest;    ///< every other argument, in order
+};
+SlurmOptions takeSlurmOptions(const std::string& command, const std::vector<std::string>& args);
+
+/// Writes the array and merge jobs' scripts for `command` into OUT/slurm/ and, unless
+/// --slurm-script-only, submits them with sbatch and prints the job ids; `units` is how many
+/// shards the work has at most (matrix points, cases) and `default_tasks` the tasks without
+/// --tasks. The exit status.
+int submitToSlurm(const std::string& command, const std::string& name, const SlurmOptions& slurm,
+                  const std::string& out, std::size_t units, std::size_t default_tasks);
+
 /// Loads the modules the configuration names (all found when it names none) into the global
 /// registry, through the process's one loader.
 PluginLoader& loadPlugins(const PlannerConfig& config);

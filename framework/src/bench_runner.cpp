@@ -229,12 +229,84 @@ double benchPointTimeLimit(const BenchSpec& spec) {
   return double(spec.planners.size()) * double(spec.runs) * per_run + 60.0;
 }
 
+void checkBench(const BenchSpec& spec, const std::vector<BenchPoint>& points,
+                const PlannerConfig& config, const PlannerRegistry& registry) {
+  checkPlannerValues(spec, points, config, registry);
+  for (const auto& p : points) loadScenario(spec.scenario, pointScenarioOverrides(spec, p));
+}
+
+void claimBenchDirectory(const BenchSpec& spec, const PlannerConfig& config,
+                         const PlannerRegistry& registry, const std::string& out) {
+  const fs::path logs = fs::path(out) / "logs";
+  createOutputDirectory(logs.string(), "bench");
+  claimExperiment((logs / "experiment.txt").string(), out, "bench",
+                  benchIdentity(spec, config, registry));
+}
+
+namespace {
+
+std::string shardPart(int k, int n) {
+  return "shard-" + std::to_string(k) + "-of-" + std::to_string(n);
+}
+
+/// results.db and summary.csv in options.out from the logs of `points` that exist; both stay
+/// empty in `result` (and unwritten) when none does.
+void writeBenchResults(const BenchSpec& spec, const std::vector<BenchPoint>& points,
+                       const BenchRunOptions& options, BenchRunResult& result) {
+  auto logOf = [&](const BenchPoint& p) { return benchLogPath(result.logs, spec, p); };
+  std::string log_args;
+  for (const auto& p : points) {
+    if (!fs::exists(logOf(p))) continue;
+    result.results.push_back({p, omplx::parseBenchmarkLog(readFile(logOf(p)), logOf(p))});
+    log_args += " " + shellQuote(logOf(p));
+  }
+  result.database = (fs::path(options.out) / "results.db").string();
+  if (result.results.empty()) {
+    result.database.clear();  // nothing finished: no database and no summary
+    return;
+  }
+  // Built in a fresh directory of its own (a unique name), then renamed into place.
+  std::string scratch = (fs::path(options.out) / ".results.db.tmp.XXXXXX").string();
+  if (::mkdtemp(scratch.data()) == nullptr)
+    throw std::runtime_error("cannot write " + result.database + ": " + std::strerror(errno));
+  const std::string tmp = (fs::path(scratch) / "results.db").string();
+  // Its error output is read (the last line names the cause, e.g. a full disk); stdout dropped.
+  const std::string command = shellQuote(statisticsTool(options.statistics_tool)) + log_args +
+                              " -d " + shellQuote(tmp) + " 2>&1 >/dev/null";
+  std::string said;
+  int status = -1;
+  if (FILE* pipe = ::popen(command.c_str(), "r")) {
+    char buf[4096];
+    for (std::size_t n; (n = std::fread(buf, 1, sizeof buf, pipe)) > 0;) {
+      said.append(buf, n);
+      if (said.size() > 65536) said.erase(0, said.size() - 65536);
+    }
+    status = ::pclose(pipe);
+  }
+  std::error_code ec;
+  if (status != 0 || !fs::exists(tmp)) {
+    fs::remove_all(scratch, ec);
+    while (!said.empty() && std::isspace(static_cast<unsigned char>(said.back()))) said.pop_back();
+    const std::string last = said.substr(said.find_last_of('\n') == std::string::npos
+                                             ? 0
+                                             : said.find_last_of('\n') + 1);
+    throw OutputError("cannot write " + result.database + ": ompl_benchmark_statistics failed" +
+                      (last.empty() ? std::string() : " (" + quoteInput(last) + ")"));
+  }
+  fs::rename(tmp, result.database, ec);
+  fs::remove_all(scratch, ec);
+  if (ec) throw OutputError("cannot write " + result.database + ": " + ec.message());
+  result.summary = (fs::path(options.out) / "summary.csv").string();
+  writeFileAtomically(result.summary, benchSummaryCsv(spec, result.results));
+}
+
+}  // namespace
+
 BenchRunResult runBench(const BenchSpec& spec, const PlannerConfig& config,
                         const PlannerRegistry& registry, const BenchRunOptions& options) {
   const std::vector<BenchPoint> all = expandMatrix(spec);
   const std::vector<BenchPoint> points = shard(all, options.shard_k, options.shard_n);
-  checkPlannerValues(spec, points, config, registry);
-  for (const auto& p : points) loadScenario(spec.scenario, pointScenarioOverrides(spec, p));
+  checkBench(spec, points, config, registry);
   if (options.on_start) options.on_start();
 
   BenchRunResult result;
@@ -242,13 +314,15 @@ BenchRunResult runBench(const BenchSpec& spec, const PlannerConfig& config,
   result.points = points.size();
   const fs::path logs = fs::path(options.out) / "logs";
   result.logs = logs.string();
-  // The directory is this run's until it returns: a second bench or campaign into it is refused.
-  const DirectoryLock lock(options.out, "bench");
-  createOutputDirectory(logs.string(), "bench");
-  claimExperiment((logs / "experiment.txt").string(), options.out, "bench",
-                  benchIdentity(spec, config, registry));
-  removeTemporaries(logs.string());  // of an interrupted run: safe, nobody else writes here
-  removeTemporaries(options.out);
+  // The directory is this run's until it returns: a second bench or campaign into it is refused
+  // (shards without a merge share it, each shard once).
+  const DirectoryLock lock(options.out, "bench",
+                           options.merge ? "" : shardPart(options.shard_k, options.shard_n));
+  claimBenchDirectory(spec, config, registry, options.out);
+  if (options.merge) {  // of an interrupted run: safe, nobody else writes here
+    removeTemporaries(logs.string());
+    removeTemporaries(options.out);
+  }
   auto logOf = [&](const BenchPoint& p) { return benchLogPath(result.logs, spec, p); };
 
   const auto t0 = std::chrono::steady_clock::now();
@@ -297,53 +371,42 @@ BenchRunResult runBench(const BenchSpec& spec, const PlannerConfig& config,
   result.interrupted = !pool.run([&] { return result.interrupted = stop(); });
   result.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   if (result.interrupted) return result;
-
-  // Results: OMPL's database from every log of this shard, and the summary.
-  std::string log_args;
-  for (const auto& p : points) {
-    if (!fs::exists(logOf(p))) continue;
-    result.results.push_back({p, omplx::parseBenchmarkLog(readFile(logOf(p)), logOf(p))});
-    log_args += " " + shellQuote(logOf(p));
-  }
-  result.database = (fs::path(options.out) / "results.db").string();
-  if (!result.results.empty()) {
-    // Built in a fresh directory of its own (a unique name), then renamed into place.
-    std::string scratch = (fs::path(options.out) / ".results.db.tmp.XXXXXX").string();
-    if (::mkdtemp(scratch.data()) == nullptr)
-      throw std::runtime_error("cannot write " + result.database + ": " + std::strerror(errno));
-    const std::string tmp = (fs::path(scratch) / "results.db").string();
-    // Its error output is read (the last line names the cause, e.g. a full disk); stdout dropped.
-    const std::string command = shellQuote(statisticsTool(options.statistics_tool)) + log_args +
-                                " -d " + shellQuote(tmp) + " 2>&1 >/dev/null";
-    std::string said;
-    int status = -1;
-    if (FILE* pipe = ::popen(command.c_str(), "r")) {
-      char buf[4096];
-      for (std::size_t n; (n = std::fread(buf, 1, sizeof buf, pipe)) > 0;) {
-        said.append(buf, n);
-        if (said.size() > 65536) said.erase(0, said.size() - 65536);
-      }
-      status = ::pclose(pipe);
-    }
-    std::error_code ec;
-    if (status != 0 || !fs::exists(tmp)) {
-      fs::remove_all(scratch, ec);
-      while (!said.empty() && std::isspace(static_cast<unsigned char>(said.back()))) said.pop_back();
-      const std::string last = said.substr(said.find_last_of('\n') == std::string::npos
-                                               ? 0
-                                               : said.find_last_of('\n') + 1);
-      throw OutputError("cannot write " + result.database + ": ompl_benchmark_statistics failed" +
-                        (last.empty() ? std::string() : " (" + quoteInput(last) + ")"));
-    }
-    fs::rename(tmp, result.database, ec);
-    fs::remove_all(scratch, ec);
-    if (ec) throw OutputError("cannot write " + result.database + ": " + ec.message());
-  } else {
-    result.database.clear();  // nothing finished: no database and no summary
+  if (!options.merge) {  // the shard's finished points, parsed; the merge writes the results
+    for (const auto& p : points)
+      if (fs::exists(logOf(p)))
+        result.results.push_back({p, omplx::parseBenchmarkLog(readFile(logOf(p)), logOf(p))});
     return result;
   }
-  result.summary = (fs::path(options.out) / "summary.csv").string();
-  writeFileAtomically(result.summary, benchSummaryCsv(spec, result.results));
+  // Results: OMPL's database from every log of this shard, and the summary.
+  writeBenchResults(spec, points, options, result);
+  return result;
+}
+
+BenchRunResult mergeBench(const BenchSpec& spec, const PlannerConfig& config,
+                          const PlannerRegistry& registry, const BenchRunOptions& options) {
+  const std::vector<BenchPoint> all = expandMatrix(spec);
+  BenchRunResult result;
+  result.matrix_points = result.points = all.size();
+  result.logs = (fs::path(options.out) / "logs").string();
+  const DirectoryLock lock(options.out, "bench");
+  claimBenchDirectory(spec, config, registry, options.out);
+  removeTemporaries(result.logs);
+  removeTemporaries(options.out);
+  // Which shards of the usual split (--tasks) lack a log is not known here; say which points.
+  std::vector<std::string> missing;
+  for (const auto& p : all)
+    if (!fs::exists(benchLogPath(result.logs, spec, p))) missing.push_back(p.label());
+  if (!missing.empty()) {
+    std::string some;
+    for (std::size_t i = 0; i < missing.size() && i < 5; ++i) some += (i ? ", " : "") + missing[i];
+    throw InputError("bench", "--out " + options.out,
+                     "a log of every matrix point to merge: " + std::to_string(missing.size()) +
+                         " of " + std::to_string(all.size()) + " are missing (" + some +
+                         (missing.size() > 5 ? ", ..." : "") +
+                         "); run the shards again (the same command resumes them)");
+  }
+  result.resumed = all.size();
+  writeBenchResults(spec, all, options, result);
   return result;
 }
 

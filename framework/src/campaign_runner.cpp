@@ -3,11 +3,14 @@
 #include <fcntl.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <map>
+#include <memory>
 #include <set>
 #include <sstream>
 
@@ -134,48 +137,110 @@ Flight flyCase(const Scenario& scenario, const PlannerConfig& config, const std:
   return simulator.run(planner, config.find(planner).type);
 }
 
+namespace {
+
+std::vector<std::string> plannersOf(const CampaignRunOptions& o, const PlannerConfig& config) {
+  std::vector<std::string> planners = o.planners;
+  if (planners.empty())
+    for (const auto& p : config.planners) planners.push_back(p.name);
+  return planners;
+}
+
+}  // namespace
+
+void claimCampaignDirectory(const CampaignRunOptions& o, const PlannerConfig& config,
+                            const PlannerRegistry& registry) {
+  createOutputDirectory(o.out, "campaign");
+  claimExperiment((fs::path(o.out) / "campaign.txt").string(), o.out, "campaign",
+                  campaignIdentity(o, plannersOf(o, config), config, registry));
+}
+
 CampaignResult runCampaign(const CampaignRunOptions& o, const PlannerConfig& config,
                            const PlannerRegistry& registry) {
   CampaignResult result;
-  result.planners = o.planners;
-  if (result.planners.empty())
-    for (const auto& p : config.planners) result.planners.push_back(p.name);
+  result.planners = plannersOf(o, config);
   for (const auto& name : result.planners) instantiate(config, name, registry);
+  if (o.merge_only && o.out.empty())
+    throw InputError("campaign", "--merge", "--out DIR, the directory the shards journaled into");
+  const bool sharded = o.shard_n > 1;
+  const std::string part =
+      "shard-" + std::to_string(o.shard_k) + "-of-" + std::to_string(o.shard_n);
 
   // The output directory first: a campaign that cannot keep its records does not fly.
-  std::set<std::pair<std::string, std::uint64_t>> done;
   std::unique_ptr<Journal> journal;
   std::map<std::pair<std::string, std::uint64_t>, CaseRecord> journaled;
   std::unique_ptr<DirectoryLock> lock;  // the directory is this campaign's until it returns
   if (!o.out.empty()) {
-    lock = std::make_unique<DirectoryLock>(o.out, "campaign");
-    claimExperiment((fs::path(o.out) / "campaign.txt").string(), o.out, "campaign",
-                    campaignIdentity(o, result.planners, config, registry));
-    removeTemporaries(o.out);  // of an interrupted run: safe under the lock
-    const fs::path journal_path = fs::path(o.out) / "journal.txt";
-    if (fs::exists(journal_path)) {
-      std::istringstream in(readFile(journal_path.string()));
+    // Shards without a merge share the directory (each shard once); anything else has it alone.
+    lock = std::make_unique<DirectoryLock>(o.out, "campaign",
+                                           o.merge || o.merge_only ? "" : part);
+    claimCampaignDirectory(o, config, registry);
+    if (o.merge || o.merge_only) removeTemporaries(o.out);  // of an interrupted run: safe
+    std::vector<fs::path> journals;
+    for (const auto& entry : fs::directory_iterator(o.out)) {
+      const std::string name = entry.path().filename().string();
+      if (name.rfind("journal", 0) == 0 && name.size() > 4 &&
+          name.compare(name.size() - 4, 4, ".txt") == 0)
+        journals.push_back(entry.path());
+    }
+    std::sort(journals.begin(), journals.end());
+    for (const auto& path : journals) {
+      std::istringstream in(readFile(path.string()));
       for (std::string line; std::getline(in, line);) {
         CaseRecord r;
         if (parseJournalLine(line, r)) journaled[{r.planner, r.seed}] = r;
       }
     }
-    journal = std::make_unique<Journal>(journal_path.string());
+    if (!o.merge_only)
+      journal = std::make_unique<Journal>(
+          (fs::path(o.out) / (sharded ? "journal." + part + ".txt" : "journal.txt")).string());
   }
 
-  // Every case is generated, parsed and judged for avoidability before anything flies.
-  std::vector<Avoidability> avoidability;
+  // This run's cases (all, or the shard's), generated, parsed and judged for avoidability before
+  // anything flies.
+  std::vector<std::size_t> indices;
   for (std::size_t i = 0; i < o.count; ++i)
+    if (o.merge_only || int(i % std::size_t(o.shard_n)) == o.shard_k - 1) indices.push_back(i);
+  std::vector<Avoidability> avoidability;
+  for (const std::size_t i : indices)
     avoidability.push_back(assessAvoidability(randomScenario(o.seed + i, o.degraded)));
+
+  if (o.merge_only) {
+    std::size_t missing = 0;
+    std::uint64_t first = 0;
+    for (const auto& name : result.planners) {
+      auto& records = result.cases[name];
+      for (std::size_t j = 0; j < indices.size(); ++j) {
+        const auto it = journaled.find({name, o.seed + indices[j]});
+        if (it == journaled.end()) {
+          if (missing++ == 0) first = o.seed + indices[j];
+          continue;
+        }
+        records.push_back(it->second);
+        records.back().avoidable = avoidability[j].avoidable;
+      }
+    }
+    result.flights = result.resumed = o.count * result.planners.size();
+    if (missing > 0)
+      throw InputError("campaign", "--out " + o.out,
+                       "a journaled record of every flight to merge: " + std::to_string(missing) +
+                           " of " + std::to_string(result.flights) + " are missing (the first: seed " +
+                           std::to_string(first) +
+                           "); run the shards again (the same command resumes them)");
+    result.merged = true;
+    writeFileAtomically((fs::path(o.out) / "cases.csv").string(), campaignCasesCsv(result));
+    writeFileAtomically((fs::path(o.out) / "report.md").string(), campaignReport(o, result));
+    return result;
+  }
 
   exec::ProcessPool pool(o.jobs);
   std::size_t finished = 0;
   for (const auto& name : result.planners) {
     auto& records = result.cases[name];
-    records.resize(o.count);
-    for (std::size_t i = 0; i < o.count; ++i) {
+    records.resize(indices.size());
+    for (std::size_t i = 0; i < indices.size(); ++i) {
       CaseRecord& r = records[i];
-      r.seed = o.seed + i;
+      r.seed = o.seed + indices[i];
       r.planner = name;
       if (const auto it = journaled.find({name, r.seed}); it != journaled.end()) {
         r = it->second;
@@ -214,14 +279,14 @@ CampaignResult runCampaign(const CampaignRunOptions& o, const PlannerConfig& con
       pool.submit(std::move(task));
     }
   }
-  result.flights = o.count * result.planners.size();
+  result.flights = indices.size() * result.planners.size();
   result.resumed = finished;
   if (o.on_progress) o.on_progress(finished, result.flights);
   const auto t0 = std::chrono::steady_clock::now();
   const std::function<bool()> stop = o.stop ? o.stop : exec::stopRequested;
   result.interrupted = !pool.run([&] { return result.interrupted = stop(); });
   result.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  if (result.interrupted || o.out.empty()) return result;
+  if (result.interrupted || o.out.empty() || !o.merge) return result;
   writeFileAtomically((fs::path(o.out) / "cases.csv").string(), campaignCasesCsv(result));
   writeFileAtomically((fs::path(o.out) / "report.md").string(), campaignReport(o, result));
   return result;
@@ -239,10 +304,17 @@ std::string campaignReport(const CampaignRunOptions& o, const CampaignResult& re
      << (o.degraded ? ", degraded (range_noise " + shortReal(kCampaignRangeNoise) + " m, loss " +
                           shortReal(kCampaignLoss) + ")"
                     : ", perfect sensing")
-     << ", " << o.jobs << " jobs, " << minutes(result.wall_s) << " (m:ss)"
-     << (result.resumed > 0 ? ", resumed with " + std::to_string(result.resumed) + " flights done"
-                            : "")
-     << "\n\n";
+     << (o.shard_n > 1 && !result.merged ? ", shard " + std::to_string(o.shard_k) + "/" +
+                                               std::to_string(o.shard_n) + " of them"
+                                         : "");
+  if (result.merged) {
+    os << ", merged from the shards' journals\n\n";
+  } else {
+    os << ", " << o.jobs << " jobs, " << minutes(result.wall_s) << " (m:ss)"
+       << (result.resumed > 0 ? ", resumed with " + std::to_string(result.resumed) + " flights done"
+                              : "")
+       << "\n\n";
+  }
   os << "| planner | scenarios | avoidable | collisions (cases) | collisions, avoidable | "
         "hit obstacle / member / building (cases) | D_obs violated (cases) | "
         "D_obs violated where holdable (cases) | D_v2v violated (cases) | goal reached | NaN/inf | "

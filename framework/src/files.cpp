@@ -209,29 +209,53 @@ void createOutputDirectory(const std::string& dir, const std::string& command) {
   ::unlink(probe.c_str());
 }
 
-DirectoryLock::DirectoryLock(const std::string& dir, const std::string& command) {
-  createOutputDirectory(dir, command);
-  const std::string path = (fs::path(dir) / ".lock").string();
-  fd_ = ::open(path.c_str(), O_RDWR | O_CREAT | O_NOFOLLOW | O_CLOEXEC, 0644);
-  if (fd_ < 0)
+namespace {
+
+/// Opens and flocks PATH (LOCK_EX or LOCK_SH, never waiting); the descriptor, or throws
+/// InputError naming DIR, with `busy` as the reason when someone else holds it.
+int lockFile(const std::string& path, int how, const std::string& command, const std::string& dir,
+             const std::string& busy) {
+  const int fd = ::open(path.c_str(), O_RDWR | O_CREAT | O_NOFOLLOW | O_CLOEXEC, 0644);
+  if (fd < 0)
     throw InputError(command, "--out " + dir, "cannot lock the directory (" + path + "): " + why());
-  if (::flock(fd_, LOCK_EX | LOCK_NB) != 0) {
+  if (::flock(fd, how | LOCK_NB) != 0) {
     const int err = errno;
-    ::close(fd_);
-    fd_ = -1;
+    ::close(fd);
     throw InputError(command, "--out " + dir,
                      err == EWOULDBLOCK
-                         ? "another e2coop command is using this directory (it holds " +
-                               path + "); wait for it to finish or use another --out"
+                         ? busy + " (it holds " + path + "); wait for it to finish or use another --out"
                          : "cannot lock the directory (" + path + "): " + std::strerror(err));
   }
-  exec::closeInChildren(fd_);
+  exec::closeInChildren(fd);
+  return fd;
+}
+
+}  // namespace
+
+DirectoryLock::DirectoryLock(const std::string& dir, const std::string& command,
+                             const std::string& part) {
+  createOutputDirectory(dir, command);
+  const std::string path = (fs::path(dir) / ".lock").string();
+  fd_ = lockFile(path, part.empty() ? LOCK_EX : LOCK_SH, command, dir,
+                 part.empty() ? "another e2coop command is using this directory"
+                              : "another e2coop command (not a shard) is using this directory");
+  if (part.empty()) return;
+  try {
+    part_fd_ = lockFile(path + "." + part, LOCK_EX, command, dir,
+                        "another e2coop command is running " + part + " in this directory");
+  } catch (...) {
+    exec::keepInChildren(fd_);
+    ::close(fd_);
+    throw;
+  }
 }
 
 DirectoryLock::~DirectoryLock() {
-  if (fd_ < 0) return;
-  exec::keepInChildren(fd_);
-  ::close(fd_);
+  for (const int fd : {part_fd_, fd_}) {
+    if (fd < 0) continue;
+    exec::keepInChildren(fd);
+    ::close(fd);
+  }
 }
 
 }  // namespace e2coop

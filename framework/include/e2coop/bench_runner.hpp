@@ -20,6 +20,10 @@ struct BenchRunOptions {
   std::string out;  ///< the output directory (logs/, results.db, summary.csv)
   int jobs = 1;     ///< worker processes
   int shard_k = 1, shard_n = 1;  ///< run every n-th point, starting at k - 1 (1-based)
+  /// false (`--no-merge`): write the shard's logs only, no results.db or summary.csv, under a
+  /// shared lock of the directory (DirectoryLock with part "shard-K-of-N"), so that the shards of
+  /// one sweep can run at once into one directory; mergeBench then builds the results.
+  bool merge = true;
   /// Called once the bench's input is checked (the planners, their planner.* values, every
   /// point's scenario) and before the output directory is touched.
   std::function<void()> on_start;
@@ -96,6 +100,24 @@ double benchPointTimeLimit(const BenchSpec& spec);
 /// summary.csv.
 BenchRunResult runBench(const BenchSpec& spec, const PlannerConfig& config,
                         const PlannerRegistry& registry, const BenchRunOptions& options);
+
+/// The input checks runBench makes before anything flies: the planners and their planner.*
+/// values (for `points`), and every point's scenario. Throws InputError naming the file and key.
+void checkBench(const BenchSpec& spec, const std::vector<BenchPoint>& points,
+                const PlannerConfig& config, const PlannerRegistry& registry);
+
+/// Makes `out` a directory of this bench (OUT/logs, OUT/logs/experiment.txt): InputError when it
+/// cannot be created or holds another experiment.
+void claimBenchDirectory(const BenchSpec& spec, const PlannerConfig& config,
+                         const PlannerRegistry& registry, const std::string& out);
+
+/// results.db (one ompl_benchmark_statistics call over every log of the whole matrix, into a
+/// fresh database renamed into place) and summary.csv in options.out, from the logs the shards
+/// wrote there; nothing flies. Takes the directory's exclusive lock and removes what interrupted
+/// writers left. Throws InputError (naming --out) when a matrix point's log is missing: the
+/// result then says which shards to run again.
+BenchRunResult mergeBench(const BenchSpec& spec, const PlannerConfig& config,
+                          const PlannerRegistry& registry, const BenchRunOptions& options);
 
 /// summary.csv: per (point, planner), mean/std/min/max of OMPL's time and every flight metric.
 std::string benchSummaryCsv(const BenchSpec& spec, const std::vector<BenchPointResult>& results);

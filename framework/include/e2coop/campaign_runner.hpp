@@ -25,12 +25,27 @@ struct CampaignRunOptions {
   bool degraded = false;
   int jobs = 1;
   std::string out;  ///< "" : nothing written, no resume
+  /// Fly every n-th case only, starting at case k - 1 (1-based), as `bench --shard` does with
+  /// matrix points. A shard journals into DIR/journal.shard-K-of-N.txt; every run reads every
+  /// journal*.txt in DIR, so a shard's cases count for any later run of the same campaign there.
+  int shard_k = 1, shard_n = 1;
+  /// false (`--no-merge`): journal the shard's cases only, no cases.csv or report.md, under a
+  /// shared lock of the directory, so that the shards of one campaign fly at once into it.
+  bool merge = true;
+  /// true (`--merge`): fly nothing; cases.csv and report.md of the whole campaign from the
+  /// journals in DIR (InputError naming --out when a flight is missing).
+  bool merge_only = false;
   double case_time_limit_s = 300.0;  ///< a flight still running then is stopped (exec's deadline rule)
   /// Called once before the flights start (cases done when resuming, cases in all), then after each.
   std::function<void(std::size_t, std::size_t)> on_progress;
   /// Polled while flying; true stops the campaign. Default: exec::stopRequested().
   std::function<bool()> stop;
 };
+
+/// Makes `out` a directory of this campaign (OUT/campaign.txt): InputError when it cannot be
+/// created or holds another campaign. `planners` as run (empty: every configured one).
+void claimCampaignDirectory(const CampaignRunOptions& options, const PlannerConfig& config,
+                            const PlannerRegistry& registry);
 
 /// One flight of a case.
 struct CaseRecord {
@@ -54,11 +69,13 @@ struct CampaignResult {
   std::map<std::string, std::vector<CaseRecord>> cases;  ///< per planner, in seed order
   std::size_t flights = 0, resumed = 0;
   bool interrupted = false;
+  bool merged = false;  ///< built by `--merge` from the shards' journals
   double wall_s = 0.0;
 };
 
-/// Flies (or resumes) the campaign. Checks the planners and the output directory (InputError when
-/// it holds another campaign) before anything flies.
+/// Flies (or resumes) the campaign, or the options' shard of it, or (merge_only) merges the
+/// shards' journals. Checks the planners and the output directory (InputError when it holds
+/// another campaign) before anything flies.
 CampaignResult runCampaign(const CampaignRunOptions& options, const PlannerConfig& config,
                            const PlannerRegistry& registry);
 

@@ -68,8 +68,8 @@ std::string readFile(const std::string& path);
 /// ".NAME.tmp.XXXXXX" with 6 to 12 letters or digits after the last ".tmp.".
 bool isTemporaryName(const std::string& name);
 /// Removes what an interrupted writer left in `dir`: every entry with a temporary's name
-/// (isTemporaryName). Safe only while holding the directory's DirectoryLock (nobody else is
-/// writing there).
+/// (isTemporaryName). Safe only while holding the directory's exclusive DirectoryLock (nobody
+/// else is writing there).
 void removeTemporaries(const std::string& dir);
 
 /// FNV-1a, 64 bits, of `data`, continuing from `hash`.
@@ -77,19 +77,23 @@ std::uint64_t fnv1a64(std::string_view data, std::uint64_t hash = 0xcbf29ce48422
 /// 16 lowercase hexadecimal digits.
 std::string hex64(std::uint64_t value);
 
-/// An exclusive lock on an output directory for a whole run: flock(LOCK_EX|LOCK_NB) on DIR/.lock,
-/// held by this process only (O_CLOEXEC, and closed in the children the exec layer forks). Creates
-/// DIR when missing. Throws InputError("COMMAND", "--out DIR", ...): DIR cannot be created or is
-/// not a directory, or another e2coop command (bench, campaign, run --out) is using it.
+/// A lock on an output directory for a whole run: flock(LOCK_NB) on DIR/.lock, held by this
+/// process only (O_CLOEXEC, and closed in the children the exec layer forks). Creates DIR when
+/// missing. Without `part` the lock is exclusive: nobody else uses DIR. With `part` (a shard,
+/// "shard-K-of-N") the lock on DIR/.lock is shared, so shards that share DIR run together, and
+/// DIR/.lock.PART is held exclusively, so the same part does not run twice; an exclusive holder
+/// (a merge, an unsharded run) and shared ones exclude each other. Throws InputError("COMMAND",
+/// "--out DIR", ...): DIR cannot be created or is not a directory, or another e2coop command
+/// (bench, campaign, run --out) is using it.
 class DirectoryLock {
  public:
-  DirectoryLock(const std::string& dir, const std::string& command);
+  DirectoryLock(const std::string& dir, const std::string& command, const std::string& part = "");
   ~DirectoryLock();
   DirectoryLock(const DirectoryLock&) = delete;
   DirectoryLock& operator=(const DirectoryLock&) = delete;
 
  private:
-  int fd_ = -1;
+  int fd_ = -1, part_fd_ = -1;
 };
 
 /// Creates `dir` (and its parents) for output; throws InputError("COMMAND", "--out DIR",
