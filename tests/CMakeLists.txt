@@ -92,6 +92,7 @@ e2coop_test(test_runners)
 e2coop_test(test_feasibility)
 e2coop_test(test_measurement)
 e2coop_test(test_files)
+e2coop_test(test_slurm)
 
 # Issue 18: bench and campaign through --slurm on a single-node cluster started for the test
 # (scripts/slurm_local.sh; scripts/dev.sh installs slurm and munge), equal to the local runs.

@@ -242,6 +242,73 @@ TEST(BenchRunner, AStoppedSweepKeepsItsFinishedLogsAndTheSameCallFinishesIt) {
   EXPECT_EQ(rest.results.size(), 3u);
 }
 
+// Issue 18: the shards of one sweep share a directory (--no-merge), and the merge gives the
+// results of one unsharded run; a merge with a point missing is refused, naming it.
+TEST(BenchRunner, ShardsSharingADirectoryMergeToTheResultsOfOneRun) {
+  BenchRunOptions whole;
+  whole.out = temp("bench_whole");
+  const BenchRunResult reference = runBench(spec(), config(), localRegistry(), whole);
+  ASSERT_EQ(reference.results.size(), 3u);
+
+  BenchRunOptions o;
+  o.out = temp("bench_shards");
+  o.merge = false;
+  o.shard_n = 2;
+  for (int k = 1; k <= 2; ++k) {
+    o.shard_k = k;
+    const BenchRunResult r = runBench(spec(), config(), localRegistry(), o);
+    EXPECT_EQ(r.results.size(), k == 1 ? 2u : 1u);
+    EXPECT_TRUE(r.database.empty());
+    EXPECT_FALSE(fs::exists(o.out + "/results.db"));
+    EXPECT_FALSE(fs::exists(o.out + "/summary.csv"));
+  }
+  const BenchRunResult merged = mergeBench(spec(), config(), localRegistry(), o);
+  ASSERT_EQ(merged.results.size(), 3u);
+  EXPECT_TRUE(fs::exists(merged.database));
+  // summary.csv holds OMPL's wall-clock `time` and the timing metrics: compare the flights.
+  for (std::size_t i = 0; i < 3; ++i) {
+    const auto& a = reference.results[i].experiment.planners.at(0);
+    const auto& b = merged.results[i].experiment.planners.at(0);
+    EXPECT_EQ(a.values("turning_energy REAL"), b.values("turning_energy REAL"));
+    EXPECT_EQ(a.values("min_obstacle_distance REAL"), b.values("min_obstacle_distance REAL"));
+    EXPECT_EQ(a.values("steps INTEGER"), b.values("steps INTEGER"));
+  }
+
+  fs::remove(benchLogPath(merged.logs, spec(), expandMatrix(spec())[1]));
+  try {
+    mergeBench(spec(), config(), localRegistry(), o);
+    ADD_FAILURE() << "merged with a log missing";
+  } catch (const InputError& e) {
+    const std::string what = e.what();
+    EXPECT_NE(what.find("1 of 3 are missing (0001)"), std::string::npos) << what;
+    EXPECT_NE(what.find("--out " + o.out), std::string::npos) << what;
+  }
+}
+
+TEST(BenchRunner, AShardRunsBesideAnotherShardButNotBesideItselfOrAnUnshardedRun) {
+  BenchRunOptions o;
+  o.out = temp("bench_lock");
+  o.merge = false;
+  o.shard_n = 2;
+  o.shard_k = 1;
+  {
+    const DirectoryLock other(o.out, "bench", "shard-2-of-2");  // another shard is running
+    EXPECT_EQ(runBench(spec(), config(), localRegistry(), o).results.size(), 2u);
+  }
+  {
+    const DirectoryLock same(o.out, "bench", "shard-1-of-2");
+    EXPECT_THROW(runBench(spec(), config(), localRegistry(), o), InputError);
+  }
+  {
+    const DirectoryLock whole(o.out, "bench");  // an unsharded run or a merge
+    EXPECT_THROW(runBench(spec(), config(), localRegistry(), o), InputError);
+  }
+  {
+    const DirectoryLock shard(o.out, "bench", "shard-2-of-2");
+    EXPECT_THROW(mergeBench(spec(), config(), localRegistry(), o), InputError);
+  }
+}
+
 CampaignRunOptions campaign(const std::string& out, std::vector<std::string> planners) {
   CampaignRunOptions o;
   o.count = 4;
@@ -279,6 +346,46 @@ TEST(CampaignRunner, AnInterruptedCampaignKeepsItsCasesAndResumesToTheSameRecord
   CampaignRunOptions other = campaign(out, {"Straight"});
   other.count = 5;
   EXPECT_THROW(runCampaign(other, config(), localRegistry()), InputError);
+}
+
+// Issue 18: a campaign's shards journal side by side into one directory; the merge writes the
+// cases.csv of one unsharded campaign, and refuses while a flight is missing.
+TEST(CampaignRunner, ShardsJournalSideBySideAndMergeToTheCasesOfOneCampaign) {
+  const std::string whole = temp("campaign_whole_for_shards");
+  ASSERT_FALSE(runCampaign(campaign(whole, {"Straight"}), config(), localRegistry()).interrupted);
+
+  const std::string out = temp("campaign_shards");
+  CampaignRunOptions o = campaign(out, {"Straight"});
+  o.merge = false;
+  o.shard_n = 3;
+  for (int k = 1; k <= 3; ++k) {
+    o.shard_k = k;
+    const CampaignResult r = runCampaign(o, config(), localRegistry());
+    EXPECT_EQ(r.flights, k == 1 ? 2u : 1u);  // cases 0 and 3; 1; 2
+    EXPECT_TRUE(fs::exists(out + "/journal.shard-" + std::to_string(k) + "-of-3.txt"));
+    EXPECT_FALSE(fs::exists(out + "/cases.csv"));
+  }
+  CampaignRunOptions merge = campaign(out, {"Straight"});
+  merge.merge_only = true;
+  const CampaignResult merged = runCampaign(merge, config(), localRegistry());
+  EXPECT_TRUE(merged.merged);
+  EXPECT_EQ(readFile(out + "/cases.csv"), readFile(whole + "/cases.csv"));
+  EXPECT_NE(readFile(out + "/report.md").find("merged from the shards' journals"), std::string::npos);
+
+  // A later unsharded run of the same campaign there resumes from the shards' journals.
+  const CampaignResult resumed = runCampaign(campaign(out, {"Straight"}), config(), localRegistry());
+  EXPECT_EQ(resumed.resumed, 4u);
+
+  fs::remove(out + "/journal.shard-2-of-3.txt");
+  fs::remove(out + "/journal.txt");
+  try {
+    runCampaign(merge, config(), localRegistry());
+    ADD_FAILURE() << "merged with a flight missing";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("1 of 4 are missing (the first: seed 12)"),
+              std::string::npos)
+        << e.what();
+  }
 }
 
 TEST(CampaignRunner, ACrashingPlannerIsARecordedFailureOfItsCase) {

@@ -80,7 +80,7 @@ void checkSlurmOption(const std::string& command, const std::string& option) {
   if (option.size() < 2 || option[0] != '-' ||
       option.find_first_of(std::string("\n\r\0", 3)) != std::string::npos)
     throw InputError(command, "--slurm-opt",
-                     "an sbatch option such as --partition=NAME or --time=1:00:00 (one argument "
+                     "expected an sbatch option such as --partition=NAME or --time=1:00:00 (one argument "
                      "starting with '-', on one line), got '" + quoteInput(option) + "'");
 }
 
