@@ -181,12 +181,6 @@ std::string plotScript() {
   return "";
 }
 
-std::string shellQuote(const std::string& s) {
-  std::string out = "'";
-  for (char c : s) out += c == '\'' ? std::string("'\\''") : std::string(1, c);
-  return out + "'";
-}
-
 /// The results of a finished (or merged) sweep: the views, report.html, the table, the plots.
 int finishBench(const BenchOptions& o, const BenchSpec& spec, const PlannerConfig& config,
                 const BenchRunResult& r) {

@@ -86,12 +86,6 @@ std::string statisticsTool(const std::string& configured) {
   return "ompl_benchmark_statistics";
 }
 
-std::string shellQuote(const std::string& s) {
-  std::string out = "'";
-  for (char c : s) out += c == '\'' ? std::string("'\\''") : std::string(1, c);
-  return out + "'";
-}
-
 /// The planner.* values of the bench, checked before anything flies, as omplx::benchmarkPoint
 /// applies them: each goes to the planners that declare the parameter and must be valid for every
 /// one of them (in range, an integer where one is needed); a parameter that none of them declares

@@ -176,6 +176,12 @@ void removeTemporaries(const std::string& dir) {
     if (isTemporaryName(entry.path().filename().string())) fs::remove_all(entry.path(), ec);
 }
 
+std::string shellQuote(const std::string& s) {
+  std::string out = "'";
+  for (char c : s) out += c == '\'' ? std::string("'\\''") : std::string(1, c);
+  return out + "'";
+}
+
 std::uint64_t fnv1a64(std::string_view data, std::uint64_t hash) {
   for (unsigned char c : data) {
     hash ^= c;

@@ -16,12 +16,6 @@ namespace fs = std::filesystem;
 
 namespace {
 
-std::string shellQuote(const std::string& s) {
-  std::string out = "'";
-  for (char c : s) out += c == '\'' ? std::string("'\\''") : std::string(1, c);
-  return out + "'";
-}
-
 std::string commandLine(const SlurmSubmission& s) {
   std::string line = shellQuote(s.executable) + " " + shellQuote(s.command);
   for (const auto& a : s.args) line += " " + shellQuote(a);

@@ -72,6 +72,9 @@ bool isTemporaryName(const std::string& name);
 /// else is writing there).
 void removeTemporaries(const std::string& dir);
 
+/// `s` as one word for the POSIX shell: in single quotes, each ' written as '\''.
+std::string shellQuote(const std::string& s);
+
 /// FNV-1a, 64 bits, of `data`, continuing from `hash`.
 std::uint64_t fnv1a64(std::string_view data, std::uint64_t hash = 0xcbf29ce484222325ULL);
 /// 16 lowercase hexadecimal digits.
