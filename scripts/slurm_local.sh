@@ -8,9 +8,9 @@
 #   bash scripts/slurm_local.sh status [DIR]   say whether they run, and show the node
 #   bash scripts/slurm_local.sh env [DIR]      print the line that points Slurm's commands at it
 #
-# DIR defaults to $E2COOP_SLURM_DIR or /tmp/e2coop-slurm. Nothing outside DIR is written: the
-# daemons use DIR/slurm.conf (commands find it through SLURM_CONF), a munge key and socket of their
-# own, and run as the calling user. No systemd is needed: the daemons are started by hand.
+# DIR defaults to $E2COOP_SLURM_DIR or /tmp/e2coop-slurm. Apart from installing the packages, nothing
+# outside DIR is written: the daemons use DIR/slurm.conf (commands find it through SLURM_CONF), a
+# munge key and socket of their own, and run as the calling user. No systemd is needed: the daemons are started by hand.
 # Accounting is off (no slurmdbd), so `sacct` shows nothing: use squeue, scontrol or sbatch --wait.
 # The ports are E2COOP_SLURM_PORT (slurmctld, default 6817) and the one after it (slurmd).
 set -euo pipefail

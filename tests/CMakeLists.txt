@@ -98,4 +98,4 @@ e2coop_test(test_slurm)
 # (scripts/slurm_local.sh; scripts/dev.sh installs slurm and munge), equal to the local runs.
 add_test(NAME slurm_cluster
          COMMAND bash ${PROJECT_SOURCE_DIR}/tests/slurm/check_slurm.sh ${PROJECT_BINARY_DIR})
-set_tests_properties(slurm_cluster PROPERTIES TIMEOUT 900)
+set_tests_properties(slurm_cluster PROPERTIES TIMEOUT 900 SKIP_RETURN_CODE 77)

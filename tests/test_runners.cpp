@@ -274,7 +274,8 @@ TEST(BenchRunner, ShardsSharingADirectoryMergeToTheResultsOfOneRun) {
     EXPECT_EQ(a.values("steps INTEGER"), b.values("steps INTEGER"));
   }
 
-  fs::remove(benchLogPath(merged.logs, spec(), expandMatrix(spec())[1]));
+  const BenchPoint lost = expandMatrix(spec())[1];
+  fs::remove(benchLogPath(merged.logs, spec(), lost));
   try {
     mergeBench(spec(), config(), localRegistry(), o);
     ADD_FAILURE() << "merged with a log missing";
@@ -283,6 +284,26 @@ TEST(BenchRunner, ShardsSharingADirectoryMergeToTheResultsOfOneRun) {
     EXPECT_NE(what.find("1 of 3 are missing (0001)"), std::string::npos) << what;
     EXPECT_NE(what.find("--out " + o.out), std::string::npos) << what;
   }
+  // A point its shard recorded as failed (as a shard does when the point's worker crashed or
+  // timed out) is a failed point of the merged results, as in a run without shards.
+  {
+    std::ofstream(benchFailurePath(merged.logs, spec(), lost)) << "killed by signal 9\n";
+  }
+  std::vector<std::string> notes;
+  BenchRunOptions with_notes = o;
+  with_notes.on_note = [&](const std::string& note) { notes.push_back(note); };
+  const BenchRunResult partial = mergeBench(spec(), config(), localRegistry(), with_notes);
+  EXPECT_EQ(partial.failures, 1);
+  EXPECT_EQ(partial.results.size(), 2u);
+  ASSERT_EQ(notes.size(), 1u);
+  EXPECT_EQ(notes[0], "matrix point 0001 failed in its shard (killed by signal 9); it is not in "
+                      "the results");
+  // Run again, the shard flies the point and its record goes.
+  o.shard_k = 2;
+  runBench(spec(), config(), localRegistry(), o);
+  EXPECT_TRUE(fs::exists(benchLogPath(merged.logs, spec(), lost)));
+  EXPECT_FALSE(fs::exists(benchFailurePath(merged.logs, spec(), lost)));
+  EXPECT_EQ(mergeBench(spec(), config(), localRegistry(), o).failures, 0);
 }
 
 TEST(BenchRunner, AShardRunsBesideAnotherShardButNotBesideItselfOrAnUnshardedRun) {

@@ -56,13 +56,13 @@ SlurmSubmission submission(const std::string& out) {
 TEST(SlurmScripts, TheArrayJobRunsOneShardPerTaskWithTheCommandAsGiven) {
   const std::string script = slurmTaskScript(submission("/shared/out"));
   EXPECT_EQ(script.rfind("#!/bin/bash\n", 0), 0u);
-  EXPECT_NE(script.find("#SBATCH --array=1-4\n"), std::string::npos) << script;
-  EXPECT_NE(script.find("#SBATCH --job-name=e2coop-bench-small\n"), std::string::npos);
-  EXPECT_NE(script.find("#SBATCH --output=/shared/out/slurm/task-%A_%a.out\n"), std::string::npos);
-  EXPECT_NE(script.find("#SBATCH --chdir=/home/me/study\n"), std::string::npos);
+  EXPECT_NE(script.find("#SBATCH --array=\"1-4\"\n"), std::string::npos) << script;
+  EXPECT_NE(script.find("#SBATCH --job-name=\"e2coop-bench-small\"\n"), std::string::npos);
+  EXPECT_NE(script.find("#SBATCH --output=\"/shared/out/slurm/task-%A_%a.out\"\n"), std::string::npos);
+  EXPECT_NE(script.find("#SBATCH --chdir=\"/home/me/study\"\n"), std::string::npos);
   // The user's options come after e2coop's, so that they win.
-  EXPECT_GT(script.find("#SBATCH --partition=short\n"), script.find("#SBATCH --array"));
-  EXPECT_NE(script.find("#SBATCH --time=0:30:00\n"), std::string::npos);
+  EXPECT_GT(script.find("#SBATCH --partition=\"short\"\n"), script.find("#SBATCH --array"));
+  EXPECT_NE(script.find("#SBATCH --time=\"0:30:00\"\n"), std::string::npos);
   EXPECT_NE(script.find("exec '/opt/e2coop/bin/e2coop' 'bench' 'my bench.yaml' '--out' "
                         "'/shared/out' '--set' 'planner.lambda1=0.5' '--runs' '3' --shard "
                         "\"$shard/4\" --no-merge --jobs \"${SLURM_CPUS_PER_TASK:-1}\"\n"),
@@ -79,9 +79,9 @@ TEST(SlurmScripts, TheArrayJobRunsOneShardPerTaskWithTheCommandAsGiven) {
 
 TEST(SlurmScripts, TheMergeJobMergesAndIsCancelledWhenATaskFails) {
   const std::string script = slurmMergeScript(submission("/shared/out"));
-  EXPECT_NE(script.find("#SBATCH --kill-on-invalid-dep=yes\n"), std::string::npos) << script;
-  EXPECT_NE(script.find("#SBATCH --output=/shared/out/slurm/merge-%j.out\n"), std::string::npos);
-  EXPECT_NE(script.find("#SBATCH --partition=short\n"), std::string::npos);
+  EXPECT_NE(script.find("#SBATCH --kill-on-invalid-dep=\"yes\"\n"), std::string::npos) << script;
+  EXPECT_NE(script.find("#SBATCH --output=\"/shared/out/slurm/merge-%j.out\"\n"), std::string::npos);
+  EXPECT_NE(script.find("#SBATCH --partition=\"short\"\n"), std::string::npos);
   EXPECT_EQ(script.find("--array"), std::string::npos);
   EXPECT_NE(script.find("'--runs' '3' --merge\n"), std::string::npos) << script;
 }
@@ -108,7 +108,10 @@ TEST(SlurmScripts, ArgumentsWithQuotesStayOneArgumentInTheShell) {
 TEST(SlurmOptions, AnOptionIsOneArgumentStartingWithADashOnOneLine) {
   EXPECT_NO_THROW(checkSlurmOption("bench", "--partition=short"));
   EXPECT_NO_THROW(checkSlurmOption("bench", "-t"));
-  for (const std::string bad : {"partition=short", "", "-", "--time=1\n#SBATCH --array=1-9"}) {
+  EXPECT_NO_THROW(checkSlurmOption("bench", "-p short"));
+  EXPECT_NO_THROW(checkSlurmOption("bench", "--comment=a study of N"));
+  for (const std::string bad : {"partition=short", "", "-", "--time=1\n#SBATCH --array=1-9",
+                                "--time 1:00", "-p "}) {
     try {
       checkSlurmOption("bench", bad);
       ADD_FAILURE() << bad;
@@ -118,6 +121,42 @@ TEST(SlurmOptions, AnOptionIsOneArgumentStartingWithADashOnOneLine) {
           << e.what();
     }
   }
+}
+
+TEST(SlurmOptions, TheOptionsThatShapeTheJobsAreE2CoopsOwn) {
+  for (const std::string ours : {"--array=1-9%2", "-a 1-3", "--dependency=afterany:3", "--chdir=/x",
+                                 "-D/x", "--output=o.txt", "-o o.txt", "--wrap=true"}) {
+    try {
+      checkSlurmOption("campaign", ours);
+      ADD_FAILURE() << ours;
+    } catch (const InputError& e) {
+      EXPECT_NE(std::string(e.what()).find("campaign: --slurm-opt: expected an sbatch option e2coop "
+                                           "does not set itself"),
+                std::string::npos)
+          << e.what();
+    }
+  }
+}
+
+TEST(SlurmScripts, PathsNamesAndValuesStayWhole) {
+  // Spaces, quotes and '%' in the directory, odd characters in the name, a value with spaces,
+  // a set-up line: each as sbatch and the shell read it.
+  SlurmSubmission s = submission("/shared/my out %x");
+  s.name = "e2coop-bench-my \"odd\" name";
+  s.options = {"--comment=a \"quoted\" study", "-p short"};
+  s.setup = {"module load ompl/1.5"};
+  const std::string script = slurmTaskScript(s);
+  EXPECT_NE(script.find("#SBATCH --output=\"/shared/my out %%x/slurm/task-%A_%a.out\"\n"),
+            std::string::npos)
+      << script;
+  EXPECT_NE(script.find("#SBATCH --job-name=\"e2coop-bench-my__odd__name\"\n"), std::string::npos);
+  EXPECT_NE(script.find("#SBATCH --comment=\"a \\\"quoted\\\" study\"\n"), std::string::npos);
+  EXPECT_NE(script.find("#SBATCH -p \"short\"\n"), std::string::npos);
+  EXPECT_NE(script.find("set -euo pipefail\nmodule load ompl/1.5\n"), std::string::npos);
+  EXPECT_NE(slurmMergeScript(s).find("set -euo pipefail\nmodule load ompl/1.5\n"), std::string::npos);
+  SlurmSubmission broken = submission("/shared/a\nb");
+  EXPECT_THROW(checkSlurmPaths("bench", broken), InputError);
+  EXPECT_THROW(checkSlurmSetup("bench", "a\nb"), InputError);
 }
 
 /// A stand-in sbatch in DIR: records its arguments in DIR/calls, prints ID (the next of 41, 42,
@@ -179,8 +218,14 @@ TEST(SlurmCommand, RefusesWhatCannotWorkWithAOneLineMessage) {
       {"campaign --replay 3 --planner E2Coop --slurm --out " + dir + "/r", "campaign: --slurm: expected a campaign to run", 2},
       {"bench " + bench + " --merge --shard 1/2", "bench: --merge: expected no --shard with it", 2},
       {"campaign --count 4 --merge", "campaign: --merge: expected --out DIR with it", 2},
+      {"bench " + bench + " --slurm --slurm-opt=--array=1-3", "bench: --slurm-opt: expected an sbatch option e2coop does not set itself", 2},
+      {"bench " + bench + " --slurm-setup 'module load x'", "bench: --slurm-setup: expected --slurm with it", 2},
+      {"bench " + bench + " --out " + dir + "/empty_shard --shard 12/12", "bench: --shard 12/12: expected a shard that has a matrix point: the matrix has 11, so N is at most 11", 2},
+      {"campaign --count 2 --shard 3/3 --out " + dir + "/c3", "campaign: --shard 3/3: expected a shard that has a case", 2},
+      {"bench " + bench + " --out " + dir + "/never --merge", "bench: --out " + dir + "/never: expected a directory the shards of this bench wrote into", 2},
+      {"campaign --count 4 --merge --out " + dir + "/never_c", "campaign: --out " + dir + "/never_c: expected a directory the shards of this campaign journaled into", 2},
       // No sbatch on PATH: a clear failure, after the scripts were written.
-      {"bench " + bench + " --out " + dir + "/no_sbatch --slurm", "sbatch could not submit", 1},
+      {"bench " + bench + " --out " + dir + "/no_sbatch --slurm", "sbatch not found on PATH", 1},
   };
   for (const Case& c : cases) {
     int status = -1;
@@ -203,9 +248,9 @@ TEST(SlurmCommand, ScriptOnlyWritesBothScriptsAndSubmitsNothing) {
   // 11 matrix points: no more tasks than points.
   EXPECT_NE(said.find("11 tasks, not 50: there are only 11 matrix points"), std::string::npos) << said;
   const std::string tasks = readFile(dir + "/out/slurm/tasks.sbatch");
-  EXPECT_NE(tasks.find("#SBATCH --array=1-11\n"), std::string::npos) << tasks;
-  EXPECT_NE(tasks.find("#SBATCH --qos=low\n"), std::string::npos) << tasks;
-  EXPECT_NE(tasks.find("#SBATCH --chdir=" + fs::canonical(dir).string() + "\n"), std::string::npos);
+  EXPECT_NE(tasks.find("#SBATCH --array=\"1-11\"\n"), std::string::npos) << tasks;
+  EXPECT_NE(tasks.find("#SBATCH --qos=\"low\"\n"), std::string::npos) << tasks;
+  EXPECT_NE(tasks.find("#SBATCH --chdir=\"" + fs::canonical(dir).string() + "\"\n"), std::string::npos);
   EXPECT_TRUE(fs::exists(dir + "/out/slurm/merge.sbatch"));
   EXPECT_TRUE(fs::exists(dir + "/out/logs/experiment.txt"));  // the directory is claimed
   // A second experiment into that directory is refused before any script is written.

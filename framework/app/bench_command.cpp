@@ -158,7 +158,7 @@ BenchOptions parseBench(const std::vector<std::string>& args) {
       if (o.shard_k > o.shard_n) badOption("--shard", "K <= N, got '" + v + "'");
     } else if (!a.empty() && a[0] == '-') {
       badOption(a, "one of --out --jobs --shard --runs --seed --plot --set --no-merge --merge "
-                   "--slurm --tasks --slurm-opt --slurm-script-only");
+                   "--slurm --tasks --slurm-opt --slurm-setup --slurm-script-only");
     } else if (o.file.empty()) {
       o.file = a;
     } else {
@@ -264,6 +264,12 @@ int bench(const std::vector<std::string>& all_args) {
   run.on_note = [](const std::string& note) { std::cerr << "\ne2coop bench: " << note << "\n"; };
   if (o.merge) {
     const BenchRunResult r = mergeBench(spec, config, PlannerRegistry::global(), run);
+    if (r.results.empty()) {
+      std::cerr << "e2coop: bench: every one of the " << r.points
+                << " matrix points failed in its shard (see the notes above); no results.db or "
+                   "summary.csv was written\n";
+      return 1;
+    }
     return finishBench(o, spec, config, r);
   }
   const BenchRunResult r = runBench(spec, config, PlannerRegistry::global(), run);
@@ -277,7 +283,7 @@ int bench(const std::vector<std::string>& all_args) {
               << " matrix points done; run the same command again to resume\n";
     return 130;
   }
-  if (r.results.empty()) {  // every point failed (each has its note above)
+  if (r.results.empty() && !o.no_merge) {  // every point failed (each has its note above)
     std::cerr << "e2coop: bench: none of the " << r.points
               << " matrix points finished (see the notes above); no results.db or summary.csv "
                  "was written\n";
@@ -290,12 +296,13 @@ int bench(const std::vector<std::string>& all_args) {
                 "shard's logs with: e2coop bench %s --out %s --merge\n",
                 o.shard_k, o.shard_n, r.results.size(), r.points, r.wall_s, r.logs.c_str(),
                 shellQuote(o.file).c_str(), shellQuote(o.out).c_str());
+    // A failed point is recorded for the merge, which reports it and exits 1 as a run without
+    // shards does: the shard's work is done, so it succeeds (and a Slurm merge then runs).
     if (r.failures > 0)
       std::cerr << "e2coop: bench: " << r.failures << " of " << r.points
-                << " matrix points failed (see the notes above); the same command runs them "
-                   "again\n";
-    if (r.bad_input > 0) return 2;
-    return r.failures > 0 ? 1 : 0;
+                << " matrix points failed (see the notes above; recorded as logs/*.failed for the "
+                   "merge); the same command runs them again\n";
+    return r.bad_input > 0 ? 2 : 0;
   }
   return finishBench(o, spec, config, r);
 }

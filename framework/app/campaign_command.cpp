@@ -114,7 +114,7 @@ CampaignOptions parseCampaign(const std::vector<std::string>& args) {
     } else {
       badOption(a, "one of --count --seed --planners --config --degraded --strict --jobs "
                    "--replay --planner --out --write-scenario --shard --no-merge --merge --slurm "
-                   "--tasks --slurm-opt --slurm-script-only");
+                   "--tasks --slurm-opt --slurm-setup --slurm-script-only");
     }
   }
   // Case k flies seed + k: the last seed must not wrap around to 0.

@@ -46,6 +46,7 @@ struct SlurmOptions {
   bool slurm = false, script_only = false;
   int tasks = 0;  ///< 0: the command's default
   std::vector<std::string> sbatch;  ///< --slurm-opt values
+  std::vector<std::string> setup;   ///< --slurm-setup lines
   std::vector<std::string> rest;    ///< every other argument, in order
 };
 SlurmOptions takeSlurmOptions(const std::string& command, const std::vector<std::string>& args);

@@ -7,6 +7,7 @@
 
 #include "cli.hpp"
 #include "e2coop/errors.hpp"
+#include "e2coop/files.hpp"
 #include "e2coop/slurm.hpp"
 
 namespace e2coop::cli {
@@ -35,6 +36,9 @@ SlurmOptions takeSlurmOptions(const std::string& command, const std::vector<std:
     } else if (a == "--slurm-opt" || a.rfind("--slurm-opt=", 0) == 0) {
       o.sbatch.push_back(a == "--slurm-opt" ? value() : a.substr(12));  // its value starts with '-'
       checkSlurmOption(command, o.sbatch.back());
+    } else if (a == "--slurm-setup") {
+      o.setup.push_back(value());
+      checkSlurmSetup(command, o.setup.back());
     } else if (a == "--tasks") {
       const std::uint64_t n = nonNegativeInteger(command, "--tasks", value());
       if (n < 1 || n > std::uint64_t(kMaxTasks))
@@ -52,11 +56,14 @@ SlurmOptions takeSlurmOptions(const std::string& command, const std::vector<std:
       if (std::find(std::begin(kWithValue), std::end(kWithValue), a) != std::end(kWithValue) &&
           i + 1 < args.size())
         o.rest.push_back(args[++i]);
+      for (int v = 0; a == "--write-scenario" && v < 2 && i + 1 < args.size(); ++v)
+        o.rest.push_back(args[++i]);  // SEED FILE
     }
   }
   if (!o.slurm) {
     if (o.script_only) badArgument(command, "--slurm-script-only", "--slurm with it");
     if (!o.sbatch.empty()) badArgument(command, "--slurm-opt", "--slurm with it");
+    if (!o.setup.empty()) badArgument(command, "--slurm-setup", "--slurm with it");
     if (tasks_given) badArgument(command, "--tasks", "--slurm with it");
   } else {
     for (const auto& a : o.rest)
@@ -91,12 +98,14 @@ int submitToSlurm(const std::string& command, const std::string& name, const Slu
               << ": there are only " << units << (command == "bench" ? " matrix points" : " cases")
               << "\n";
   s.options = slurm.sbatch;
+  s.setup = slurm.setup;
+  checkSlurmPaths(command, s);
   const SlurmScripts scripts = writeSlurmScripts(s);
   if (slurm.script_only) {
     std::cout << "e2coop " << command << ": wrote " << scripts.tasks << " (" << s.tasks
-              << " array tasks) and " << scripts.merge << "; submit them with\n  id=$(sbatch "
-              << "--parsable " << scripts.tasks << ") && sbatch --dependency=afterok:$id "
-              << scripts.merge << "\n";
+              << (s.tasks == 1 ? " array task" : " array tasks") << ") and " << scripts.merge
+              << "; submit them with\n  id=$(sbatch --parsable " << shellQuote(scripts.tasks)
+              << ") && sbatch --dependency=afterok:$id " << shellQuote(scripts.merge) << "\n";
     return kOk;
   }
   const SlurmJobs jobs = submitSlurm(scripts);

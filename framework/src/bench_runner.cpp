@@ -218,6 +218,11 @@ std::string benchLogPath(const std::string& logs, const BenchSpec& spec, const B
   return (fs::path(logs) / (spec.name + "_" + point.label() + ".log")).string();
 }
 
+std::string benchFailurePath(const std::string& logs, const BenchSpec& spec,
+                             const BenchPoint& point) {
+  return (fs::path(logs) / (spec.name + "_" + point.label() + ".failed")).string();
+}
+
 double benchPointTimeLimit(const BenchSpec& spec) {
   const double per_run = spec.time_limit + exec::graceFor(spec.time_limit);
   return double(spec.planners.size()) * double(spec.runs) * per_run + 60.0;
@@ -300,6 +305,12 @@ BenchRunResult runBench(const BenchSpec& spec, const PlannerConfig& config,
                         const PlannerRegistry& registry, const BenchRunOptions& options) {
   const std::vector<BenchPoint> all = expandMatrix(spec);
   const std::vector<BenchPoint> points = shard(all, options.shard_k, options.shard_n);
+  if (points.empty())
+    throw InputError("bench", "--shard " + std::to_string(options.shard_k) + "/" +
+                                  std::to_string(options.shard_n),
+                     "expected a shard that has a matrix point: the matrix has " +
+                         std::to_string(all.size()) + ", so N is at most " +
+                         std::to_string(all.size()));
   checkBench(spec, points, config, registry);
   if (options.on_start) options.on_start();
 
@@ -343,7 +354,10 @@ BenchRunResult runBench(const BenchSpec& spec, const PlannerConfig& config,
     };
     task.on_done = [&, p](const exec::Outcome& o) {
       if (o.status == exec::Outcome::Status::NotStarted) return;
+      const std::string failure = benchFailurePath(result.logs, spec, p);
       if (o.ok()) {
+        std::error_code ec;
+        fs::remove(failure, ec);  // of an earlier try
         ++done;
         if (options.on_progress) options.on_progress(done, points.size());
         return;
@@ -351,8 +365,12 @@ BenchRunResult runBench(const BenchSpec& spec, const PlannerConfig& config,
       if (o.status == exec::Outcome::Status::Stopped || (o.asked_to_stop && result.interrupted))
         return;
       ++result.failures;
-      if (o.status == exec::Outcome::Status::Failed && o.exit_code == kBadInputStatus)
-        ++result.bad_input;
+      const bool bad_input =
+          o.status == exec::Outcome::Status::Failed && o.exit_code == kBadInputStatus;
+      if (bad_input) ++result.bad_input;
+      // A shard records why, for the merge to report (the merge runs once every shard ended).
+      if (!options.merge && !bad_input)
+        writeFileAtomically(failure, o.describe() + (o.error.empty() ? "" : ": " + o.error) + "\n");
       if (options.on_note)
         options.on_note("matrix point " + p.label() + " failed (" + o.describe() +
                         (o.error.empty() ? "" : ": " + o.error) + "); the sweep goes on");
@@ -383,18 +401,36 @@ BenchRunResult mergeBench(const BenchSpec& spec, const PlannerConfig& config,
   result.matrix_points = result.points = all.size();
   result.logs = (fs::path(options.out) / "logs").string();
   const DirectoryLock lock(options.out, "bench");
+  if (!fs::exists(fs::path(result.logs) / "experiment.txt"))
+    throw InputError("bench", "--out " + options.out,
+                     "expected a directory the shards of this bench wrote into (it has no " +
+                         (fs::path(result.logs) / "experiment.txt").string() + ")");
   claimBenchDirectory(spec, config, registry, options.out);
   removeTemporaries(result.logs);
   removeTemporaries(options.out);
-  // Which shards of the usual split (--tasks) lack a log is not known here; say which points.
+  // Which shards of the usual split (--tasks) lack a log is not known here; say which points. A
+  // point whose shard recorded a failure is a failed point, as in a run without shards.
   std::vector<std::string> missing;
-  for (const auto& p : all)
-    if (!fs::exists(benchLogPath(result.logs, spec, p))) missing.push_back(p.label());
+  for (const auto& p : all) {
+    if (fs::exists(benchLogPath(result.logs, spec, p))) continue;
+    const std::string failure = benchFailurePath(result.logs, spec, p);
+    if (!fs::exists(failure)) {
+      missing.push_back(p.label());
+      continue;
+    }
+    ++result.failures;
+    if (options.on_note) {
+      std::string why = readFile(failure);
+      while (!why.empty() && (why.back() == '\n' || why.back() == '\r')) why.pop_back();
+      options.on_note("matrix point " + p.label() + " failed in its shard (" + why +
+                      "); it is not in the results");
+    }
+  }
   if (!missing.empty()) {
     std::string some;
     for (std::size_t i = 0; i < missing.size() && i < 5; ++i) some += (i ? ", " : "") + missing[i];
     throw InputError("bench", "--out " + options.out,
-                     "a log of every matrix point to merge: " + std::to_string(missing.size()) +
+                     "expected a log of every matrix point to merge: " + std::to_string(missing.size()) +
                          " of " + std::to_string(all.size()) + " are missing (" + some +
                          (missing.size() > 5 ? ", ..." : "") +
                          "); run the shards again (the same command resumes them)");

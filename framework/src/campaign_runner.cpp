@@ -161,7 +161,7 @@ CampaignResult runCampaign(const CampaignRunOptions& o, const PlannerConfig& con
   result.planners = plannersOf(o, config);
   for (const auto& name : result.planners) instantiate(config, name, registry);
   if (o.merge_only && o.out.empty())
-    throw InputError("campaign", "--merge", "--out DIR, the directory the shards journaled into");
+    throw InputError("campaign", "--merge", "expected --out DIR, the directory the shards journaled into");
   const bool sharded = o.shard_n > 1;
   const std::string part =
       "shard-" + std::to_string(o.shard_k) + "-of-" + std::to_string(o.shard_n);
@@ -174,6 +174,10 @@ CampaignResult runCampaign(const CampaignRunOptions& o, const PlannerConfig& con
     // Shards without a merge share the directory (each shard once); anything else has it alone.
     lock = std::make_unique<DirectoryLock>(o.out, "campaign",
                                            o.merge || o.merge_only ? "" : part);
+    if (o.merge_only && !fs::exists(fs::path(o.out) / "campaign.txt"))
+      throw InputError("campaign", "--out " + o.out,
+                       "expected a directory the shards of this campaign journaled into (it has no " +
+                           (fs::path(o.out) / "campaign.txt").string() + ")");
     claimCampaignDirectory(o, config, registry);
     if (o.merge || o.merge_only) removeTemporaries(o.out);  // of an interrupted run: safe
     std::vector<fs::path> journals;
@@ -185,7 +189,10 @@ CampaignResult runCampaign(const CampaignRunOptions& o, const PlannerConfig& con
     }
     std::sort(journals.begin(), journals.end());
     for (const auto& path : journals) {
-      std::istringstream in(readFile(path.string()));
+      std::string text = readFile(path.string());
+      // Only whole lines: a shard on another node may be writing its last one.
+      text.erase(text.find_last_of('\n') == std::string::npos ? 0 : text.find_last_of('\n') + 1);
+      std::istringstream in(text);
       for (std::string line; std::getline(in, line);) {
         CaseRecord r;
         if (parseJournalLine(line, r)) journaled[{r.planner, r.seed}] = r;
@@ -201,6 +208,10 @@ CampaignResult runCampaign(const CampaignRunOptions& o, const PlannerConfig& con
   std::vector<std::size_t> indices;
   for (std::size_t i = 0; i < o.count; ++i)
     if (o.merge_only || int(i % std::size_t(o.shard_n)) == o.shard_k - 1) indices.push_back(i);
+  if (indices.empty())
+    throw InputError("campaign", "--shard " + std::to_string(o.shard_k) + "/" + std::to_string(o.shard_n),
+                     "expected a shard that has a case: the campaign has " + std::to_string(o.count) +
+                         ", so N is at most " + std::to_string(o.count));
   std::vector<Avoidability> avoidability;
   for (const std::size_t i : indices)
     avoidability.push_back(assessAvoidability(randomScenario(o.seed + i, o.degraded)));
@@ -223,7 +234,7 @@ CampaignResult runCampaign(const CampaignRunOptions& o, const PlannerConfig& con
     result.flights = result.resumed = o.count * result.planners.size();
     if (missing > 0)
       throw InputError("campaign", "--out " + o.out,
-                       "a journaled record of every flight to merge: " + std::to_string(missing) +
+                       "expected a journaled record of every flight to merge: " + std::to_string(missing) +
                            " of " + std::to_string(result.flights) + " are missing (the first: seed " +
                            std::to_string(first) +
                            "); run the shards again (the same command resumes them)");

@@ -6,6 +6,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <sstream>
+#include <utility>
 #include <stdexcept>
 
 #include "e2coop/errors.hpp"
@@ -24,18 +25,58 @@ std::string commandLine(const SlurmSubmission& s) {
 
 std::string slurmDir(const SlurmSubmission& s) { return (fs::path(s.out) / "slurm").string(); }
 
+/// A value as sbatch reads it on an #SBATCH line: in double quotes, '"' and '\\' escaped.
+std::string directiveValue(const std::string& v) {
+  std::string out = "\"";
+  for (char c : v) {
+    if (c == '"' || c == '\\') out += '\\';
+    out += c;
+  }
+  return out + "\"";
+}
+
+/// A path in an --output pattern: Slurm expands '%', so a literal one is written '%%'.
+std::string literalPattern(const std::string& path) {
+  std::string out;
+  for (char c : path) out += c == '%' ? std::string("%%") : std::string(1, c);
+  return out;
+}
+
+/// A user's option (checkSlurmOption) as an #SBATCH line: "--name=value" and "-x value" with the
+/// value quoted, so that it stays one argument.
+std::string userDirective(const std::string& option) {
+  if (option.rfind("--", 0) == 0) {
+    const auto eq = option.find('=');
+    if (eq != std::string::npos)
+      return option.substr(0, eq + 1) + directiveValue(option.substr(eq + 1));
+    return option;
+  }
+  if (option.size() > 3 && option[2] == ' ') return option.substr(0, 2) + " " + directiveValue(option.substr(3));
+  return option;
+}
+
+/// A job name sbatch and squeue show well: letters, digits, '-', '_' and '.'; others '_'.
+std::string jobName(const std::string& name) {
+  std::string out;
+  for (const unsigned char c : name)
+    out += (std::isalnum(c) || c == '-' || c == '_' || c == '.') ? char(c) : '_';
+  return out;
+}
+
 /// The lines both scripts start with: the shell, what wrote them, and the job's options.
 std::string header(const SlurmSubmission& s, const std::string& what,
-                   const std::vector<std::string>& own) {
+                   const std::vector<std::pair<std::string, std::string>>& own) {
   std::ostringstream os;
   os << "#!/bin/bash\n"
      << "# Written by `e2coop " << s.command << " --slurm` (docs/slurm.md): " << what << ".\n"
      << "# Submit both with the same e2coop command, or by hand: sbatch tasks.sbatch, then\n"
      << "# sbatch --dependency=afterok:ARRAY_JOB_ID merge.sbatch.\n";
-  for (const auto& o : own) os << "#SBATCH " << o << "\n";
-  os << "#SBATCH --chdir=" << s.workdir << "\n";
-  for (const auto& o : s.options) os << "#SBATCH " << o << "\n";  // the user's: after ours, they win
+  for (const auto& [name, value] : own)
+    os << "#SBATCH " << name << (value.empty() ? "" : "=" + directiveValue(value)) << "\n";
+  os << "#SBATCH --chdir=" << directiveValue(s.workdir) << "\n";
+  for (const auto& o : s.options) os << "#SBATCH " << userDirective(o) << "\n";  // after ours: they win
   os << "set -euo pipefail\n";
+  for (const auto& line : s.setup) os << line << "\n";
   return os.str();
 }
 
@@ -71,19 +112,50 @@ std::string jobId(const std::string& said, int status, const std::string& script
 }  // namespace
 
 void checkSlurmOption(const std::string& command, const std::string& option) {
-  if (option.size() < 2 || option[0] != '-' ||
-      option.find_first_of(std::string("\n\r\0", 3)) != std::string::npos)
-    throw InputError(command, "--slurm-opt",
-                     "expected an sbatch option such as --partition=NAME or --time=1:00:00 (one argument "
-                     "starting with '-', on one line), got '" + quoteInput(option) + "'");
+  const std::string expected =
+      "an sbatch option such as --partition=NAME, --time=1:00:00 or \"-p NAME\" (one argument "
+      "starting with '-', on one line), got '" + quoteInput(option) + "'";
+  const bool long_form = option.rfind("--", 0) == 0;
+  const std::string name =
+      long_form ? option.substr(0, option.find('=')) : option.substr(0, std::min<std::size_t>(2, option.size()));
+  const bool bad_name = name.size() < 2 || name[0] != '-' ||
+                        name.find_first_of(" \t") != std::string::npos ||
+                        (!long_form && option.size() > 2 && option[2] == ' ' && option.size() == 3);
+  if (bad_name || option.find_first_of(std::string("\n\r\0", 3)) != std::string::npos)
+    throw InputError(command, "--slurm-opt", "expected " + expected);
+  // The two jobs' shape and the paths the command prints are e2coop's.
+  static const char* const kOurs[] = {"--array", "-a", "--dependency", "-d", "--chdir", "-D",
+                                      "--output", "-o", "--wrap"};
+  for (const char* ours : kOurs)
+    if (name == ours)
+      throw InputError(command, "--slurm-opt",
+                       "expected an sbatch option e2coop does not set itself (it sets " + name +
+                           " in the scripts it writes), got '" + quoteInput(option) + "'");
+}
+
+void checkSlurmSetup(const std::string& command, const std::string& line) {
+  if (line.empty() || line.find_first_of(std::string("\n\r\0", 3)) != std::string::npos)
+    throw InputError(command, "--slurm-setup",
+                     "expected one shell command on one line, such as 'module load ompl', got '" +
+                         quoteInput(line) + "'");
+}
+
+void checkSlurmPaths(const std::string& command, const SlurmSubmission& s) {
+  for (const auto& [what, path] : {std::pair<std::string, std::string>{"--out", s.out},
+                                   {"the working directory", s.workdir}})
+    if (path.find_first_of(std::string("\n\r\0", 3)) != std::string::npos)
+      throw InputError(command, what,
+                       "expected a path without a line break for the Slurm scripts, got '" +
+                           quoteInput(path) + "'");
 }
 
 std::string slurmTaskScript(const SlurmSubmission& s) {
   const std::string dir = slurmDir(s);
   std::ostringstream os;
   os << header(s, "one array task per shard of " + s.name,
-               {"--job-name=" + s.name, "--array=1-" + std::to_string(s.tasks),
-                "--output=" + dir + "/task-%A_%a.out"});
+               {{"--job-name", jobName(s.name)},
+                {"--array", "1-" + std::to_string(s.tasks)},
+                {"--output", literalPattern(dir) + "/task-%A_%a.out"}});
   os << "shard=\"${SLURM_ARRAY_TASK_ID:?run this as a Slurm array job (sbatch)}\"\n"
      << "exec " << commandLine(s) << " --shard \"$shard/" << s.tasks << "\" --no-merge";
   if (!s.has_jobs) os << " --jobs \"${SLURM_CPUS_PER_TASK:-1}\"";
@@ -95,8 +167,9 @@ std::string slurmMergeScript(const SlurmSubmission& s) {
   const std::string dir = slurmDir(s);
   std::ostringstream os;
   os << header(s, "the merge of " + s.name + "'s shards, after every task succeeded",
-               {"--job-name=" + s.name + "-merge", "--output=" + dir + "/merge-%j.out",
-                "--kill-on-invalid-dep=yes"});
+               {{"--job-name", jobName(s.name) + "-merge"},
+                {"--output", literalPattern(dir) + "/merge-%j.out"},
+                {"--kill-on-invalid-dep", "yes"}});
   os << "exec " << commandLine(s) << " --merge\n";
   return os.str();
 }
@@ -116,6 +189,13 @@ SlurmScripts writeSlurmScripts(const SlurmSubmission& s) {
 SlurmJobs submitSlurm(const SlurmScripts& scripts, const std::string& sbatch) {
   SlurmJobs jobs;
   int status = -1;
+  if (sbatch.find('/') == std::string::npos) {
+    run("command -v " + shellQuote(sbatch) + " >/dev/null", status);
+    if (status != 0)
+      throw std::runtime_error(
+          sbatch + " not found on PATH: is Slurm's client installed, or its module loaded? The "
+                   "scripts are written; --slurm-script-only writes them without submitting");
+  }
   std::string said = run(shellQuote(sbatch) + " --parsable " + shellQuote(scripts.tasks), status);
   jobs.array_id = jobId(said, status, scripts.tasks);
   said = run(shellQuote(sbatch) + " --parsable --dependency=afterok:" + jobs.array_id + " " +
@@ -128,10 +208,12 @@ SlurmJobs submitSlurm(const SlurmScripts& scripts, const std::string& sbatch) {
     const fs::path scancel = fs::path(sbatch).has_parent_path()
                                  ? fs::path(sbatch).parent_path() / "scancel"
                                  : fs::path("scancel");
-    int ignored = 0;
-    run(shellQuote(scancel.string()) + " " + jobs.array_id, ignored);
+    int cancelled = -1;
+    run(shellQuote(scancel.string()) + " " + jobs.array_id, cancelled);
     throw std::runtime_error(std::string(e.what()) + " (array job " + jobs.array_id +
-                             " was cancelled)");
+                             (cancelled == 0 ? " was cancelled)"
+                                             : " could not be cancelled: scancel " +
+                                                   jobs.array_id + " by hand)"));
   }
   return jobs;
 }

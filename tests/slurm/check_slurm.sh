@@ -17,6 +17,13 @@ cluster=$work/cluster
 # A port of its own, so that a cluster someone runs on the default ports is left alone.
 export E2COOP_SLURM_PORT=$((20000 + $$ % 20000 * 2 % 20000))
 
+# Without Slurm and munge, and not root to install them, the test cannot run: skipped (77).
+if [ "$(id -u)" -ne 0 ]; then
+  for c in slurmctld slurmd sbatch munged mungekey; do
+    command -v "$c" >/dev/null 2>&1 || { echo "check_slurm: skipped: no $c, and not root to install it"; exit 77; }
+  done
+fi
+
 cleanup() {
   bash "$source_dir/scripts/slurm_local.sh" stop "$cluster" >/dev/null 2>&1 || true
   rm -rf "$work"
@@ -95,21 +102,24 @@ state=$(wait_job "$id")
 jobs_before=$(squeue -h | wc -l)
 "$e2coop" bench small.yaml --out scripts_only --slurm --tasks 2 --slurm-script-only \
   --slurm-opt=--time=10:00 >script_only.txt 2>&1 || fail "--slurm-script-only failed"
-grep -q '^#SBATCH --array=1-2$' scripts_only/slurm/tasks.sbatch || fail "no --array=1-2 line"
-grep -q '^#SBATCH --time=10:00$' scripts_only/slurm/merge.sbatch || fail "no --slurm-opt line"
+grep -q '^#SBATCH --array="1-2"$' scripts_only/slurm/tasks.sbatch || fail "no --array=1-2 line"
+grep -q '^#SBATCH --time="10:00"$' scripts_only/slurm/merge.sbatch || fail "no --slurm-opt line"
 [ "$(squeue -h | wc -l)" -eq "$jobs_before" ] || fail "--slurm-script-only submitted a job"
 
 # --- campaign: local, then through Slurm with 3 tasks.
 campaign=(campaign --count 6 --seed 11 --planners E2Coop,PPSO)
 "$e2coop" "${campaign[@]}" --out local_campaign --jobs 2 >local_campaign.txt 2>&1 \
   || fail "the local campaign failed: $(tail -n 3 local_campaign.txt)"
-"$e2coop" "${campaign[@]}" --out cluster_campaign --slurm --tasks 3 >submit_campaign.txt 2>&1 \
-  || fail "campaign --slurm failed: $(cat submit_campaign.txt)"
+# Into a directory whose name has a space and a '%' (quoted for sbatch), with a set-up line.
+out="cluster campaign %x"
+"$e2coop" "${campaign[@]}" --out "$out" --slurm --tasks 3 --slurm-setup 'echo set-up ran' \
+  >submit_campaign.txt 2>&1 || fail "campaign --slurm failed: $(cat submit_campaign.txt)"
 id=$(merge_job submit_campaign.txt)
 state=$(wait_job "$id")
 [ "$state" = COMPLETED ] || fail "campaign merge job $id ended $state"
-[ "$(ls cluster_campaign/journal.shard-*-of-3.txt | wc -l)" -eq 3 ] || fail "not 3 shard journals"
-grep -q "merged from the shards' journals" cluster_campaign/report.md || fail "report.md not merged"
-"${compare[@]}" campaign local_campaign cluster_campaign || fail "the Slurm campaign differs"
+[ "$(ls "$out"/journal.shard-*-of-3.txt | wc -l)" -eq 3 ] || fail "not 3 shard journals"
+[ "$(grep -l '^set-up ran$' "$out"/slurm/*.out | wc -l)" -eq 4 ] || fail "the set-up line did not run in every job"
+grep -q "merged from the shards' journals" "$out/report.md" || fail "report.md not merged"
+"${compare[@]}" campaign local_campaign "$out" || fail "the Slurm campaign differs"
 
 echo "check_slurm: bench (4 points, 3 tasks, and a resubmission) and campaign (6 cases, 3 tasks) through Slurm equal the local runs"

@@ -58,6 +58,10 @@ struct BenchRunResult {
 
 /// The log file of a point inside `logs`.
 std::string benchLogPath(const std::string& logs, const BenchSpec& spec, const BenchPoint& point);
+/// Where a shard (`merge` false) records why a point failed (a crash, a throw, a timeout): one
+/// line, removed once the point succeeds; the merge reports it as a failed point.
+std::string benchFailurePath(const std::string& logs, const BenchSpec& spec,
+                             const BenchPoint& point);
 
 /// The framework's version, part of every experiment's identity (results of another build are
 /// not resumed). The command's `--version` prints the same.
@@ -114,8 +118,9 @@ void claimBenchDirectory(const BenchSpec& spec, const PlannerConfig& config,
 /// results.db (one ompl_benchmark_statistics call over every log of the whole matrix, into a
 /// fresh database renamed into place) and summary.csv in options.out, from the logs the shards
 /// wrote there; nothing flies. Takes the directory's exclusive lock and removes what interrupted
-/// writers left. Throws InputError (naming --out) when a matrix point's log is missing: the
-/// result then says which shards to run again.
+/// writers left. A point with a shard's failure record (benchFailurePath) instead of a log is a
+/// failure (options.on_note says why). Throws InputError (naming --out) when the directory holds
+/// no shards of this bench, or a matrix point has neither a log nor a failure record.
 BenchRunResult mergeBench(const BenchSpec& spec, const PlannerConfig& config,
                           const PlannerRegistry& registry, const BenchRunOptions& options);
 

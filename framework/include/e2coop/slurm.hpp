@@ -24,11 +24,18 @@ struct SlurmSubmission {
   bool has_jobs = false;  ///< args hold --jobs
   int tasks = 1;          ///< array tasks (shards)
   std::vector<std::string> options;  ///< --slurm-opt: sbatch options, one #SBATCH line each
+  std::vector<std::string> setup;    ///< --slurm-setup: shell lines run first (module load ...)
 };
 
-/// An sbatch option given with --slurm-opt, checked: one argument starting with '-', no line
-/// break or NUL. Throws InputError(COMMAND, "--slurm-opt", ...).
+/// An sbatch option given with --slurm-opt, checked: one argument starting with '-' ("--name",
+/// "--name=value", "-x", "-xvalue" or "-x value"; the value may hold spaces, it is quoted), no
+/// line break or NUL, and none of the options the scripts set themselves (--array, --dependency,
+/// --chdir, --output, --wrap). Throws InputError(COMMAND, "--slurm-opt", ...).
 void checkSlurmOption(const std::string& command, const std::string& option);
+/// A --slurm-setup line: one shell command, no line break. Throws InputError.
+void checkSlurmSetup(const std::string& command, const std::string& line);
+/// The submission's directory paths can go into the scripts (no line break). Throws InputError.
+void checkSlurmPaths(const std::string& command, const SlurmSubmission& s);
 
 /// The array job's script: one task per shard.
 std::string slurmTaskScript(const SlurmSubmission& s);

@@ -12,6 +12,7 @@
 #include <utility>
 
 #include <ompl/base/GenericParam.h>
+#include <ompl/util/Console.h>
 #include <ompl/base/PlannerTerminationCondition.h>
 #include <ompl/base/ProblemDefinition.h>
 #include <ompl/base/ScopedState.h>
@@ -456,12 +457,23 @@ Replanning::Replanning(std::string ompl_planner)
                                 joinNames(names) + "; on ordinary OMPL problems also " +
                                 joinNames(ordinary));
   }
-  // Enumerate the planner's ParamSet on a probe space.
+  // Enumerate the planner's ParamSet on a probe space. Reading a value calls the planner's getter,
+  // and OMPL 1.5's BITstar warns from the getters of its two options that no longer do anything:
+  // the probe's own reads say nothing (the level is put back after them).
   auto si = std::make_shared<ob::SpaceInformation>(makeSpace(1, 10.0, 60.0));
   const ob::PlannerPtr probe = makeOmplPlanner(name_, si);
-  for (const auto& [pname, param] : probe->params().getParams()) {
+  std::vector<std::pair<std::string, std::string>> read;
+  {
+    const ompl::msg::LogLevel level = ompl::msg::getLogLevel();
+    ompl::msg::setLogLevel(ompl::msg::LOG_ERROR);
+    for (const auto& [pname, param] : probe->params().getParams())
+      read.emplace_back(pname, isNumericParam(*param) ? param->getValue() : std::string());
+    ompl::msg::setLogLevel(level);
+  }
+  for (const auto& [pname, text] : read) {
+    const ob::GenericParamPtr& param = probe->params().getParams().at(pname);
     double value = 0.0;
-    if (!isNumericParam(*param) || !parseNumber(param->getValue(), value)) continue;
+    if (text.empty() || !parseNumber(text, value)) continue;
     ParamSpec spec;
     spec.name = pname;
     spec.integer = isIntegerParam(*param);
