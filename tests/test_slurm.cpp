@@ -251,7 +251,10 @@ TEST(SlurmCommand, ScriptOnlyWritesBothScriptsAndSubmitsNothing) {
   EXPECT_NE(tasks.find("#SBATCH --array=\"1-11\"\n"), std::string::npos) << tasks;
   EXPECT_NE(tasks.find("#SBATCH --qos=\"low\"\n"), std::string::npos) << tasks;
   EXPECT_NE(tasks.find("#SBATCH --chdir=\"" + fs::canonical(dir).string() + "\"\n"), std::string::npos);
-  EXPECT_TRUE(fs::exists(dir + "/out/slurm/merge.sbatch"));
+  // The merge writes the figures too, as `bench --plot` does.
+  EXPECT_NE(readFile(dir + "/out/slurm/merge.sbatch").find("'--out' 'out' '--plot' --merge\n"),
+            std::string::npos)
+      << readFile(dir + "/out/slurm/merge.sbatch");
   EXPECT_TRUE(fs::exists(dir + "/out/logs/experiment.txt"));  // the directory is claimed
   // A second experiment into that directory is refused before any script is written.
   const std::string other = capture("cd " + dir + " && " + kBinary + " bench " + kSource +

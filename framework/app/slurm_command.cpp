@@ -91,6 +91,9 @@ int submitToSlurm(const std::string& command, const std::string& name, const Slu
     s.args.push_back(out);
   }
   s.has_jobs = std::find(s.args.begin(), s.args.end(), "--jobs") != s.args.end();
+  // The merge writes what a local run writes, the figures too (plot_bench.py).
+  if (command == "bench" && std::find(s.args.begin(), s.args.end(), "--plot") == s.args.end())
+    s.merge_args.push_back("--plot");
   const std::size_t wanted = slurm.tasks > 0 ? std::size_t(slurm.tasks) : default_tasks;
   s.tasks = int(std::max<std::size_t>(1, std::min({wanted, units, std::size_t(kMaxTasks)})));
   if (slurm.tasks > s.tasks)

@@ -170,7 +170,9 @@ std::string slurmMergeScript(const SlurmSubmission& s) {
                {{"--job-name", jobName(s.name) + "-merge"},
                 {"--output", literalPattern(dir) + "/merge-%j.out"},
                 {"--kill-on-invalid-dep", "yes"}});
-  os << "exec " << commandLine(s) << " --merge\n";
+  os << "exec " << commandLine(s);
+  for (const auto& a : s.merge_args) os << " " << shellQuote(a);
+  os << " --merge\n";
   return os.str();
 }
 

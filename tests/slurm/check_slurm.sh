@@ -82,6 +82,7 @@ state=$(wait_job "$id")
 [ "$(ls cluster_bench/logs/*.log | wc -l)" -eq 4 ] || fail "not 4 logs: $(ls cluster_bench/logs)"
 [ "$(ls cluster_bench/slurm/task-*.out | wc -l)" -eq 3 ] || fail "not 3 task outputs"
 [ -s cluster_bench/report.html ] || fail "no report.html"
+[ "$(ls cluster_bench/figures/*.png | wc -l)" -ge 4 ] || fail "no figures: $(ls cluster_bench)"
 [ "$(ls -d cluster_bench/flights/*/ | wc -l)" -eq 8 ] || fail "not 8 flight views"
 "${compare[@]}" bench local_bench cluster_bench || fail "the Slurm bench differs from the local one"
 

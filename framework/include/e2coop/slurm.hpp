@@ -22,6 +22,7 @@ struct SlurmSubmission {
   /// (and --jobs, from the task's CPUs, unless given) or --merge.
   std::vector<std::string> args;
   bool has_jobs = false;  ///< args hold --jobs
+  std::vector<std::string> merge_args;  ///< added for the merge job only (a bench's --plot)
   int tasks = 1;          ///< array tasks (shards)
   std::vector<std::string> options;  ///< --slurm-opt: sbatch options, one #SBATCH line each
   std::vector<std::string> setup;    ///< --slurm-setup: shell lines run first (module load ...)
