@@ -267,19 +267,18 @@ TEST(CampaignE2CoopRegression, KeepingD_obsFromOneObstacleNeverBuysContactWithAn
 // The 1000-case campaign's closest call with the safeguard shield (seed 534: a 4.1 m/s swarm
 // among obstacles at 7.6 and 8.2 m/s): the shield's escapes from the obstacles it guards led a
 // member to 0.14 m of one it did not guard (not holdable for it). Guarding that one against contact
-// too (shield_contact_unholdable, off by default until measured on the whole campaign) keeps it
+// too (shield_contact_unholdable, the default since 2026-12-21; benchmarks/RESULTS.md) keeps it
 // 5.5 m away.
 TEST(CampaignE2CoopRegression, TheShieldsEscapesKeepOffObstaclesItDoesNotGuard) {
   const Scenario s = randomScenario(534, false);
   ASSERT_TRUE(assessAvoidability(s).avoidable);
-  const Flight guarded = fly(s, 534, {{"shield_contact_unholdable", 1.0}});
+  const Flight guarded = fly(s, 534);
   EXPECT_FALSE(judgeFlight(guarded).collided);
   EXPECT_GT(guarded.metrics.min_obstacle_distance, 3.0);
-  const Flight plain = fly(s, 534);
+  const Flight plain = fly(s, 534, {{"shield_contact_unholdable", 0.0}});
   EXPECT_FALSE(judgeFlight(plain).collided);
   EXPECT_LT(plain.metrics.min_obstacle_distance, 1.0)
-      << "seed 534 no longer shows the close call with the defaults: update this test and the "
-         "shield_contact_unholdable default";
+      << "seed 534 no longer shows the close call without the contact guard: update this test";
 }
 
 TEST(CampaignCommand, ReplayReproducesTheCampaignsRecord) {

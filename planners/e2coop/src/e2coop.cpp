@@ -155,7 +155,7 @@ const ParamTable<E2CoopParams>& E2Coop::parameters() {
           .add("shield_all_seen", &P::shield_all_seen, 1, 0, 1,
                "1: the safeguard shield guards every perceived obstacle (holdable when first seen); "
                "0: only the threats being avoided")
-          .add("shield_contact_unholdable", &P::shield_contact_unholdable, 0, 0, 1,
+          .add("shield_contact_unholdable", &P::shield_contact_unholdable, 1, 0, 1,
                "1: an obstacle the shield does not guard for D_obs (not holdable when first seen) "
                "is still guarded against contact plus obstacle_margin; 0: not guarded at all")
           .add("shield_lost_tolerance", &P::shield_lost_tolerance, 1.0, 0.0, 100.0,
