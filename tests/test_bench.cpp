@@ -16,6 +16,7 @@
 #include <map>
 #include <sstream>
 
+#include "command_output.hpp"
 #include "e2coop/bench.hpp"
 #include "e2coop/bench_runner.hpp"
 #include "e2coop/ompl/benchmark_log.hpp"
@@ -39,15 +40,7 @@ std::string temp(const std::string& name) {
 
 void write(const std::string& path, const std::string& text) { std::ofstream(path) << text; }
 
-std::string capture(const std::string& command, int* status = nullptr) {
-  std::string out;
-  FILE* pipe = ::popen(command.c_str(), "r");
-  char buf[4096];
-  while (pipe && std::fgets(buf, sizeof buf, pipe)) out += buf;
-  const int raw = pipe ? ::pclose(pipe) : -1;
-  if (status) *status = WIFEXITED(raw) ? WEXITSTATUS(raw) : -1;
-  return out;
-}
+using testing_support::capture;
 
 /// A benchmark file over demo_single: E2Coop and PPSO (or `planners`), two speeds, two runs.
 std::string benchFile(const std::string& name, const std::string& planners = "[E2Coop, PPSO]",

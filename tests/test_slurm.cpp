@@ -11,6 +11,7 @@
 #include <fstream>
 #include <sstream>
 
+#include "command_output.hpp"
 #include "e2coop/errors.hpp"
 #include "e2coop/files.hpp"
 #include "e2coop/slurm.hpp"
@@ -30,15 +31,7 @@ std::string temp(const std::string& name) {
   return dir.string();
 }
 
-std::string capture(const std::string& command, int* status = nullptr) {
-  std::string out;
-  FILE* pipe = ::popen(command.c_str(), "r");
-  char buf[4096];
-  while (pipe && std::fgets(buf, sizeof buf, pipe)) out += buf;
-  const int raw = pipe ? ::pclose(pipe) : -1;
-  if (status) *status = WIFEXITED(raw) ? WEXITSTATUS(raw) : -1;
-  return out;
-}
+using testing_support::capture;
 
 SlurmSubmission submission(const std::string& out) {
   SlurmSubmission s;
