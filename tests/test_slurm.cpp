@@ -228,6 +228,9 @@ TEST(SlurmCommand, RefusesWhatCannotWorkWithAOneLineMessage) {
     EXPECT_EQ(said.find('\n'), said.size() - 1) << c.args << "\n" << said;  // one line
   }
   EXPECT_TRUE(fs::exists(dir + "/no_sbatch/slurm/tasks.sbatch"));
+  // A merge into a directory that is not there leaves none behind.
+  EXPECT_FALSE(fs::exists(dir + "/never"));
+  EXPECT_FALSE(fs::exists(dir + "/never_c"));
 }
 
 TEST(SlurmCommand, ScriptOnlyWritesBothScriptsAndSubmitsNothing) {

@@ -400,11 +400,12 @@ BenchRunResult mergeBench(const BenchSpec& spec, const PlannerConfig& config,
   BenchRunResult result;
   result.matrix_points = result.points = all.size();
   result.logs = (fs::path(options.out) / "logs").string();
-  const DirectoryLock lock(options.out, "bench");
+  // Before the lock, which would create a mistyped directory.
   if (!fs::exists(fs::path(result.logs) / "experiment.txt"))
     throw InputError("bench", "--out " + options.out,
                      "expected a directory the shards of this bench wrote into (it has no " +
                          (fs::path(result.logs) / "experiment.txt").string() + ")");
+  const DirectoryLock lock(options.out, "bench");
   claimBenchDirectory(spec, config, registry, options.out);
   removeTemporaries(result.logs);
   removeTemporaries(options.out);

@@ -171,13 +171,14 @@ CampaignResult runCampaign(const CampaignRunOptions& o, const PlannerConfig& con
   std::map<std::pair<std::string, std::uint64_t>, CaseRecord> journaled;
   std::unique_ptr<DirectoryLock> lock;  // the directory is this campaign's until it returns
   if (!o.out.empty()) {
-    // Shards without a merge share the directory (each shard once); anything else has it alone.
-    lock = std::make_unique<DirectoryLock>(o.out, "campaign",
-                                           o.merge || o.merge_only ? "" : part);
+    // Before the lock, which would create a mistyped directory.
     if (o.merge_only && !fs::exists(fs::path(o.out) / "campaign.txt"))
       throw InputError("campaign", "--out " + o.out,
                        "expected a directory the shards of this campaign journaled into (it has no " +
                            (fs::path(o.out) / "campaign.txt").string() + ")");
+    // Shards without a merge share the directory (each shard once); anything else has it alone.
+    lock = std::make_unique<DirectoryLock>(o.out, "campaign",
+                                           o.merge || o.merge_only ? "" : part);
     claimCampaignDirectory(o, config, registry);
     if (o.merge || o.merge_only) removeTemporaries(o.out);  // of an interrupted run: safe
     std::vector<fs::path> journals;
