@@ -11,6 +11,7 @@
 #include <optional>
 #include <sstream>
 #include <thread>
+#include <tuple>
 
 #include "cli.hpp"
 #include "e2coop/bench.hpp"
@@ -150,12 +151,7 @@ BenchOptions parseBench(const std::vector<std::string>& args) {
     } else if (a == "--seed") {
       o.seed = nonNegativeInteger("bench", "--seed", value(i));
     } else if (a == "--shard") {
-      const std::string v = value(i);
-      const auto slash = v.find('/');
-      if (slash == std::string::npos) badOption("--shard", "K/N, got '" + v + "'");
-      o.shard_k = positive("--shard", v.substr(0, slash));
-      o.shard_n = positive("--shard", v.substr(slash + 1));
-      if (o.shard_k > o.shard_n) badOption("--shard", "K <= N, got '" + v + "'");
+      std::tie(o.shard_k, o.shard_n) = parseShard("bench", value(i));
     } else if (!a.empty() && a[0] == '-') {
       badOption(a, "one of --out --jobs --shard --runs --seed --plot --set --no-merge --merge "
                    "--slurm --tasks --slurm-opt --slurm-setup --slurm-script-only");

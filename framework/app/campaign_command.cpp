@@ -7,6 +7,7 @@
 #include <memory>
 #include <sstream>
 #include <thread>
+#include <tuple>
 
 #include "cli.hpp"
 #include "e2coop/campaign.hpp"
@@ -92,17 +93,7 @@ CampaignOptions parseCampaign(const std::vector<std::string>& args) {
     } else if (a == "--out") {
       o.out = value(i);
     } else if (a == "--shard") {
-      const std::string v = value(i);
-      const auto slash = v.find('/');
-      std::uint64_t k = 0, n = 0;
-      if (slash != std::string::npos) {
-        k = unsignedValue("--shard", v.substr(0, slash));
-        n = unsignedValue("--shard", v.substr(slash + 1));
-      }
-      if (k < 1 || n < 1 || k > n || n > 1000000)
-        badOption("--shard", "K/N with 1 <= K <= N, got '" + quoteInput(v) + "'");
-      o.shard_k = int(k);
-      o.shard_n = int(n);
+      std::tie(o.shard_k, o.shard_n) = parseShard("campaign", value(i));
     } else if (a == "--no-merge") {
       o.no_merge = true;
     } else if (a == "--merge") {

@@ -73,6 +73,18 @@ std::uint64_t nonNegativeInteger(const std::string& command, const std::string& 
   badArgument(command, option, "a non-negative integer, got '" + quoteInput(v) + "'");
 }
 
+std::pair<int, int> parseShard(const std::string& command, const std::string& value) {
+  const auto slash = value.find('/');
+  std::uint64_t k = 0, n = 0;
+  if (slash != std::string::npos) {
+    k = nonNegativeInteger(command, "--shard", value.substr(0, slash));
+    n = nonNegativeInteger(command, "--shard", value.substr(slash + 1));
+  }
+  if (k < 1 || n < 1 || k > n || n > 1000000)
+    badArgument(command, "--shard", "K/N with 1 <= K <= N, got '" + quoteInput(value) + "'");
+  return {int(k), int(n)};
+}
+
 int reportError(const std::exception_ptr& error) {
   try {
     std::rethrow_exception(error);

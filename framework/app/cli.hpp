@@ -5,6 +5,7 @@
 #include <cstdint>
 #include <exception>
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace e2coop {
@@ -33,6 +34,9 @@ constexpr int kOk = 0, kFailure = 1, kBadInput = 2, kPluginError = 3;
 /// and the option.
 std::uint64_t nonNegativeInteger(const std::string& command, const std::string& option,
                                  const std::string& value);
+/// A --shard value "K/N" (1 <= K <= N <= 1000000); anything else is bad input naming the
+/// command and --shard.
+std::pair<int, int> parseShard(const std::string& command, const std::string& value);
 /// The command's exit status for an error (an exception in flight), after its one-line message.
 int reportError(const std::exception_ptr& error);
 

@@ -244,10 +244,6 @@ void claimBenchDirectory(const BenchSpec& spec, const PlannerConfig& config,
 
 namespace {
 
-std::string shardPart(int k, int n) {
-  return "shard-" + std::to_string(k) + "-of-" + std::to_string(n);
-}
-
 /// results.db and summary.csv in options.out from the logs of `points` that exist; both stay
 /// empty in `result` (and unwritten) when none does.
 void writeBenchResults(const BenchSpec& spec, const std::vector<BenchPoint>& points,
@@ -322,7 +318,7 @@ BenchRunResult runBench(const BenchSpec& spec, const PlannerConfig& config,
   // The directory is this run's until it returns: a second bench or campaign into it is refused
   // (shards without a merge share it, each shard once).
   const DirectoryLock lock(options.out, "bench",
-                           options.merge ? "" : shardPart(options.shard_k, options.shard_n));
+                           options.merge ? "" : shardName(options.shard_k, options.shard_n));
   claimBenchDirectory(spec, config, registry, options.out);
   if (options.merge) {  // of an interrupted run: safe, nobody else writes here
     removeTemporaries(logs.string());

@@ -11,7 +11,6 @@
 #include <fstream>
 #include <map>
 #include <memory>
-#include <set>
 #include <sstream>
 
 #include "e2coop/bench_runner.hpp"
@@ -163,8 +162,7 @@ CampaignResult runCampaign(const CampaignRunOptions& o, const PlannerConfig& con
   if (o.merge_only && o.out.empty())
     throw InputError("campaign", "--merge", "expected --out DIR, the directory the shards journaled into");
   const bool sharded = o.shard_n > 1;
-  const std::string part =
-      "shard-" + std::to_string(o.shard_k) + "-of-" + std::to_string(o.shard_n);
+  const std::string part = shardName(o.shard_k, o.shard_n);
 
   // The output directory first: a campaign that cannot keep its records does not fly.
   std::unique_ptr<Journal> journal;

@@ -238,6 +238,10 @@ int lockFile(const std::string& path, int how, const std::string& command, const
 
 }  // namespace
 
+std::string shardName(int k, int n) {
+  return "shard-" + std::to_string(k) + "-of-" + std::to_string(n);
+}
+
 DirectoryLock::DirectoryLock(const std::string& dir, const std::string& command,
                              const std::string& part) {
   createOutputDirectory(dir, command);

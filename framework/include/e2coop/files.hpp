@@ -88,6 +88,9 @@ std::string hex64(std::uint64_t value);
 /// (a merge, an unsharded run) and shared ones exclude each other. Throws InputError("COMMAND",
 /// "--out DIR", ...): DIR cannot be created or is not a directory, or another e2coop command
 /// (bench, campaign, run --out) is using it.
+/// "shard-K-of-N": what a shard's lock part (DirectoryLock) and a campaign shard's journal are named.
+std::string shardName(int k, int n);
+
 class DirectoryLock {
  public:
   DirectoryLock(const std::string& dir, const std::string& command, const std::string& part = "");
