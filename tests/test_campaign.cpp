@@ -281,6 +281,26 @@ TEST(CampaignE2CoopRegression, TheShieldsEscapesKeepOffObstaclesItDoesNotGuard) 
       << "seed 534 no longer shows the close call without the contact guard: update this test";
 }
 
+// The 1000-case campaign's seed 534 after the contact guard: member 6 is between two crossers
+// (7.6 and 8.2 m/s) converging on it from both sides. Each encounter alone could hold D_obs when it
+// started, so its violations count as feasible; by the joint criterion (docs/safety.md) no
+// manoeuvre held D_obs from both once the second was detected, and none counts.
+TEST(CampaignE2CoopRegression, APincerOfTwoCrossersIsFeasibleAloneButNotJointly) {
+  const Scenario s = randomScenario(534, false);
+  const Flight f = fly(s, 534);
+  EXPECT_GT(f.metrics.feasible_obstacle_violations, 0)
+      << "seed 534 no longer breaks D_obs in an encounter feasible alone: update this test";
+  EXPECT_EQ(f.metrics.jointly_feasible_obstacle_violations, 0);
+  int member_steps = 0, member_joint = 0;
+  for (const auto& u : f.metrics.uavs) {
+    member_steps += u.feasible_obstacle_violations;
+    member_joint += u.jointly_feasible_obstacle_violations;
+    EXPECT_LE(u.jointly_feasible_obstacle_violations, u.feasible_obstacle_violations);
+  }
+  EXPECT_GT(member_steps, 0);
+  EXPECT_EQ(member_joint, 0);
+}
+
 TEST(CampaignCommand, ReplayReproducesTheCampaignsRecord) {
   const std::string out = tempDir("run"), replay = tempDir("replay");
   fs::remove_all(out);

@@ -3,6 +3,7 @@
 #include <cmath>
 
 #include "e2coop/arc.hpp"
+#include "e2coop/feasibility.hpp"
 #include "e2coop/rng.hpp"
 #include "e2coop/planners/e2coop.hpp"
 #include "e2coop/planners/e2coop_adjustment.hpp"
@@ -473,6 +474,125 @@ TEST(E2CoopPlanner, OfTwoMembersWhosePlansConflictOnlyTheOneThatGivesWayPlansAga
   EXPECT_FALSE(same(yielding[1], first[1]));  // member 1 plans again
   EXPECT_FALSE(same(both[0], first[0]));      // without the rule both do
   EXPECT_FALSE(same(both[1], first[1]));
+}
+
+/// One avoiding member at the origin flying east at 10 m/s and one obstacle, at planning step
+/// `step`.
+SwarmView oneMemberView(int step, const ObstacleState& o) {
+  SwarmView view;
+  view.step = step;
+  view.time = 0.2 * step;
+  UavState m;
+  m.speed = 10;
+  view.members = {m};
+  view.previous_arcs = {{m.position - Vec2(2, 0), 0.0, 0.0, 2.0}};
+  view.modes = {Mode::Avoiding};
+  view.obstacles = {o};
+  view.threats = {0};
+  return view;
+}
+
+/// Whether the criterion holds D_obs (context(1): 5 m, radii 0.5 and 0.3 m) for the member of
+/// oneMemberView from obstacle `o`.
+bool holdableFromOrigin(const ObstacleState& o) {
+  EncounterLimits limits;
+  limits.required_distance = 5.0 + 0.5 + 0.3;
+  return canHoldSafeguard({{0, 0}, 0.0, 10.0, o.position, o.velocity, {}, {}}, limits);
+}
+
+// Under imperfect sensing a track starts at rest: an obstacle first seen standing 40 m ahead is
+// holdable, but it is a 30 m/s head-on closer. Judged again on the first sight's geometry with the
+// velocity its track settles to (shield_rejudge_speed), it is not.
+TEST(E2CoopPlanner, AHoldabilityJudgedOnATrackAtRestIsJudgedAgainOnceItsVelocitySettles) {
+  ObstacleState o;
+  o.radius = 0.5;
+  o.position = {40, 1};
+  ObstacleState closing = o;
+  closing.velocity = {-30, 0};
+  ASSERT_TRUE(holdableFromOrigin(o));
+  ASSERT_FALSE(holdableFromOrigin(closing));
+  for (double rejudge : {0.0, 0.5}) {
+    E2Coop planner;
+    E2Coop::Params p = E2Coop::parameters().defaults();
+    p.shield_rejudge_speed = rejudge;
+    planner.configure(p);
+    planner.reset(context(1), 1);
+    std::vector<Arc> arcs(1);
+    planner.plan(oneMemberView(0, o), arcs);
+    EXPECT_TRUE(planner.guardsForD_obs(0, 0));
+    // The next step's view: the track's velocity has moved by less than the tolerance.
+    ObstacleState settling = o;
+    settling.velocity = {-0.4, 0};
+    planner.plan(oneMemberView(1, settling), arcs);
+    EXPECT_TRUE(planner.guardsForD_obs(0, 0));
+    planner.plan(oneMemberView(2, closing), arcs);
+    EXPECT_EQ(planner.guardsForD_obs(0, 0), rejudge == 0.0) << "shield_rejudge_speed " << rejudge;
+  }
+}
+
+// A crosser first seen too close to hold D_obs from; two steps later it has passed and recedes:
+// with shield_rejudge_unholdable the member guards it for D_obs from then on.
+TEST(E2CoopPlanner, AnEncounterThatBecomesHoldableIsGuardedFromThenOn) {
+  ObstacleState o;
+  o.radius = 0.5;
+  o.position = {8, -6};
+  o.velocity = {0, 10};
+  ObstacleState passed = o;
+  passed.position = {30, 40};
+  ASSERT_FALSE(holdableFromOrigin(o));
+  ASSERT_TRUE(holdableFromOrigin(passed));
+  for (int rejudge : {0, 1}) {
+    E2Coop planner;
+    E2Coop::Params p = E2Coop::parameters().defaults();
+    p.shield_rejudge_unholdable = rejudge;
+    planner.configure(p);
+    planner.reset(context(1), 1);
+    std::vector<Arc> arcs(1);
+    planner.plan(oneMemberView(0, o), arcs);
+    EXPECT_FALSE(planner.guardsForD_obs(0, 0));
+    planner.plan(oneMemberView(1, passed), arcs);
+    EXPECT_EQ(planner.guardsForD_obs(0, 0), rejudge == 1) << "rejudge " << rejudge;
+  }
+}
+
+// shield_noise_margin: an obstacle whose view moves exactly as the simulator steps it (perfect
+// sensing) gets no margin, and the planner flies exactly the arcs it flies without the parameter;
+// once its view jumps (a noisy track), the margin is kept from it.
+TEST(E2CoopPlanner, TheNoiseMarginIsKeptOnlyFromAnObstacleWhoseViewJumps) {
+  auto fly = [](double margin, double jump) {
+    E2Coop planner;
+    E2Coop::Params p = E2Coop::parameters().defaults();
+    p.shield_noise_margin = margin;
+    planner.configure(p);
+    planner.reset(context(1), 1);
+    ObstacleState o;
+    o.radius = 0.5;
+    o.position = {16, -12};
+    o.velocity = {-2, 6};
+    std::vector<Arc> arcs(1), flown;
+    std::vector<double> margins;
+    for (int step = 0; step < 12; ++step) {
+      ObstacleState seen = o;
+      if (step == 6) seen.position.x() += jump;
+      planner.plan(oneMemberView(step, seen), arcs);
+      flown.push_back(arcs[0]);
+      margins.push_back(planner.noiseMargin(0));
+      o.position += o.velocity * 0.2;  // the simulator's step
+    }
+    return std::make_pair(flown, margins);
+  };
+  const auto plain = fly(0.0, 0.0), steady = fly(4.0, 0.0), noisy = fly(4.0, 0.05);
+  bool differs = false;
+  for (std::size_t k = 0; k < plain.first.size(); ++k) {
+    EXPECT_EQ(steady.second[k], 0.0) << "step " << k;
+    EXPECT_EQ(plain.first[k].heading, steady.first[k].heading) << "step " << k;
+    EXPECT_EQ(plain.first[k].curvature, steady.first[k].curvature) << "step " << k;
+    EXPECT_EQ(plain.first[k].length, steady.first[k].length) << "step " << k;
+    EXPECT_EQ(noisy.second[k], k < 6 ? 0.0 : 4.0) << "step " << k;
+    differs = differs || noisy.first[k].heading != plain.first[k].heading ||
+              noisy.first[k].curvature != plain.first[k].curvature;
+  }
+  EXPECT_TRUE(differs) << "the 4 m margin changed no arc: move the obstacle nearer the member";
 }
 
 TEST(E2CoopPlanner, SameSeedSameArcs) {

@@ -109,5 +109,27 @@ TEST(Feasibility, ABuildingMetOnlyAfterThePassDoesNotCount) {
   EXPECT_FALSE(canHoldSafeguard(e, limits(16)));
 }
 
+// The joint criterion (Encounter::others): a standing obstacle 60 m ahead is avoided by turning
+// either way. Two obstacles flying along with the member 17 m to each side (16 m required) each
+// leave the turn away from them; together they leave no manoeuvre of the family.
+TEST(Feasibility, TwoObstaclesEachAvoidableAloneCanCloseEveryEscapeTogether) {
+  const Encounter ahead = headOn(60, 0);
+  EXPECT_TRUE(canHoldSafeguard(ahead, limits(16)));
+  const Encounter::Other left{Vec2(0, 17), Vec2(10, 0), 16.0}, right{Vec2(0, -17), Vec2(10, 0), 16.0};
+  for (const auto& escort : {left, right}) {
+    Encounter with = ahead;
+    with.others = {escort};
+    EXPECT_TRUE(canHoldSafeguard(with, limits(16))) << "escort at " << escort.position.y();
+  }
+  Encounter pincer = ahead;
+  pincer.others = {left, right};
+  EXPECT_FALSE(canHoldSafeguard(pincer, limits(16)));
+  // One far off the route changes nothing.
+  Encounter far = ahead;
+  far.others = {{Vec2(-200, 300), Vec2(0, 0), 16.0}};
+  EXPECT_TRUE(canHoldSafeguard(far, limits(16)));
+  EXPECT_EQ(bestSafeguardDistance(far, limits(16)), bestSafeguardDistance(ahead, limits(16)));
+}
+
 }  // namespace
 }  // namespace e2coop

@@ -110,6 +110,27 @@ TEST(FeasibleViolations, AStandingObstacleAheadHeldOnIsTheFlightsFault) {
   EXPECT_GT(f.metrics.obstacle_violations, 0);
   EXPECT_EQ(f.metrics.feasible_obstacle_violations, f.metrics.obstacle_violations);
   EXPECT_EQ(f.metrics.uavs.at(0).feasible_obstacle_violations, f.metrics.uavs.at(0).obstacle_violations);
+  // One obstacle: the joint criterion has no other to add and agrees.
+  EXPECT_EQ(f.metrics.jointly_feasible_obstacle_violations, f.metrics.feasible_obstacle_violations);
+  EXPECT_EQ(f.metrics.uavs.at(0).jointly_feasible_obstacle_violations,
+            f.metrics.uavs.at(0).feasible_obstacle_violations);
+}
+
+// Two more obstacles flying along with the member 17 m to each side of its route (d_obs 16 m
+// between centres with the radii): the one ahead was feasible alone, but no turn keeps clear of
+// both escorts, so by the joint criterion none of its violations counts.
+TEST(FeasibleViolations, AnObstacleAheadBetweenTwoEscortsIsNotJointlyFeasible) {
+  HoldCourse planner;
+  const Flight alone = fly("obstacles: [{position: [200, 0], speed: 0, heading_deg: 0}]\n", planner);
+  ASSERT_GT(alone.metrics.jointly_feasible_obstacle_violations, 0);
+  HoldCourse again;
+  const Flight escorted = fly(
+      "obstacles: [{position: [200, 0], speed: 0, heading_deg: 0},\n"
+      "            {position: [0, 17.5], speed: 10, heading_deg: 0},\n"
+      "            {position: [0, -17.5], speed: 10, heading_deg: 0}]\n",
+      again);
+  EXPECT_GT(escorted.metrics.feasible_obstacle_violations, 0);
+  EXPECT_EQ(escorted.metrics.jointly_feasible_obstacle_violations, 0);
 }
 
 TEST(FeasibleViolations, AFastObstacleSeenTooLateIsNot) {

@@ -327,12 +327,13 @@ std::string campaignReport(const CampaignRunOptions& o, const CampaignResult& re
   }
   os << "| planner | scenarios | avoidable | collisions (cases) | collisions, avoidable | "
         "hit obstacle / member / building (cases) | D_obs violated (cases) | "
-        "D_obs violated where holdable (cases) | D_v2v violated (cases) | goal reached | NaN/inf | "
-        "not completed |\n";
-  os << "|---|---|---|---|---|---|---|---|---|---|---|---|\n";
+        "D_obs violated where holdable (cases) | where jointly holdable (cases) | D_v2v violated "
+        "(cases) | goal reached | NaN/inf | not completed |\n";
+  os << "|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
   for (const auto& name : result.planners) {
     const auto& v = result.cases.at(name);
-    std::size_t avoidable = 0, coll = 0, coll_av = 0, ov = 0, fov = 0, uv = 0, goal = 0, nf = 0;
+    std::size_t avoidable = 0, coll = 0, coll_av = 0, ov = 0, fov = 0, jov = 0, uv = 0, goal = 0,
+                nf = 0;
     std::size_t bad = 0;
     std::size_t h_obs = 0, h_uav = 0, h_static = 0;
     for (const auto& r : v) {
@@ -349,13 +350,15 @@ std::string campaignReport(const CampaignRunOptions& o, const CampaignResult& re
       h_static += r.hits(EpisodeKind::CollisionStatic) > 0;
       ov += c.obstacle_violation;
       fov += r.metrics.feasible_obstacle_violations > 0;
+      jov += r.metrics.jointly_feasible_obstacle_violations > 0;
       uv += c.uav_violation;
       goal += c.reached_goal;
       nf += c.non_finite;
     }
     os << "| " << name << " | " << v.size() << " | " << avoidable << " | " << coll << " | "
        << coll_av << " | " << h_obs << " / " << h_uav << " / " << h_static << " | " << ov << " | "
-       << fov << " | " << uv << " | " << goal << " | " << nf << " | " << bad << " |\n";
+       << fov << " | " << jov << " | " << uv << " | " << goal << " | " << nf << " | " << bad
+       << " |\n";
   }
   os << "\nFailing cases (collision, NaN/inf or not completed); (A) = avoidable:\n";
   bool any = false;
@@ -389,7 +392,7 @@ std::string campaignCasesCsv(const CampaignResult& result) {
   os << "planner,seed,avoidable,completed,collisions,obstacle_violations,uav_violations,"
         "reached_goal,non_finite,min_obstacle_distance,min_uav_distance,steps,turning_energy,"
         "hit_obstacle_episodes,hit_uav_episodes,hit_static_episodes,feasible_obstacle_violations,"
-        "avoidance_energy\n";
+        "avoidance_energy,jointly_feasible_obstacle_violations\n";
   for (const auto& name : result.planners) {
     for (const auto& r : result.cases.at(name)) {
       const FlightMetrics& m = r.metrics;
@@ -400,7 +403,8 @@ std::string campaignCasesCsv(const CampaignResult& result) {
          << real(c.min_uav_distance) << "," << m.steps << "," << real(m.turning_energy) << ","
          << r.hits(EpisodeKind::CollisionObstacle) << "," << r.hits(EpisodeKind::CollisionUav)
          << "," << r.hits(EpisodeKind::CollisionStatic) << "," << m.feasible_obstacle_violations
-         << "," << real(m.avoidance_energy) << "\n";
+         << "," << real(m.avoidance_energy) << "," << m.jointly_feasible_obstacle_violations
+         << "\n";
     }
   }
   return os.str();

@@ -72,6 +72,9 @@ double familyBest(const Encounter& e, const EncounterLimits& l, double stop_at) 
         const Vec2 p = flown(e, dt, rate, tau, t);
         const Vec2 o = e.obstacle + e.obstacle_velocity * t;
         least = std::min(least, (p - o).norm());
+        for (const auto& other : e.others)
+          if ((p - (other.position + other.velocity * t)).norm() < other.required_distance)
+            least = -1.0;  // breaks another obstacle's distance: not a manoeuvre that holds
         if (e.buildings && t <= until && t > clear_until) {
           const double c = e.buildings(p);
           if (!(c > 0.0)) least = -1.0;  // into a building: not a manoeuvre the member has

@@ -157,6 +157,12 @@ const std::vector<MetricDecl>& flightMetricDecls() {
        "of those, the pairs whose encounter could have held `safety.d_obs` when it started "
        "(feasibility.hpp): the violations a planner is to blame for",
        &M::feasible_obstacle_violations, logged},
+      {"jointly_feasible_obstacle_violations", "count",
+       "of those, the pairs whose encounter could have held `safety.d_obs` from its obstacle and, "
+       "with the same manoeuvre, from every other obstacle the swarm had detected (the joint "
+       "criterion, feasibility.hpp; judged when the encounter started and whenever another "
+       "obstacle was first detected)",
+       &M::jointly_feasible_obstacle_violations, logged},
       {"infeasible_shortfall", "m",
        "over the encounters that could not hold `safety.d_obs` when they started: the most a "
        "member came closer (surface to surface) than the best manoeuvre of the criterion's family "
@@ -229,6 +235,10 @@ const std::vector<UavMetricDecl>& uavMetricDecls() {
       {"feasible_obstacle_violations", "steps",
        "of those, steps with an obstacle whose encounter could have held `safety.d_obs`",
        &U::feasible_obstacle_violations},
+      {"jointly_feasible_obstacle_violations", "steps",
+       "of those, steps with an obstacle whose encounter could have held `safety.d_obs` by the "
+       "joint criterion",
+       &U::jointly_feasible_obstacle_violations},
       {"uav_violations", "steps",
        "steps in which it came closer than `safety.d_v2v` to another member, surface to surface",
        &U::uav_violations},

@@ -425,9 +425,11 @@ class Simulator::Recorder {
   /// violation (a collision) in the step when its least distance over the step is below the
   /// safeguard distance (below 0); the episode starts at the first moment it is.
   /// `feasible[i][j]`: whether member i could hold d_obs from obstacle j when their encounter
-  /// started (1), could not (0), or the encounter has not started (-1: counted as not feasible).
+  /// started (1), could not (0), or the encounter has not started (-1: counted as not feasible);
+  /// `joint[i][j]` the same by the joint criterion.
   void sweep(double t0, const std::vector<Arc>& arcs, const std::vector<ObstacleState>& obstacles,
-             const World& world, const std::vector<std::vector<signed char>>& feasible) {
+             const World& world, const std::vector<std::vector<signed char>>& feasible,
+             const std::vector<std::vector<signed char>>& joint) {
     const double dt = scenario_.time_step, r_uav = scenario_.swarm.uav_radius;
     const double d_obs = scenario_.safety.d_obs, d_v2v = scenario_.safety.d_v2v;
     const std::size_t n = arcs.size();
@@ -448,7 +450,7 @@ class Simulator::Recorder {
       }
     }
     std::vector<bool> obs_violation(n, false), uav_violation(n, false), collided(n, false);
-    std::vector<bool> feasible_violation(n, false);
+    std::vector<bool> feasible_violation(n, false), joint_violation(n, false);
     for (std::size_t i = 0; i < n; ++i) {
       UavMetrics& u = uavs_[i];
       for (std::size_t j = 0; j < obstacles.size(); ++j) {
@@ -461,6 +463,10 @@ class Simulator::Recorder {
           if (feasible[i][j] == 1) {
             feasible_violation[i] = true;
             ++flight_.metrics.feasible_obstacle_violations;
+          }
+          if (joint[i][j] == 1) {
+            joint_violation[i] = true;
+            ++flight_.metrics.jointly_feasible_obstacle_violations;
           }
           episode(EpisodeKind::ObstacleViolation, int(i), int(j), t0 + p.violation * dt, p.surface);
         }
@@ -499,6 +505,7 @@ class Simulator::Recorder {
     for (std::size_t i = 0; i < n; ++i) {
       uavs_[i].obstacle_violations += obs_violation[i] ? 1 : 0;
       uavs_[i].feasible_obstacle_violations += feasible_violation[i] ? 1 : 0;
+      uavs_[i].jointly_feasible_obstacle_violations += joint_violation[i] ? 1 : 0;
       uavs_[i].uav_violations += uav_violation[i] ? 1 : 0;
       uavs_[i].collisions += collided[i] ? 1 : 0;
     }
@@ -613,6 +620,8 @@ Simulator::Simulator(const Scenario& scenario, LocalPlanner& planner, std::uint6
     perception_ = std::make_unique<Perception>(scenario, n, obstacles_.size(), seed);
   active_.assign(obstacles_.size(), false);
   encounters_.assign(n, std::vector<signed char>(obstacles_.size(), -1));
+  joint_ = encounters_;
+  ever_detected_.assign(obstacles_.size(), false);
   predicted_best_.assign(n, std::vector<double>(obstacles_.size(), std::nan("")));
   modes_.assign(n, Mode::Nominal);
 
@@ -745,25 +754,15 @@ void Simulator::updateThreats() {
     active_[j] = detected_[j] && (triggered || (active_[j] && anyone_before));
     if (!active_[j]) continue;
     // The encounter starts: could each member still hold d_obs from here (feasibility.hpp)? Judged
-    // on the true states, once per (member, obstacle).
+    // on the true states, once per (member, obstacle): alone, and jointly with the other obstacles.
     for (std::size_t i = 0; i < members_.size(); ++i) {
       if (encounters_[i][j] >= 0) continue;
-      Encounter e;
-      e.member = members_[i].position;
-      e.heading = members_[i].heading;
-      e.speed = members_[i].speed;
-      e.obstacle = obstacles_[j].position;
-      e.obstacle_velocity = obstacles_[j].velocity;
-      if (world_.hasStaticObstacles())
-        e.buildings = [this](const Vec2& p) {
-          return world_.staticClearance(p, scenario_.swarm.uav_radius);
-        };
-      EncounterLimits limits;
-      limits.required_distance =
-          scenario_.safety.d_obs + obstacles_[j].radius + scenario_.swarm.uav_radius;
-      limits.max_turn_rate = context_.max_turn_rate;
-      limits.time_step = scenario_.time_step;
+      const EncounterLimits limits = encounterLimits(j);
+      const Encounter e = encounterNow(i, j, false);
       encounters_[i][j] = canHoldSafeguard(e, limits) ? 1 : 0;
+      joint_[i][j] = 0;
+      if (encounters_[i][j] == 1)
+        joint_[i][j] = canHoldSafeguard(encounterNow(i, j, true), limits) ? 1 : 0;
       if (encounters_[i][j] == 0 && reference_energy_)
         predicted_best_[i][j] = bestSafeguardDistance(e, limits) - obstacles_[j].radius -
                                 scenario_.swarm.uav_radius;
@@ -771,6 +770,53 @@ void Simulator::updateThreats() {
     for (std::size_t i = 0; i < members_.size(); ++i)
       if (!passed[i]) modes_[i] = Mode::Avoiding;
   }
+  // An obstacle the swarm detects for the first time may leave no manoeuvre that holds d_obs from
+  // it and from an obstacle a member is already avoiding: each such encounter that still holds
+  // jointly, with the member outside d_obs, is judged again from here.
+  for (std::size_t k = 0; k < obstacles_.size(); ++k) {
+    if (!detected_[k] || ever_detected_[k]) continue;
+    ever_detected_[k] = true;
+    for (std::size_t i = 0; i < members_.size(); ++i)
+      for (std::size_t j = 0; j < obstacles_.size(); ++j) {
+        if (j == k || joint_[i][j] != 1 || !active_[j]) continue;
+        const EncounterLimits limits = encounterLimits(j);
+        if ((members_[i].position - obstacles_[j].position).norm() < limits.required_distance)
+          continue;  // already inside d_obs: as it was judged
+        if (!canHoldSafeguard(encounterNow(i, j, true), limits)) joint_[i][j] = 0;
+      }
+  }
+}
+
+EncounterLimits Simulator::encounterLimits(std::size_t j) const {
+  EncounterLimits limits;
+  limits.required_distance =
+      scenario_.safety.d_obs + obstacles_[j].radius + scenario_.swarm.uav_radius;
+  limits.max_turn_rate = context_.max_turn_rate;
+  limits.time_step = scenario_.time_step;
+  return limits;
+}
+
+Encounter Simulator::encounterNow(std::size_t i, std::size_t j, bool joint) const {
+  Encounter e;
+  e.member = members_[i].position;
+  e.heading = members_[i].heading;
+  e.speed = members_[i].speed;
+  e.obstacle = obstacles_[j].position;
+  e.obstacle_velocity = obstacles_[j].velocity;
+  if (world_.hasStaticObstacles())
+    e.buildings = [this](const Vec2& p) {
+      return world_.staticClearance(p, scenario_.swarm.uav_radius);
+    };
+  if (joint)
+    for (std::size_t k = 0; k < obstacles_.size(); ++k) {
+      if (k == j || !detected_[k]) continue;
+      const double required =
+          scenario_.safety.d_obs + obstacles_[k].radius + scenario_.swarm.uav_radius;
+      // One the member is already inside d_obs of is judged by its own encounter.
+      if ((members_[i].position - obstacles_[k].position).norm() < required) continue;
+      e.others.push_back({obstacles_[k].position, obstacles_[k].velocity, required});
+    }
+  return e;
 }
 
 void Simulator::streamSamplesTo(SampleSink* sink) { recorder_->streamTo(sink); }
@@ -863,7 +909,7 @@ bool Simulator::step() {
     previous_arcs_[i] = arc;
   }
   // Safety over the step, from the state at its start: previous_arcs_ are the arcs just flown.
-  if (reference_energy_) recorder_->sweep(time_, previous_arcs_, obstacles_, world_, encounters_);
+  if (reference_energy_) recorder_->sweep(time_, previous_arcs_, obstacles_, world_, encounters_, joint_);
   for (auto& o : obstacles_) o.position += o.velocity * dt;
   time_ = double(++steps_) * dt;
 

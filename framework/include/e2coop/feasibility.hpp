@@ -10,12 +10,14 @@
 // to a half circle, in steps of two planning steps), then fly straight. A manoeuvre that would take
 // the member into a building before its closest approach to the obstacle is over does not count
 // (Encounter::buildings; the member is free to turn back to its route once the obstacle is
-// receding). Other members and other obstacles are ignored. The family is not every possible
-// path, so the test is sufficient, not necessary: "infeasible" means no manoeuvre of the family
-// holds it, and a violation in such an encounter is not counted against the planner's feasible
-// record.
+// receding). Other members are ignored; other obstacles are ignored unless the encounter lists
+// them (Encounter::others: the joint criterion, which asks one manoeuvre to keep its distance from
+// every one of them as well). The family is not every possible path, so the test is sufficient,
+// not necessary: "infeasible" means no manoeuvre of the family holds it, and a violation in such
+// an encounter is not counted against the planner's feasible record.
 
 #include <functional>
+#include <vector>
 
 #include "e2coop/types.hpp"
 
@@ -31,6 +33,15 @@ struct Encounter {
   /// radius; <= 0 is contact), or empty when there are none. It is queried sparsely: a clearance c
   /// is taken to hold for the next c / speed seconds of flight.
   std::function<double(const Vec2&)> buildings;
+  /// Another obstacle the manoeuvre must keep `required_distance` (centre to centre, m) from over
+  /// the same horizon, at constant velocity.
+  struct Other {
+    Vec2 position{0, 0};
+    Vec2 velocity{0, 0};
+    double required_distance = 0.0;
+  };
+  /// The joint criterion's other obstacles (empty: the obstacle alone).
+  std::vector<Other> others;
 };
 
 struct EncounterLimits {
@@ -44,7 +55,8 @@ struct EncounterLimits {
 bool canHoldSafeguard(const Encounter& encounter, const EncounterLimits& limits);
 
 /// The best the family can do: the largest least centre distance (m) any of its manoeuvres keeps
-/// from the start of the encounter over the same horizon. At least required_distance exactly when
+/// from the start of the encounter over the same horizon (of those that keep the others' distances,
+/// when the encounter lists others). At least required_distance exactly when
 /// canHoldSafeguard is true (it is then that distance or more); for an infeasible encounter, the
 /// closest approach a planner could not have avoided within the family.
 double bestSafeguardDistance(const Encounter& encounter, const EncounterLimits& limits);

@@ -22,6 +22,8 @@ struct UavMetrics {
   int collisions = 0;           ///< steps in which this UAV's body touched another body
   int obstacle_violations = 0;  ///< steps in which it was closer than d_obs to an obstacle
   int feasible_obstacle_violations = 0;  ///< of those, steps where holding d_obs was feasible
+  /// of those, steps where holding it was feasible by the joint criterion (feasibility.hpp)
+  int jointly_feasible_obstacle_violations = 0;
   int uav_violations = 0;       ///< steps in which it was closer than d_v2v to another member
   double min_obstacle_distance = kInfinity;  ///< m, centre to obstacle centre
   double min_uav_distance = kInfinity;       ///< m, centre to centre
@@ -92,6 +94,9 @@ struct FlightMetrics {
   int obstacle_violations = 0;  ///< (member, obstacle) pairs inside d_obs, summed over steps
   /// Of those, the pairs whose encounter could have held d_obs (feasibility.hpp).
   int feasible_obstacle_violations = 0;
+  /// Of those, the pairs whose encounter could also have held d_obs jointly with the other
+  /// obstacles detected (the joint criterion, feasibility.hpp).
+  int jointly_feasible_obstacle_violations = 0;
   /// m: over the encounters that could not hold d_obs, the most a member came closer (surface to
   /// surface) than the best manoeuvre of the criterion's family would have kept (0: never).
   double infeasible_shortfall = 0.0;

@@ -12,6 +12,7 @@
 #include "e2coop/energy.hpp"
 #include "e2coop/local_planner.hpp"
 #include "e2coop/metrics.hpp"
+#include "e2coop/feasibility.hpp"
 #include "e2coop/scenario.hpp"
 #include "e2coop/swarm_view.hpp"
 #include "e2coop/world.hpp"
@@ -168,6 +169,17 @@ class Simulator {
   /// Per member and obstacle: could the member hold d_obs when the encounter started (1), not
   /// (0), not started yet (-1).
   std::vector<std::vector<signed char>> encounters_;
+  /// The same, by the joint criterion: the member could hold d_obs from this obstacle and, with the
+  /// same manoeuvre, from every other obstacle the swarm had detected and it was outside d_obs of
+  /// (judged when the encounter started, and again, while it holds, whenever the swarm detects
+  /// another obstacle); 0 wherever encounters_ is 0.
+  std::vector<std::vector<signed char>> joint_;
+  std::vector<bool> ever_detected_;  ///< per obstacle: detected by the swarm at some step
+  /// Member i's encounter with obstacle j from the present true states (its buildings and, with
+  /// `joint`, the other obstacles of the joint criterion).
+  Encounter encounterNow(std::size_t i, std::size_t j, bool joint) const;
+  /// The criterion's limits for obstacle j (d_obs plus both radii, the guidance's turn rate).
+  EncounterLimits encounterLimits(std::size_t j) const;
   /// Per member and obstacle whose encounter could not hold d_obs: the surface distance the best
   /// manoeuvre of the criterion's family keeps (bestSafeguardDistance); NaN otherwise.
   std::vector<std::vector<double>> predicted_best_;

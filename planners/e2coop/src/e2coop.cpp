@@ -158,6 +158,18 @@ const ParamTable<E2CoopParams>& E2Coop::parameters() {
           .add("shield_contact_unholdable", &P::shield_contact_unholdable, 1, 0, 1,
                "1: an obstacle the shield does not guard for D_obs (not holdable when first seen) "
                "is still guarded against contact plus obstacle_margin; 0: not guarded at all")
+          .add("shield_rejudge_speed", &P::shield_rejudge_speed, 0.5, 0.0, 100.0,
+               "m/s: when an obstacle's perceived velocity has moved this much from the one its "
+               "holdability was judged on (a track that began at rest), judge it again on the "
+               "first sight's geometry with the new velocity; 0: judged once, at first sight")
+          .add("shield_rejudge_unholdable", &P::shield_rejudge_unholdable, 0, 0, 1,
+               "1: an obstacle judged not holdable is judged again at every step, from the "
+               "member's present state, and guarded for D_obs from the first step it is holdable; "
+               "0: not holdable for the rest of the encounter")
+          .add("shield_noise_margin", &P::shield_noise_margin, 0.0, 0.0, 100.0,
+               "m: the safeguard shield keeps this much farther from an obstacle once the swarm's "
+               "view of it has jumped (it was more than 1 um from where the previous step's view, "
+               "flown on, put it: a noisy track; never under perfect sensing)")
           .add("shield_lost_tolerance", &P::shield_lost_tolerance, 1.0, 0.0, 100.0,
                "m: where no escape is left, the safeguard shield keeps the planned arc unless its "
                "best escape comes this much closer to a threat than the best candidate's")
@@ -181,6 +193,7 @@ void E2Coop::reset(const PlanningContext& context, std::uint64_t seed) {
   vehicle_ = EnergyModel(context.vehicle);
   rngs_.clear();
   holdable_.clear();
+  jitter_.clear();
   for (std::size_t i = 0; i < context.formation_offsets.size(); ++i)
     rngs_.emplace_back(Rng::derive(seed, i));
 }
@@ -507,8 +520,35 @@ EnvironmentField E2Coop::fieldFor(const SwarmView& view) const {
                                      fieldParams());
 }
 
+void E2Coop::updateJitter(const SwarmView& view) {
+  // m: a jump of the view beyond rounding (the simulator's own step is repeated to the bit here,
+  // but a build that contracts the multiply-add differently may round differently).
+  constexpr double kJump = 1e-6;
+  const double dt = context_.time_step;
+  for (const auto& o : view.obstacles) {
+    TrackJitter& t = jitter_[o.id];
+    if (t.step >= 0 && t.step == view.step - 1 &&
+        (o.position - (t.position + t.velocity * dt)).norm() > kJump)
+      t.noisy = true;
+    t.step = view.step;
+    t.position = o.position;
+    t.velocity = o.velocity;
+  }
+}
+
+bool E2Coop::guardsForD_obs(int member, int obstacle) const {
+  const auto it = holdable_.find({member, obstacle});
+  return it == holdable_.end() || it->second.holdable;
+}
+
+double E2Coop::noiseMargin(int obstacle) const {
+  const auto it = jitter_.find(obstacle);
+  return it != jitter_.end() && it->second.noisy ? params_.shield_noise_margin : 0.0;
+}
+
 void E2Coop::plan(const SwarmView& view, std::vector<Arc>& arcs) {
   const std::size_t n = view.members.size();
+  if (params_.shield_noise_margin > 0.0) updateJitter(view);
   const EnvironmentField field = fieldFor(view);
   std::vector<ObstacleState> threats;
   for (int j : view.threats) threats.push_back(view.obstacles[std::size_t(j)]);
@@ -688,17 +728,41 @@ void E2Coop::plan(const SwarmView& view, std::vector<Arc>& arcs) {
     for (std::size_t i = 0; i < n; ++i)
       for (const auto& o : guarded) {
         const auto key = std::make_pair(view.members[i].id, o.id);
-        if (holdable_.count(key) != 0) continue;
-        const UavState& m = view.members[i];
+        const auto seen = holdable_.find(key);
+        // A tracked obstacle is first seen at rest (its track's velocity starts at 0) and its
+        // velocity settles over the next steps: judged on the first sight's geometry again once
+        // the velocity has moved (never under perfect sensing, where it is right from the start).
+        const bool rejudge = seen != holdable_.end() && params_.shield_rejudge_speed > 0.0 &&
+                             params_.shield_holdable_only != 0 &&
+                             (o.velocity - seen->second.velocity).norm() >
+                                 params_.shield_rejudge_speed;
+        // One not holdable when first seen may become holdable later (the member has turned, or
+        // the obstacle has passed in front of it): from then on it is guarded, and the judgement's
+        // geometry is that step's.
+        const bool upgrade = seen != holdable_.end() && !rejudge && !seen->second.holdable &&
+                             params_.shield_rejudge_unholdable != 0;
+        if (seen != holdable_.end() && !rejudge && !upgrade) continue;
+        HoldJudgement judgement;
+        if (rejudge) {
+          judgement = seen->second;
+        } else {
+          judgement.member = view.members[i];
+          judgement.obstacle = o.position;
+        }
+        judgement.velocity = o.velocity;
+        const UavState& m = judgement.member;
         EncounterLimits limits;
         limits.required_distance = field_params.forbiddenRadius(o.radius);
         limits.max_turn_rate = context_.max_turn_rate;
         limits.time_step = context_.time_step;
         // Buildings left out: an encounter they alone make unholdable is still guarded (the
         // shield's escapes keep off the buildings near the member as well as they can).
-        holdable_[key] =
+        judgement.holdable =
             params_.shield_holdable_only == 0 ||
-            canHoldSafeguard({m.position, m.heading, m.speed, o.position, o.velocity, {}}, limits);
+            canHoldSafeguard(
+                {m.position, m.heading, m.speed, judgement.obstacle, o.velocity, {}, {}}, limits);
+        if (upgrade && !judgement.holdable) continue;  // still not holdable: as it was judged
+        holdable_[key] = judgement;
       }
   // Each avoiding member's scene: its holdable guarded obstacles, and the buildings it could reach
   // within the walls' horizon (their nearest surfaces), kept its radius plus shield_margin away.
@@ -706,12 +770,15 @@ void E2Coop::plan(const SwarmView& view, std::vector<Arc>& arcs) {
   for (std::size_t i = 0; i < scenes.size(); ++i) {
     if (view.modes[i] != Mode::Avoiding) continue;
     for (const auto& o : guarded) {
-      if (holdable_[std::make_pair(view.members[i].id, o.id)])
-        scenes[i].threats.push_back(
-            {o.position, o.velocity, field_params.forbiddenRadius(o.radius) + params_.shield_margin});
+      const double noise = noiseMargin(o.id);
+      if (holdable_[std::make_pair(view.members[i].id, o.id)].holdable)
+        scenes[i].threats.push_back({o.position, o.velocity,
+                                     field_params.forbiddenRadius(o.radius) +
+                                         params_.shield_margin + noise});
       else if (params_.shield_contact_unholdable != 0)
         scenes[i].threats.push_back(
-            {o.position, o.velocity, o.radius + context_.uav_radius + params_.obstacle_margin});
+            {o.position, o.velocity,
+             o.radius + context_.uav_radius + params_.obstacle_margin + noise});
     }
     if (context_.world == nullptr || scenes[i].threats.empty() || !(family.wall_horizon > 0.0))
       continue;

@@ -80,6 +80,9 @@ struct E2CoopParams {
   int shield_holdable_only;
   int shield_all_seen;
   int shield_contact_unholdable;
+  double shield_rejudge_speed;
+  int shield_rejudge_unholdable;
+  double shield_noise_margin;
   double shield_lost_tolerance;
   double linger_weight;
   double linger_speed_ratio;
@@ -158,6 +161,12 @@ class E2Coop {
   /// Levels used in the last plan() (NaN for members not planned), for plots and tests.
   const std::vector<double>& lastLevels() const { return levels_; }
   const std::vector<double>& lastAdjustments() const { return adjustments_; }
+  /// Whether the shield guards obstacle `obstacle` for member `member` for D_obs as judged so far
+  /// (shield_holdable_only; true when the pair was never judged). For tests and diagnostics.
+  bool guardsForD_obs(int member, int obstacle) const;
+  /// The shield's extra keep distance from an obstacle (m): shield_noise_margin once the swarm's
+  /// view of it has jumped, else 0.
+  double noiseMargin(int obstacle) const;
 
  private:
   /// Centre-to-centre distance the clearance term keeps between members.
@@ -170,9 +179,29 @@ class E2Coop {
   EnergyModel vehicle_{VehicleParams{}};
   std::vector<Rng> rngs_;  ///< one stream per member: results do not depend on planning order
   std::vector<double> levels_, adjustments_;
-  /// (member id, obstacle id): whether D_obs was holdable when the member first saw the threat
-  /// (shield_holdable_only).
-  std::map<std::pair<int, int>, bool> holdable_;
+  /// Whether D_obs was holdable when a member first saw an obstacle (shield_holdable_only), and
+  /// what it was judged on: the member's state and the obstacle's perceived position then, and
+  /// the perceived velocity of the latest judgement (shield_rejudge_speed).
+  struct HoldJudgement {
+    bool holdable = true;
+    UavState member;
+    Vec2 obstacle{0, 0};
+    Vec2 velocity{0, 0};
+  };
+  /// (member id, obstacle id) -> its judgement.
+  std::map<std::pair<int, int>, HoldJudgement> holdable_;
+  /// Whether the swarm's view of an obstacle has jumped from one step to the next
+  /// (shield_noise_margin): the view of the last step, and whether it ever did.
+  struct TrackJitter {
+    int step = -1;
+    Vec2 position{0, 0};
+    Vec2 velocity{0, 0};
+    bool noisy = false;
+  };
+  /// obstacle id -> its jitter.
+  std::map<int, TrackJitter> jitter_;
+  /// Updates jitter_ with the view's obstacles.
+  void updateJitter(const SwarmView& view);
 };
 
 }  // namespace e2coop
