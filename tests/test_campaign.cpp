@@ -275,30 +275,38 @@ TEST(CampaignE2CoopRegression, TheShieldsEscapesKeepOffObstaclesItDoesNotGuard) 
   const Flight guarded = fly(s, 534);
   EXPECT_FALSE(judgeFlight(guarded).collided);
   EXPECT_GT(guarded.metrics.min_obstacle_distance, 3.0);
-  const Flight plain = fly(s, 534, {{"shield_contact_unholdable", 0.0}});
+  // The control: the configuration the close call was found with (without the contact guard, and
+  // with the shield's earlier lost tolerance, 1 m, which alone keeps this member 5.5 m away too).
+  const Flight plain =
+      fly(s, 534, {{"shield_contact_unholdable", 0.0}, {"shield_lost_tolerance", 1.0}});
   EXPECT_FALSE(judgeFlight(plain).collided);
   EXPECT_LT(plain.metrics.min_obstacle_distance, 1.0)
       << "seed 534 no longer shows the close call without the contact guard: update this test";
 }
 
-// The 1000-case campaign's seed 534 after the contact guard: member 6 is between two crossers
-// (7.6 and 8.2 m/s) converging on it from both sides. Each encounter alone could hold D_obs when it
-// started, so its violations count as feasible; by the joint criterion (docs/safety.md) no
-// manoeuvre held D_obs from both once the second was detected, and none counts.
-TEST(CampaignE2CoopRegression, APincerOfTwoCrossersIsFeasibleAloneButNotJointly) {
-  const Scenario s = randomScenario(534, false);
-  const Flight f = fly(s, 534);
-  EXPECT_GT(f.metrics.feasible_obstacle_violations, 0)
-      << "seed 534 no longer breaks D_obs in an encounter feasible alone: update this test";
-  EXPECT_EQ(f.metrics.jointly_feasible_obstacle_violations, 0);
-  int member_steps = 0, member_joint = 0;
-  for (const auto& u : f.metrics.uavs) {
-    member_steps += u.feasible_obstacle_violations;
-    member_joint += u.jointly_feasible_obstacle_violations;
-    EXPECT_LE(u.jointly_feasible_obstacle_violations, u.feasible_obstacle_violations);
+// Two campaign pincers: a member between two obstacles converging on it from both sides. Each
+// encounter alone could hold D_obs when it started, so its violations count as feasible; by the
+// joint criterion (docs/safety.md) no manoeuvre held D_obs from both once the second was detected,
+// and none counts. Seed 534 (two crossers at 7.6 and 8.2 m/s) with the shield's earlier lost
+// tolerance (1 m; with 0.25 m its member keeps D_obs in the feasible encounter), fresh seed 70581
+// with the defaults.
+TEST(CampaignE2CoopRegression, APincerIsFeasibleAloneButNotJointly) {
+  const std::vector<std::pair<unsigned, std::vector<std::pair<std::string, double>>>> pincers = {
+      {534u, {{"shield_lost_tolerance", 1.0}}}, {70581u, {}}};
+  for (const auto& [seed, params] : pincers) {
+    const Flight f = fly(randomScenario(seed, false), seed, params);
+    EXPECT_GT(f.metrics.feasible_obstacle_violations, 0)
+        << "seed " << seed << " no longer breaks D_obs in an encounter feasible alone";
+    EXPECT_EQ(f.metrics.jointly_feasible_obstacle_violations, 0) << "seed " << seed;
+    int member_steps = 0, member_joint = 0;
+    for (const auto& u : f.metrics.uavs) {
+      member_steps += u.feasible_obstacle_violations;
+      member_joint += u.jointly_feasible_obstacle_violations;
+      EXPECT_LE(u.jointly_feasible_obstacle_violations, u.feasible_obstacle_violations);
+    }
+    EXPECT_GT(member_steps, 0) << "seed " << seed;
+    EXPECT_EQ(member_joint, 0) << "seed " << seed;
   }
-  EXPECT_GT(member_steps, 0);
-  EXPECT_EQ(member_joint, 0);
 }
 
 TEST(CampaignCommand, ReplayReproducesTheCampaignsRecord) {

@@ -492,6 +492,17 @@ SwarmView oneMemberView(int step, const ObstacleState& o) {
   return view;
 }
 
+/// E2Coop with its defaults changed by `set`, reset for one member (context(1), seed 1).
+template <class Set>
+E2Coop onePlanner(Set set) {
+  E2Coop planner;
+  E2Coop::Params p = E2Coop::parameters().defaults();
+  set(p);
+  planner.configure(p);
+  planner.reset(context(1), 1);
+  return planner;
+}
+
 /// Whether the criterion holds D_obs (context(1): 5 m, radii 0.5 and 0.3 m) for the member of
 /// oneMemberView from obstacle `o`.
 bool holdableFromOrigin(const ObstacleState& o) {
@@ -512,11 +523,7 @@ TEST(E2CoopPlanner, AHoldabilityJudgedOnATrackAtRestIsJudgedAgainOnceItsVelocity
   ASSERT_TRUE(holdableFromOrigin(o));
   ASSERT_FALSE(holdableFromOrigin(closing));
   for (double rejudge : {0.0, 0.5}) {
-    E2Coop planner;
-    E2Coop::Params p = E2Coop::parameters().defaults();
-    p.shield_rejudge_speed = rejudge;
-    planner.configure(p);
-    planner.reset(context(1), 1);
+    E2Coop planner = onePlanner([&](E2Coop::Params& p) { p.shield_rejudge_speed = rejudge; });
     std::vector<Arc> arcs(1);
     planner.plan(oneMemberView(0, o), arcs);
     EXPECT_TRUE(planner.guardsForD_obs(0, 0));
@@ -542,11 +549,7 @@ TEST(E2CoopPlanner, AnEncounterThatBecomesHoldableIsGuardedFromThenOn) {
   ASSERT_FALSE(holdableFromOrigin(o));
   ASSERT_TRUE(holdableFromOrigin(passed));
   for (int rejudge : {0, 1}) {
-    E2Coop planner;
-    E2Coop::Params p = E2Coop::parameters().defaults();
-    p.shield_rejudge_unholdable = rejudge;
-    planner.configure(p);
-    planner.reset(context(1), 1);
+    E2Coop planner = onePlanner([&](E2Coop::Params& p) { p.shield_rejudge_unholdable = rejudge; });
     std::vector<Arc> arcs(1);
     planner.plan(oneMemberView(0, o), arcs);
     EXPECT_FALSE(planner.guardsForD_obs(0, 0));
@@ -560,11 +563,7 @@ TEST(E2CoopPlanner, AnEncounterThatBecomesHoldableIsGuardedFromThenOn) {
 // once its view jumps (a noisy track), the margin is kept from it.
 TEST(E2CoopPlanner, TheNoiseMarginIsKeptOnlyFromAnObstacleWhoseViewJumps) {
   auto fly = [](double margin, double jump) {
-    E2Coop planner;
-    E2Coop::Params p = E2Coop::parameters().defaults();
-    p.shield_noise_margin = margin;
-    planner.configure(p);
-    planner.reset(context(1), 1);
+    E2Coop planner = onePlanner([&](E2Coop::Params& p) { p.shield_noise_margin = margin; });
     ObstacleState o;
     o.radius = 0.5;
     o.position = {16, -12};

@@ -187,7 +187,8 @@ TEST(MetricsDecl, ToJsonWritesEveryDeclaredMetricUnderItsName) {
 TEST(MetricsDecl, TheOutputFormatsAreUnchanged) {
   // Frozen: metrics.json's keys and the OMPL log's property names are read by scripts and by
   // existing logs. A change here is a change of format (2026-12-15: reference_flight_energy,
-  // avoidance_energy and feasible_obstacle_violations added; issue 13: infeasible_shortfall).
+  // avoidance_energy and feasible_obstacle_violations added; issue 13: infeasible_shortfall, then
+  // jointly_feasible_obstacle_violations).
   std::vector<std::string> json_keys;
   for (const auto& kv : YAML::Load(toJson(filledMetrics())))
     json_keys.push_back(kv.first.as<std::string>());
@@ -199,6 +200,7 @@ TEST(MetricsDecl, TheOutputFormatsAreUnchanged) {
                                                  "collisions",
                                                  "obstacle_violations",
                                                  "feasible_obstacle_violations",
+                                                 "jointly_feasible_obstacle_violations",
                                                  "infeasible_shortfall",
                                                  "uav_violations",
                                                  "min_obstacle_distance",
@@ -226,7 +228,7 @@ TEST(MetricsDecl, TheOutputFormatsAreUnchanged) {
             (std::vector<std::string>{
                 "reached_goal BOOLEAN", "collisions INTEGER", "obstacle_violations INTEGER",
                 "feasible_obstacle_violations INTEGER",
-                "infeasible_shortfall REAL",
+                "jointly_feasible_obstacle_violations INTEGER", "infeasible_shortfall REAL",
                 "uav_violations INTEGER", "min_obstacle_distance REAL", "min_uav_distance REAL",
                 "turning_energy REAL", "flight_energy REAL", "reference_flight_energy REAL",
                 "avoidance_energy REAL", "total_turning REAL",
@@ -237,7 +239,8 @@ TEST(MetricsDecl, TheOutputFormatsAreUnchanged) {
   EXPECT_EQ(toJson(m, false),
             R"({"scenario": "", "planner": "", "planner_type": "", "seed": 0, )"
             R"("reached_goal": false, "collisions": 0, "obstacle_violations": 0, )"
-            R"("feasible_obstacle_violations": 0, "infeasible_shortfall": 0, )"
+            R"("feasible_obstacle_violations": 0, "jointly_feasible_obstacle_violations": 0, )"
+            R"("infeasible_shortfall": 0, )"
             R"("uav_violations": 0, "min_obstacle_distance": null, "min_uav_distance": null, )"
             R"("min_static_distance": null, "turning_energy": 0, "flight_energy": 0, )"
             R"("reference_flight_energy": 0, "avoidance_energy": 0, )"

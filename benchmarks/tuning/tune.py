@@ -15,12 +15,17 @@ usage:
 
 Seeds: --seed must leave the whole run within the TUNING seeds 1..1000 (seed + runs - 1 <= 1000):
 the script refuses report seeds. Baseline flights (FFPSO, PPSO) are flown once per family, seed and
-runs and kept in OUT/baselines/. Standard library only; the bench runs are `e2coop bench`.
+runs and kept in OUT/baselines/; every kept flight is stamped with the build it was flown with
+(a digest of BUILD/bin/e2coop and BUILD/lib/*.so*) and flown again by another build. Standard
+library only; the bench runs are `e2coop bench`.
 """
 import argparse
+import glob
+import hashlib
 import json
 import os
 import re
+import shutil
 import subprocess
 import sys
 
@@ -101,10 +106,37 @@ def bench_file(family, config_path, planners, out_path):
         f.write(text)
 
 
+def build_stamp(binary):
+    """A digest of the program and the libraries and plugins next to it: flights kept from another
+    build are flown again."""
+    build = os.path.dirname(os.path.dirname(binary))
+    digest = hashlib.sha256()
+    for path in [binary] + sorted(glob.glob(os.path.join(build, "lib", "*.so*"))):
+        if os.path.islink(path):
+            continue
+        digest.update(os.path.basename(path).encode())
+        with open(path, "rb") as f:
+            for block in iter(lambda: f.read(1 << 20), b""):
+                digest.update(block)
+    return digest.hexdigest()
+
+
 def fly(binary, family, config_path, planners, out_dir, args):
-    if os.path.exists(os.path.join(out_dir, "summary.csv")):
+    stamp_path = os.path.join(out_dir, "build.sha256")
+    same_build = os.path.exists(stamp_path) and open(stamp_path).read().strip() == args.build_stamp
+    if same_build and os.path.exists(os.path.join(out_dir, "summary.csv")):
         return
+    if not same_build:
+        # Another build's flights, whole or partial: flown again.
+        for old in ("summary.csv", "run"):
+            path = os.path.join(out_dir, old)
+            if os.path.isdir(path):
+                shutil.rmtree(path)
+            elif os.path.exists(path):
+                os.remove(path)
     os.makedirs(out_dir, exist_ok=True)
+    with open(stamp_path, "w") as f:  # this build's run, resumable until it is done
+        f.write(args.build_stamp + "\n")
     path = os.path.join(out_dir, "bench.yaml")
     bench_file(family, config_path, planners, path)
     cmd = [binary, "bench", path, "--out", os.path.join(out_dir, "run"), "--seed", str(args.seed),
@@ -156,6 +188,7 @@ def main():
     binary = os.path.join(os.path.abspath(args.build), "bin", "e2coop")
     if not os.access(binary, os.X_OK):
         fail(f"no {binary} (build first)")
+    args.build_stamp = build_stamp(binary)
     families = [f for f in args.families.split(",") if f]
     for f in families:
         if not os.path.exists(os.path.join(GEN, f"{f}.yaml")):

@@ -170,7 +170,7 @@ const ParamTable<E2CoopParams>& E2Coop::parameters() {
                "m: the safeguard shield keeps this much farther from an obstacle once the swarm's "
                "view of it has jumped (it was more than 1 um from where the previous step's view, "
                "flown on, put it: a noisy track; never under perfect sensing)")
-          .add("shield_lost_tolerance", &P::shield_lost_tolerance, 1.0, 0.0, 100.0,
+          .add("shield_lost_tolerance", &P::shield_lost_tolerance, 0.25, 0.0, 100.0,
                "m: where no escape is left, the safeguard shield keeps the planned arc unless its "
                "best escape comes this much closer to a threat than the best candidate's")
           .add("linger_weight", &P::linger_weight, 0.25, 0.0, 100.0,
