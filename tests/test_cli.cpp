@@ -349,6 +349,23 @@ TEST(CliBadInput, UnknownOption) {
   expectBadInput(runDemo({"--frobnicate"}), {"--frobnicate"});
 }
 
+// An option where a value was due is a missing value: `--out --json` used to make a directory
+// called "--json", `--write-scenario 139 --degraded` a file called "--degraded".
+TEST(CliBadInput, AnOptionWhereAValueWasDueIsAMissingValue) {
+  expectBadInput(runDemo({"--out", "--json"}),
+                 {"run: --out: expected a value after it, got the option '--json'"});
+  expectBadInput({"bench", kDemo, "--out", "--jobs", "2"},
+                 {"bench: --out: expected a value after it, got the option '--jobs'"});
+  expectBadInput({"campaign", "--count", "2", "--planners", "--degraded"},
+                 {"campaign: --planners: expected a value after it, got the option '--degraded'"});
+  expectBadInput({"campaign", "--write-scenario", "139", "--degraded"},
+                 {"campaign: --write-scenario: expected SEED FILE after it"});
+  expectBadInput({"campaign", "--write-scenario", "139"},
+                 {"campaign: --write-scenario: expected SEED FILE after it"});
+  EXPECT_FALSE(fs::exists("--json"));
+  EXPECT_FALSE(fs::exists("--degraded"));
+}
+
 TEST(CliBadInput, MissingPlanner) {
   expectBadInput({"run", kDemo}, {"--planner"});
 }

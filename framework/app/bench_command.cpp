@@ -127,10 +127,7 @@ int positive(const std::string& option, const std::string& v) {
 
 BenchOptions parseBench(const std::vector<std::string>& args) {
   BenchOptions o;
-  auto value = [&](std::size_t& i) -> const std::string& {
-    if (i + 1 >= args.size()) badOption(args[i], "a value after it");
-    return args[++i];
-  };
+  auto value = [&](std::size_t& i) -> const std::string& { return optionValue("bench", args, i); };
   for (std::size_t i = 0; i < args.size(); ++i) {
     const std::string& a = args[i];
     if (a == "--out") {

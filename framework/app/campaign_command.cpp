@@ -55,10 +55,7 @@ std::uint64_t unsignedValue(const std::string& option, const std::string& v) {
 
 CampaignOptions parseCampaign(const std::vector<std::string>& args) {
   CampaignOptions o;
-  auto value = [&](std::size_t& i) -> const std::string& {
-    if (i + 1 >= args.size()) badOption(args[i], "a value after it");
-    return args[++i];
-  };
+  auto value = [&](std::size_t& i) -> const std::string& { return optionValue("campaign", args, i); };
   for (std::size_t i = 0; i < args.size(); ++i) {
     const std::string& a = args[i];
     if (a == "--count") {
@@ -100,6 +97,8 @@ CampaignOptions parseCampaign(const std::vector<std::string>& args) {
       o.merge = true;
     } else if (a == "--write-scenario") {
       o.write = true;
+      if (i + 2 >= args.size() || args[i + 2].rfind("--", 0) == 0)
+        badOption(a, "SEED FILE after it (the case's seed and the file to write)");
       o.replay_seed = unsignedValue("--write-scenario", value(i));
       o.write_file = value(i);
     } else {

@@ -121,6 +121,15 @@ PluginLoader& loadPlugins(const PlannerConfig& config) {
   return PluginLoader::process();
 }
 
+const std::string& optionValue(const std::string& command, const std::vector<std::string>& args,
+                               std::size_t& i) {
+  if (i + 1 >= args.size()) badArgument(command, args[i], "a value after it");
+  const std::string& next = args[i + 1];
+  if (next.size() > 2 && next.compare(0, 2, "--") == 0)
+    badArgument(command, args[i], "a value after it, got the option '" + next + "'");
+  return args[++i];
+}
+
 std::string defaultPlannerConfig() {
   const std::filesystem::path prefix = std::filesystem::path(executableDir()).parent_path();
   return (prefix / "share" / "e2coop" / "planners.yaml").string();

@@ -30,6 +30,11 @@ constexpr int kOk = 0, kFailure = 1, kBadInput = 2, kPluginError = 3;
 /// Command-line mistakes are bad input too: "e2coop run: --seed: expected ...".
 [[noreturn]] void badArgument(const std::string& command, const std::string& option,
                               const std::string& expected);
+/// The value after the option args[i] (i moves on to it). Bad input naming the command and the
+/// option when there is none, or when the next argument is itself an option ("--..."): `--out
+/// --jobs 2` is a missing value, not a directory called "--jobs".
+const std::string& optionValue(const std::string& command, const std::vector<std::string>& args,
+                               std::size_t& i);
 /// A non-negative integer option value ("--seed 7"); anything else is bad input naming the command
 /// and the option.
 std::uint64_t nonNegativeInteger(const std::string& command, const std::string& option,

@@ -36,10 +36,7 @@ struct RunOptions {
 RunOptions parseRun(const std::vector<std::string>& args) {
   RunOptions o;
   std::vector<std::string> set;  // the --set arguments, split once all are read
-  auto value = [&](std::size_t& i) -> const std::string& {
-    if (i + 1 >= args.size()) badArgument("run", args[i], "a value after it");
-    return args[++i];
-  };
+  auto value = [&](std::size_t& i) -> const std::string& { return optionValue("run", args, i); };
   for (std::size_t i = 0; i < args.size(); ++i) {
     const std::string& a = args[i];
     if (a == "--planner") {
