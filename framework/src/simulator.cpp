@@ -810,8 +810,7 @@ Encounter Simulator::encounterNow(std::size_t i, std::size_t j, bool joint) cons
   if (joint)
     for (std::size_t k = 0; k < obstacles_.size(); ++k) {
       if (k == j || !detected_[k]) continue;
-      const double required =
-          scenario_.safety.d_obs + obstacles_[k].radius + scenario_.swarm.uav_radius;
+      const double required = encounterLimits(k).required_distance;
       // One the member is already inside d_obs of is judged by its own encounter.
       if ((members_[i].position - obstacles_[k].position).norm() < required) continue;
       e.others.push_back({obstacles_[k].position, obstacles_[k].velocity, required});
