@@ -275,10 +275,12 @@ TEST(CampaignE2CoopRegression, TheShieldsEscapesKeepOffObstaclesItDoesNotGuard) 
   const Flight guarded = fly(s, 534);
   EXPECT_FALSE(judgeFlight(guarded).collided);
   EXPECT_GT(guarded.metrics.min_obstacle_distance, 3.0);
-  // The control: the configuration the close call was found with (without the contact guard, and
-  // with the shield's earlier lost tolerance, 1 m, which alone keeps this member 5.5 m away too).
-  const Flight plain =
-      fly(s, 534, {{"shield_contact_unholdable", 0.0}, {"shield_lost_tolerance", 1.0}});
+  // The control: the configuration the close call was found with (without the contact guard, with
+  // the shield's earlier lost tolerance, 1 m, and with the guidance flying every nominal member;
+  // the lost tolerance 0.25 m or shield_nominal alone keeps this member 5.5 m away too).
+  const Flight plain = fly(s, 534, {{"shield_contact_unholdable", 0.0},
+                                    {"shield_lost_tolerance", 1.0},
+                                    {"shield_nominal", 0.0}});
   EXPECT_FALSE(judgeFlight(plain).collided);
   EXPECT_LT(plain.metrics.min_obstacle_distance, 1.0)
       << "seed 534 no longer shows the close call without the contact guard: update this test";
@@ -288,11 +290,13 @@ TEST(CampaignE2CoopRegression, TheShieldsEscapesKeepOffObstaclesItDoesNotGuard) 
 // encounter alone could hold D_obs when it started, so its violations count as feasible; by the
 // joint criterion (docs/safety.md) no manoeuvre held D_obs from both once the second was detected,
 // and none counts. Seed 534 (two crossers at 7.6 and 8.2 m/s) with the shield's earlier lost
-// tolerance (1 m; with 0.25 m its member keeps D_obs in the feasible encounter), fresh seed 70581
-// with the defaults.
+// tolerance (1 m; with 0.25 m its member keeps D_obs in the feasible encounter) and fresh seed
+// 70581, both with the guidance flying every nominal member (with shield_nominal, the default
+// since 2026-12-21, both keep D_obs throughout).
 TEST(CampaignE2CoopRegression, APincerIsFeasibleAloneButNotJointly) {
   const std::vector<std::pair<unsigned, std::vector<std::pair<std::string, double>>>> pincers = {
-      {534u, {{"shield_lost_tolerance", 1.0}}}, {70581u, {}}};
+      {534u, {{"shield_lost_tolerance", 1.0}, {"shield_nominal", 0.0}}},
+      {70581u, {{"shield_nominal", 0.0}}}};
   for (const auto& [seed, params] : pincers) {
     const Flight f = fly(randomScenario(seed, false), seed, params);
     EXPECT_GT(f.metrics.feasible_obstacle_violations, 0)
@@ -307,6 +311,25 @@ TEST(CampaignE2CoopRegression, APincerIsFeasibleAloneButNotJointly) {
     EXPECT_GT(member_steps, 0) << "seed " << seed;
     EXPECT_EQ(member_joint, 0) << "seed " << seed;
   }
+}
+
+// Seed 628 (a 6.3 m/s swarm; a 0.8 m/s obstacle and a 9.1 m/s crosser): between the two
+// encounters the shared guidance flew a released member toward the gap the crosser was closing,
+// before the crosser came within D_a. When it did, the shield had no escape left, and the member
+// came 2 m inside D_obs in an encounter that was jointly holdable. With shield_nominal (the
+// default since 2026-12-21) E2Coop takes the member from the guidance at the step its arc would
+// leave no escape, and D_obs is kept.
+TEST(CampaignE2CoopRegression, AMemberTheGuidanceFliesIntoAClosingGapIsTakenOver) {
+  const Scenario s = randomScenario(628, false);
+  ASSERT_TRUE(assessAvoidability(s).avoidable);
+  const Flight taken = fly(s, 628);
+  EXPECT_FALSE(judgeFlight(taken).collided);
+  EXPECT_EQ(taken.metrics.jointly_feasible_obstacle_violations, 0);
+  EXPECT_EQ(taken.metrics.feasible_obstacle_violations, 0);
+  EXPECT_TRUE(taken.metrics.reached_goal);
+  const Flight guided = fly(s, 628, {{"shield_nominal", 0.0}});
+  EXPECT_GT(guided.metrics.jointly_feasible_obstacle_violations, 0)
+      << "seed 628 no longer breaks D_obs with the guidance flying the member: update this test";
 }
 
 TEST(CampaignCommand, ReplayReproducesTheCampaignsRecord) {

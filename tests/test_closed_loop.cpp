@@ -298,6 +298,58 @@ obstacles: [{position: [150, 15], speed: 0, heading_deg: 180}]
 INSTANTIATE_TEST_SUITE_P(Faults, RejectedArcs,
                          ::testing::Values(FakePlanner::Answer::NaN, FakePlanner::Answer::TooLong));
 
+// LocalPlanner::claim: a planner may take over a member the guidance flies. The claimed member
+// is Avoiding in the view plan() gets and in the record; unclaimed members stay with the
+// guidance, and the planner is asked only at steps with a nominal member and a perceived
+// obstacle.
+class ClaimingPlanner final : public LocalPlanner {
+ public:
+  int claims = 0, plans = 0, claimed_planned = 0, others_avoiding = 0;
+  const std::vector<ParamSpec>& paramSpecs() const override { return specs_; }
+  void setParam(const std::string&, double) override {}
+  double getParam(const std::string&) const override { return 0; }
+  void reset(const PlanningContext&, std::uint64_t) override {}
+  void claim(const SwarmView& view, std::vector<bool>& claimed) override {
+    ++claims;
+    EXPECT_FALSE(view.obstacles.empty());
+    EXPECT_EQ(claimed.size(), view.members.size());
+    claimed[0] = true;
+  }
+  void plan(const SwarmView& view, std::vector<Arc>& arcs) override {
+    ++plans;
+    EXPECT_EQ(view.modes[0], Mode::Avoiding);
+    claimed_planned += view.modes[0] == Mode::Avoiding;
+    for (std::size_t i = 1; i < view.modes.size(); ++i)
+      others_avoiding += view.modes[i] == Mode::Avoiding;
+    arcs[0].curvature = 0.01;  // a gentle left turn
+  }
+
+ private:
+  std::vector<ParamSpec> specs_;
+};
+
+TEST(Simulator, AClaimedMemberIsPlannedAndRecordedAsAvoiding) {
+  // An obstacle far off the route: detected (R_d 50 m) but never within D_a.
+  const Scenario s = parseScenario(std::string(kBase) + R"(
+obstacles: [{position: [150, 45], speed: 0, heading_deg: 0}]
+)", "rules.yaml");
+  ClaimingPlanner planner;
+  Simulator sim(s, planner, 1);
+  const Flight f = sim.run();
+  EXPECT_GT(planner.claims, 0);
+  EXPECT_EQ(planner.plans, planner.claims);  // every claiming step planned the claimed member
+  EXPECT_EQ(planner.others_avoiding, 0);     // nobody else left the guidance
+  ASSERT_EQ(f.metrics.uavs.size(), 3u);
+  EXPECT_EQ(f.metrics.uavs[0].avoiding_steps, planner.plans);
+  EXPECT_EQ(f.metrics.uavs[1].avoiding_steps, 0);
+  EXPECT_GT(f.metrics.uavs[0].turning_energy, f.metrics.uavs[1].turning_energy);
+  // Without a perceived obstacle the planner is not asked.
+  ClaimingPlanner idle;
+  Simulator(parseScenario(kBase, "rules.yaml"), idle, 1).run();
+  EXPECT_EQ(idle.claims, 0);
+  EXPECT_EQ(idle.plans, 0);
+}
+
 TEST(Simulator, CollisionsAndViolationsAreCountedApart) {
   // Nominal flight straight through a standing obstacle on member 0's path; the fake planner keeps
   // the nominal arcs, so the member hits it.

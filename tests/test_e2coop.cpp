@@ -594,6 +594,49 @@ TEST(E2CoopPlanner, TheNoiseMarginIsKeptOnlyFromAnObstacleWhoseViewJumps) {
   EXPECT_TRUE(differs) << "the 4 m margin changed no arc: move the obstacle nearer the member";
 }
 
+// shield_nominal: a member the guidance flies is claimed by the planner (LocalPlanner::claim)
+// exactly when the guidance arc would leave it no escape from the obstacles the shield guards.
+// The member flies east at 10 m/s (turning radius 20 m at the 0.5 rad/s limit); a standing
+// obstacle ahead must be kept 6.3 m away (D_obs 5 plus the radii and shield_margin 0.5).
+TEST(E2CoopPlanner, AMemberIsTakenFromTheGuidanceOnlyWhereItsArcLeavesNoEscape) {
+  auto claimed = [](double ahead, double guidance_curvature, int nominal) {
+    E2Coop planner = onePlanner([&](E2Coop::Params& p) { p.shield_nominal = nominal; });
+    ObstacleState o;
+    o.radius = 0.5;
+    o.position = {ahead, 0};
+    SwarmView view = oneMemberView(0, o);
+    view.modes = {Mode::Nominal};
+    view.threats.clear();  // detected, not yet within D_a
+    view.nominal = {{{0, 0}, 0.0, guidance_curvature, 2.0}};
+    std::vector<bool> out(1, false);
+    planner.claim(view, out);
+    return bool(out[0]);
+  };
+  const safeguard::Family family = onePlanner([](E2Coop::Params&) {}).shieldFamily();
+  auto escapes = [&](double ahead, double curvature) {
+    safeguard::Scene scene;
+    scene.threats.push_back({{ahead, 0}, {0, 0}, 5.0 + 0.5 + 0.3 + 0.5});
+    return safeguard::keepsEscape({{0, 0}, 0.0, curvature, 2.0}, scene, family);
+  };
+  // Far ahead, the straight guidance arc keeps an escape; just beyond the last turn-off point it
+  // does not, but turning away at the limit (curvature 0.05) still does.
+  ASSERT_TRUE(escapes(40.0, 0.0));
+  double ahead = 40.0;
+  while (escapes(ahead, 0.0)) ahead -= 0.1;
+  ASSERT_GT(ahead, 10.0);
+  ASSERT_TRUE(escapes(ahead, 0.05));
+  ASSERT_TRUE(holdableFromOrigin([&] {
+    ObstacleState o;
+    o.radius = 0.5;
+    o.position = {ahead, 0};
+    return o;
+  }()));
+  EXPECT_FALSE(claimed(40.0, 0.0, 1));
+  EXPECT_TRUE(claimed(ahead, 0.0, 1));
+  EXPECT_FALSE(claimed(ahead, 0.05, 1));
+  EXPECT_FALSE(claimed(ahead, 0.0, 0));  // the paper: the guidance flies it
+}
+
 TEST(E2CoopPlanner, SameSeedSameArcs) {
   // Five members on a 20 m circle, an obstacle 20 m ahead of the front member.
   auto run = [](std::uint64_t seed, double obstacle_y) {

@@ -876,6 +876,15 @@ bool Simulator::step() {
     for (std::size_t i = 0; i < n; ++i)
       if (modes_[i] == Mode::Nominal) view_.nominal[i] = expected[i];
   }
+  // The planner may take over members the guidance would fly where it judges them unsafe: they
+  // avoid for this step.
+  if (!view_.obstacles.empty() &&
+      std::find(modes_.begin(), modes_.end(), Mode::Nominal) != modes_.end()) {
+    std::vector<bool> claimed(n, false);
+    planner_.claim(view_, claimed);
+    for (std::size_t i = 0; i < n; ++i)
+      if (claimed[i] && modes_[i] == Mode::Nominal) modes_[i] = view_.modes[i] = Mode::Avoiding;
+  }
   std::vector<Arc> arcs = view_.nominal;
   const int avoiding = int(std::count(modes_.begin(), modes_.end(), Mode::Avoiding));
   if (avoiding > 0) {

@@ -32,6 +32,15 @@ class LocalPlanner {
   /// per member, pre-filled with the nominal arcs). Arcs start at the member's position and have
   /// length speed * time_step. Throws PlannerFailure when it cannot plan.
   virtual void plan(const SwarmView& view, std::vector<Arc>& arcs) = 0;
+  /// Before plan(), at every step with a member in Nominal mode and a perceived obstacle: the
+  /// planner may take over members the guidance would fly where it judges them unsafe, by setting
+  /// claimed[i] (one entry per member, all false on entry; entries of members that are not Nominal
+  /// are ignored). A claimed member is Avoiding for the step: plan() plans it, and it is checked,
+  /// timed and recorded as an avoiding member. The default claims none.
+  virtual void claim(const SwarmView& view, std::vector<bool>& claimed) {
+    (void)view;
+    (void)claimed;
+  }
   /// How many members one plan() call planned (the timing metric divides by this).
   virtual int plannedMembers(const SwarmView& view) const {
     return int(std::count(view.modes.begin(), view.modes.end(), Mode::Avoiding));

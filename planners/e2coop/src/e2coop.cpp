@@ -170,6 +170,10 @@ const ParamTable<E2CoopParams>& E2Coop::parameters() {
                "m: the safeguard shield keeps this much farther from an obstacle once the swarm's "
                "view of it has jumped (it was more than 1 um from where the previous step's view, "
                "flown on, put it: a noisy track; never under perfect sensing)")
+          .add("shield_nominal", &P::shield_nominal, 1, 0, 1,
+               "1: a member the shared guidance flies (nominal mode) is planned by E2Coop for the "
+               "step whenever the guidance arc would leave it no escape from the obstacles the "
+               "shield guards; 0: the guidance flies it (the paper)")
           .add("shield_lost_tolerance", &P::shield_lost_tolerance, 0.25, 0.0, 100.0,
                "m: where no escape is left, the safeguard shield keeps the planned arc unless its "
                "best escape comes this much closer to a threat than the best candidate's")
@@ -546,6 +550,80 @@ double E2Coop::noiseMargin(int obstacle) const {
   return it != jitter_.end() && it->second.noisy ? params_.shield_noise_margin : 0.0;
 }
 
+bool E2Coop::judgeHold(const UavState& member, const ObstacleState& o,
+                       HoldJudgement& judgement) const {
+  const auto seen = holdable_.find(std::make_pair(member.id, o.id));
+  // A tracked obstacle is first seen at rest (its track's velocity starts at 0) and its velocity
+  // settles over the next steps: judged on the first sight's geometry again once the velocity has
+  // moved (never under perfect sensing, where it is right from the start).
+  const bool rejudge = seen != holdable_.end() && params_.shield_rejudge_speed > 0.0 &&
+                       params_.shield_holdable_only != 0 &&
+                       (o.velocity - seen->second.velocity).norm() > params_.shield_rejudge_speed;
+  // One not holdable when first seen may become holdable later (the member has turned, or the
+  // obstacle has passed in front of it): from then on it is guarded, and the judgement's geometry
+  // is that step's.
+  const bool upgrade = seen != holdable_.end() && !rejudge && !seen->second.holdable &&
+                       params_.shield_rejudge_unholdable != 0;
+  if (seen != holdable_.end() && !rejudge && !upgrade) return false;
+  if (rejudge) {
+    judgement = seen->second;
+  } else {
+    judgement.member = member;
+    judgement.obstacle = o.position;
+  }
+  judgement.velocity = o.velocity;
+  const UavState& m = judgement.member;
+  EncounterLimits limits;
+  limits.required_distance = fieldParams().forbiddenRadius(o.radius);
+  limits.max_turn_rate = context_.max_turn_rate;
+  limits.time_step = context_.time_step;
+  // Buildings left out: an encounter they alone make unholdable is still guarded (the shield's
+  // escapes keep off the buildings near the member as well as they can).
+  judgement.holdable =
+      params_.shield_holdable_only == 0 ||
+      canHoldSafeguard({m.position, m.heading, m.speed, judgement.obstacle, o.velocity, {}, {}},
+                       limits);
+  return !(upgrade && !judgement.holdable);  // still not holdable: as it was judged
+}
+
+void E2Coop::addThreat(const ObstacleState& o, bool holdable, safeguard::Scene& scene) const {
+  const double noise = noiseMargin(o.id);
+  if (holdable)
+    scene.threats.push_back(
+        {o.position, o.velocity, fieldParams().forbiddenRadius(o.radius) + params_.shield_margin + noise});
+  else if (params_.shield_contact_unholdable != 0)
+    scene.threats.push_back(
+        {o.position, o.velocity, o.radius + context_.uav_radius + params_.obstacle_margin + noise});
+}
+
+void E2Coop::claim(const SwarmView& view, std::vector<bool>& claimed) const {
+  const std::size_t n = view.members.size();
+  if (params_.safeguard_shield == 0 || params_.shield_nominal == 0 || view.obstacles.empty() ||
+      view.nominal.size() != n || claimed.size() != n)
+    return;
+  // The obstacles plan() would guard (the threats, or with shield_all_seen every perceived one),
+  // each judged as plan() judges it: the judgement so far, or the one plan() would make now (not
+  // kept: plan() makes its own when it first guards the pair).
+  std::vector<ObstacleState> threats;
+  for (int j : view.threats) threats.push_back(view.obstacles[std::size_t(j)]);
+  const auto& guarded =
+      params_.shield_all_seen != 0 || threats.empty() ? view.obstacles : threats;
+  const safeguard::Family family = shieldFamily();
+  for (std::size_t i = 0; i < n; ++i) {
+    if (view.modes[i] != Mode::Nominal) continue;
+    safeguard::Scene scene;
+    for (const auto& o : guarded) {
+      HoldJudgement judgement;
+      bool holdable = guardsForD_obs(view.members[i].id, o.id);
+      if (judgeHold(view.members[i], o, judgement)) holdable = judgement.holdable;
+      addThreat(o, holdable, scene);
+    }
+    // The guidance keeps off the buildings itself: the escapes are judged on the obstacles.
+    if (!scene.empty() && !safeguard::keepsEscape(view.nominal[i], scene, family))
+      claimed[i] = true;
+  }
+}
+
 void E2Coop::plan(const SwarmView& view, std::vector<Arc>& arcs) {
   const std::size_t n = view.members.size();
   if (params_.shield_noise_margin > 0.0) updateJitter(view);
@@ -727,59 +805,17 @@ void E2Coop::plan(const SwarmView& view, std::vector<Arc>& arcs) {
   if (shield)
     for (std::size_t i = 0; i < n; ++i)
       for (const auto& o : guarded) {
-        const auto key = std::make_pair(view.members[i].id, o.id);
-        const auto seen = holdable_.find(key);
-        // A tracked obstacle is first seen at rest (its track's velocity starts at 0) and its
-        // velocity settles over the next steps: judged on the first sight's geometry again once
-        // the velocity has moved (never under perfect sensing, where it is right from the start).
-        const bool rejudge = seen != holdable_.end() && params_.shield_rejudge_speed > 0.0 &&
-                             params_.shield_holdable_only != 0 &&
-                             (o.velocity - seen->second.velocity).norm() >
-                                 params_.shield_rejudge_speed;
-        // One not holdable when first seen may become holdable later (the member has turned, or
-        // the obstacle has passed in front of it): from then on it is guarded, and the judgement's
-        // geometry is that step's.
-        const bool upgrade = seen != holdable_.end() && !rejudge && !seen->second.holdable &&
-                             params_.shield_rejudge_unholdable != 0;
-        if (seen != holdable_.end() && !rejudge && !upgrade) continue;
         HoldJudgement judgement;
-        if (rejudge) {
-          judgement = seen->second;
-        } else {
-          judgement.member = view.members[i];
-          judgement.obstacle = o.position;
-        }
-        judgement.velocity = o.velocity;
-        const UavState& m = judgement.member;
-        EncounterLimits limits;
-        limits.required_distance = field_params.forbiddenRadius(o.radius);
-        limits.max_turn_rate = context_.max_turn_rate;
-        limits.time_step = context_.time_step;
-        // Buildings left out: an encounter they alone make unholdable is still guarded (the
-        // shield's escapes keep off the buildings near the member as well as they can).
-        judgement.holdable =
-            params_.shield_holdable_only == 0 ||
-            canHoldSafeguard(
-                {m.position, m.heading, m.speed, judgement.obstacle, o.velocity, {}, {}}, limits);
-        if (upgrade && !judgement.holdable) continue;  // still not holdable: as it was judged
-        holdable_[key] = judgement;
+        if (judgeHold(view.members[i], o, judgement))
+          holdable_[std::make_pair(view.members[i].id, o.id)] = judgement;
       }
   // Each avoiding member's scene: its holdable guarded obstacles, and the buildings it could reach
   // within the walls' horizon (their nearest surfaces), kept its radius plus shield_margin away.
   std::vector<safeguard::Scene> scenes(shield ? n : 0);
   for (std::size_t i = 0; i < scenes.size(); ++i) {
     if (view.modes[i] != Mode::Avoiding) continue;
-    for (const auto& o : guarded) {
-      const double noise = noiseMargin(o.id);
-      if (holdable_[std::make_pair(view.members[i].id, o.id)].holdable)
-        scenes[i].threats.push_back({o.position, o.velocity,
-                                     field_params.forbiddenRadius(o.radius) +
-                                         params_.shield_margin + noise});
-      else if (params_.shield_contact_unholdable != 0)
-        scenes[i].threats.push_back(
-            {o.position, o.velocity,
-             o.radius + context_.uav_radius + params_.obstacle_margin + noise});
-    }
+    for (const auto& o : guarded)
+      addThreat(o, holdable_[std::make_pair(view.members[i].id, o.id)].holdable, scenes[i]);
     if (context_.world == nullptr || scenes[i].threats.empty() || !(family.wall_horizon > 0.0))
       continue;
     const double wall_keep = context_.uav_radius + params_.shield_margin;

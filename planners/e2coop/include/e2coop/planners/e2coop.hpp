@@ -84,6 +84,7 @@ struct E2CoopParams {
   int shield_rejudge_unholdable;
   double shield_noise_margin;
   double shield_lost_tolerance;
+  int shield_nominal;
   double linger_weight;
   double linger_speed_ratio;
   double linger_band;
@@ -99,6 +100,10 @@ class E2Coop {
   const Params& params() const { return params_; }
   void reset(const PlanningContext& context, std::uint64_t seed);
   void plan(const SwarmView& view, std::vector<Arc>& arcs);
+  /// With safeguard_shield and shield_nominal: marks claimed[i] for each member in nominal mode
+  /// whose guidance arc would leave no escape from the obstacles plan() guards
+  /// (LocalPlanner::claim); plan() then plans it as an avoiding member.
+  void claim(const SwarmView& view, std::vector<bool>& claimed) const;
 
   /// How a candidate arc of the safeguard shield meets the others: clear; within D_v2v of another
   /// member's expected path (the others can make way); in contact reach of a member, or too near
@@ -202,6 +207,13 @@ class E2Coop {
   std::map<int, TrackJitter> jitter_;
   /// Updates jitter_ with the view's obstacles.
   void updateJitter(const SwarmView& view);
+  /// The shield's judgement of whether `member` can hold D_obs from `o`, where one is due: none
+  /// yet, or judged again (shield_rejudge_speed, shield_rejudge_unholdable). Writes it to
+  /// `judgement` and returns true when it is to be kept; false: the kept one stands.
+  bool judgeHold(const UavState& member, const ObstacleState& o, HoldJudgement& judgement) const;
+  /// Adds `o` to the shield's scene: D_obs plus shield_margin where it is holdable, else contact
+  /// plus obstacle_margin (shield_contact_unholdable) or nothing.
+  void addThreat(const ObstacleState& o, bool holdable, safeguard::Scene& scene) const;
 };
 
 }  // namespace e2coop

@@ -41,6 +41,9 @@ class E2CoopPlanner final : public LocalPlanner {
   double getParam(const std::string& name) const override;
   void reset(const PlanningContext& context, std::uint64_t seed) override;
   void plan(const SwarmView& view, std::vector<Arc>& arcs) override { core_.plan(view, arcs); }
+  void claim(const SwarmView& view, std::vector<bool>& claimed) override {
+    core_.claim(view, claimed);
+  }
   std::optional<EnvironmentField> fieldAt(const SwarmView& view) const override {
     return core_.fieldFor(view);
   }
