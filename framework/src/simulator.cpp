@@ -877,7 +877,9 @@ bool Simulator::step() {
       if (modes_[i] == Mode::Nominal) view_.nominal[i] = expected[i];
   }
   // The planner may take over members the guidance would fly where it judges them unsafe: they
-  // avoid for this step.
+  // avoid for this step. Its time counts as planning time where plan() runs (at a step where no
+  // member avoids, the claim's test is not timed).
+  const auto t_claim = Clock::now();
   if (!view_.obstacles.empty() &&
       std::find(modes_.begin(), modes_.end(), Mode::Nominal) != modes_.end()) {
     std::vector<bool> claimed(n, false);
@@ -888,7 +890,7 @@ bool Simulator::step() {
   std::vector<Arc> arcs = view_.nominal;
   const int avoiding = int(std::count(modes_.begin(), modes_.end(), Mode::Avoiding));
   if (avoiding > 0) {
-    const auto t0 = Clock::now();
+    const auto t0 = t_claim;
     planner_.plan(view_, arcs);
     const double seconds = std::chrono::duration<double>(Clock::now() - t0).count();
     recorder_->planTime(seconds / std::max(1, planner_.plannedMembers(view_)));
