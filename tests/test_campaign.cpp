@@ -332,6 +332,23 @@ TEST(CampaignE2CoopRegression, AMemberTheGuidanceFliesIntoAClosingGapIsTakenOver
       << "seed 628 no longer breaks D_obs with the guidance flying the member: update this test";
 }
 
+// Degraded seeds 322 and 760: a member flies alongside a tracked obstacle at the edge of the
+// shield's margin, and the track's jitter (0.1-0.3 m a step) puts it inside the margin; the
+// fittest candidate that still kept an escape at D_obs rode D_obs's edge, and the next jump took
+// it 0.14-0.30 m inside D_obs by the true distance. With shield_recover (the default since
+// 2026-12-21) the shield takes the candidate that wins the margin back, and D_obs is kept.
+TEST(CampaignE2CoopRegression, AMemberANoisyTrackPutsInsideTheMarginWinsItBack) {
+  for (unsigned seed : {322u, 760u}) {
+    const Scenario s = randomScenario(seed, true);
+    const Flight recovering = fly(s, seed);
+    EXPECT_EQ(recovering.metrics.feasible_obstacle_violations, 0) << "seed " << seed;
+    EXPECT_FALSE(judgeFlight(recovering).collided) << "seed " << seed;
+    const Flight riding = fly(s, seed, {{"shield_recover", 0.0}});
+    EXPECT_GT(riding.metrics.feasible_obstacle_violations, 0)
+        << "degraded seed " << seed << " keeps D_obs without shield_recover: update this test";
+  }
+}
+
 TEST(CampaignCommand, ReplayReproducesTheCampaignsRecord) {
   const std::string out = tempDir("run"), replay = tempDir("replay");
   fs::remove_all(out);

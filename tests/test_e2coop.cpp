@@ -637,6 +637,35 @@ TEST(E2CoopPlanner, AMemberIsTakenFromTheGuidanceOnlyWhereItsArcLeavesNoEscape) 
   EXPECT_FALSE(claimed(ahead, 0.0, 0));  // the paper: the guidance flies it
 }
 
+// shield_recover: a member 0.3 m inside shield_margin of a standing obstacle abeam (a noisy
+// track's jump), and a fitness that draws it toward the obstacle. No candidate keeps an escape
+// with the margin; many keep one at D_obs. Without recovery the shield flies the fittest of
+// those; with it, the one whose best escape wins back the most of the margin.
+TEST(E2CoopPlanner, WhereTheMarginIsUsedUpTheShieldWinsItBackWithShieldRecover) {
+  const double keep = 5.0 + 0.5 + 0.3 + 0.5;  // D_obs, radii, shield_margin
+  UavState m;
+  m.speed = 10;
+  safeguard::Scene scene;
+  scene.threats.push_back({{0, keep - 0.3}, {0, 0}, keep});
+  const Arc planned{m.position, 0.0, 0.05, 2.0};  // toward the obstacle
+  auto toward = [](const Arc& a) { return -a.curvature; };
+  auto none = [](const Arc&, bool) { return E2Coop::Conflict::None; };
+  auto recovered = [&](const E2Coop& planner, const Arc& arc) {
+    const safeguard::AfterArc after = safeguard::flyArc(arc, scene, 0.2);
+    return safeguard::bestEscape(after.state, after.scene, planner.shieldFamily(),
+                                 std::numeric_limits<double>::infinity());
+  };
+  const E2Coop plain = onePlanner([](E2Coop::Params& p) { p.shield_recover = 0; });
+  const E2Coop recovering = onePlanner([](E2Coop::Params& p) { p.shield_recover = 1; });
+  const auto a = plain.shieldArc(m, planned, scene, none, toward);
+  const auto b = recovering.shieldArc(m, planned, scene, none, toward);
+  EXPECT_EQ(a.outcome, E2Coop::Shielded::Escaped);
+  EXPECT_EQ(b.outcome, E2Coop::Shielded::Escaped);
+  EXPECT_LT(recovered(plain, a.arc), 0.0);  // the margin is not kept
+  EXPECT_GT(recovered(recovering, b.arc), recovered(plain, a.arc) + 0.05);
+  EXPECT_LT(b.arc.curvature, a.arc.curvature);  // it turns away from the obstacle
+}
+
 TEST(E2CoopPlanner, SameSeedSameArcs) {
   // Five members on a 20 m circle, an obstacle 20 m ahead of the front member.
   auto run = [](std::uint64_t seed, double obstacle_y) {

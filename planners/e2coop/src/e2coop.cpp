@@ -170,6 +170,13 @@ const ParamTable<E2CoopParams>& E2Coop::parameters() {
                "m: the safeguard shield keeps this much farther from an obstacle once the swarm's "
                "view of it has jumped (it was more than 1 um from where the previous step's view, "
                "flown on, put it: a noisy track; never under perfect sensing)")
+          .add("shield_recover", &P::shield_recover, 1, 0, 1,
+               "1: where no candidate keeps an escape with shield_margin, the safeguard shield "
+               "flies, of those keeping one at D_obs, the best by fitness among those that win back "
+               "the most of the margin (within shield_recover_tolerance); 0: the best by fitness")
+          .add("shield_recover_tolerance", &P::shield_recover_tolerance, 0.0, 0.0, 100.0,
+               "m: with shield_recover, how much less of the margin than the best candidate's a "
+               "candidate may win back and still be chosen for its fitness")
           .add("shield_nominal", &P::shield_nominal, 1, 0, 1,
                "1: a member the shared guidance flies (nominal mode) is planned by E2Coop for the "
                "step whenever the guidance arc would leave it no escape from the obstacles the "
@@ -472,8 +479,35 @@ E2Coop::Shielded E2Coop::shieldArc(const UavState& member, const Arc& planned,
       bare_keeps[k] = safeguard::keepsEscape(candidates[k].second, bare, family) ? 1 : 0;
     return bare_keeps[k] == 1;
   };
+  // How close the best escape after a candidate comes to the full keep distances (scene's margin:
+  // below 0 where the candidate has no escape with shield_margin). The escape is judged from the
+  // arc's end on: a member already inside the margin (a noisy track's jump) has the same shortfall
+  // at the start of every candidate, and what differs is how much of it each wins back.
+  auto recovered = [&](const Arc& arc) {
+    const safeguard::AfterArc after = safeguard::flyArc(arc, scene, dt);
+    return safeguard::bestEscape(after.state, after.scene, family,
+                                 std::numeric_limits<double>::infinity());
+  };
   for (const safeguard::Scene* tier : tiers) {
     if (tier == &open && scene.walls.empty()) break;
+    // shield_recover: where shield_margin is used up (a noisy track's jump, or the PSO riding the
+    // margin's edge), of the candidates that keep an escape at D_obs the best by score among those
+    // that win back the most of the margin, within shield_recover_tolerance of the best.
+    if (tier == &bare && params_.shield_recover != 0) {
+      std::vector<double> values(candidates.size(), 0.0);
+      std::vector<bool> eligible(candidates.size(), false);
+      double best_value = -std::numeric_limits<double>::infinity();
+      for (std::size_t k = 0; k < candidates.size(); ++k) {
+        if (!keepsBare(k) || conflicts(candidates[k].second, !bare.buildings) != Conflict::None)
+          continue;
+        eligible[k] = true;
+        values[k] = recovered(candidates[k].second);
+        best_value = std::max(best_value, values[k]);
+      }
+      const double enough = best_value - params_.shield_recover_tolerance;
+      for (std::size_t k = 0; k < candidates.size(); ++k)
+        if (eligible[k] && values[k] >= enough) return {candidates[k].second, Shielded::Escaped};
+    }
     const Arc* yielding = nullptr;
     for (std::size_t k = 0; k < candidates.size(); ++k) {
       const auto& c = candidates[k];

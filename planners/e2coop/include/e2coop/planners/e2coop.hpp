@@ -85,6 +85,8 @@ struct E2CoopParams {
   double shield_noise_margin;
   double shield_lost_tolerance;
   int shield_nominal;
+  int shield_recover;
+  double shield_recover_tolerance;
   double linger_weight;
   double linger_speed_ratio;
   double linger_band;
