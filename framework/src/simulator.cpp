@@ -890,9 +890,8 @@ bool Simulator::step() {
   std::vector<Arc> arcs = view_.nominal;
   const int avoiding = int(std::count(modes_.begin(), modes_.end(), Mode::Avoiding));
   if (avoiding > 0) {
-    const auto t0 = t_claim;
     planner_.plan(view_, arcs);
-    const double seconds = std::chrono::duration<double>(Clock::now() - t0).count();
+    const double seconds = std::chrono::duration<double>(Clock::now() - t_claim).count();
     recorder_->planTime(seconds / std::max(1, planner_.plannedMembers(view_)));
   }
 

@@ -630,6 +630,17 @@ void E2Coop::addThreat(const ObstacleState& o, bool holdable, safeguard::Scene& 
         {o.position, o.velocity, o.radius + context_.uav_radius + params_.obstacle_margin + noise});
 }
 
+std::vector<ObstacleState> E2Coop::threatsOf(const SwarmView& view) {
+  std::vector<ObstacleState> threats;
+  for (int j : view.threats) threats.push_back(view.obstacles[std::size_t(j)]);
+  return threats;
+}
+
+const std::vector<ObstacleState>& E2Coop::guardedObstacles(
+    const SwarmView& view, const std::vector<ObstacleState>& threats) const {
+  return params_.shield_all_seen != 0 || threats.empty() ? view.obstacles : threats;
+}
+
 void E2Coop::claim(const SwarmView& view, std::vector<bool>& claimed) const {
   const std::size_t n = view.members.size();
   if (params_.safeguard_shield == 0 || params_.shield_nominal == 0 || view.obstacles.empty() ||
@@ -638,10 +649,8 @@ void E2Coop::claim(const SwarmView& view, std::vector<bool>& claimed) const {
   // The obstacles plan() would guard (the threats, or with shield_all_seen every perceived one),
   // each judged as plan() judges it: the judgement so far, or the one plan() would make now (not
   // kept: plan() makes its own when it first guards the pair).
-  std::vector<ObstacleState> threats;
-  for (int j : view.threats) threats.push_back(view.obstacles[std::size_t(j)]);
-  const auto& guarded =
-      params_.shield_all_seen != 0 || threats.empty() ? view.obstacles : threats;
+  const std::vector<ObstacleState> threats = threatsOf(view);
+  const auto& guarded = guardedObstacles(view, threats);
   const safeguard::Family family = shieldFamily();
   for (std::size_t i = 0; i < n; ++i) {
     if (view.modes[i] != Mode::Nominal) continue;
@@ -662,8 +671,7 @@ void E2Coop::plan(const SwarmView& view, std::vector<Arc>& arcs) {
   const std::size_t n = view.members.size();
   if (params_.shield_noise_margin > 0.0) updateJitter(view);
   const EnvironmentField field = fieldFor(view);
-  std::vector<ObstacleState> threats;
-  for (int j : view.threats) threats.push_back(view.obstacles[std::size_t(j)]);
+  const std::vector<ObstacleState> threats = threatsOf(view);
   const auto& avoided = threats.empty() ? view.obstacles : threats;
 
   std::vector<AdjustmentInput> inputs(n);
@@ -835,7 +843,7 @@ void E2Coop::plan(const SwarmView& view, std::vector<Arc>& arcs) {
   // it through the field and the clearance term).
   // With shield_all_seen every perceived obstacle is guarded, not only the threats being avoided:
   // one that becomes a threat later then finds the member with an escape from it as well.
-  const auto& guarded = params_.shield_all_seen != 0 ? view.obstacles : avoided;
+  const auto& guarded = guardedObstacles(view, threats);
   if (shield)
     for (std::size_t i = 0; i < n; ++i)
       for (const auto& o : guarded) {

@@ -213,6 +213,12 @@ class E2Coop {
   /// yet, or judged again (shield_rejudge_speed, shield_rejudge_unholdable). Writes it to
   /// `judgement` and returns true when it is to be kept; false: the kept one stands.
   bool judgeHold(const UavState& member, const ObstacleState& o, HoldJudgement& judgement) const;
+  /// The obstacles of `view` the swarm is avoiding (SwarmView::threats).
+  static std::vector<ObstacleState> threatsOf(const SwarmView& view);
+  /// The obstacles the shield guards (claim() and plan() alike): every perceived one with
+  /// shield_all_seen or while none is being avoided, else `threats` (threatsOf(view)).
+  const std::vector<ObstacleState>& guardedObstacles(
+      const SwarmView& view, const std::vector<ObstacleState>& threats) const;
   /// Adds `o` to the shield's scene: D_obs plus shield_margin where it is holdable, else contact
   /// plus obstacle_margin (shield_contact_unholdable) or nothing.
   void addThreat(const ObstacleState& o, bool holdable, safeguard::Scene& scene) const;
