@@ -92,7 +92,8 @@ for root in "$prefix" "$work/moved"; do
       -DCMAKE_BUILD_TYPE=Release >/dev/null
     cmake --build "$work/moved_bench" -j 2 >/dev/null
     "$work/moved_bench/ompl_benchmark" "$work/moved_bench/out" 1 0.1 >/dev/null
-    ldd "$work/moved_bench/ompl_benchmark" | grep -q "$(realpath "$root")/lib/libe2coop_e2coop_planner" ||
+    libraries="$(ldd "$work/moved_bench/ompl_benchmark")"  # captured: see the listing above
+    grep -qF "$(realpath "$root")/lib/libe2coop_e2coop_planner" <<<"$libraries" ||
       { echo "the application built against $root does not use its library" >&2; exit 1; }
   fi
   echo "$root: $plugin_dir, $command, $data_dir"

@@ -21,8 +21,11 @@ trap 'rm -rf "$work"' EXIT
 cp -r "$work/run" "$work/copied"  # it must open from anywhere
 page="$work/copied/flight.html"
 [ -s "$page" ] || { echo "no flight.html" >&2; exit 1; }
-if grep -Eo "(https?|wss?|ftp)://[^\"' )]*|//cdn[^\"' )]*" "$page" | head -3 | grep .; then
-  echo "flight.html names a network address" >&2; exit 1
+# Matches are captured, not piped into head: with pipefail a grep cut off by head makes the test
+# false, and the check would pass on the very page it must refuse.
+addresses="$(grep -Eo "(https?|wss?|ftp)://[^\"' )]*|//cdn[^\"' )]*" "$page" || true)"
+if [ -n "$addresses" ]; then
+  echo "flight.html names a network address: ${addresses%%$'\n'*}" >&2; exit 1
 fi
 
 chrome() {  # chrome URL ARGS...: headless, no sandbox (root), fixed window
@@ -76,8 +79,9 @@ echo "flight.html check: OK"
 cp -r "$work/bench_run" "$work/bench"  # opened from a copy, links and all
 report="$work/bench/report.html"
 [ -s "$report" ] || { echo "no report.html" >&2; exit 1; }
-if grep -Eo "(https?|wss?|ftp)://[^\"' )]*" "$report" | head -3 | grep .; then
-  echo "report.html names a network address" >&2; exit 1
+addresses="$(grep -Eo "(https?|wss?|ftp)://[^\"' )]*" "$report" || true)"
+if [ -n "$addresses" ]; then
+  echo "report.html names a network address: ${addresses%%$'\n'*}" >&2; exit 1
 fi
 chrome "file://$report" --dump-dom >"$work/report_dom.html" 2>"$work/report_log.txt"
 grep -q 'data-status="ok"' "$work/report_dom.html" ||
@@ -103,7 +107,8 @@ PYEOF
 links="$(grep -o 'data-links="[0-9]*"' "$work/report_dom.html" | grep -o '[0-9]*')"
 [ "${links:-0}" = 33 ] || { echo "the report links ${links:-0} flights (expected 11 points x 3 planners)" >&2; exit 1; }
 view="$work/bench/flights/0005_E2Coop/flight.html"
-chrome "file://$view" --dump-dom 2>/dev/null | grep -q 'data-status="ok"' ||
+chrome "file://$view" --dump-dom >"$work/view_dom.html" 2>/dev/null
+grep -q 'data-status="ok"' "$work/view_dom.html" ||
   { echo "the view of point 5 does not open" >&2; exit 1; }
 echo "report.html check: $plots plots, $savings savings figures, $links flight views: OK"
 if [ -n "$keep" ]; then

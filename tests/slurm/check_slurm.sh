@@ -43,7 +43,7 @@ export SLURM_CONF=$cluster/slurm.conf
 cd "$work"
 
 # The job id after "merge job" in what --slurm printed.
-merge_job() { sed -n 's/.*merge job \([0-9][0-9]*\).*/\1/p' "$1" | head -n 1; }
+merge_job() { sed -n '/merge job [0-9]/{s/.*merge job \([0-9][0-9]*\).*/\1/p;q;}' "$1"; }
 
 # Waits for job $1 to leave the queue (at most 600 s) and prints its final state.
 wait_job() {
