@@ -594,6 +594,46 @@ TEST(E2CoopPlanner, TheNoiseMarginIsKeptOnlyFromAnObstacleWhoseViewJumps) {
   EXPECT_TRUE(differs) << "the 4 m margin changed no arc: move the obstacle nearer the member";
 }
 
+// shield_sigma_margin: the shield keeps k standard deviations of a track's position beyond
+// shield_margin. A position without uncertainty (perfect sensing) flies exactly as without the
+// parameter; an uncertain one is kept farther from.
+TEST(E2CoopPlanner, AnUncertainTrackIsKeptFartherFromWithShieldSigmaMargin) {
+  auto fly = [](double k, double sigma) {
+    E2Coop planner = onePlanner([&](E2Coop::Params& p) { p.shield_sigma_margin = k; });
+    ObstacleState o;
+    o.radius = 0.5;
+    o.position = {16, -12};
+    o.velocity = {-2, 6};
+    o.position_sigma = sigma;
+    std::vector<Arc> arcs(1), flown;
+    UavState m;
+    m.speed = 10;
+    double closest = std::numeric_limits<double>::infinity();
+    for (int step = 0; step < 15; ++step) {
+      SwarmView view = oneMemberView(step, o);
+      if (step > 0) {
+        view.members[0] = m;
+        view.previous_arcs[0] = flown.back();
+      }
+      planner.plan(view, arcs);
+      flown.push_back(arcs[0]);
+      m.position = arcEnd(arcs[0]);
+      m.heading = arcs[0].heading + arcs[0].curvature * arcs[0].length;
+      m.speed = arcs[0].length / 0.2;
+      o.position += o.velocity * 0.2;
+      closest = std::min(closest, (m.position - o.position).norm());
+    }
+    return std::make_pair(flown, closest);
+  };
+  const auto plain = fly(0.0, 0.5), exact = fly(3.0, 0.0), uncertain = fly(3.0, 0.5);
+  for (std::size_t k = 0; k < plain.first.size(); ++k) {
+    EXPECT_EQ(plain.first[k].heading, exact.first[k].heading) << "step " << k;
+    EXPECT_EQ(plain.first[k].curvature, exact.first[k].curvature) << "step " << k;
+    EXPECT_EQ(plain.first[k].length, exact.first[k].length) << "step " << k;
+  }
+  EXPECT_GT(uncertain.second, plain.second + 0.5) << "closest approach, m";
+}
+
 // shield_nominal: a member the guidance flies is claimed by the planner (LocalPlanner::claim)
 // exactly when the guidance arc would leave it no escape from the obstacles the shield guards.
 // The member flies east at 10 m/s (turning radius 20 m at the 0.5 rad/s limit); a standing

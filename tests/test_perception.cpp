@@ -97,8 +97,15 @@ TEST(Perception, TracksAMovingObstacleFusingEveryMembersNoisyMeasurements) {
   EXPECT_LT((o.position - p).norm(), 0.4);
   EXPECT_LT((o.velocity - v).norm(), 0.4);
   EXPECT_LT(error_sum / 51, 0.25);  // three members' measurements of 0.5 m each, filtered
-  // The best tracker is the most certain one.
+  // The best tracker is the most certain one, and the view carries its uncertainty: the standard
+  // deviation along the least certain axis of the track's position.
   const int best = perception.bestTracker(0);
+  const Eigen::Matrix4d& covariance = perception.track(std::size_t(best), 0).filter.covariance();
+  const double a = covariance(0, 0), b = covariance(0, 1), d = covariance(1, 1);
+  const double largest = 0.5 * (a + d) + std::sqrt(0.25 * (a - d) * (a - d) + b * b);
+  EXPECT_NEAR(o.position_sigma, std::sqrt(largest), 1e-12);
+  EXPECT_GT(o.position_sigma, 0.0);
+  EXPECT_LT(o.position_sigma, 0.5);  // less than one measurement's sigma, after 100 steps
   for (std::size_t i = 0; i < members.size(); ++i)
     EXPECT_LE(perception.track(std::size_t(best), 0).filter.positionUncertainty(),
               perception.track(i, 0).filter.positionUncertainty());

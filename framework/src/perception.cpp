@@ -1,5 +1,6 @@
 #include "e2coop/perception.hpp"
 
+#include <Eigen/Eigenvalues>
 #include <Eigen/LU>
 #include <algorithm>
 #include <cmath>
@@ -190,6 +191,12 @@ ObstacleState Perception::fused(std::size_t obstacle) const {
   const auto& f = tracks_[std::size_t(best)][obstacle].filter;
   o.position = f.position();
   o.velocity = f.velocity();
+  const Eigen::Matrix2d position_covariance = f.covariance().topLeftCorner<2, 2>();
+  o.position_sigma =
+      std::sqrt(std::max(0.0, Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d>(
+                                  position_covariance, Eigen::EigenvaluesOnly)
+                                  .eigenvalues()
+                                  .maxCoeff()));
   return o;
 }
 

@@ -29,6 +29,10 @@ struct ObstacleState {
   Vec2 position{0, 0};  ///< m
   Vec2 velocity{0, 0};  ///< m/s
   double radius = 0.0;  ///< m, body radius used for collision checking only
+  /// m: the standard deviation of the position along its least certain axis (the square root of
+  /// the largest eigenvalue of the track's position covariance); 0 where the position is exact
+  /// (perfect sensing).
+  double position_sigma = 0.0;
 };
 
 /// A circular arc of fixed length: the unit of motion of one planning step.

@@ -177,6 +177,11 @@ const ParamTable<E2CoopParams>& E2Coop::parameters() {
           .add("shield_recover_tolerance", &P::shield_recover_tolerance, 0.0, 0.0, 100.0,
                "m: with shield_recover, how much less of the margin than the best candidate's a "
                "candidate may win back and still be chosen for its fitness")
+          .add("shield_sigma_margin", &P::shield_sigma_margin, 0.0, 0.0, 10.0,
+               "the safeguard shield keeps this many standard deviations of an obstacle's "
+               "perceived position (its least certain axis) beyond shield_margin, given up with "
+               "the margin where no escape keeps it (0: the track's uncertainty ignored; perfect "
+               "sensing has none)")
           .add("shield_nominal", &P::shield_nominal, 1, 0, 1,
                "1: a member the shared guidance flies (nominal mode) is planned by E2Coop for the "
                "step whenever the guidance arc would leave it no escape from the obstacles the "
@@ -464,7 +469,7 @@ E2Coop::Shielded E2Coop::shieldArc(const UavState& member, const Arc& planned,
   // (the criterion's view: the buildings' half-planes are a conservative stand-in, and where they
   // leave no escape an escape past them is still better than none).
   safeguard::Scene bare = scene;
-  for (auto& o : bare.threats) o.keep -= params_.shield_margin;
+  for (auto& o : bare.threats) o.keep -= params_.shield_margin + o.uncertainty;
   for (auto& w : bare.walls) w.keep -= params_.shield_margin;
   bare.building_keep -= params_.shield_margin;
   const safeguard::Scene open = scene.threatsOnly();
@@ -622,12 +627,17 @@ bool E2Coop::judgeHold(const UavState& member, const ObstacleState& o,
 
 void E2Coop::addThreat(const ObstacleState& o, bool holdable, safeguard::Scene& scene) const {
   const double noise = noiseMargin(o.id);
+  const double uncertainty = params_.shield_sigma_margin * o.position_sigma;
   if (holdable)
-    scene.threats.push_back(
-        {o.position, o.velocity, fieldParams().forbiddenRadius(o.radius) + params_.shield_margin + noise});
+    scene.threats.push_back({o.position, o.velocity,
+                             fieldParams().forbiddenRadius(o.radius) + params_.shield_margin +
+                                 noise + uncertainty,
+                             uncertainty});
   else if (params_.shield_contact_unholdable != 0)
-    scene.threats.push_back(
-        {o.position, o.velocity, o.radius + context_.uav_radius + params_.obstacle_margin + noise});
+    scene.threats.push_back({o.position, o.velocity,
+                             o.radius + context_.uav_radius + params_.obstacle_margin + noise +
+                                 uncertainty,
+                             uncertainty});
 }
 
 std::vector<ObstacleState> E2Coop::threatsOf(const SwarmView& view) {

@@ -87,6 +87,7 @@ struct E2CoopParams {
   int shield_nominal;
   int shield_recover;
   double shield_recover_tolerance;
+  double shield_sigma_margin;
   double linger_weight;
   double linger_speed_ratio;
   double linger_band;

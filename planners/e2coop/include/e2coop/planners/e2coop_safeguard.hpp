@@ -37,6 +37,9 @@ struct Threat {
   Vec2 position{0, 0};
   Vec2 velocity{0, 0};
   double keep = 0.0;
+  /// m: the part of `keep` owed to the uncertainty of the threat's perceived position; the
+  /// planner may give it up together with its own margin (E2Coop's shield_sigma_margin).
+  double uncertainty = 0.0;
 };
 
 /// A building's nearest surface as a half-plane: a point on it and the outward normal; the member's
