@@ -343,10 +343,28 @@ TEST(CampaignE2CoopRegression, AMemberANoisyTrackPutsInsideTheMarginWinsItBack) 
     const Flight recovering = fly(s, seed);
     EXPECT_EQ(recovering.metrics.feasible_obstacle_violations, 0) << "seed " << seed;
     EXPECT_FALSE(judgeFlight(recovering).collided) << "seed " << seed;
-    const Flight riding = fly(s, seed, {{"shield_recover", 0.0}});
+    // The control flies the configuration the cases were found with (member conflicts judged at
+    // the step ends, before continuous_conflicts, which changes these flights too).
+    const Flight riding = fly(s, seed, {{"shield_recover", 0.0}, {"continuous_conflicts", 0.0}});
     EXPECT_GT(riding.metrics.feasible_obstacle_violations, 0)
         << "degraded seed " << seed << " keeps D_obs without shield_recover: update this test";
   }
+}
+
+// Degraded seed 506: 18 members at 4-6 m/s, three of them 1 m apart, alternating between escaping
+// and yielding. Two of them crossed each other within a step while their paths, judged at the step
+// ends, kept 0.9 m (contact plus contact_margin) apart: 0.04 m of surface distance with the
+// defaults of 2026-12-21 and a collision with shield_sigma_margin 1. Judged over each step as a
+// whole (continuous_conflicts, the default) they keep apart.
+TEST(CampaignE2CoopRegression, MembersCrossingWithinAStepAreSeenAsConflicts) {
+  const Scenario s = randomScenario(506, true);
+  ASSERT_TRUE(assessAvoidability(s).avoidable);
+  const Flight continuous = fly(s, 506);
+  EXPECT_FALSE(judgeFlight(continuous).collided);
+  EXPECT_GT(continuous.metrics.min_uav_distance, 0.3);
+  const Flight ends = fly(s, 506, {{"continuous_conflicts", 0.0}});
+  EXPECT_LT(ends.metrics.min_uav_distance, 0.1)
+      << "degraded seed 506 keeps apart with the step ends judged: update this test";
 }
 
 TEST(CampaignCommand, ReplayReproducesTheCampaignsRecord) {

@@ -239,6 +239,25 @@ TEST(E2CoopAdjustment, LiteralAndScaledMagnitudesSumOverPairs) {
   EXPECT_NEAR(both[0], -(d - 0.3) / m[0].level - (d - 0.2) / m[0].level, 1e-12);
 }
 
+// continuous_conflicts: two members flying head-on past each other within one step end it 2 m
+// apart on the far side; judged at the step ends they never come closer, judged over the step they
+// pass 0.2 m apart. A pair already close and moving apart is judged at the step's end (no plan can
+// change how close it is now), and an approach within the first step counts.
+TEST(TrajectoryAdjustment, TwoMembersPassingWithinAStepAreCloseOverItNotAtItsEnds) {
+  const Vec2 a0(0, 0), b0(2, 0.2);
+  const std::vector<Vec2> a = {{2, 0}, {4, 0}}, b = {{0, 0.2}, {-2, 0.2}};
+  EXPECT_NEAR(pathsClosest(a0, a, b0, b, false), std::hypot(2.0, 0.2), 1e-12);
+  EXPECT_NEAR(pathsClosest(a0, a, b0, b, true), 0.2, 1e-12);
+  // Moving apart from 0.5 m: the first step's end, 1.5 m, then the later steps' (2.5 m).
+  const Vec2 c0(0, 0.5);
+  const std::vector<Vec2> apart_a = {{1, 0}, {2, 0}}, apart_c = {{1, 1.5}, {2, 2.5}};
+  EXPECT_NEAR(pathsClosest(a0, apart_a, c0, apart_c, true), 1.5, 1e-12);
+  // Passing in the second step: its closest point counts.
+  const std::vector<Vec2> later_b = {{4, 0.3}, {2, 0.3}};
+  EXPECT_NEAR(pathsClosest(a0, a, Vec2(6, 0.3), later_b, true), 0.3, 1e-12);
+  EXPECT_NEAR(pathsClosest(a0, a, Vec2(6, 0.3), later_b, false), std::hypot(2.0, 0.3), 1e-12);
+}
+
 PlanningContext context(int members) {
   PlanningContext c;
   c.time_step = 0.2;

@@ -12,6 +12,7 @@
 #include <stdexcept>
 
 #include "e2coop/arc.hpp"
+#include "e2coop/closest_approach.hpp"
 #include "e2coop/errors.hpp"
 #include "e2coop/perception.hpp"
 
@@ -46,8 +47,7 @@ struct Approach {
   Vec2 r;
 };
 Approach closestApproach(const Vec2& r0, const Vec2& dr) {
-  const double dd = dr.squaredNorm();
-  const double s = dd > 0.0 ? std::clamp(-r0.dot(dr) / dd, 0.0, 1.0) : 0.0;
+  const double s = closestApproachFraction(r0, dr);
   return {s, r0 + s * dr};
 }
 

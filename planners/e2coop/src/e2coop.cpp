@@ -6,6 +6,7 @@
 #include <type_traits>
 
 #include "e2coop/arc.hpp"
+#include "e2coop/closest_approach.hpp"
 #include "e2coop/feasibility.hpp"
 #include "e2coop/planners/e2coop_adjustment.hpp"
 #include "e2coop/planners/e2coop_fitness.hpp"
@@ -50,6 +51,10 @@ const ParamTable<E2CoopParams>& E2Coop::parameters() {
           .add("contact_margin", &P::contact_margin, 0.3, 0.0, 100.0,
                "m: the adjustment also keeps members this far beyond body contact when D_v2v "
                "is smaller than that")
+          .add("continuous_conflicts", &P::continuous_conflicts, 1, 0, 1,
+               "1: whether two members' expected paths come within a separation is judged over "
+               "each step as a whole (the closest approach of the two segments), as collisions are "
+               "measured; 0: at the step ends only")
           .add("clearance_weight", &P::clearance_weight, 8.0, 0.0, 1000.0,
                "weight of the clearance term (other members, buildings); 0: the paper's fitness")
           .add("separation_margin", &P::separation_margin, 2.0, 0.0, 100.0,
@@ -398,10 +403,7 @@ bool E2Coop::clearOf(const UavState& member, const Arc& guidance,
     for (int h = 1; h <= steps; ++h) {
       const Vec2 a1 = h == 1 ? arcEnd(guidance) : Vec2(a + step);
       const Vec2 b1 = b + o.velocity * dt;
-      const Vec2 r0 = a - b, dr = (a1 - b1) - r0;
-      const double dd = dr.squaredNorm();
-      const double t = dd > 0.0 ? std::clamp(-r0.dot(dr) / dd, 0.0, 1.0) : 0.0;
-      if ((r0 + t * dr).norm() < keep) return false;
+      if (closestOffset(a, a1, b, b1).norm() < keep) return false;
       a = a1;
       b = b1;
     }
@@ -825,6 +827,8 @@ void E2Coop::plan(const SwarmView& view, std::vector<Arc>& arcs) {
   // previous plan can swerve to the same side, round after round); a member in conflict with one
   // that is not avoiding always plans again.
   const bool yield_rule = params_.yield_rule != 0;
+  // How close two members' expected paths come (continuous_conflicts: over each step as a whole).
+  const bool continuous = params_.continuous_conflicts != 0;
   // Members whose arc keeps their escape only if others make way (Shielded::Yield) this step.
   std::vector<bool> urgent(n, false);
   // A member keeping its escape only because others make way (the shield's Yield) has the right of
@@ -836,8 +840,9 @@ void E2Coop::plan(const SwarmView& view, std::vector<Arc>& arcs) {
       if (yielding && view.modes[j] == Mode::Avoiding && !urgent[j] &&
           !movesAway(inputs[i], inputs[j]))
         continue;
-      for (int h = 0; h < steps; ++h)
-        if ((predicted[i][std::size_t(h)] - predicted[j][std::size_t(h)]).norm() < sep) return true;
+      if (pathsClosest(view.members[i].position, predicted[i], view.members[j].position,
+                       predicted[j], continuous) < sep)
+        return true;
     }
     return false;
   };
@@ -904,8 +909,8 @@ void E2Coop::plan(const SwarmView& view, std::vector<Arc>& arcs) {
     double least = std::numeric_limits<double>::infinity();
     for (std::size_t j = 0; j < n; ++j) {
       if (j == i || predicted[j].empty()) continue;
-      for (int h = 0; h < steps; ++h)
-        least = std::min(least, (path[std::size_t(h)] - predicted[j][std::size_t(h)]).norm());
+      least = std::min(least, pathsClosest(arc.start, path, view.members[j].position, predicted[j],
+                                           continuous));
     }
     return least >= separation ? Conflict::None
            : least >= contact_separation ? Conflict::Members

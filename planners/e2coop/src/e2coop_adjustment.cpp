@@ -1,8 +1,28 @@
 #include "e2coop/planners/e2coop_adjustment.hpp"
 
+#include <algorithm>
 #include <cmath>
+#include <limits>
 
+#include "e2coop/closest_approach.hpp"
 namespace e2coop {
+double pathsClosest(const Vec2& a_start, const std::vector<Vec2>& a, const Vec2& b_start,
+                    const std::vector<Vec2>& b, bool continuous) {
+  double least = std::numeric_limits<double>::infinity();
+  const std::size_t steps = std::min(a.size(), b.size());
+  for (std::size_t h = 0; h < steps; ++h) {
+    const double end = (a[h] - b[h]).norm();
+    if (!continuous) {
+      least = std::min(least, end);
+      continue;
+    }
+    const Vec2& a0 = h == 0 ? a_start : a[h - 1];
+    const Vec2& b0 = h == 0 ? b_start : b[h - 1];
+    const double over = closestOffset(a0, a[h], b0, b[h]).norm();
+    least = std::min(least, h == 0 && over >= (a0 - b0).norm() ? end : over);
+  }
+  return least;
+}
 
 bool movesAway(const AdjustmentInput& a, const AdjustmentInput& b) {
   constexpr double kDistanceTie = 1e-6, kSpeedTie = 1e-9;

@@ -6,17 +6,14 @@
 
 #include "e2coop/arc.hpp"
 #include "e2coop/box.hpp"
+#include "e2coop/closest_approach.hpp"
 
 namespace e2coop {
 namespace {
 
 /// Squared closest distance of two points moving linearly from a0, b0 to a1, b1 over one interval.
 double closestOnSegment2(const Vec2& a0, const Vec2& a1, const Vec2& b0, const Vec2& b1) {
-  const Vec2 r0 = a0 - b0;
-  const Vec2 dr = (a1 - b1) - r0;
-  const double dd = dr.squaredNorm();
-  const double t = dd > 0.0 ? std::clamp(-r0.dot(dr) / dd, 0.0, 1.0) : 0.0;
-  return (r0 + t * dr).squaredNorm();
+  return closestOffset(a0, a1, b0, b1).squaredNorm();
 }
 
 /// The longest path, in steps, the clearance term compares (a straight-on body's).

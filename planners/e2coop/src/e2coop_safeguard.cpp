@@ -5,6 +5,7 @@
 #include <limits>
 
 #include "e2coop/arc.hpp"
+#include "e2coop/closest_approach.hpp"
 
 namespace e2coop {
 namespace safeguard {
@@ -15,11 +16,7 @@ constexpr double kInf = std::numeric_limits<double>::infinity();
 constexpr int kSubsteps = 4;  // samples per planning step along a turn (chord error ~mm)
 
 /// Least |r0 + s dr| over s in [0, 1]: two points moving linearly between samples.
-double segmentLeast(const Vec2& r0, const Vec2& dr) {
-  const double dd = dr.squaredNorm();
-  const double s = dd > 0.0 ? std::clamp(-r0.dot(dr) / dd, 0.0, 1.0) : 0.0;
-  return (r0 + s * dr).norm();
-}
+double segmentLeast(const Vec2& r0, const Vec2& dr) { return closestOffset(r0, dr).norm(); }
 
 /// Least |r0 + s dr| over s >= 0: straight relative motion followed to its closest approach.
 double rayLeast(const Vec2& r0, const Vec2& dr) {

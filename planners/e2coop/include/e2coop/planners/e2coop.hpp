@@ -40,6 +40,7 @@ struct E2CoopParams {
   int adjust_scaled;
   double adjust_gain;
   double contact_margin;
+  int continuous_conflicts;
   double clearance_weight;
   double separation_margin;
   double static_margin;

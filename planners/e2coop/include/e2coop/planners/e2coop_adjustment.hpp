@@ -35,6 +35,15 @@ struct AdjustmentInput {
 /// True when member a (rather than b) is the one that moves away from the obstacle.
 bool movesAway(const AdjustmentInput& a, const AdjustmentInput& b);
 
+/// How close two members' expected paths come (m, centre to centre). Each path is its start and
+/// then its positions at the ends of the next steps (`a` and `b` of the same length). `continuous`:
+/// over each step as a whole, the closest approach of two points moving linearly between step
+/// ends, as collisions are measured; over the first step, where both start from where they are
+/// now, only an approach counts (a pair moving apart from the start is judged at the step's end,
+/// since no plan changes how close they are now). Otherwise: at the step ends only.
+double pathsClosest(const Vec2& a_start, const std::vector<Vec2>& a, const Vec2& b_start,
+                    const std::vector<Vec2>& b, bool continuous);
+
 /// delta Phi_i for every member (0 for a member in no close pair).
 std::vector<double> levelAdjustments(const std::vector<AdjustmentInput>& members, double d_v2v,
                                      bool scaled, double gain);

@@ -1,0 +1,30 @@
+#pragma once
+// The closest approach of two points moving linearly over one interval: the primitive of every
+// continuous check (the simulator's collision metrics, the planners' separation tests). With r0
+// the offset between the points at the interval's start and dr its change over the interval, the
+// offset at fraction s of the interval is r0 + s dr.
+
+#include <algorithm>
+
+#include "e2coop/types.hpp"
+
+namespace e2coop {
+
+/// The s in [0, 1] at which |r0 + s dr| is least (0 when the offset does not change).
+inline double closestApproachFraction(const Vec2& r0, const Vec2& dr) {
+  const double dd = dr.squaredNorm();
+  return dd > 0.0 ? std::clamp(-r0.dot(dr) / dd, 0.0, 1.0) : 0.0;
+}
+
+/// The least offset r0 + s dr over s in [0, 1].
+inline Vec2 closestOffset(const Vec2& r0, const Vec2& dr) {
+  return r0 + closestApproachFraction(r0, dr) * dr;
+}
+
+/// The least offset of two points moving linearly from a0 to a1 and from b0 to b1.
+inline Vec2 closestOffset(const Vec2& a0, const Vec2& a1, const Vec2& b0, const Vec2& b1) {
+  const Vec2 r0 = a0 - b0;
+  return closestOffset(r0, (a1 - b1) - r0);
+}
+
+}  // namespace e2coop
