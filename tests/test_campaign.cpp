@@ -344,7 +344,10 @@ TEST(CampaignE2CoopRegression, AMemberANoisyTrackPutsInsideTheMarginWinsItBack) 
     EXPECT_EQ(recovering.metrics.feasible_obstacle_violations, 0) << "seed " << seed;
     EXPECT_FALSE(judgeFlight(recovering).collided) << "seed " << seed;
     // The control flies the configuration the cases were found with (member conflicts judged at
-    // the step ends, before continuous_conflicts, which changes these flights too).
+    // the step ends, before continuous_conflicts, which changes these flights too and keeps 322
+    // clear on its own): there shield_recover alone decides.
+    const Flight found = fly(s, seed, {{"continuous_conflicts", 0.0}});
+    EXPECT_EQ(found.metrics.feasible_obstacle_violations, 0) << "seed " << seed;
     const Flight riding = fly(s, seed, {{"shield_recover", 0.0}, {"continuous_conflicts", 0.0}});
     EXPECT_GT(riding.metrics.feasible_obstacle_violations, 0)
         << "degraded seed " << seed << " keeps D_obs without shield_recover: update this test";

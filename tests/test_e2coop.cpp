@@ -248,7 +248,8 @@ TEST(TrajectoryAdjustment, TwoMembersPassingWithinAStepAreCloseOverItNotAtItsEnd
   const std::vector<Vec2> a = {{2, 0}, {4, 0}}, b = {{0, 0.2}, {-2, 0.2}};
   EXPECT_NEAR(pathsClosest(a0, a, b0, b, false), std::hypot(2.0, 0.2), 1e-12);
   EXPECT_NEAR(pathsClosest(a0, a, b0, b, true), 0.2, 1e-12);
-  // Moving apart from 0.5 m: the first step's end, 1.5 m, then the later steps' (2.5 m).
+  // Moving apart from 0.5 m: the first step is judged at its end, 1.5 m, and the second step's
+  // closest point is its start, the same 1.5 m (its end is 2.5 m).
   const Vec2 c0(0, 0.5);
   const std::vector<Vec2> apart_a = {{1, 0}, {2, 0}}, apart_c = {{1, 1.5}, {2, 2.5}};
   EXPECT_NEAR(pathsClosest(a0, apart_a, c0, apart_c, true), 1.5, 1e-12);

@@ -107,8 +107,8 @@ PYEOF
 links="$(grep -o 'data-links="[0-9]*"' "$work/report_dom.html" | grep -o '[0-9]*')"
 [ "${links:-0}" = 33 ] || { echo "the report links ${links:-0} flights (expected 11 points x 3 planners)" >&2; exit 1; }
 view="$work/bench/flights/0005_E2Coop/flight.html"
-chrome "file://$view" --dump-dom >"$work/view_dom.html" 2>/dev/null
-grep -q 'data-status="ok"' "$work/view_dom.html" ||
+{ chrome "file://$view" --dump-dom >"$work/view_dom.html" 2>/dev/null &&
+  grep -q 'data-status="ok"' "$work/view_dom.html"; } ||
   { echo "the view of point 5 does not open" >&2; exit 1; }
 echo "report.html check: $plots plots, $savings savings figures, $links flight views: OK"
 if [ -n "$keep" ]; then

@@ -25,8 +25,8 @@ struct UavMetrics {
   /// of those, steps where holding it was feasible by the joint criterion (feasibility.hpp)
   int jointly_feasible_obstacle_violations = 0;
   int uav_violations = 0;       ///< steps in which it was closer than d_v2v to another member
-  double min_obstacle_distance = kInfinity;  ///< m, centre to obstacle centre
-  double min_uav_distance = kInfinity;       ///< m, centre to centre
+  double min_obstacle_distance = kInfinity;  ///< m, surface to surface (< 0: overlap)
+  double min_uav_distance = kInfinity;       ///< m, surface to surface (< 0: overlap)
   double min_static_distance = kInfinity;    ///< m, centre to the nearest building's surface
   double turning_energy = 0.0;  ///< J, the paper's E_n
   double flight_energy = 0.0;   ///< J

@@ -476,7 +476,8 @@ E2Coop::Shielded E2Coop::shieldArc(const UavState& member, const Arc& planned,
   bare.building_keep -= params_.shield_margin;
   const safeguard::Scene open = scene.threatsOnly();
   const safeguard::Scene* tiers[] = {&scene, &bare, &open};
-  // `bare` only lowers keep distances (shield_margin >= 0), so every margin in it is at least the
+  // `bare` only lowers keep distances (shield_margin >= 0, and every threat's uncertainty >= 0:
+  // shield_sigma_margin >= 0 and sigma >= 0), so every margin in it is at least the
   // same margin in `scene`, rounding included: an arc without an escape in `bare` has none in
   // `scene`. Each candidate's `bare` answer is found once, first, and spares the `scene` search of
   // the arcs it rules out.

@@ -3,13 +3,18 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <stdexcept>
 
 #include "e2coop/closest_approach.hpp"
+
 namespace e2coop {
+
 double pathsClosest(const Vec2& a_start, const std::vector<Vec2>& a, const Vec2& b_start,
                     const std::vector<Vec2>& b, bool continuous) {
+  if (a.size() != b.size())
+    throw std::invalid_argument("pathsClosest: the two paths must have as many steps");
   double least = std::numeric_limits<double>::infinity();
-  const std::size_t steps = std::min(a.size(), b.size());
+  const std::size_t steps = a.size();
   for (std::size_t h = 0; h < steps; ++h) {
     const double end = (a[h] - b[h]).norm();
     if (!continuous) {

@@ -36,9 +36,9 @@ struct AdjustmentInput {
 bool movesAway(const AdjustmentInput& a, const AdjustmentInput& b);
 
 /// How close two members' expected paths come (m, centre to centre). Each path is its start and
-/// then its positions at the ends of the next steps (`a` and `b` of the same length). `continuous`:
-/// over each step as a whole, the closest approach of two points moving linearly between step
-/// ends, as collisions are measured; over the first step, where both start from where they are
+/// then its positions at the ends of the next steps (`a` and `b` of the same length, else
+/// std::invalid_argument). `continuous`: over each step as a whole, the closest approach of two
+/// points moving linearly between step ends, as collisions are measured; over the first step, where both start from where they are
 /// now, only an approach counts (a pair moving apart from the start is judged at the step's end,
 /// since no plan changes how close they are now). Otherwise: at the step ends only.
 double pathsClosest(const Vec2& a_start, const std::vector<Vec2>& a, const Vec2& b_start,
