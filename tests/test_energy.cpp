@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <random>
 #include <stdexcept>
 #include <string>
 
@@ -315,9 +316,21 @@ TEST(EnergyModelTest, StepFlightIsTheStepsFlightEnergyToTheBit) {
         EXPECT_EQ(model.stepFlight(v, kappa, length, jump, model.power(v, 0.0)), flight)
             << v << " " << kappa << " " << jump;
         // The powers at the speed made once (a memo's) give the same value.
-        EXPECT_EQ(model.stepFlight(v, kappa, length, jump, model.speedPowers(v)), flight)
+        const EnergyModel::SpeedPowers at = model.speedPowers(v);
+        EXPECT_EQ(model.stepFlight(v, kappa, length, jump, at), flight)
             << v << " " << kappa << " " << jump;
+        EXPECT_EQ(at.straight, model.power(v, 0.0)) << v;
+        EXPECT_EQ(at.jump, model.power(v, at.kappa_b)) << v;
       }
+  // And at speeds and curvatures off any grid, as the PSO draws them.
+  std::mt19937_64 rng(11);
+  std::uniform_real_distribution<double> speed(0.1, 20.0), curvature(-0.5, 0.5), jump(-1.0, 1.0);
+  for (int k = 0; k < 2000; ++k) {
+    const double v = speed(rng), kappa = curvature(rng), j = jump(rng);
+    EXPECT_EQ(model.stepFlight(v, kappa, v * 0.2, j, model.speedPowers(v)),
+              model.step(v, kappa, v * 0.2, j).flight)
+        << v << " " << kappa << " " << j;
+  }
   EXPECT_EQ(model.stepFlight(0.0, 0.0, 0.0, 0.3, 0.0), 0.0);  // hovering
   EXPECT_THROW(model.stepFlight(-1.0, 0.0, 1.0, 0.0, 0.0), std::invalid_argument);
 }

@@ -181,9 +181,13 @@ double EnergyModel::thrust(double speed, double curvature) const {
 
 double EnergyModel::inducedVelocity(double thrust_n, double speed, double alpha) const {
   if (!(thrust_n > 0.0)) return 0.0;  // no thrust, no induced flow
+  // The flow components parallel to and through the rotor disk.
+  return inducedVelocityOfFlow(thrust_n, speed * std::cos(alpha), speed * std::sin(alpha));
+}
+
+double EnergyModel::inducedVelocityOfFlow(double thrust_n, double vc, double vs) const {
+  if (!(thrust_n > 0.0)) return 0.0;
   const double k = 2.0 * vehicle_.air_density * vehicle_.rotor_disk_area;
-  const double vc = speed * std::cos(alpha);  // flow component parallel to the rotor disk
-  const double vs = speed * std::sin(alpha);  // flow component through the rotor disk
 
   // f(x) = k x sqrt(vc^2 + (vs + x)^2) - T. For vs >= 0, f is increasing and convex on x >= 0, and
   // the hover value sqrt(T / k) satisfies f >= 0, so Newton's method from there descends
@@ -257,18 +261,36 @@ double EnergyModel::stepFlight(double speed, double curvature, double length, do
 EnergyModel::SpeedPowers EnergyModel::speedPowers(double speed) const {
   SpeedPowers p;
   p.speed = speed;
-  p.straight = power(speed, 0.0);
+  // The speed-only parts of power(speed, curvature), as power() computes them, made once for the
+  // three powers at this speed.
+  const double weight = vehicle_.mass * kGravity;
+  const double drag = dragForce(vehicle_, speed);
+  p.weight_drag2 = weight * weight + drag * drag;
+  const double alpha = pitch(speed);
+  p.parallel_flow = speed * std::cos(alpha);
+  p.through_flow = speed * std::sin(alpha);
+  p.straight = power(0.0, p);
   p.kappa_b = kGravity * std::tan(degToRad(vehicle_.max_bank_deg)) / (speed * speed);
-  p.jump = power(speed, p.kappa_b);
+  p.jump = power(p.kappa_b, p);
   return p;
+}
+
+double EnergyModel::power(double curvature, const SpeedPowers& at) const {
+  // power(speed, curvature) term by term: thrust() sums weight^2 + drag^2 first, and
+  // inducedVelocity() and power() use v cos(alpha) and v sin(alpha).
+  const double centripetal = vehicle_.mass * at.speed * at.speed * std::fabs(curvature);
+  const double t = std::sqrt(at.weight_drag2 + centripetal * centripetal);
+  const double vi = inducedVelocityOfFlow(t, at.parallel_flow, at.through_flow);
+  return t * (at.through_flow + vi) / vehicle_.efficiency;
 }
 
 double EnergyModel::stepFlight(double speed, double curvature, double length, double heading_jump,
                                const SpeedPowers& at_speed) const {
   if (checkStep(speed, curvature, length, heading_jump)) return 0.0;
-  // As stepFlight above, its two speed-only powers given.
+  // As stepFlight above, its two speed-only powers and the speed-only parts of the arc's power
+  // given.
   const double abs_jump = std::fabs(heading_jump);
-  double flight = power(speed, curvature) * (length / speed);
+  double flight = power(curvature, at_speed) * (length / speed);
   if (abs_jump > 0.0) {
     const double t_jump = abs_jump / (at_speed.kappa_b * speed);
     flight += (at_speed.jump - at_speed.straight) * t_jump;

@@ -74,6 +74,12 @@ class EnergyModel {
     double straight = 0.0;  ///< W: power(speed, 0)
     double kappa_b = 0.0;   ///< 1/m: the jump's curvature, g tan(max_bank) / speed^2
     double jump = 0.0;      ///< W: power(speed, kappa_b)
+    /// What power(speed, curvature) computes from the speed alone: weight^2 + drag^2 (N^2) and
+    /// the flow's components parallel to and through the rotor disk, v cos(alpha) and
+    /// v sin(alpha) (m/s).
+    double weight_drag2 = 0.0;
+    double parallel_flow = 0.0;
+    double through_flow = 0.0;
   };
   SpeedPowers speedPowers(double speed) const;
   /// stepFlight with the powers at its speed given (from speedPowers(speed)); the same value to the
@@ -85,6 +91,11 @@ class EnergyModel {
   double speedChange(double from, double to) const;
 
  private:
+  /// power(speed, curvature) with its speed-only parts from `at_speed`; the same value to the bit.
+  double power(double curvature, const SpeedPowers& at_speed) const;
+  /// inducedVelocity with the flow components given (v cos(alpha), v sin(alpha)).
+  double inducedVelocityOfFlow(double thrust_n, double parallel, double through) const;
+
   VehicleParams vehicle_;
 };
 
