@@ -115,6 +115,24 @@ TEST(Bench, ASmallSweepGivesLogsADatabaseWithTheMetricColumnsAndASummary) {
   EXPECT_EQ(lines, 4);  // 2 points x 2 planners
 }
 
+// With --plot and stdout a pipe (or a file), the table is written out before the plotter runs:
+// its lines come after the table's last line, not inside the table.
+TEST(Bench, WithPlotTheFiguresAreListedAfterTheTable) {
+  const std::string out = temp("plotted");
+  int status = -1;
+  const std::string output =
+      capture("E2COOP_PLUGIN_PATH=" + kFixtures + " " + kBinary + " bench " + benchFile("plotted") +
+                  " --out " + out + " --plot 2>&1",
+              &status);
+  ASSERT_EQ(status, 0) << output;
+  const std::size_t table_end = output.find("matrix points in");
+  const std::size_t first_figure = output.find(out + "/figures/");
+  ASSERT_NE(table_end, std::string::npos) << output;
+  ASSERT_NE(first_figure, std::string::npos) << output;
+  EXPECT_LT(table_end, first_figure) << output;
+  EXPECT_TRUE(fs::exists(out + "/figures/turning_energy_vs_obstacles0_speed.png"));
+}
+
 TEST(Bench, TwoShardsMergedGiveTheRowsOfOneUnshardedRun) {
   const std::string file = benchFile("shards");
   const std::string whole = temp("whole"), one = temp("shard1"), two = temp("shard2");

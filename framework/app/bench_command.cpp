@@ -203,6 +203,10 @@ int finishBench(const BenchOptions& o, const BenchSpec& spec, const PlannerConfi
     const std::string script = plotScript();
     if (script.empty()) throw std::runtime_error("plot_bench.py not found");
     const std::string command = "/usr/bin/python3 " + shellQuote(script) + " " + shellQuote(o.out);
+    // The table above is still in this process's buffers when stdout is a file or a pipe: written
+    // out first, so the plotter's lines come after it and not inside it.
+    std::fflush(stdout);
+    std::cout.flush();
     if (std::system(command.c_str()) != 0) throw std::runtime_error("plotting failed: " + command);
   }
   if (r.bad_input > 0) return 2;
