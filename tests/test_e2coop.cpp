@@ -578,16 +578,23 @@ TEST(E2CoopPlanner, AnEncounterThatBecomesHoldableIsGuardedFromThenOn) {
   }
 }
 
+/// An obstacle 20 m off to the right-front of oneMemberView's member, crossing its course at
+/// 6.3 m/s.
+ObstacleState crosserAhead() {
+  ObstacleState o;
+  o.radius = 0.5;
+  o.position = {16, -12};
+  o.velocity = {-2, 6};
+  return o;
+}
+
 // shield_noise_margin: an obstacle whose view moves exactly as the simulator steps it (perfect
 // sensing) gets no margin, and the planner flies exactly the arcs it flies without the parameter;
 // once its view jumps (a noisy track), the margin is kept from it.
 TEST(E2CoopPlanner, TheNoiseMarginIsKeptOnlyFromAnObstacleWhoseViewJumps) {
   auto fly = [](double margin, double jump) {
     E2Coop planner = onePlanner([&](E2Coop::Params& p) { p.shield_noise_margin = margin; });
-    ObstacleState o;
-    o.radius = 0.5;
-    o.position = {16, -12};
-    o.velocity = {-2, 6};
+    ObstacleState o = crosserAhead();
     std::vector<Arc> arcs(1), flown;
     std::vector<double> margins;
     for (int step = 0; step < 12; ++step) {
@@ -620,10 +627,7 @@ TEST(E2CoopPlanner, TheNoiseMarginIsKeptOnlyFromAnObstacleWhoseViewJumps) {
 TEST(E2CoopPlanner, AnUncertainTrackIsKeptFartherFromWithShieldSigmaMargin) {
   auto fly = [](double k, double sigma) {
     E2Coop planner = onePlanner([&](E2Coop::Params& p) { p.shield_sigma_margin = k; });
-    ObstacleState o;
-    o.radius = 0.5;
-    o.position = {16, -12};
-    o.velocity = {-2, 6};
+    ObstacleState o = crosserAhead();
     o.position_sigma = sigma;
     std::vector<Arc> arcs(1), flown;
     UavState m;
