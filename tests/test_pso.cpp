@@ -74,5 +74,45 @@ TEST(Pso, SameSeedSameResultBitForBit) {
   EXPECT_NE(ra.best[0], rc.best[0]);
 }
 
+TEST(Pso, APositionMetAgainTakesItsValueAndTheSearchIsTheSameBitForBit) {
+  // The minimum lies beyond the box's corner: particles are held there and meet it again.
+  int calls = 0;
+  const auto f = [&calls](const V& x) {
+    ++calls;
+    return std::exp(-x[0]) * std::cos(x[1]) + 0.3 * std::sin(5 * x[0] * x[1]);
+  };
+  for (const std::uint64_t seed : {1u, 2u, 3u}) {
+    pso::Options fresh = options(15, 12), reusing = fresh;
+    fresh.reuse_repeated = false;
+    reusing.reuse_repeated = true;
+    Rng a(seed), b(seed);
+    calls = 0;
+    const auto every = pso::minimise<2>(f, V(0, -0.2), V(2, 0.2), {V(0, 0), V(0, 0)}, fresh, a);
+    EXPECT_EQ(calls, every.evaluations);
+    EXPECT_EQ(every.reused, 0);
+    calls = 0;
+    const auto reused = pso::minimise<2>(f, V(0, -0.2), V(2, 0.2), {V(0, 0), V(0, 0)}, reusing, b);
+    EXPECT_GT(reused.reused, 0) << "seed " << seed;  // at least the repeated seed
+    EXPECT_EQ(calls, reused.evaluations - reused.reused);
+    EXPECT_EQ(reused.evaluations, every.evaluations);
+    EXPECT_EQ(reused.value, every.value);
+    EXPECT_EQ(reused.best[0], every.best[0]);
+    EXPECT_EQ(reused.best[1], every.best[1]);
+    EXPECT_EQ(a.next(), b.next());  // the same draws were made
+  }
+}
+
+TEST(Pso, PositionsAreTheSameOnlyToTheBit) {
+  // -0.0 == 0.0, but a fitness may tell them apart (atan2, copysign): they are different keys.
+  pso::detail::Scored<2> scored(4);
+  const auto zero = scored.find(V(0.0, 1.0));
+  ASSERT_FALSE(zero.found);
+  scored.put(zero, V(0.0, 1.0), 5.0);
+  EXPECT_TRUE(scored.find(V(0.0, 1.0)).found);
+  EXPECT_EQ(scored.value(scored.find(V(0.0, 1.0))), 5.0);
+  EXPECT_FALSE(scored.find(V(-0.0, 1.0)).found);
+  EXPECT_FALSE(scored.find(V(0.0, std::nextafter(1.0, 2.0))).found);
+}
+
 }  // namespace
 }  // namespace e2coop
