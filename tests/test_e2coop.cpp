@@ -949,8 +949,9 @@ TEST(E2CoopFitness, SkippingTheBodiesBeyondReachChangesNoValue) {
 
 TEST(E2CoopFitness, SkippingTheBodiesWhoseBoxesAreApartChangesNoValue) {
   // Members near and far, straight on or curving with a turning prediction, some sharing a path,
-  // a lingering one (never skipped): every candidate scores the same to the bit with and without
-  // the bounding-box shortcut, and the shortcut is taken.
+  // some weighing their steps by urgency, a lingering one (never skipped): every candidate scores
+  // the same to the bit with and without the shortcuts (bodies whose bounding boxes are apart,
+  // steps whose offsets stay beyond the separation on one side), and the shortcuts are taken.
   const auto field = singleObstacle();
   Rng rng(9);
   FitnessOptions o;
@@ -971,6 +972,10 @@ TEST(E2CoopFitness, SkippingTheBodiesWhoseBoxesAreApartChangesNoValue) {
     if (j % 5 == 4) b.start = c.bodies.back().start;
     b.separation = j % 4 == 0 ? 16.0 : 2.5;
     b.straight_on = j % 2 == 0;
+    // A body sharing the one before's path is compared with the same candidate path, with
+    // another separation (the cached step distances of the one before serve it, or do not).
+    if (j % 5 == 4) b.straight_on = c.bodies.back().straight_on;
+    if (j % 7 == 3) b.urgency = 1.0;
     if (j % 3 == 1) {
       for (int h = 1; h <= steps; ++h) turning[j].push_back(b.start + v * (0.2 * h) + Vec2(0, 0.05 * h * h));
       b.turning_path = &turning[j];
@@ -996,7 +1001,9 @@ TEST(E2CoopFitness, SkippingTheBodiesWhoseBoxesAreApartChangesNoValue) {
     touched += expected > 0.0;
   }
   EXPECT_EQ(reference.bodiesSkippedApart(), 0u);
+  EXPECT_EQ(reference.stepsSkippedApart(), 0u);
   EXPECT_GT(shortcut.bodiesSkippedApart(), 2000u);  // about one body in three, or more
+  EXPECT_GT(shortcut.stepsSkippedApart(), 20000u);  // steps of the bodies that are compared
   EXPECT_GT(touched, 100);
 }
 

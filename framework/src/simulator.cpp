@@ -154,6 +154,7 @@ double crowding(const Arc& candidate, const std::vector<const Predicted*>& other
                 const std::vector<World::SurfaceHalfPlane>& buildings,
                 const std::vector<Vec2>& path, const Enough& enough) {
   const double s2 = separation * separation;
+  const double far = separation * (1.0 + 1e-9) + 1e-9;  // a hair beyond: rounding never flips it
   double cost = 0.0;
   for (const auto* building = buildings.data(); building != buildings.data() + buildings.size(); ++building) {
     double worst = 0.0;
@@ -172,6 +173,10 @@ double crowding(const Arc& candidate, const std::vector<const Predicted*>& other
     Vec2 a = candidate.start, b = other.start;
     for (std::size_t k = 0; k < samples; ++k) {
       const Vec2 r0 = a - b;
+      a = path[k];
+      b = q[k];
+      // Beyond the separation on one side over the whole step: neither term gains anything.
+      if (apartOnOneSide(r0, a - b, far)) continue;
       const double closest2 = closestApproach(r0, (path[k] - q[k]) - r0).r.squaredNorm();
       if (closest2 < s2) worst = std::max(worst, 1.0 - std::sqrt(closest2) / separation);
       const double d2 = (path[k] - q[k]).squaredNorm();
@@ -179,8 +184,6 @@ double crowding(const Arc& candidate, const std::vector<const Predicted*>& other
         const double x = 1.0 - std::sqrt(d2) / separation;
         mean += x * x;
       }
-      a = path[k];
-      b = q[k];
     }
     cost += worst * worst + mean / double(samples);
     if (enough(cost)) return cost;
@@ -220,7 +223,9 @@ std::vector<const Predicted*> nearAny(const std::vector<const std::vector<Vec2>*
     for (std::size_t k = 0; k < samples && !close; ++k) {
       const Vec2 r0 = a - b;
       const double within = std::max(grown, spread[k]) + clear;
-      close = closestApproach(r0, (centre[k] - other->path[k]) - r0).r.squaredNorm() < within * within;
+      const Vec2 r1 = centre[k] - other->path[k];
+      close = !apartOnOneSide(r0, r1, within) &&
+              closestApproach(r0, r1 - r0).r.squaredNorm() < within * within;
       a = centre[k];
       b = other->path[k];
       grown = spread[k];

@@ -27,4 +27,13 @@ inline Vec2 closestOffset(const Vec2& a0, const Vec2& a1, const Vec2& b0, const 
   return closestOffset(r0, (a1 - b1) - r0);
 }
 
+/// Whether an offset moving linearly from r0 to r1 stays beyond `far` on one side, in x or in y,
+/// throughout (then its closest approach is beyond `far`): a test of four comparisons that
+/// settles most far pairs before closestOffset is worked out. Conservative up to rounding: pass
+/// a `far` a hair above the distance that matters.
+inline bool apartOnOneSide(const Vec2& r0, const Vec2& r1, double far) {
+  return (r0.x() > far && r1.x() > far) || (r0.x() < -far && r1.x() < -far) ||
+         (r0.y() > far && r1.y() > far) || (r0.y() < -far && r1.y() < -far);
+}
+
 }  // namespace e2coop

@@ -234,7 +234,10 @@ double ArcFitness::clearanceTerm(double omega, double kappa, double speed) const
     double v = speed, len = length;
     bool flat = false;  // once a step is straight, every later one is (same heading, same test)
     Vec2 direction(0, 0);
-    for (int h = 1; h < count; ++h) {
+    // The point before, kept in registers: the straight stretch is a chain of additions.
+    Vec2 last = out[0];
+    int h = 1;
+    for (; h < count; ++h) {
       if (trend) {
         v = std::clamp(v + rate, options_.min_speed, options_.max_speed);
         len = v * duration_;
@@ -254,12 +257,23 @@ double ArcFitness::clearanceTerm(double omega, double kappa, double speed) const
         }
       }
       if (flat) {
-        out[h] = out[h - 1] + len * direction;
+        last = last + len * direction;
+        out[h] = last;
+        if (!trend) {
+          ++h;
+          break;  // the same step from here on
+        }
       } else {
-        step_arc = {out[h - 1], heading, k, len};
-        out[h] = arcEnd(step_arc);
+        step_arc = {last, heading, k, len};
+        last = arcEnd(step_arc);
+        out[h] = last;
         heading += k * len;
       }
+    }
+    const Vec2 step = len * direction;  // only used when the loop above left a straight stretch
+    for (; h < count; ++h) {
+      last = last + step;
+      out[h] = last;
     }
   };
   const bool can_trend = options_.speed_trend && duration_ > 0.0 &&
@@ -292,6 +306,7 @@ double ArcFitness::clearanceTerm(double omega, double kappa, double speed) const
   const Vec2* cached_own = nullptr;
   Vec2 cached_start(0, 0);
   int cached_n = -1;
+  double cached_counts = 0.0;
   const bool cull = !beyond_.empty() && speed <= options_.speed_bound;
   for (std::size_t j = 0; j < clearances_->bodies.size(); ++j) {
     const Clearances::Body& body = clearances_->bodies[j];
@@ -311,18 +326,32 @@ double ArcFitness::clearanceTerm(double omega, double kappa, double speed) const
         continue;
       }
     }
+    // The distance below which a step's approach can count: the separation (the closest approach
+    // starts there, also for a lingering body's band test below).
+    const bool lingers = body.linger_speed > 0.0 && n >= 2 && duration_ > 0.0;
+    const double counts = body.separation;
     if (body.path != cached_path || own != cached_own || n != cached_n ||
-        body.start != cached_start) {
-      Vec2 a = start_, b = body.start;
+        body.start != cached_start || cached_counts < counts) {
+      // A step whose offsets at both ends lie beyond `far` on the same side in x or in y stays
+      // beyond it throughout (the offset moves on the segment between them): its approach cannot
+      // count, and is kept as infinite (a hair beyond, so that rounding never flips it).
+      const double far = counts * (1.0 + 1e-9) + 1e-9;
+      Vec2 r0 = start_ - body.start;
       for (int h = 0; h < n; ++h) {
-        d2s[h] = closestOnSegment2(a, own[h], b, path[std::size_t(h)]);
-        a = own[h];
-        b = path[std::size_t(h)];
+        const Vec2 r1 = own[h] - path[std::size_t(h)];
+        if (boxes && apartOnOneSide(r0, r1, far)) {
+          d2s[h] = std::numeric_limits<double>::infinity();
+          ++steps_skipped_;
+        } else {
+          d2s[h] = closestOffset(r0, r1 - r0).squaredNorm();
+        }
+        r0 = r1;
       }
       cached_path = body.path;
       cached_own = own;
       cached_n = n;
       cached_start = body.start;
+      cached_counts = counts;
     }
     const double s2 = body.separation * body.separation;
     double closest2 = s2;
@@ -344,7 +373,7 @@ double ArcFitness::clearanceTerm(double omega, double kappa, double speed) const
       continue;
     }
     for (int h = 0; h < n; ++h) closest2 = std::min(closest2, d2s[h]);
-    if (body.linger_speed > 0.0 && n >= 2 && duration_ > 0.0) {
+    if (lingers) {
       const double reach = body.separation + body.linger_band;
       if (closest2 < reach * reach) {
         const Vec2 relative = ((own[n - 1] - own[n - 2]) - (path[std::size_t(n - 1)] -

@@ -85,7 +85,8 @@ struct FitnessOptions {
   /// speed_bound t of it at time t), which cannot add to it; a faster candidate sees every body.
   double speed_bound = 0.0;
   /// The clearance term skips a body whose bounding box is farther than its separation from the
-  /// candidate's (it adds exactly nothing); false evaluates every body (for tests).
+  /// candidate's, and a step over which the two stay farther apart than it on one side in x or y
+  /// (they add exactly nothing); false evaluates every body and every step (for tests).
   bool skip_apart_bodies = true;
 };
 
@@ -185,6 +186,8 @@ class ArcFitness {
 
   /// How many times the clearance term has skipped a body for its bounding box so far.
   std::size_t bodiesSkippedApart() const { return skipped_apart_; }
+  /// How many steps of the bodies compared the clearance term has skipped as apart so far.
+  std::size_t stepsSkippedApart() const { return steps_skipped_; }
   /// How many clearance bodies no candidate up to speed_bound can reach (skipped by the term).
   std::size_t bodiesBeyondReach() const {
     return std::size_t(std::count(beyond_.begin(), beyond_.end(), char(1)));
@@ -216,6 +219,7 @@ class ArcFitness {
   };
   std::vector<BodyBox> boxes_;
   mutable std::size_t skipped_apart_ = 0;
+  mutable std::size_t steps_skipped_ = 0;
   /// The longest straight-on path, in steps, any clearance body compares with (at least 1).
   int straight_count_ = 1;
   /// The vehicle's powers at the last few speeds asked for (the PSO's particles often sit at the
