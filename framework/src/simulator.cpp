@@ -237,11 +237,33 @@ std::vector<const Predicted*> nearAny(const std::vector<const std::vector<Vec2>*
 
 }  // namespace
 
+/// A member's own candidates in separatedArc: its desired arc continued and, once searched, the
+/// kTurns x kSpeeds candidate arcs, each continued, their deviations and their search order. They
+/// depend on the desired arc and the guidance's settings only, so the second pass over the swarm
+/// finds them made.
+struct OwnCandidates {
+  bool made = false, searched = false;
+  Arc desired;
+  double dt = 0.0, speed = 0.0, speed_ratio = 0.0, turn_rate = 0.0;
+  std::vector<Vec2> desired_path;
+  std::vector<Arc> arcs;
+  std::vector<double> deviation;  ///< each candidate's squared deviation from the desired arc
+  std::vector<std::vector<Vec2>> paths;
+  std::vector<std::size_t> order;  ///< by deviation, the first of equals first
+
+  bool madeFor(const Arc& d, double step, double vs, double ratio, double rate) const {
+    return made && desired.start == d.start && desired.heading == d.heading &&
+           desired.curvature == d.curvature && desired.length == d.length && dt == step &&
+           speed == vs && speed_ratio == ratio && turn_rate == rate;
+  }
+};
+
 struct GuidancePredictions::Impl {
   std::size_t samples = 0;
   std::vector<Arc> from;  ///< the expected arc each prediction was made from
   std::vector<char> made;
   std::vector<Predicted> paths;
+  std::vector<OwnCandidates> own;  ///< per member
 };
 
 GuidancePredictions::GuidancePredictions() : impl_(std::make_unique<Impl>()) {}
@@ -273,6 +295,7 @@ Arc separatedArc(std::size_t i, const Arc& desired, const std::vector<Arc>& expe
     cache.from.assign(expected.size(), Arc{});
     cache.made.assign(expected.size(), 0);
     cache.paths.assign(expected.size(), Predicted{});
+    cache.own.assign(expected.size(), OwnCandidates{});
   }
   std::vector<const Predicted*> all;
   all.reserve(expected.size());
@@ -295,37 +318,58 @@ Arc separatedArc(std::size_t i, const Arc& desired, const std::vector<Arc>& expe
   const double desired_speed = desired.length / dt;
   if (all.empty() && buildings.empty()) return desired;
   const std::size_t n_samples = std::size_t(samples);
+  OwnCandidates& own = cache.own[i];
+  if (!own.madeFor(desired, dt, vs, g.max_speed_ratio, g.max_turn_rate_deg)) {
+    own = OwnCandidates{};
+    own.made = true;
+    own.desired = desired;
+    own.dt = dt;
+    own.speed = vs;
+    own.speed_ratio = g.max_speed_ratio;
+    own.turn_rate = g.max_turn_rate_deg;
+    continued(desired, kTurnSteps, n_samples, own.desired_path);
+  }
   // The desired arc first, against every member within reach: most steps it is clear.
-  std::vector<Vec2> desired_path;
-  continued(desired, kTurnSteps, n_samples, desired_path);
+  const std::vector<Vec2>& desired_path = own.desired_path;
   // Clear when every term of the members near it is 0: the first positive one settles it.
   if (crowding(desired, nearAny({&desired_path}, me, all, separation, n_samples), separation,
                n_samples, buildings, desired_path,
                [](double cost) { return cost > 0.0; }) == 0.0)
     return desired;
-  const double max_turn = g.max_turn_rate_deg * M_PI / 180.0 * dt;
-  const double desired_turn = desired.curvature * desired.length;
-  const double speed_span = std::max(vs * g.max_speed_ratio, 1e-9);
   // The candidates (kTurns turns x kSpeeds speeds), each continued.
   constexpr int kTurns = 11, kSpeeds = 5;
-  std::vector<Arc> arcs;
-  std::vector<double> deviation;  // each candidate's squared deviation from the desired arc
-  arcs.reserve(kTurns * kSpeeds);
-  for (int a = 0; a < kTurns; ++a) {
-    const double turn = max_turn * (2.0 * a / (kTurns - 1) - 1.0);
-    for (int b = 0; b < kSpeeds; ++b) {
-      const double speed = vs * (1.0 + g.max_speed_ratio * (2.0 * b / (kSpeeds - 1) - 1.0));
-      const double length = speed * dt;
-      arcs.push_back({me, desired.heading, length > 0 ? turn / length : 0.0, length});
-      const double dev_turn = max_turn > 0 ? (turn - desired_turn) / max_turn : 0.0;
-      const double dev_speed = (speed - desired_speed) / speed_span;
-      deviation.push_back(dev_turn * dev_turn + dev_speed * dev_speed);
+  if (!own.searched) {
+    own.searched = true;
+    const double max_turn = g.max_turn_rate_deg * M_PI / 180.0 * dt;
+    const double desired_turn = desired.curvature * desired.length;
+    const double speed_span = std::max(vs * g.max_speed_ratio, 1e-9);
+    own.arcs.reserve(kTurns * kSpeeds);
+    for (int a = 0; a < kTurns; ++a) {
+      const double turn = max_turn * (2.0 * a / (kTurns - 1) - 1.0);
+      for (int b = 0; b < kSpeeds; ++b) {
+        const double speed = vs * (1.0 + g.max_speed_ratio * (2.0 * b / (kSpeeds - 1) - 1.0));
+        const double length = speed * dt;
+        own.arcs.push_back({me, desired.heading, length > 0 ? turn / length : 0.0, length});
+        const double dev_turn = max_turn > 0 ? (turn - desired_turn) / max_turn : 0.0;
+        const double dev_speed = (speed - desired_speed) / speed_span;
+        own.deviation.push_back(dev_turn * dev_turn + dev_speed * dev_speed);
+      }
     }
+    own.paths.resize(own.arcs.size());
+    for (std::size_t c = 0; c < own.arcs.size(); ++c)
+      continued(own.arcs[c], kTurnSteps, n_samples, own.paths[c]);
+    own.order.resize(own.arcs.size());
+    for (std::size_t c = 0; c < own.order.size(); ++c) own.order[c] = c;
+    std::stable_sort(own.order.begin(), own.order.end(), [&](std::size_t x, std::size_t y) {
+      return own.deviation[x] < own.deviation[y];
+    });
   }
-  std::vector<std::vector<Vec2>> paths(arcs.size());
-  for (std::size_t c = 0; c < arcs.size(); ++c) continued(arcs[c], kTurnSteps, n_samples, paths[c]);
-  // The members near any candidate, then those near each turn's candidates (its kSpeeds paths):
-  // a member that stays clear of them all adds exactly 0 to their crowding and is left out.
+  const std::vector<Arc>& arcs = own.arcs;
+  const std::vector<double>& deviation = own.deviation;
+  const std::vector<std::vector<Vec2>>& paths = own.paths;
+  // The members near each turn's candidates (its kSpeeds paths): a member that stays clear of
+  // them all adds exactly 0 to their crowding and is left out. (A first pass over all the
+  // candidates together, to shorten the list, did not pay: measured, 2026-12-21.)
   std::vector<const std::vector<Vec2>*> every;
   for (const auto& p : paths) every.push_back(&p);
   std::vector<std::vector<const Predicted*>> near(kTurns);
@@ -336,10 +380,7 @@ Arc separatedArc(std::size_t i, const Arc& desired, const std::vector<Arc>& expe
   }
   // The cheapest candidate, the first of equals in the candidates' order; searched from the
   // smallest deviation up, and a candidate's crowding is summed only while it can still win.
-  std::vector<std::size_t> order(arcs.size());
-  for (std::size_t c = 0; c < order.size(); ++c) order[c] = c;
-  std::stable_sort(order.begin(), order.end(),
-                   [&](std::size_t x, std::size_t y) { return deviation[x] < deviation[y]; });
+  const std::vector<std::size_t>& order = own.order;
   const double weight = kCrowdingWeight * g.separation_gain;
   double best_cost = std::numeric_limits<double>::infinity();
   std::size_t best = arcs.size();
