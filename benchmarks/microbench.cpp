@@ -3,7 +3,8 @@
 // - BM_PlanStep/<planner>/N/M: one planning step of every member of an N-member swarm avoiding M
 //   obstacles, for every planner core side by side; the time per
 //   member is 1 / items_per_second (the metric plan_time_mean_us measures the same in flights).
-// - BM_FitnessKernel: E2Coop's fitness kernel, in field samples per second.
+// - BM_FitnessKernel: E2Coop's fitness kernel, in field samples per second (the edge in metres
+//   and the curvature proxy); BM_FitnessKernel/planner_defaults: configured as E2Coop's defaults.
 // - BM_Guidance/N: the guidance's separation (separatedArc, two passes over the swarm as a
 //   simulator step makes them) of N members on a 20 m circle flying +x at 10 m/s, each turning
 //   back to its slot; items are members.
@@ -121,6 +122,41 @@ void BM_FitnessKernel(benchmark::State& state) {
       benchmark::Counter(double(state.iterations()) * o.samples, benchmark::Counter::kIsRate);
 }
 BENCHMARK(BM_FitnessKernel);
+
+// The same kernel configured as E2Coop's defaults configure it (E2CoopParams): K = 2 samples per
+// step over horizon_steps = 8, the edge in field units at the obstacle's forbidden edge
+// (edge_in_field_units), and the turning priced by the power model of quad_industrial at the
+// candidate's speed (power_energy, speed_choice); no clearance bodies. Samples are K x horizon per
+// call. BM_FitnessKernel above keeps its older configuration (the edge in metres, which needs the
+// field's gradient, and the curvature proxy) so that its history stays comparable.
+void BM_FitnessKernelDefaults(benchmark::State& state) {
+  const SwarmView view = frontView(5, 1);
+  FieldParams fp;
+  fp.d_obs = 16;
+  const auto field = EnvironmentField::fromSwarm(view.members, {400, 0}, view.obstacles, fp);
+  const EnergyModel vehicle(vehiclePreset("quad_industrial"));
+  const UavState& u = view.members[0];
+  FitnessOptions o = {};
+  o.lambda1 = 0.5;
+  o.edge_width = 8.0;
+  o.samples = 2;
+  o.horizon = 8;
+  o.edge_gradient = 2.0 * u.speed / (fp.d_obs * fp.d_obs * fp.d_obs);
+  o.vehicle = &vehicle;
+  o.power_energy = true;
+  o.cruise_speed = 10.0;
+  o.entry_speed = u.speed;
+  const ArcFitness f(field, u.position, 0.0, field.value(u.position), u.speed * 0.2, 0.2, o);
+  double w = -0.2, v = 8.0;
+  for (auto _ : state) {
+    benchmark::DoNotOptimize(f(w, 0.01, v));
+    w = w > 0.2 ? -0.2 : w + 1e-3;
+    v = v > 10.0 ? 8.0 : v + 1e-2;  // the speed too, so that its powers are made each call
+  }
+  state.counters["samples_per_s"] = benchmark::Counter(
+      double(state.iterations()) * o.samples * o.horizon, benchmark::Counter::kIsRate);
+}
+BENCHMARK(BM_FitnessKernelDefaults)->Name("BM_FitnessKernel/planner_defaults");
 
 void BM_Guidance(benchmark::State& state) {
   const int n = int(state.range(0));
