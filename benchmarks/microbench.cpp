@@ -123,8 +123,8 @@ void BM_FitnessKernel(benchmark::State& state) {
 }
 BENCHMARK(BM_FitnessKernel);
 
-// The same kernel configured as E2Coop's defaults configure it (E2CoopParams): K = 2 samples per
-// step over horizon_steps = 8, the edge in field units at the obstacle's forbidden edge
+// The same kernel configured as E2Coop's defaults configure it (E2CoopParams, read from its
+// parameter table): K = 2 samples per step over horizon_steps = 8, the edge in field units at the obstacle's forbidden edge
 // (edge_in_field_units), and the turning priced by the power model of quad_industrial at the
 // candidate's speed (power_energy, speed_choice); no clearance bodies. Samples are K x horizon per
 // call. BM_FitnessKernel above keeps its older configuration (the edge in metres, which needs the
@@ -136,14 +136,18 @@ void BM_FitnessKernelDefaults(benchmark::State& state) {
   const auto field = EnvironmentField::fromSwarm(view.members, {400, 0}, view.obstacles, fp);
   const EnergyModel vehicle(vehiclePreset("quad_industrial"));
   const UavState& u = view.members[0];
+  const E2CoopParams p = E2Coop::parameters().defaults();
   FitnessOptions o = {};
-  o.lambda1 = 0.5;
-  o.edge_width = 8.0;
-  o.samples = 2;
-  o.horizon = 8;
-  o.edge_gradient = 2.0 * u.speed / (fp.d_obs * fp.d_obs * fp.d_obs);
+  o.lambda1 = p.lambda1;
+  o.edge_width = p.edge_width;
+  o.samples = p.arc_samples;
+  o.horizon = p.horizon_steps;
+  o.turn_reference = p.turn_reference_deg * M_PI / 180.0;
+  o.bank_weighted = p.bank_weighted != 0;
+  // As E2Coop::planMember sets it with edge_in_field_units: the obstacle's slope at D_obs.
+  if (p.edge_in_field_units != 0) o.edge_gradient = 2.0 * u.speed / (fp.d_obs * fp.d_obs * fp.d_obs);
   o.vehicle = &vehicle;
-  o.power_energy = true;
+  o.power_energy = p.power_energy != 0;
   o.cruise_speed = 10.0;
   o.entry_speed = u.speed;
   const ArcFitness f(field, u.position, 0.0, field.value(u.position), u.speed * 0.2, 0.2, o);

@@ -180,13 +180,12 @@ double EnergyModel::thrust(double speed, double curvature) const {
 }
 
 double EnergyModel::inducedVelocity(double thrust_n, double speed, double alpha) const {
-  if (!(thrust_n > 0.0)) return 0.0;  // no thrust, no induced flow
   // The flow components parallel to and through the rotor disk.
   return inducedVelocityOfFlow(thrust_n, speed * std::cos(alpha), speed * std::sin(alpha));
 }
 
 double EnergyModel::inducedVelocityOfFlow(double thrust_n, double vc, double vs) const {
-  if (!(thrust_n > 0.0)) return 0.0;
+  if (!(thrust_n > 0.0)) return 0.0;  // no thrust, no induced flow
   const double k = 2.0 * vehicle_.air_density * vehicle_.rotor_disk_area;
 
   // f(x) = k x sqrt(vc^2 + (vs + x)^2) - T. For vs >= 0, f is increasing and convex on x >= 0, and
@@ -211,10 +210,7 @@ double EnergyModel::inducedVelocityOfFlow(double thrust_n, double vc, double vs)
 }
 
 double EnergyModel::power(double speed, double curvature) const {
-  const double alpha = pitch(speed);
-  const double t = thrust(speed, curvature);
-  const double vi = inducedVelocity(t, speed, alpha);
-  return t * (speed * std::sin(alpha) + vi) / vehicle_.efficiency;
+  return power(curvature, speedParts(speed));
 }
 
 namespace {
@@ -258,17 +254,22 @@ double EnergyModel::stepFlight(double speed, double curvature, double length, do
   return flight;
 }
 
-EnergyModel::SpeedPowers EnergyModel::speedPowers(double speed) const {
+EnergyModel::SpeedPowers EnergyModel::speedParts(double speed) const {
   SpeedPowers p;
   p.speed = speed;
-  // The speed-only parts of power(speed, curvature), as power() computes them, made once for the
-  // three powers at this speed.
+  // thrust() sums weight^2 + drag^2 first; the flow's components as inducedVelocity() takes them.
   const double weight = vehicle_.mass * kGravity;
   const double drag = dragForce(vehicle_, speed);
   p.weight_drag2 = weight * weight + drag * drag;
   const double alpha = pitch(speed);
   p.parallel_flow = speed * std::cos(alpha);
   p.through_flow = speed * std::sin(alpha);
+  return p;
+}
+
+EnergyModel::SpeedPowers EnergyModel::speedPowers(double speed) const {
+  // The speed-only parts made once for the three powers at this speed.
+  SpeedPowers p = speedParts(speed);
   p.straight = power(0.0, p);
   p.kappa_b = kGravity * std::tan(degToRad(vehicle_.max_bank_deg)) / (speed * speed);
   p.jump = power(p.kappa_b, p);
@@ -276,8 +277,7 @@ EnergyModel::SpeedPowers EnergyModel::speedPowers(double speed) const {
 }
 
 double EnergyModel::power(double curvature, const SpeedPowers& at) const {
-  // power(speed, curvature) term by term: thrust() sums weight^2 + drag^2 first, and
-  // inducedVelocity() and power() use v cos(alpha) and v sin(alpha).
+  // Only at's speed-only parts (speedParts) are read.
   const double centripetal = vehicle_.mass * at.speed * at.speed * std::fabs(curvature);
   const double t = std::sqrt(at.weight_drag2 + centripetal * centripetal);
   const double vi = inducedVelocityOfFlow(t, at.parallel_flow, at.through_flow);

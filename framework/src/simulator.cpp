@@ -176,10 +176,11 @@ double crowding(const Arc& candidate, const std::vector<const Predicted*>& other
       a = path[k];
       b = q[k];
       // Beyond the separation on one side over the whole step: neither term gains anything.
-      if (apartOnOneSide(r0, a - b, far)) continue;
-      const double closest2 = closestApproach(r0, (path[k] - q[k]) - r0).r.squaredNorm();
+      const Vec2 r1 = a - b;
+      if (apartOnOneSide(r0, r1, far)) continue;
+      const double closest2 = closestApproach(r0, r1 - r0).r.squaredNorm();
       if (closest2 < s2) worst = std::max(worst, 1.0 - std::sqrt(closest2) / separation);
-      const double d2 = (path[k] - q[k]).squaredNorm();
+      const double d2 = r1.squaredNorm();
       if (d2 < s2) {
         const double x = 1.0 - std::sqrt(d2) / separation;
         mean += x * x;

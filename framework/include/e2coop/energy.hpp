@@ -91,7 +91,11 @@ class EnergyModel {
   double speedChange(double from, double to) const;
 
  private:
-  /// power(speed, curvature) with its speed-only parts from `at_speed`; the same value to the bit.
+  /// The speed-only parts of power(speed, curvature): speed, weight_drag2, parallel_flow and
+  /// through_flow (the powers left 0).
+  SpeedPowers speedParts(double speed) const;
+  /// power(speed, curvature) from the speed-only parts in `at_speed`; power(speed, curvature) is
+  /// this with speedParts(speed).
   double power(double curvature, const SpeedPowers& at_speed) const;
   /// inducedVelocity with the flow components given (v cos(alpha), v sin(alpha)).
   double inducedVelocityOfFlow(double thrust_n, double parallel, double through) const;
