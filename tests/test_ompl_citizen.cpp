@@ -10,8 +10,11 @@
 #include <ompl/geometric/PathGeometric.h>
 #include <ompl/geometric/planners/rrt/RRTstar.h>
 #include <ompl/util/Console.h>
+#include <ompl/util/RandomNumbers.h>
 
+#include <atomic>
 #include <cmath>
+#include <memory>
 #include <cstdio>
 #include <string>
 
@@ -106,12 +109,34 @@ TEST(OmplCitizen, OmplsOwnPlannersSolveAnOrdinaryProblemFromTheConfiguration) {
   EXPECT_EQ(rrt->params().getParams().at("goal_bias")->getValue(), "0.05");
 }
 
+/// Stops a solve after `evaluations` evaluations of the condition, or after `seconds` if that
+/// comes first (a guard for a loaded machine): with OMPL's seed set, a single-threaded planner's
+/// solve is then the same on every run, however fast the machine is.
+ob::PlannerTerminationCondition evaluationBudget(int evaluations, double seconds) {
+  auto left = std::make_shared<std::atomic<int>>(evaluations);
+  return ob::plannerOrTerminationCondition(
+      ob::PlannerTerminationCondition([left] { return left->fetch_sub(1) <= 0; }),
+      ob::timedPlannerTerminationCondition(seconds));
+}
+
 // OMPL's geometric planners left out of the swarm's closed loop plan ordinary problems (ompl/FMT,
 // ...): each gives a path on the disc problem, exact for all but the roadmap spanners (SPARS and
 // SPARStwo build their roadmap for the whole budget and may return an approximate one).
+//
+// The solves are seeded and stopped by a count, not by the clock. OMPL 1.5.2's LazyLBTRRT, as
+// Debian builds it (asserts on), can abort in LPAstarOnGraph::removeEdge (`v !=
+// source_->getId()`) when its lower-bound graph finds an edge at the start in collision: 1 in 200
+// one-second solves of this problem did (2026-12-21). A solve stopped by the clock ran a
+// different number of iterations on every run, and so, now and then, into that assertion; it
+// failed CI once. This is OMPL's bug, not the framework's: the test checks that the planners are
+// wired and plan, on one reproducible run each.
 TEST(OmplCitizen, OmplsOtherPlannersPlanOrdinaryProblemsOnly) {
   ompl::msg::setLogLevel(ompl::msg::LOG_NONE);
+  ompl::RNG::setSeed(20261221);  // ctest runs each test in a process of its own
   int ordinary = 0;
+  // Enough for every planner's first exact path here (FMT and BFMT evaluate it once per sample of
+  // their batch); LBTRRT, the slowest, takes about a second.
+  constexpr int kEvaluations = 6000;
   for (const std::string& type : registry().names()) {
     if (registry().get(type).swarm) continue;
     ++ordinary;
@@ -121,7 +146,7 @@ TEST(OmplCitizen, OmplsOtherPlannersPlanOrdinaryProblemsOnly) {
     const ob::PlannerPtr planner = omplx::plannerAllocator(registry().get(type), type)(si);
     planner->setProblemDefinition(pdef);
     planner->setup();
-    const ob::PlannerStatus status = planner->solve(ob::timedPlannerTerminationCondition(1.0));
+    const ob::PlannerStatus status = planner->solve(evaluationBudget(kEvaluations, 20.0));
     if (type.find("SPARS") == std::string::npos) {
       EXPECT_EQ(status, ob::PlannerStatus::EXACT_SOLUTION) << status.asString();
     } else {
