@@ -280,8 +280,8 @@ std::vector<ScenarioKeySpec> declare() {
           kTurnRate, "deg/s", "the nominal turn-rate limit"),
       key("guidance.separation_margin", Type::Number, in<&S::guidance, &G::separation_margin>, 2.0,
           kDistanceOrZero, "m",
-          "members keep max(D_v2v, 2 uav_radius) + this apart, and this from buildings' "
-          "surfaces"),
+          "members' centres keep D_v2v + 2 uav_radius + this apart (D_v2v is between "
+          "surfaces), and this from buildings' surfaces"),
       key("guidance.separation_horizon", Type::Number, in<&S::guidance, &G::separation_horizon>,
           3.0, kDurationOrZero, "s", "how far ahead the guidance looks for crowding"),
       key("guidance.separation_gain", Type::Number, in<&S::guidance, &G::separation_gain>, 1.0,

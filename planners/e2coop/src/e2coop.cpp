@@ -58,7 +58,7 @@ const ParamTable<E2CoopParams>& E2Coop::parameters() {
           .add("clearance_weight", &P::clearance_weight, 8.0, 0.0, 1000.0,
                "weight of the clearance term (other members, buildings); 0: the paper's fitness")
           .add("separation_margin", &P::separation_margin, 2.0, 0.0, 100.0,
-               "m: the clearance term keeps members max(D_v2v, body contact) plus this apart")
+               "m: the clearance term keeps members' centres D_v2v + 2 uav_radius + this apart")
           .add("static_margin", &P::static_margin, 3.0, 0.0, 100.0,
                "m: the clearance term keeps members this far from buildings' surfaces")
           .add("obstacle_margin", &P::obstacle_margin, 3.0, 0.0, 100.0,
