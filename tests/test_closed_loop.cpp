@@ -433,7 +433,8 @@ std::vector<Arc> crossingSwarm(int n, double radius, double dt) {
 /// The guidance's cost of `candidate` for member i, straight from its definition (simulator.hpp):
 /// every other member, no shortcut.
 double guidanceCost(const Arc& candidate, const Arc& desired, std::size_t i,
-                    const std::vector<Arc>& expected, double separation, const Scenario& s) {
+                    const std::vector<Arc>& expected, double separation, const Scenario& s,
+                    double touch = 100.0) {
   const GuidanceSpec& g = s.guidance;
   const double dt = s.time_step, vs = s.swarm.speed;
   const int samples = int(std::floor(g.separation_horizon / dt + 1e-9));
@@ -446,24 +447,40 @@ double guidanceCost(const Arc& candidate, const Arc& desired, std::size_t i,
     return Vec2(arcPoint(arc, arc.length * turning) +
                 (k - turning) * arc.length * Vec2(std::cos(end), std::sin(end)));
   };
+  // The closest approach of two points moving linearly from r0 apart to r1 apart.
+  auto approach = [](const Vec2& r0, const Vec2& r1) {
+    const Vec2 dr = r1 - r0;
+    const double t = dr.squaredNorm() > 0 ? std::clamp(-r0.dot(dr) / dr.squaredNorm(), 0.0, 1.0) : 0.0;
+    return (r0 + t * dr).norm();
+  };
+  const double contact = 2.0 * s.swarm.uav_radius;
   double crowd = 0.0;
   for (std::size_t j = 0; j < expected.size(); ++j) {
     if (j == i) continue;
     double worst = 0.0, mean = 0.0;
+    bool touches = false;
     Vec2 a = candidate.start, b = expected[j].start;
     for (int k = 1; k <= samples; ++k) {
       const Vec2 a1 = path(candidate, 5, k), b1 = path(expected[j], 1, k);
       // The closest approach over the step, both moving linearly.
-      const Vec2 r0 = a - b, dr = (a1 - b1) - r0;
-      const double t = dr.squaredNorm() > 0 ? std::clamp(-r0.dot(dr) / dr.squaredNorm(), 0.0, 1.0) : 0.0;
-      const double closest = (r0 + t * dr).norm();
+      const double closest = approach(a - b, a1 - b1);
       if (closest < separation) worst = std::max(worst, 1.0 - closest / separation);
+      // A touch: over the first step along the arcs themselves (four chords each), after it
+      // between the samples.
+      if (k > 1) touches = touches || closest < contact;
+      for (int m = 1; k == 1 && m <= 4; ++m) {
+        const Vec2 r0 = arcPoint(candidate, candidate.length * (m - 1) / 4.0) -
+                        arcPoint(expected[j], expected[j].length * (m - 1) / 4.0);
+        const Vec2 r1 = arcPoint(candidate, candidate.length * m / 4.0) -
+                        arcPoint(expected[j], expected[j].length * m / 4.0);
+        touches = touches || approach(r0, r1) < contact;
+      }
       const double d = (a1 - b1).norm();
       if (d < separation) mean += (1.0 - d / separation) * (1.0 - d / separation);
       a = a1;
       b = b1;
     }
-    crowd += worst * worst + mean / samples;
+    crowd += worst * worst + mean / samples + (touches ? touch : 0.0);
   }
   return dev_turn * dev_turn + dev_speed * dev_speed + 20.0 * g.separation_gain * crowd;
 }
@@ -510,6 +527,63 @@ TEST(Guidance, TheSearchsShortcutsChooseTheCheapestCandidate) {
     }
   }
   EXPECT_GT(searched, 20);  // the shortcuts were exercised
+}
+
+TEST(Guidance, ACandidateThatTouchesAnotherMemberLosesToOneThatDoesNot) {
+  // Member 0 flies into a packed pair: one 0.66 m ahead of it, slower, one behind. Every
+  // candidate falls far short of the separation, and by the shortfall alone the cheapest one runs
+  // into the member ahead within this step (found by search; it does without the touch's cost).
+  Scenario s;
+  s.time_step = 0.2;
+  s.swarm.speed = 10;
+  s.swarm.uav_radius = 0.3;
+  const double separation = 3.1;
+  const Arc desired{{0, 0}, 0.0, 0.0405159, 2.0};
+  const std::vector<Arc> expected{desired,
+                                  {{0.663204, 0.0135668}, -0.0945482, 0.0114821, 1.69649},
+                                  {{-0.892617, -0.222728}, -0.139231, -0.0254253, 1.82131}};
+  const Arc chosen = separatedArc(0, desired, expected, separation, s);
+  // Its arc of this step keeps the bodies apart from both (sampled finely along the arcs).
+  for (std::size_t j = 1; j < expected.size(); ++j) {
+    double least = 1e9;
+    for (int m = 0; m <= 1000; ++m) {
+      const double f = m / 1000.0;
+      least = std::min(least, (arcPoint(chosen, chosen.length * f) -
+                               arcPoint(expected[j], expected[j].length * f)).norm());
+    }
+    EXPECT_GE(least, 2.0 * s.swarm.uav_radius) << "member " << j;
+  }
+  // The cheapest by the definition without the touch's cost touches the member ahead.
+  const double max_turn = s.guidance.max_turn_rate_deg * M_PI / 180.0 * s.time_step;
+  double best = std::numeric_limits<double>::infinity();
+  Arc by_shortfall = desired;
+  for (int a = 0; a < 11; ++a)
+    for (int b = 0; b < 5; ++b) {
+      const double turn = max_turn * (2.0 * a / 10 - 1.0);
+      const double length = 10.0 * (1.0 + 0.2 * (2.0 * b / 4 - 1.0)) * s.time_step;
+      const Arc c{desired.start, desired.heading, turn / length, length};
+      const double cost = guidanceCost(c, desired, 0, expected, separation, s, /*touch=*/0.0);
+      if (cost < best) {
+        best = cost;
+        by_shortfall = c;
+      }
+    }
+  double least = 1e9;
+  for (int m = 0; m <= 1000; ++m) {
+    const double f = m / 1000.0;
+    least = std::min(least, (arcPoint(by_shortfall, by_shortfall.length * f) -
+                             arcPoint(expected[1], expected[1].length * f)).norm());
+  }
+  EXPECT_LT(least, 2.0 * s.swarm.uav_radius);
+}
+
+TEST(Guidance, APackedRingOpensWithoutContact) {
+  // Twenty members on a 2 m circle, 2.6 cm between neighbouring bodies, far tighter than the
+  // separation: the guidance opens the ring, and no two touch (before the touch's cost and the
+  // second choices, 3 collisions in the first second, whatever the seed).
+  const Flight f = fly("obstacle_in_front", {"swarm.count=20", "swarm.radius=2", "max_time=6"});
+  EXPECT_EQ(f.metrics.collisions, 0);
+  EXPECT_GT(f.metrics.min_uav_distance, 0.0);
 }
 
 TEST(Guidance, SeparationKeepsMembersReturningToFormationFromColliding) {

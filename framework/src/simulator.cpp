@@ -122,6 +122,14 @@ namespace {
 /// (5) outweighs the largest deviation (turning the other way at the limit, 4).
 constexpr double kCrowdingWeight = 20.0;
 
+/// What a candidate's touch of another member's path adds to its crowding: more than the
+/// shortfalls of a packed swarm's neighbours can sum to (each is at most 2), so that a candidate
+/// that touches none wins over one that does.
+constexpr double kTouch = 100.0;
+
+/// The passes over the members whose guidance arcs touch another's after the two passes.
+constexpr int kRepairs = 3;
+
 /// Steps over which a guidance candidate's turn is continued before it flies straight on.
 constexpr std::size_t kTurnSteps = 5;
 
@@ -141,19 +149,44 @@ void continued(const Arc& arc, std::size_t turning, std::size_t samples, std::ve
 /// `path` is scratch space.
 struct Predicted {
   Vec2 start = Vec2::Zero();  ///< where the other member is now
+  Arc arc;  ///< the arc it is expected to fly this step
   std::vector<Vec2> path;  ///< at t = (k + 1) dt
   Box box;  ///< of start and path (and so of the path between samples)
 };
 
+/// Whether two members flying arcs `a` and `b` over the same step come closer than sqrt(`c2`)
+/// (centre to centre), given that their chords do not come closer than sqrt(`chord2`): the arcs
+/// are followed in kPieces chords each where they could (each arc lies within its sagitta,
+/// curvature length^2 / 8, of its chord).
+bool arcsTouch(const Arc& a, const Arc& b, double c2, double chord2) {
+  const double bulge = (std::abs(a.curvature) * a.length * a.length +
+                        std::abs(b.curvature) * b.length * b.length) / 8.0;
+  const double reach = std::sqrt(c2) + bulge;
+  if (chord2 >= reach * reach) return false;
+  constexpr int kPieces = 4;  // each piece's sagitta is a sixteenth of the arc's
+  Vec2 r0 = a.start - b.start;
+  for (int m = 1; m <= kPieces; ++m) {
+    const double f = double(m) / kPieces;
+    const Vec2 r1 = arcPoint(a, a.length * f) - arcPoint(b, b.length * f);
+    if (closestApproach(r0, r1 - r0).r.squaredNorm() < c2) return true;
+    r0 = r1;
+  }
+  return false;
+}
+
 /// `enough(cost so far)` is asked after each building and each other member: once it says true,
 /// the cost so far is returned (every term is >= 0, so the whole cost is at least that: a search
-/// stops summing a candidate that can no longer win).
+/// stops summing a candidate that can no longer win). A candidate whose closest approach to
+/// another's path is below `contact` (centre to centre: the two bodies touch) costs one more for
+/// it: in a swarm packed tighter than the separation every candidate falls short of it, and the
+/// shortfall alone tells a touch from a gap of a few centimetres by almost nothing.
 template <class Enough>
 double crowding(const Arc& candidate, const std::vector<const Predicted*>& others,
-                double separation, std::size_t samples,
+                double separation, double contact, std::size_t samples,
                 const std::vector<World::SurfaceHalfPlane>& buildings,
                 const std::vector<Vec2>& path, const Enough& enough) {
   const double s2 = separation * separation;
+  const double c2 = contact * contact;
   const double far = separation * (1.0 + 1e-9) + 1e-9;  // a hair beyond: rounding never flips it
   double cost = 0.0;
   for (const auto* building = buildings.data(); building != buildings.data() + buildings.size(); ++building) {
@@ -170,6 +203,7 @@ double crowding(const Arc& candidate, const std::vector<const Predicted*>& other
     // that a fast crossing is not missed) plus the mean squared shortfall at the samples (so that
     // of two candidates that start equally close, the one that opens up sooner is better).
     double worst = 0.0, mean = 0.0;
+    bool touches = false;
     Vec2 a = candidate.start, b = other.start;
     for (std::size_t k = 0; k < samples; ++k) {
       const Vec2 r0 = a - b;
@@ -180,16 +214,33 @@ double crowding(const Arc& candidate, const std::vector<const Predicted*>& other
       if (apartOnOneSide(r0, r1, far)) continue;
       const double closest2 = closestApproach(r0, r1 - r0).r.squaredNorm();
       if (closest2 < s2) worst = std::max(worst, 1.0 - std::sqrt(closest2) / separation);
+      // Over the step being planned the arcs themselves, not their chords: at a few centimetres
+      // a chord's sagitta matters.
+      touches = touches || (k == 0 ? arcsTouch(candidate, other.arc, c2, closest2) : closest2 < c2);
       const double d2 = r1.squaredNorm();
       if (d2 < s2) {
         const double x = 1.0 - std::sqrt(d2) / separation;
         mean += x * x;
       }
     }
-    cost += worst * worst + mean / double(samples);
+    cost += worst * worst + mean / double(samples) + (touches ? kTouch : 0.0);
     if (enough(cost)) return cost;
   }
   return cost;
+}
+
+/// Whether member i's arc of this step touches another member's (`contact`: centre to centre).
+bool touchesAnother(const std::vector<Arc>& arcs, std::size_t i, double contact) {
+  const Arc& a = arcs[i];
+  const double c2 = contact * contact;
+  for (std::size_t j = 0; j < arcs.size(); ++j) {
+    const Arc& b = arcs[j];
+    if (j == i || (a.start - b.start).norm() > contact + a.length + b.length) continue;
+    const Vec2 r0 = a.start - b.start;
+    const Vec2 r1 = arcEnd(a) - arcEnd(b);
+    if (arcsTouch(a, b, c2, closestApproach(r0, r1 - r0).r.squaredNorm())) return true;
+  }
+  return false;
 }
 
 /// The members of `others` that come within `separation` of none of `paths` (all continued from
@@ -309,6 +360,7 @@ Arc separatedArc(std::size_t i, const Arc& desired, const std::vector<Arc>& expe
         was.curvature != o.curvature || was.length != o.length) {
       Predicted& p = cache.paths[j];
       p.start = o.start;
+      p.arc = o;
       continued(o, 1, std::size_t(samples), p.path);
       p.box = Box::of(p.start, p.path, samples);
       cache.from[j] = o;
@@ -333,8 +385,9 @@ Arc separatedArc(std::size_t i, const Arc& desired, const std::vector<Arc>& expe
   // The desired arc first, against every member within reach: most steps it is clear.
   const std::vector<Vec2>& desired_path = own.desired_path;
   // Clear when every term of the members near it is 0: the first positive one settles it.
+  const double contact = 2.0 * scenario.swarm.uav_radius;
   if (crowding(desired, nearAny({&desired_path}, me, all, separation, n_samples), separation,
-               n_samples, buildings, desired_path,
+               contact, n_samples, buildings, desired_path,
                [](double cost) { return cost > 0.0; }) == 0.0)
     return desired;
   // The candidates (kTurns turns x kSpeeds speeds), each continued.
@@ -391,7 +444,7 @@ Arc separatedArc(std::size_t i, const Arc& desired, const std::vector<Arc>& expe
   for (const std::size_t c : order) {
     if (loses(deviation[c], c)) continue;  // its crowding only adds
     const double crowd =
-        crowding(arcs[c], near[c / kSpeeds], separation, n_samples, buildings, paths[c],
+        crowding(arcs[c], near[c / kSpeeds], separation, contact, n_samples, buildings, paths[c],
                  [&](double partial) { return loses(deviation[c] + weight * partial, c); });
     const double cost = deviation[c] + weight * crowd;
     if (cost < best_cost || (cost == best_cost && c < best)) {
@@ -920,6 +973,19 @@ bool Simulator::step() {
         if (modes_[i] == Mode::Nominal)
           expected[i] = separatedArc(i, view_.nominal[i], expected, separation, scenario_,
                                      buildings[i], predictions);
+    // A member's last choice was made against the choices before it of the members after it: if
+    // one of those has since moved into it this step, it chooses again (a few times at most).
+    const double contact = 2.0 * scenario_.swarm.uav_radius;
+    for (int repair = 0; repair < kRepairs; ++repair) {
+      bool any = false;
+      for (std::size_t i = 0; i < n; ++i)
+        if (modes_[i] == Mode::Nominal && touchesAnother(expected, i, contact)) {
+          expected[i] = separatedArc(i, view_.nominal[i], expected, separation, scenario_,
+                                     buildings[i], predictions);
+          any = true;
+        }
+      if (!any) break;
+    }
     for (std::size_t i = 0; i < n; ++i)
       if (modes_[i] == Mode::Nominal) view_.nominal[i] = expected[i];
   }
