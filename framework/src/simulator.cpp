@@ -5,6 +5,7 @@
 #include "e2coop/reference_flight.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cstdlib>
 #include <chrono>
 #include <cmath>
@@ -147,27 +148,39 @@ void continued(const Arc& arc, std::size_t turning, std::size_t samples, std::ve
 /// Crowding of a candidate (see separatedArc): for each other member, the worst shortfall
 /// max over t of (1 - d(t) / separation)^2 plus the mean squared shortfall at the samples, summed;
 /// `path` is scratch space.
+/// The pieces an arc of this step is followed in for a touch (each piece's sagitta is a
+/// sixteenth of the arc's): the ends of its kPieces equal pieces.
+constexpr int kPieces = 4;
+using Pieces = std::array<Vec2, kPieces>;
+
+Pieces piecesOf(const Arc& arc) {
+  Pieces at;
+  for (int m = 1; m <= kPieces; ++m)
+    at[std::size_t(m - 1)] = arcPoint(arc, arc.length * (double(m) / kPieces));
+  return at;
+}
+
 struct Predicted {
   Vec2 start = Vec2::Zero();  ///< where the other member is now
   Arc arc;  ///< the arc it is expected to fly this step
+  Pieces pieces;  ///< of `arc`
   std::vector<Vec2> path;  ///< at t = (k + 1) dt
   Box box;  ///< of start and path (and so of the path between samples)
 };
 
-/// Whether two members flying arcs `a` and `b` over the same step come closer than sqrt(`c2`)
-/// (centre to centre), given that their chords do not come closer than sqrt(`chord2`): the arcs
-/// are followed in kPieces chords each where they could (each arc lies within its sagitta,
-/// curvature length^2 / 8, of its chord).
-bool arcsTouch(const Arc& a, const Arc& b, double c2, double chord2) {
+/// Whether two members flying arcs `a` and `b` (`pa`, `pb`: their pieces) over the same step come
+/// closer than sqrt(`c2`) (centre to centre), given that their chords do not come closer than
+/// sqrt(`chord2`): the arcs are followed piece by piece where they could (each arc lies within its
+/// sagitta, curvature length^2 / 8, of its chord).
+bool arcsTouch(const Arc& a, const Pieces& pa, const Arc& b, const Pieces& pb, double c2,
+               double chord2) {
   const double bulge = (std::abs(a.curvature) * a.length * a.length +
                         std::abs(b.curvature) * b.length * b.length) / 8.0;
   const double reach = std::sqrt(c2) + bulge;
   if (chord2 >= reach * reach) return false;
-  constexpr int kPieces = 4;  // each piece's sagitta is a sixteenth of the arc's
   Vec2 r0 = a.start - b.start;
-  for (int m = 1; m <= kPieces; ++m) {
-    const double f = double(m) / kPieces;
-    const Vec2 r1 = arcPoint(a, a.length * f) - arcPoint(b, b.length * f);
+  for (std::size_t m = 0; m < pa.size(); ++m) {
+    const Vec2 r1 = pa[m] - pb[m];
     if (closestApproach(r0, r1 - r0).r.squaredNorm() < c2) return true;
     r0 = r1;
   }
@@ -177,12 +190,14 @@ bool arcsTouch(const Arc& a, const Arc& b, double c2, double chord2) {
 /// `enough(cost so far)` is asked after each building and each other member: once it says true,
 /// the cost so far is returned (every term is >= 0, so the whole cost is at least that: a search
 /// stops summing a candidate that can no longer win). A candidate whose closest approach to
-/// another's path is below `contact` (centre to centre: the two bodies touch) costs one more for
-/// it: in a swarm packed tighter than the separation every candidate falls short of it, and the
-/// shortfall alone tells a touch from a gap of a few centimetres by almost nothing.
+/// another's path is below `contact` (centre to centre: the two bodies touch; over this step along
+/// both arcs, `pieces` the candidate's) costs kTouch more for it: in a swarm packed tighter than
+/// the separation every candidate falls short of it, and the shortfall alone tells a touch from a
+/// gap of a few centimetres by almost nothing.
 template <class Enough>
-double crowding(const Arc& candidate, const std::vector<const Predicted*>& others,
-                double separation, double contact, std::size_t samples,
+double crowding(const Arc& candidate, const Pieces& pieces,
+                const std::vector<const Predicted*>& others, double separation, double contact,
+                std::size_t samples,
                 const std::vector<World::SurfaceHalfPlane>& buildings,
                 const std::vector<Vec2>& path, const Enough& enough) {
   const double s2 = separation * separation;
@@ -216,7 +231,9 @@ double crowding(const Arc& candidate, const std::vector<const Predicted*>& other
       if (closest2 < s2) worst = std::max(worst, 1.0 - std::sqrt(closest2) / separation);
       // Over the step being planned the arcs themselves, not their chords: at a few centimetres
       // a chord's sagitta matters.
-      touches = touches || (k == 0 ? arcsTouch(candidate, other.arc, c2, closest2) : closest2 < c2);
+      touches = touches || (k == 0 ? arcsTouch(candidate, pieces, other.arc, other.pieces, c2,
+                                               closest2)
+                                   : closest2 < c2);
       const double d2 = r1.squaredNorm();
       if (d2 < s2) {
         const double x = 1.0 - std::sqrt(d2) / separation;
@@ -238,7 +255,8 @@ bool touchesAnother(const std::vector<Arc>& arcs, std::size_t i, double contact)
     if (j == i || (a.start - b.start).norm() > contact + a.length + b.length) continue;
     const Vec2 r0 = a.start - b.start;
     const Vec2 r1 = arcEnd(a) - arcEnd(b);
-    if (arcsTouch(a, b, c2, closestApproach(r0, r1 - r0).r.squaredNorm())) return true;
+    if (arcsTouch(a, piecesOf(a), b, piecesOf(b), c2, closestApproach(r0, r1 - r0).r.squaredNorm()))
+      return true;
   }
   return false;
 }
@@ -298,9 +316,11 @@ struct OwnCandidates {
   Arc desired;
   double dt = 0.0, speed = 0.0, speed_ratio = 0.0, turn_rate = 0.0;
   std::vector<Vec2> desired_path;
+  Pieces desired_pieces;
   std::vector<Arc> arcs;
   std::vector<double> deviation;  ///< each candidate's squared deviation from the desired arc
   std::vector<std::vector<Vec2>> paths;
+  std::vector<Pieces> pieces;
   std::vector<std::size_t> order;  ///< by deviation, the first of equals first
 
   bool madeFor(const Arc& d, double step, double vs, double ratio, double rate) const {
@@ -361,6 +381,7 @@ Arc separatedArc(std::size_t i, const Arc& desired, const std::vector<Arc>& expe
       Predicted& p = cache.paths[j];
       p.start = o.start;
       p.arc = o;
+      p.pieces = piecesOf(o);
       continued(o, 1, std::size_t(samples), p.path);
       p.box = Box::of(p.start, p.path, samples);
       cache.from[j] = o;
@@ -381,13 +402,14 @@ Arc separatedArc(std::size_t i, const Arc& desired, const std::vector<Arc>& expe
     own.speed_ratio = g.max_speed_ratio;
     own.turn_rate = g.max_turn_rate_deg;
     continued(desired, kTurnSteps, n_samples, own.desired_path);
+    own.desired_pieces = piecesOf(desired);
   }
   // The desired arc first, against every member within reach: most steps it is clear.
   const std::vector<Vec2>& desired_path = own.desired_path;
   // Clear when every term of the members near it is 0: the first positive one settles it.
   const double contact = 2.0 * scenario.swarm.uav_radius;
-  if (crowding(desired, nearAny({&desired_path}, me, all, separation, n_samples), separation,
-               contact, n_samples, buildings, desired_path,
+  if (crowding(desired, own.desired_pieces, nearAny({&desired_path}, me, all, separation, n_samples),
+               separation, contact, n_samples, buildings, desired_path,
                [](double cost) { return cost > 0.0; }) == 0.0)
     return desired;
   // The candidates (kTurns turns x kSpeeds speeds), each continued.
@@ -410,8 +432,11 @@ Arc separatedArc(std::size_t i, const Arc& desired, const std::vector<Arc>& expe
       }
     }
     own.paths.resize(own.arcs.size());
-    for (std::size_t c = 0; c < own.arcs.size(); ++c)
+    own.pieces.resize(own.arcs.size());
+    for (std::size_t c = 0; c < own.arcs.size(); ++c) {
       continued(own.arcs[c], kTurnSteps, n_samples, own.paths[c]);
+      own.pieces[c] = piecesOf(own.arcs[c]);
+    }
     own.order.resize(own.arcs.size());
     for (std::size_t c = 0; c < own.order.size(); ++c) own.order[c] = c;
     std::stable_sort(own.order.begin(), own.order.end(), [&](std::size_t x, std::size_t y) {
@@ -444,7 +469,8 @@ Arc separatedArc(std::size_t i, const Arc& desired, const std::vector<Arc>& expe
   for (const std::size_t c : order) {
     if (loses(deviation[c], c)) continue;  // its crowding only adds
     const double crowd =
-        crowding(arcs[c], near[c / kSpeeds], separation, contact, n_samples, buildings, paths[c],
+        crowding(arcs[c], own.pieces[c], near[c / kSpeeds], separation, contact, n_samples,
+                 buildings, paths[c],
                  [&](double partial) { return loses(deviation[c] + weight * partial, c); });
     const double cost = deviation[c] + weight * crowd;
     if (cost < best_cost || (cost == best_cost && c < best)) {
