@@ -145,9 +145,6 @@ void continued(const Arc& arc, std::size_t turning, std::size_t samples, std::ve
   for (std::size_t k = bend; k < samples; ++k) out[k] = out[k - 1] + step;
 }
 
-/// Crowding of a candidate (see separatedArc): for each other member, the worst shortfall
-/// max over t of (1 - d(t) / separation)^2 plus the mean squared shortfall at the samples, summed;
-/// `path` is scratch space.
 /// The pieces an arc of this step is followed in for a touch (each piece's sagitta is a
 /// sixteenth of the arc's): the ends of its kPieces equal pieces.
 constexpr int kPieces = 4;
@@ -160,6 +157,7 @@ Pieces piecesOf(const Arc& arc) {
   return at;
 }
 
+/// Another member as the guidance predicts it.
 struct Predicted {
   Vec2 start = Vec2::Zero();  ///< where the other member is now
   Arc arc;  ///< the arc it is expected to fly this step
@@ -187,6 +185,9 @@ bool arcsTouch(const Arc& a, const Pieces& pa, const Arc& b, const Pieces& pb, d
   return false;
 }
 
+/// Crowding of a candidate (see separatedArc): for each other member, the worst shortfall
+/// max over t of (1 - d(t) / separation)^2 plus the mean squared shortfall at the samples, summed;
+/// `path` is the candidate's path at the samples.
 /// `enough(cost so far)` is asked after each building and each other member: once it says true,
 /// the cost so far is returned (every term is >= 0, so the whole cost is at least that: a search
 /// stops summing a candidate that can no longer win). A candidate whose closest approach to
