@@ -137,17 +137,9 @@ void BM_FitnessKernelDefaults(benchmark::State& state) {
   const EnergyModel vehicle(vehiclePreset("quad_industrial"));
   const UavState& u = view.members[0];
   const E2CoopParams p = E2Coop::parameters().defaults();
-  FitnessOptions o = {};
-  o.lambda1 = p.lambda1;
-  o.edge_width = p.edge_width;
-  o.samples = p.arc_samples;
-  o.horizon = p.horizon_steps;
-  o.turn_reference = p.turn_reference_deg * M_PI / 180.0;
-  o.bank_weighted = p.bank_weighted != 0;
-  // As E2Coop::planMember sets it with edge_in_field_units: the obstacle's slope at D_obs.
-  if (p.edge_in_field_units != 0) o.edge_gradient = 2.0 * u.speed / (fp.d_obs * fp.d_obs * fp.d_obs);
+  FitnessOptions o = E2Coop::fitnessOptions(p);
+  if (p.edge_in_field_units != 0) o.edge_gradient = E2Coop::edgeGradient(u.speed, fp.d_obs);
   o.vehicle = &vehicle;
-  o.power_energy = p.power_energy != 0;
   o.cruise_speed = 10.0;
   o.entry_speed = u.speed;
   const ArcFitness f(field, u.position, 0.0, field.value(u.position), u.speed * 0.2, 0.2, o);

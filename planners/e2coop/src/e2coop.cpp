@@ -209,6 +209,26 @@ const ParamTable<E2CoopParams>& E2Coop::parameters() {
 
 E2Coop::E2Coop() : params_(parameters().defaults()) {}
 
+FitnessOptions E2Coop::fitnessOptions(const Params& params) {
+  FitnessOptions options;
+  options.lambda1 = params.lambda1;
+  options.edge_width = params.edge_width;
+  options.samples = params.arc_samples;
+  options.horizon = params.horizon_steps;
+  options.turn_reference = params.turn_reference_deg * M_PI / 180.0;
+  options.bank_weighted = params.bank_weighted != 0;
+  options.clearance_weight = params.clearance_weight;
+  options.static_margin = params.static_margin;
+  options.escape_turn = params.escape_turn_deg * M_PI / 180.0;
+  options.power_energy = params.power_energy != 0;
+  return options;
+}
+
+double E2Coop::edgeGradient(double speed, double d_s) {
+  // The slope of the field at the edge, at the swarm's speed (its weakest).
+  return 2.0 * std::max(speed, 1e-3) / (d_s * d_s * d_s);
+}
+
 void E2Coop::reset(const PlanningContext& context, std::uint64_t seed) {
   context_ = context;
   vehicle_ = EnergyModel(context.vehicle);
@@ -261,27 +281,15 @@ Arc E2Coop::planMember(const EnvironmentField& field, const UavState& member, co
   const double heading = arcEndHeading(previous);
   const bool speed_choice = params_.speed_choice != 0 && dt > 0.0;
 
-  FitnessOptions options;
-  options.lambda1 = params_.lambda1;
-  options.edge_width = params_.edge_width;
-  options.samples = params_.arc_samples;
-  options.horizon = params_.horizon_steps;
-  options.turn_reference = params_.turn_reference_deg * M_PI / 180.0;
-  options.bank_weighted = params_.bank_weighted != 0;
-  options.clearance_weight = params_.clearance_weight;
-  options.static_margin = params_.static_margin;
-  options.escape_turn = params_.escape_turn_deg * M_PI / 180.0;
+  FitnessOptions options = fitnessOptions(params_);
   if (speed_choice || params_.power_energy != 0) {
     options.vehicle = &vehicle_;
-    options.power_energy = params_.power_energy != 0;
     options.cruise_speed = context_.cruise_speed;
     options.entry_speed = member.speed;
   }
-  if (params_.edge_in_field_units) {
-    // The slope of an obstacle's field at its forbidden edge, at the swarm's speed (its weakest).
-    const double d_s = edge_radius > 0.0 ? edge_radius : fieldParams().d_obs;
-    options.edge_gradient = 2.0 * std::max(member.speed, 1e-3) / (d_s * d_s * d_s);
-  }
+  if (params_.edge_in_field_units)
+    options.edge_gradient =
+        edgeGradient(member.speed, edge_radius > 0.0 ? edge_radius : fieldParams().d_obs);
   // The speed band of this step: [min_speed_ratio v_s, v_s] (and the simulator's limit), within
   // max_acceleration of the present speed.
   const double vs = context_.cruise_speed;

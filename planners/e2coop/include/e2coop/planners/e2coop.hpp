@@ -98,6 +98,12 @@ class E2Coop {
  public:
   using Params = E2CoopParams;
   static const ParamTable<Params>& parameters();
+  /// The fitness options that follow from the parameters alone (planMember adds the member's
+  /// speeds, the vehicle and the edge's slope).
+  static FitnessOptions fitnessOptions(const Params& params);
+  /// The slope of an obstacle's field at its forbidden edge `d_s` (m) for a member at `speed`
+  /// (edge_in_field_units).
+  static double edgeGradient(double speed, double d_s);
 
   E2Coop();
   void configure(const Params& params) { params_ = params; }
