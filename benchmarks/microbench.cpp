@@ -4,7 +4,8 @@
 //   obstacles, for every planner core side by side; the time per
 //   member is 1 / items_per_second (the metric plan_time_mean_us measures the same in flights).
 // - BM_FitnessKernel: E2Coop's fitness kernel, in field samples per second (the edge in metres
-//   and the curvature proxy); BM_FitnessKernel/planner_defaults: configured as E2Coop's defaults.
+//   and the curvature proxy); BM_FitnessKernel/planner_defaults: configured as E2Coop's defaults,
+//   on the vector path in use (its label; vector_path.hpp), and .../baseline on the baseline path.
 // - BM_Guidance/N: the guidance's separation (separatedArc, two passes over the swarm as a
 //   simulator step makes them) of N members on a 20 m circle flying +x at 10 m/s, each turning
 //   back to its slot; items are members.
@@ -34,6 +35,7 @@
 #include "e2coop/planners/ffpso.hpp"
 #include "e2coop/planners/ppso.hpp"
 #include "e2coop/simulator.hpp"
+#include "e2coop/vector_path.hpp"
 
 namespace {
 
@@ -129,7 +131,11 @@ BENCHMARK(BM_FitnessKernel);
 // candidate's speed (power_energy, speed_choice); no clearance bodies. Samples are K x horizon per
 // call. BM_FitnessKernel above keeps its older configuration (the edge in metres, which needs the
 // field's gradient, and the curvature proxy) so that its history stays comparable.
-void BM_FitnessKernelDefaults(benchmark::State& state) {
+void BM_FitnessKernelDefaults(benchmark::State& state, bool baseline) {
+  // On the vector path in use (the widest this CPU has), or on the baseline path.
+  const VectorPath saved = vectorPath();
+  if (baseline) setVectorPath(VectorPath::Baseline);
+  state.SetLabel(vectorPathName(vectorPath()));
   const SwarmView view = frontView(5, 1);
   FieldParams fp;
   fp.d_obs = 16;
@@ -151,8 +157,11 @@ void BM_FitnessKernelDefaults(benchmark::State& state) {
   }
   state.counters["samples_per_s"] = benchmark::Counter(
       double(state.iterations()) * o.samples * o.horizon, benchmark::Counter::kIsRate);
+  setVectorPath(saved);
 }
-BENCHMARK(BM_FitnessKernelDefaults)->Name("BM_FitnessKernel/planner_defaults");
+BENCHMARK_CAPTURE(BM_FitnessKernelDefaults, in_use, false)->Name("BM_FitnessKernel/planner_defaults");
+BENCHMARK_CAPTURE(BM_FitnessKernelDefaults, baseline, true)
+    ->Name("BM_FitnessKernel/planner_defaults/baseline");
 
 void BM_Guidance(benchmark::State& state) {
   const int n = int(state.range(0));

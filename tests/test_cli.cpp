@@ -587,6 +587,25 @@ TEST(CliOutput, AFullStandardOutputIsAFailureWithAOneLineMessage) {
   }
 }
 
+TEST(CliVectorPath, AnUnknownVectorPathIsRefusedBeforeAnyWork) {
+  const std::string out = tempPath("vector_path_out");
+  const Result r = runCliShell("export E2COOP_VECTOR_PATH=avx9; ",
+                               {"bench", kSource + "/benchmarks/paper/fig16_front.yaml", "--out", out},
+                               "/dev/null");
+  EXPECT_EQ(r.status, 2) << r.err;
+  EXPECT_EQ(r.err, "e2coop: E2COOP_VECTOR_PATH: unknown path 'avx9' (expected baseline or avx2)\n");
+  EXPECT_FALSE(fs::exists(out));
+  // The baseline path is always there, and flies the same flight as the default.
+  const std::string a = tempPath("vector_path_a"), b = tempPath("vector_path_b");
+  EXPECT_EQ(runCliShell("export E2COOP_VECTOR_PATH=baseline; ",
+                        {"run", kFront, "--planner", "E2Coop", "--out", a}, "/dev/null").status, 0);
+  EXPECT_EQ(runCli({"run", kFront, "--planner", "E2Coop", "--out", b}).status, 0);
+  EXPECT_EQ(readFile(a + "/trajectory.csv"), readFile(b + "/trajectory.csv"));
+  EXPECT_FALSE(readFile(a + "/trajectory.csv").empty());
+  fs::remove_all(a);
+  fs::remove_all(b);
+}
+
 TEST(CliOutput, AnOutThatIsAFileIsBadOutputBeforeFlying) {
   const std::string file = writeTemp("a_file", "not a directory\n");
   for (const std::string& out : {file, file + "/sub"}) {

@@ -11,6 +11,7 @@
 #include "e2coop/plugin_loader.hpp"
 #include "e2coop/scenario.hpp"
 #include "e2coop/simulator.hpp"
+#include "e2coop/vector_path.hpp"
 
 namespace e2coop {
 namespace {
@@ -105,6 +106,29 @@ TEST(ClosedLoop, SameSeedSameFlightDifferentSeedDifferentFlight) {
     if (!differs && a.trajectory[i].state.position != c.trajectory[i].state.position) differs = true;
   }
   EXPECT_TRUE(differs);
+}
+
+TEST(ClosedLoop, EveryVectorPathFliesTheSameFlightToTheBit) {
+  // The batched field kernel runs on the widest vector unit the CPU has (vector_path.hpp); every
+  // path must fly the same flight, not a nearly equal one.
+  const std::vector<VectorPath> paths = availableVectorPaths();
+  if (paths.size() < 2) GTEST_SKIP() << "this CPU has one vector path only (baseline)";
+  const VectorPath saved = vectorPath();
+  for (const char* scenario : {"obstacle_in_front", "obstacle_on_side"}) {
+    setVectorPath(paths.front());
+    const Flight a = fly(scenario, {}, 3);
+    for (std::size_t p = 1; p < paths.size(); ++p) {
+      setVectorPath(paths[p]);
+      const Flight b = fly(scenario, {}, 3);
+      EXPECT_EQ(toJson(a.metrics, false), toJson(b.metrics, false))
+          << scenario << ": " << vectorPathName(paths[p]);
+      ASSERT_EQ(a.trajectory.size(), b.trajectory.size());
+      for (std::size_t i = 0; i < a.trajectory.size(); ++i)
+        ASSERT_EQ(a.trajectory[i].state.position, b.trajectory[i].state.position)
+            << scenario << ": " << vectorPathName(paths[p]) << " sample " << i;
+    }
+  }
+  setVectorPath(saved);
 }
 
 // ----- the simulator's rules, with fake planners ---------------------------------------------

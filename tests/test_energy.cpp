@@ -10,6 +10,7 @@
 #include <string>
 
 #include "e2coop/energy.hpp"
+#include "e2coop/vector_path.hpp"
 
 namespace {
 
@@ -333,6 +334,34 @@ TEST(EnergyModelTest, StepFlightIsTheStepsFlightEnergyToTheBit) {
   }
   EXPECT_EQ(model.stepFlight(0.0, 0.0, 0.0, 0.3, 0.0), 0.0);  // hovering
   EXPECT_THROW(model.stepFlight(-1.0, 0.0, 1.0, 0.0, 0.0), std::invalid_argument);
+}
+
+TEST(EnergyModelTest, TheThreeLaneThrustSolveIsTheScalarsToTheBitOnEveryPath) {
+  const e2coop::VectorPath saved = e2coop::vectorPath();
+  std::mt19937_64 rng(12);
+  std::uniform_real_distribution<double> speed(0.05, 25.0), curvature(-2.0, 2.0);
+  for (const e2coop::VehicleParams& vehicle : e2coop::vehiclePresets()) {
+    const EnergyModel model(vehicle);
+    for (e2coop::VectorPath path : e2coop::availableVectorPaths()) {
+      e2coop::setVectorPath(path);
+      for (int k = 0; k < 3000; ++k) {
+        // Off-grid draws as the PSO makes them, and the corners: straight, tight, very slow.
+        const double v = k < 3 ? std::vector<double>{0.05, 10.0, 25.0}[std::size_t(k)] : speed(rng);
+        const double kappa = k % 7 == 0 ? 0.0 : k % 11 == 0 ? 50.0 : curvature(rng);
+        double arc_power = -1.0;
+        const EnergyModel::SpeedPowers lanes = model.speedPowers(v, kappa, arc_power);
+        const EnergyModel::SpeedPowers alone = model.speedPowers(v);
+        ASSERT_EQ(lanes.straight, alone.straight) << vehicle.name << " " << v;
+        ASSERT_EQ(lanes.jump, alone.jump) << vehicle.name << " " << v;
+        ASSERT_EQ(lanes.kappa_b, alone.kappa_b) << vehicle.name << " " << v;
+        ASSERT_EQ(arc_power, model.power(v, kappa))
+            << e2coop::vectorPathName(path) << " " << vehicle.name << " " << v << " " << kappa;
+        ASSERT_EQ(model.stepFlight(v, kappa, v * 0.2, 0.3, lanes, arc_power),
+                  model.step(v, kappa, v * 0.2, 0.3).flight);
+      }
+    }
+  }
+  e2coop::setVectorPath(saved);
 }
 
 }  // namespace

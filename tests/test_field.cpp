@@ -4,6 +4,7 @@
 
 #include "e2coop/field.hpp"
 #include "e2coop/rng.hpp"
+#include "e2coop/vector_path.hpp"
 
 namespace e2coop {
 namespace {
@@ -176,6 +177,70 @@ TEST(Field, ValueAndDepthIsValueAndGradientsValueToTheBit) {
     EXPECT_EQ(f.valueAndDepth(q, t, &d2), v1);
     EXPECT_EQ(d2, d1);
   }
+}
+
+/// Restores the vector path a test changed.
+struct VectorPathScope {
+  VectorPath saved = vectorPath();
+  ~VectorPathScope() { setVectorPath(saved); }
+};
+
+TEST(Field, VectorPathValuesAndDepthsAreValueAndDepthToTheBitOnEveryPath) {
+  EnvironmentField f;
+  f.addSource({{0, 0}, {0, 0}, 10.0, 5.0, 100.0, true});
+  f.addSource({{30, 10}, {2, -1}, 4.0, 8.0, 60.0, true, true});
+  f.addSource({{-20, 5}, {0, 0}, 1.0, 2.0, 200.0, false});
+  f.addSource({{10, -30}, {-3, 4}, 7.0, 6.0, 40.0, false, true});
+  Rng rng(11);
+  // Random points and times, and the awkward ones: a source's centre (r^2 = 0), exactly on an
+  // inner radius (r^2 = inner^2) and on an outer one, where the selects decide.
+  std::vector<double> xs, ys, ts;
+  for (int k = 0; k < 4000; ++k) {
+    xs.push_back(rng.uniform(-90, 90));
+    ys.push_back(rng.uniform(-90, 90));
+    ts.push_back(rng.uniform(0, 10));
+  }
+  for (const auto& s : f.sources())
+    for (double r : {0.0, s.inner, s.outer}) {
+      xs.push_back(s.center.x() + r);
+      ys.push_back(s.center.y());
+      ts.push_back(0.0);
+    }
+  const int total = int(xs.size());
+  VectorPathScope scope;
+  for (VectorPath path : availableVectorPaths()) {
+    setVectorPath(path);
+    // Batches of every length up to 37, so that every remainder of every vector width is met.
+    int done = 0;
+    for (int n = 1; done < total; n = n % 37 + 1) {
+      const int m = std::min(n, total - done);
+      std::vector<double> values(std::size_t(m), -7.0), depths(std::size_t(m), -7.0);
+      f.valuesAndDepths(m, &xs[std::size_t(done)], &ys[std::size_t(done)], &ts[std::size_t(done)],
+                        values.data(), depths.data());
+      for (int i = 0; i < m; ++i) {
+        const std::size_t k = std::size_t(done + i);
+        double depth = -1.0;
+        const double value = f.valueAndDepth({xs[k], ys[k]}, ts[k], &depth);
+        ASSERT_EQ(values[std::size_t(i)], value) << vectorPathName(path) << " point " << k;
+        ASSERT_EQ(depths[std::size_t(i)], depth) << vectorPathName(path) << " point " << k;
+      }
+      done += m;
+    }
+  }
+}
+
+TEST(Field, VectorPathsThisCpuLacksAreRefused) {
+  EXPECT_TRUE(vectorPathAvailable(VectorPath::Baseline));
+  EXPECT_EQ(availableVectorPaths().front(), VectorPath::Baseline);
+  VectorPathScope scope;
+  if (vectorPathAvailable(VectorPath::Avx2)) {
+    setVectorPath(VectorPath::Avx2);
+    EXPECT_EQ(vectorPath(), VectorPath::Avx2);
+  } else {
+    EXPECT_THROW(setVectorPath(VectorPath::Avx2), std::invalid_argument);
+  }
+  setVectorPath(VectorPath::Baseline);
+  EXPECT_EQ(vectorPath(), VectorPath::Baseline);
 }
 
 }  // namespace

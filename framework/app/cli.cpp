@@ -21,6 +21,7 @@
 #include "e2coop/registry.hpp"
 #include "e2coop/scenario.hpp"
 #include "e2coop/simulator.hpp"
+#include "e2coop/vector_path.hpp"
 #include "output.hpp"
 #include "viewer.hpp"
 
@@ -192,6 +193,14 @@ int dispatch(int argc, char** argv) {
   }
   const std::string command = args[0];
   args.erase(args.begin());
+  // The vector path E2COOP_VECTOR_PATH asks for is checked before any work (a bench would
+  // otherwise report it as every E2Coop flight failing).
+  try {
+    vectorPath();
+  } catch (const std::invalid_argument& e) {
+    std::cerr << "e2coop: " << e.what() << "\n";
+    return kBadInput;
+  }
   // OMPL's informational messages would drown the command's own output.
   ompl::msg::setLogLevel(ompl::msg::LOG_WARN);
   try {

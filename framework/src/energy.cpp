@@ -20,7 +20,10 @@
 
 #include "e2coop/energy.hpp"
 
+#include "e2coop/vector_path.hpp"
+
 #include <cmath>
+#include <cstdint>
 #include <stdexcept>
 #include <string>
 #include <utility>
@@ -209,6 +212,100 @@ double EnergyModel::inducedVelocityOfFlow(double thrust_n, double vc, double vs)
   return x;
 }
 
+namespace {
+
+/// Four Newton solves of inducedVelocityOfFlow side by side: each lane does what the scalar loop
+/// does (the same operations in the same order, the same safeguards and stopping tests), a lane
+/// that has stopped keeps its value, and the loop ends when every lane has stopped. Branch-free
+/// inside so that it vectorises; inlined into one function per vector path.
+constexpr int kThrustLanes = 4;
+
+inline __attribute__((always_inline)) void newtonLanes(double k, const double* thrusts, double vc,
+                                                       double vs, double* out) {
+  // Lane masks as 64-bit integers (all ones: still stepping), the width of the doubles beside them,
+  // so that the lanes map onto vector registers.
+  double x[kThrustLanes];
+  std::int64_t active[kThrustLanes];
+  for (int l = 0; l < kThrustLanes; ++l) {
+    active[l] = thrusts[l] > 0.0 ? -1 : 0;  // no thrust, no induced flow
+    x[l] = std::sqrt(thrusts[l] / k);
+    x[l] = active[l] != 0 ? x[l] : 0.0;
+  }
+  constexpr int kMaxIterations = 50;
+  for (int i = 0; i < kMaxIterations; ++i) {
+    std::int64_t any = 0;
+    for (int l = 0; l < kThrustLanes; ++l) {
+      const double u = vs + x[l];
+      const double root = std::sqrt(vc * vc + u * u);
+      const double f = k * x[l] * root - thrusts[l];
+      const double slope = x[l] * u / root;  // used only where root > 0
+      const double df = k * (root + (root > 0.0 ? slope : 0.0));
+      const std::int64_t steps = active[l] & (df > 0.0 ? -1 : 0);
+      double next = x[l] - f / df;
+      next = next > 0.0 ? next : 0.5 * x[l];
+      const double change = std::fabs(next - x[l]);
+      x[l] = steps != 0 ? next : x[l];
+      active[l] = steps & (change <= 1e-14 * next ? 0 : -1);
+      any |= active[l];
+    }
+    if (any == 0) break;
+  }
+  for (int l = 0; l < kThrustLanes; ++l) out[l] = x[l];
+}
+
+void newtonLanesBaseline(double k, const double* thrusts, double vc, double vs, double* out) {
+  newtonLanes(k, thrusts, vc, vs, out);
+}
+
+#if defined(__x86_64__) && defined(__GNUC__)
+__attribute__((target("avx2"))) void newtonLanesAvx2(double k, const double* thrusts, double vc,
+                                                     double vs, double* out) {
+  newtonLanes(k, thrusts, vc, vs, out);
+}
+#endif
+
+}  // namespace
+
+void EnergyModel::inducedVelocitiesOfFlow(int count, const double* thrusts, double vc, double vs,
+                                          double* velocities) const {
+  if (count < 0 || count > kThrustLanes)
+    throw std::invalid_argument("EnergyModel::inducedVelocitiesOfFlow: count must be in [0, 4]");
+  double lanes[kThrustLanes] = {0.0, 0.0, 0.0, 0.0};  // idle lanes: no thrust
+  for (int l = 0; l < count; ++l) lanes[l] = thrusts[l];
+  double out[kThrustLanes];
+  const double k = 2.0 * vehicle_.air_density * vehicle_.rotor_disk_area;
+#if defined(__x86_64__) && defined(__GNUC__)
+  if (vectorPath() == VectorPath::Avx2)
+    newtonLanesAvx2(k, lanes, vc, vs, out);
+  else
+#endif
+    newtonLanesBaseline(k, lanes, vc, vs, out);
+  for (int l = 0; l < count; ++l) velocities[l] = out[l];
+}
+
+EnergyModel::SpeedPowers EnergyModel::speedPowers(double speed, double curvature,
+                                                  double& arc_power) const {
+  // speedPowers(speed) and power(curvature, it), their three thrusts solved as lanes.
+  SpeedPowers p = speedParts(speed);
+  p.kappa_b = kGravity * std::tan(degToRad(vehicle_.max_bank_deg)) / (speed * speed);
+  const double m = vehicle_.mass;
+  double thrusts[3];
+  const double curvatures[3] = {0.0, p.kappa_b, curvature};
+  for (int l = 0; l < 3; ++l) {
+    const double centripetal = m * p.speed * p.speed * std::fabs(curvatures[l]);
+    thrusts[l] = std::sqrt(p.weight_drag2 + centripetal * centripetal);
+  }
+  double vi[3];
+  inducedVelocitiesOfFlow(3, thrusts, p.parallel_flow, p.through_flow, vi);
+  double powers[3];
+  for (int l = 0; l < 3; ++l)
+    powers[l] = thrusts[l] * (p.through_flow + vi[l]) / vehicle_.efficiency;
+  p.straight = powers[0];
+  p.jump = powers[1];
+  arc_power = powers[2];
+  return p;
+}
+
 double EnergyModel::power(double speed, double curvature) const {
   return power(curvature, speedParts(speed));
 }
@@ -289,8 +386,14 @@ double EnergyModel::stepFlight(double speed, double curvature, double length, do
   if (checkStep(speed, curvature, length, heading_jump)) return 0.0;
   // As stepFlight above, its two speed-only powers and the speed-only parts of the arc's power
   // given.
+  return stepFlight(speed, curvature, length, heading_jump, at_speed, power(curvature, at_speed));
+}
+
+double EnergyModel::stepFlight(double speed, double curvature, double length, double heading_jump,
+                               const SpeedPowers& at_speed, double arc_power) const {
+  if (checkStep(speed, curvature, length, heading_jump)) return 0.0;
   const double abs_jump = std::fabs(heading_jump);
-  double flight = power(curvature, at_speed) * (length / speed);
+  double flight = arc_power * (length / speed);
   if (abs_jump > 0.0) {
     const double t_jump = abs_jump / (at_speed.kappa_b * speed);
     flight += (at_speed.jump - at_speed.straight) * t_jump;

@@ -1,5 +1,7 @@
 #include "e2coop/field.hpp"
 
+#include "e2coop/vector_path.hpp"
+
 #include <algorithm>
 #include <cmath>
 
@@ -58,6 +60,20 @@ void EnvironmentField::add(const FieldSource& source) {
   c.offset = source.strength / (source.outer * source.outer);
   c.plateau = source.strength / (source.inner * source.inner);
   constants_.push_back(c);
+  Lane lane;
+  lane.cx = source.center.x();
+  lane.cy = source.center.y();
+  lane.vx = source.velocity.x();
+  lane.vy = source.velocity.y();
+  lane.outer2 = c.outer2;
+  lane.inner2 = c.inner2;
+  // phi - 0.0 is phi to the bit (also -0.0), so a source that is not continuous takes off 0.
+  lane.offset = source.continuous ? c.offset : 0.0;
+  lane.plateau = c.plateau;
+  lane.strength = source.strength;
+  lane.inner = source.inner;
+  lane.forbidden = source.forbidden;
+  lanes_.push_back(lane);
 }
 
 namespace {
@@ -92,7 +108,79 @@ double fieldSum(const std::vector<FieldSource>& sources, const std::vector<Const
   return phi;
 }
 
+/// fieldSum<false> at n points, the sources' loop outside and the points' inside, each branch a
+/// select: per point the same operations in the same order as fieldSum (the centre moved by
+/// velocity * t, r^2 = dx^2 + dy^2, the offset taken off, then the plateau or k / r^2 added; the
+/// deepest forbidden depth kept as std::max keeps it), so that every value and depth is the same to
+/// the bit. Inlined into one function per vector path, each compiled for its instruction set.
+template <class Lane>
+inline __attribute__((always_inline)) void fieldBatch(const Lane* lanes, std::size_t count, int n,
+                                                      const double* __restrict__ xs,
+                                                      const double* __restrict__ ys,
+                                                      const double* __restrict__ ts,
+                                                      double* __restrict__ phi,
+                                                      double* __restrict__ depth) {
+  for (int i = 0; i < n; ++i) {
+    phi[i] = 0.0;
+    depth[i] = 0.0;
+  }
+  for (std::size_t j = 0; j < count; ++j) {
+    const Lane s = lanes[j];
+    if (s.forbidden) {
+      for (int i = 0; i < n; ++i) {
+        const double dx = xs[i] - (s.cx + s.vx * ts[i]);
+        const double dy = ys[i] - (s.cy + s.vy * ts[i]);
+        const double r2 = dx * dx + dy * dy;
+        const bool in = !(r2 > s.outer2);
+        const bool plate = r2 <= s.inner2;
+        const double term = s.strength * (1.0 / r2);  // made for every point, kept where used
+        const double added = (phi[i] - s.offset) + (plate ? s.plateau : term);
+        phi[i] = in ? added : phi[i];
+        const double deeper = 1.0 - std::sqrt(r2) / s.inner;
+        depth[i] = (in & plate & (depth[i] < deeper)) ? deeper : depth[i];
+      }
+    } else {
+      for (int i = 0; i < n; ++i) {
+        const double dx = xs[i] - (s.cx + s.vx * ts[i]);
+        const double dy = ys[i] - (s.cy + s.vy * ts[i]);
+        const double r2 = dx * dx + dy * dy;
+        const bool in = !(r2 > s.outer2);
+        const bool plate = r2 <= s.inner2;
+        const double term = s.strength * (1.0 / r2);  // made for every point, kept where used
+        const double added = (phi[i] - s.offset) + (plate ? s.plateau : term);
+        phi[i] = in ? added : phi[i];
+      }
+    }
+  }
+}
+
+template <class Lane>
+void fieldBatchBaseline(const Lane* lanes, std::size_t count, int n, const double* xs,
+                        const double* ys, const double* ts, double* phi, double* depth) {
+  fieldBatch(lanes, count, n, xs, ys, ts, phi, depth);
+}
+
+#if defined(__x86_64__) && defined(__GNUC__)
+template <class Lane>
+__attribute__((target("avx2"))) void fieldBatchAvx2(const Lane* lanes, std::size_t count, int n,
+                                                    const double* xs, const double* ys,
+                                                    const double* ts, double* phi, double* depth) {
+  fieldBatch(lanes, count, n, xs, ys, ts, phi, depth);
+}
+#endif
+
 }  // namespace
+
+void EnvironmentField::valuesAndDepths(int n, const double* xs, const double* ys, const double* ts,
+                                       double* values, double* depths) const {
+#if defined(__x86_64__) && defined(__GNUC__)
+  if (vectorPath() == VectorPath::Avx2) {
+    fieldBatchAvx2(lanes_.data(), lanes_.size(), n, xs, ys, ts, values, depths);
+    return;
+  }
+#endif
+  fieldBatchBaseline(lanes_.data(), lanes_.size(), n, xs, ys, ts, values, depths);
+}
 
 double EnvironmentField::valueAndGradient(const Vec2& q, Vec2& gradient, double t,
                                           double* forbidden_depth) const {

@@ -82,10 +82,18 @@ class EnergyModel {
     double through_flow = 0.0;
   };
   SpeedPowers speedPowers(double speed) const;
+  /// speedPowers(speed) and, in `arc_power`, power(speed, curvature): the three thrust solves side
+  /// by side as lanes of one vector (on the vector path in use, vector_path.hpp), each the same to
+  /// the bit as solved alone.
+  SpeedPowers speedPowers(double speed, double curvature, double& arc_power) const;
   /// stepFlight with the powers at its speed given (from speedPowers(speed)); the same value to the
   /// bit, one thrust solve instead of three for a caller that flies many arcs at one speed.
   double stepFlight(double speed, double curvature, double length, double heading_jump,
                     const SpeedPowers& at_speed) const;
+  /// The same with the arc's power given too (power(speed, curvature), e.g. from the three-lane
+  /// speedPowers): no thrust solve at all; the same value to the bit.
+  double stepFlight(double speed, double curvature, double length, double heading_jump,
+                    const SpeedPowers& at_speed, double arc_power) const;
   /// Electrical energy (J) of speeding up from `from` to `to` m/s: m (to^2 - from^2) / (2 eta) when
   /// `to` > `from`, else 0.
   double speedChange(double from, double to) const;
@@ -99,6 +107,10 @@ class EnergyModel {
   double power(double curvature, const SpeedPowers& at_speed) const;
   /// inducedVelocity with the flow components given (v cos(alpha), v sin(alpha)).
   double inducedVelocityOfFlow(double thrust_n, double parallel, double through) const;
+  /// inducedVelocityOfFlow for up to four thrusts at one flow, as lanes of one vector: each lane
+  /// takes the same Newton steps as alone and stops where it would (the lanes left over are idle).
+  void inducedVelocitiesOfFlow(int count, const double* thrusts, double parallel, double through,
+                               double* velocities) const;
 
   VehicleParams vehicle_;
 };

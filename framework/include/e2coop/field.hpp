@@ -79,6 +79,12 @@ class EnvironmentField {
                           double* forbidden_depth = nullptr) const;
   /// valueAndGradient's value and forbidden depth without the gradient (the same value to the bit).
   double valueAndDepth(const Vec2& q, double t, double* forbidden_depth) const;
+  /// valueAndDepth at n points at once: values[i] and depths[i] at (xs[i], ys[i]) and time ts[i],
+  /// each the same to the bit as valueAndDepth gives it. Laid out for SIMD over the points (the
+  /// sources' loop outside, the points' inside, branch-free) and run on the vector path in use
+  /// (vector_path.hpp).
+  void valuesAndDepths(int n, const double* xs, const double* ys, const double* ts, double* values,
+                       double* depths) const;
 
   const std::vector<FieldSource>& sources() const { return sources_; }
   /// Virtual leader p* (meaningful after fromSwarm).
@@ -96,6 +102,16 @@ class EnvironmentField {
     double plateau = 0.0;  ///< strength / inner^2, the value within the inner radius
   };
   std::vector<Constants> constants_;
+  /// Per source, everything valuesAndDepths reads, as plain numbers (the vector kernels see no
+  /// Eigen types).
+  struct Lane {
+    double cx = 0.0, cy = 0.0, vx = 0.0, vy = 0.0;  ///< centre (m) and velocity (m/s)
+    double outer2 = 0.0, inner2 = 0.0;              ///< m^2
+    double offset = 0.0;   ///< Constants::offset for a continuous source, 0 otherwise
+    double plateau = 0.0, strength = 0.0, inner = 0.0;
+    bool forbidden = false;
+  };
+  std::vector<Lane> lanes_;
   void add(const FieldSource& source);
   Vec2 leader_{0, 0};
 };

@@ -101,11 +101,15 @@ bool ArcFitness::beyondReach(const std::vector<Vec2>& path, const Vec2& from, in
   return true;
 }
 
-const EnergyModel::SpeedPowers& ArcFitness::powersAt(double speed) const {
+const EnergyModel::SpeedPowers& ArcFitness::powersAt(double speed, double curvature,
+                                                     bool& solved, double& arc_power) const {
+  solved = false;
   for (std::size_t k = 0; k < speed_memo_used_; ++k)
     if (speed_memo_[k].speed == speed) return speed_memo_[k];
+  // A new speed: its two powers and the arc's solved side by side.
   EnergyModel::SpeedPowers& slot = speed_memo_[speed_memo_next_];
-  slot = options_.vehicle->speedPowers(speed);
+  slot = options_.vehicle->speedPowers(speed, curvature, arc_power);
+  solved = true;
   speed_memo_next_ = (speed_memo_next_ + 1) % kSpeedMemo;
   speed_memo_used_ = std::min(speed_memo_used_ + 1, kSpeedMemo);
   return slot;
@@ -120,10 +124,13 @@ double ArcFitness::energyTerm(double omega, double kappa, double speed) const {
   double turning;
   double straight_power;
   if (options_.power_energy && speed > 0.0) {
-    const EnergyModel::SpeedPowers& at = powersAt(speed);
+    bool solved = false;
+    double arc_power = 0.0;
+    const EnergyModel::SpeedPowers& at = powersAt(speed, kappa, solved, arc_power);
     straight_power = at.straight;
-    turning = (model.stepFlight(speed, kappa, length, jump, at) - straight_power * duration_) /
-              energy_unit_;
+    const double flight = solved ? model.stepFlight(speed, kappa, length, jump, at, arc_power)
+                                 : model.stepFlight(speed, kappa, length, jump, at);
+    turning = (flight - straight_power * duration_) / energy_unit_;
   } else {
     straight_power = model.power(speed, 0.0);
     const double r = speed / options_.cruise_speed;
@@ -163,16 +170,20 @@ double ArcFitness::edgeResponse(const Vec2& q, double t) const {
   double depth = 0.0;
   // With a fixed edge gradient (the field-unit edge) the field's gradient is not needed.
   const bool fixed = options_.edge_gradient > 0.0;
-  const double diff = (fixed ? field_.valueAndDepth(q, t, &depth)
-                             : field_.valueAndGradient(q, g, t, &depth)) -
-                      level_;
+  const double value = fixed ? field_.valueAndDepth(q, t, &depth)
+                             : field_.valueAndGradient(q, g, t, &depth);
+  return edgeOf(value, depth,
+                fixed ? options_.edge_gradient * options_.edge_gradient : g.squaredNorm());
+}
+
+double ArcFitness::edgeOf(double value, double depth, double g2) const {
+  const double diff = value - level_;
   // The binary field is 1 throughout a forbidden area (its plateau is the field's maximum): no edge
   // inside, whatever the other sources' gradients say (paper: "there is no edge within D_obs").
   // Scored below any point outside, and the deeper the worse, so that a member that can no longer
   // stay out still takes the way that leaves soonest rather than the straightest.
   if (depth > 0.0) return -depth;
   if (diff == 0.0) return 1.0;  // on the level set, also where the field is flat
-  const double g2 = fixed ? options_.edge_gradient * options_.edge_gradient : g.squaredNorm();
   if (g2 <= 0.0) return 0.0;  // flat field off the level: no edge here
   const double s2 = diff * diff / g2;
   return std::exp(-s2 * inv_two_sigma2_);
@@ -193,10 +204,32 @@ double ArcFitness::safetyTerm(double omega, double kappa, double speed) const {
   const double c = std::cos(kappa * ds), s = std::sin(kappa * ds);
   Vec2 q = start_;
   double sum = 0.0;
-  for (int k = 1; k <= k_max; ++k) {
-    q += step;
-    sum += edgeResponse(q, k * dt);
-    step = Vec2(c * step.x() - s * step.y(), s * step.x() + c * step.y());
+  if (!(options_.edge_gradient > 0.0)) {
+    // The edge in metres needs the field's gradient at each sample: one sample at a time.
+    for (int k = 1; k <= k_max; ++k) {
+      q += step;
+      sum += edgeResponse(q, k * dt);
+      step = Vec2(c * step.x() - s * step.y(), s * step.x() + c * step.y());
+    }
+    return -sum / k_max;
+  }
+  // The field-unit edge: the samples' points first, then the field at all of them as one batch
+  // (EnvironmentField::valuesAndDepths, the same values to the bit as one at a time), then their
+  // edge responses summed in the samples' order (the same sum as above).
+  constexpr int kBatch = 32;
+  double xs[kBatch], ys[kBatch], ts[kBatch], values[kBatch], depths[kBatch];
+  const double g2 = options_.edge_gradient * options_.edge_gradient;
+  for (int first = 1; first <= k_max; first += kBatch) {
+    const int n = std::min(kBatch, k_max - first + 1);
+    for (int i = 0; i < n; ++i) {
+      q += step;
+      xs[i] = q.x();
+      ys[i] = q.y();
+      ts[i] = (first + i) * dt;
+      step = Vec2(c * step.x() - s * step.y(), s * step.x() + c * step.y());
+    }
+    field_.valuesAndDepths(n, xs, ys, ts, values, depths);
+    for (int i = 0; i < n; ++i) sum += edgeOf(values[i], depths[i], g2);
   }
   return -sum / k_max;
 }

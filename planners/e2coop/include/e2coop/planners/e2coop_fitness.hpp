@@ -200,6 +200,9 @@ class ArcFitness {
   FitnessOptions options_;
   const Clearances* clearances_;
   double inv_two_sigma2_;
+  /// The edge response given the field's value and forbidden depth at a point and the squared
+  /// slope the edge is measured with (edgeResponse, and the safety term's batches).
+  double edgeOf(double value, double depth, double g2) const;
   /// The paper's proxy: the turning weighted by the bank angle's sine, per turn_reference.
   double proxyTurning(double jump, double kappa, double length, double speed) const;
   /// The speed cost given straight flight's power at `speed` (W).
@@ -227,7 +230,10 @@ class ArcFitness {
   static constexpr std::size_t kSpeedMemo = 4;
   mutable EnergyModel::SpeedPowers speed_memo_[kSpeedMemo];
   mutable std::size_t speed_memo_used_ = 0, speed_memo_next_ = 0;
-  const EnergyModel::SpeedPowers& powersAt(double speed) const;
+  /// The powers at `speed`, from the memo or made (then `solved`, with the power of the arc at
+  /// `curvature` in `arc_power`, its thrust solved alongside the speed's two).
+  const EnergyModel::SpeedPowers& powersAt(double speed, double curvature, bool& solved,
+                                           double& arc_power) const;
   /// Whether the body stays beyond `reach` of every candidate up to speed_bound over n steps.
   bool beyondReach(const std::vector<Vec2>& path, const Vec2& from, int n, double reach) const;
 };
