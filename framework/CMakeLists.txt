@@ -12,15 +12,17 @@ add_library(e2coop_core SHARED
   src/params.cpp
   src/rng.cpp
   src/types.cpp
+  src/vector_math.cpp
   src/vector_path.cpp
 )
 add_library(e2coop::core ALIAS e2coop_core)
-# The batched field kernel (EnvironmentField::valuesAndDepths, field.cpp) and the thrust solves'
-# lanes (EnergyModel::inducedVelocitiesOfFlow, energy.cpp) are compiled once per vector path. sqrt without errno and selects without trap semantics let it vectorise (neither changes
+# The batched field kernel (EnvironmentField::valuesAndDepths, field.cpp), the thrust solves'
+# lanes (EnergyModel::inducedVelocitiesOfFlow, energy.cpp) and the batched exp (vector_math.cpp)
+# are compiled once per vector path. sqrt without errno and selects without trap semantics let it vectorise (neither changes
 # a value: only errno and the floating-point exception flags, which nothing reads), and no FMA
 # contraction keeps every path's results the same to the bit whatever -march the build is given
 # (tests/test_field.cpp and test_energy.cpp compare every path with the scalar code).
-set_source_files_properties(src/field.cpp src/energy.cpp PROPERTIES
+set_source_files_properties(src/field.cpp src/energy.cpp src/vector_math.cpp PROPERTIES
   COMPILE_OPTIONS "-fno-math-errno;-fno-trapping-math;-ffp-contract=off")
 target_include_directories(e2coop_core
   PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:include>)

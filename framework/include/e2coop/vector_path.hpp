@@ -1,6 +1,6 @@
 #pragma once
-// Which vector unit the batched kernels run on (EnvironmentField::valuesAndDepths and the E2Coop
-// safety term built on it). The library is built for baseline x86-64 (SSE2) and carries a second
+// Which vector unit the batched kernels run on (EnvironmentField::valuesAndDepths, the energy
+// model's thrust-solve lanes, expBatch in vector_math.hpp, and the E2Coop fitness built on them). The library is built for baseline x86-64 (SSE2) and carries a second
 // copy of each batched kernel compiled for AVX2; the widest path the CPU has is picked when the
 // library is first used. Every path does the same IEEE operations in the same order (no FMA
 // contraction, no reassociation), so all of them give the same results to the bit and the same

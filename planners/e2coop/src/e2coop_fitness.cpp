@@ -7,6 +7,7 @@
 #include "e2coop/arc.hpp"
 #include "e2coop/box.hpp"
 #include "e2coop/closest_approach.hpp"
+#include "e2coop/vector_math.hpp"
 
 namespace e2coop {
 namespace {
@@ -186,7 +187,12 @@ double ArcFitness::edgeOf(double value, double depth, double g2) const {
   if (diff == 0.0) return 1.0;  // on the level set, also where the field is flat
   if (g2 <= 0.0) return 0.0;  // flat field off the level: no edge here
   const double s2 = diff * diff / g2;
-  return std::exp(-s2 * inv_two_sigma2_);
+  // The exp the safety term's batches use (vector_math.hpp), so that one sample gives the same
+  // response alone as in a batch.
+  const double x = -s2 * inv_two_sigma2_;
+  double response = 0.0;
+  expBatch(1, &x, &response);
+  return response;
 }
 
 double ArcFitness::safetyTerm(double omega, double kappa, double speed) const {
@@ -217,7 +223,7 @@ double ArcFitness::safetyTerm(double omega, double kappa, double speed) const {
   // (EnvironmentField::valuesAndDepths, the same values to the bit as one at a time), then their
   // edge responses summed in the samples' order (the same sum as above).
   constexpr int kBatch = 32;
-  double xs[kBatch], ys[kBatch], ts[kBatch], values[kBatch], depths[kBatch];
+  double xs[kBatch], ys[kBatch], ts[kBatch], values[kBatch], depths[kBatch], responses[kBatch];
   const double g2 = options_.edge_gradient * options_.edge_gradient;
   for (int first = 1; first <= k_max; first += kBatch) {
     const int n = std::min(kBatch, k_max - first + 1);
@@ -229,7 +235,16 @@ double ArcFitness::safetyTerm(double omega, double kappa, double speed) const {
       step = Vec2(c * step.x() - s * step.y(), s * step.x() + c * step.y());
     }
     field_.valuesAndDepths(n, xs, ys, ts, values, depths);
-    for (int i = 0; i < n; ++i) sum += edgeOf(values[i], depths[i], g2);
+    // edgeOf's arithmetic for the whole batch: the exponents, one batched exp, then the cases.
+    for (int i = 0; i < n; ++i) {
+      const double diff = values[i] - level_;
+      responses[i] = -(diff * diff / g2) * inv_two_sigma2_;
+    }
+    expBatch(n, responses, responses);
+    for (int i = 0; i < n; ++i) {
+      const double diff = values[i] - level_;
+      sum += depths[i] > 0.0 ? -depths[i] : diff == 0.0 ? 1.0 : responses[i];
+    }
   }
   return -sum / k_max;
 }
