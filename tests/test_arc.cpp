@@ -70,6 +70,23 @@ TEST(Arc, WrapAngle) {
   EXPECT_EQ(wrapAngle(M_PI), M_PI);
 }
 
+TEST(Arc, AWalkIsArcPointStepByStep) {
+  for (double kappa : {0.0, 1e-7, 0.01, -0.2, 2.0})
+    for (double heading : {0.0, 1.0, -2.9}) {
+      const Arc arc{{3.0, -4.0}, heading, kappa, 100.0};
+      const double ds = 1.7;
+      Vec2 walk[64];
+      arcWalk(arc, ds, 64, walk);
+      EXPECT_EQ(walk[0], arcPoint(arc, ds));  // the first point to the bit
+      for (int k = 0; k < 64; ++k)
+        EXPECT_LT((walk[k] - arcPoint(arc, ds * (k + 1))).norm(), 1e-12 * (1.0 + ds * (k + 1)))
+            << kappa << " " << heading << " " << k;
+    }
+  Vec2 none[1] = {{7.0, 7.0}};
+  arcWalk(Arc{{0, 0}, 0, 0, 1}, 1.0, 0, none);
+  EXPECT_EQ(none[0], Vec2(7.0, 7.0));  // no points asked, none written
+}
+
 TEST(Arc, WrapAngleIsTheRemainderToTheBit) {
   // The fast path for angles already in (-pi, pi] gives what std::remainder gives.
   Rng rng(11);

@@ -23,6 +23,22 @@ Vec2 arcPoint(const Arc& arc, double s) {
   return arc.start + chord * Vec2(std::cos(mean_heading), std::sin(mean_heading));
 }
 
+void arcWalk(const Arc& arc, double ds, int count, Vec2* out) {
+  if (count <= 0) return;
+  const double half_turn = 0.5 * arc.curvature * ds;
+  const double chord = ds * sinc(half_turn);
+  const double mean_heading = arc.heading + half_turn;
+  Vec2 step = chord * Vec2(std::cos(mean_heading), std::sin(mean_heading));
+  const double turn = arc.curvature * ds;
+  const double c = std::cos(turn), s = std::sin(turn);
+  Vec2 q = arc.start;
+  for (int k = 0; k < count; ++k) {
+    q += step;
+    out[k] = q;
+    step = Vec2(c * step.x() - s * step.y(), s * step.x() + c * step.y());
+  }
+}
+
 Vec2 arcEnd(const Arc& arc) { return arcPoint(arc, arc.length); }
 
 double arcEndHeading(const Arc& arc) { return wrapAngle(arcHeading(arc, arc.length)); }

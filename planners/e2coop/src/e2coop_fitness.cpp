@@ -264,7 +264,7 @@ double ArcFitness::clearanceTerm(double omega, double kappa, double speed) const
   const bool boxes = options_.skip_apart_bodies;
   auto curvedPath = [&]() -> const Vec2* {  // made when a body or a wall first asks for it
     if (!curved_done) {
-      for (int h = 1; h <= horizon; ++h) curved[h - 1] = arcPoint(arc, length * h);
+      arcWalk(arc, length, horizon, curved);
       if (boxes) curved_box = Box::of(start_, curved, horizon);
     }
     curved_done = true;
