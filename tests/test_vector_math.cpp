@@ -53,7 +53,7 @@ TEST(VectorMath, ExpIsWithinOneUlpOfTheTrueValue) {
   EXPECT_EQ(y[x.size() - 8], 1.0);  // e^-0
 }
 
-TEST(VectorMath, ExpGivesTheSameBitsOnEveryPathAndEveryBatchLength) {
+TEST(VectorMath, ExpGivesTheSameBitsOnEveryPathEveryBatchLengthAndAlone) {
   const std::vector<double> x = arguments();
   const VectorPath saved = vectorPath();
   std::vector<double> reference(x.size());
@@ -66,9 +66,12 @@ TEST(VectorMath, ExpGivesTheSameBitsOnEveryPathAndEveryBatchLength) {
       const std::size_t m = std::min(std::size_t(n), x.size() - done);
       std::vector<double> y(m);
       expBatch(int(m), &x[done], y.data());
-      for (std::size_t i = 0; i < m; ++i)
+      for (std::size_t i = 0; i < m; ++i) {
         ASSERT_EQ(std::memcmp(&y[i], &reference[done + i], sizeof(double)), 0)
             << vectorPathName(path) << " " << x[done + i];
+        const double one = expOne(x[done + i]);
+        ASSERT_EQ(std::memcmp(&one, &reference[done + i], sizeof(double)), 0) << x[done + i];
+      }
       done += m;
     }
   }

@@ -10,5 +10,8 @@ namespace e2coop {
 /// e^x is a normal number; tests/test_vector_math.cpp); 0 below (e^x < 2.3e-308 there), +inf above,
 /// NaN for NaN. out may be x.
 void expBatch(int n, const double* x, double* out);
+/// expBatch of one value, the same bits, without the vector path's dispatch (for a caller with
+/// one value at a time).
+double expOne(double x);
 
 }  // namespace e2coop

@@ -189,10 +189,7 @@ double ArcFitness::edgeOf(double value, double depth, double g2) const {
   const double s2 = diff * diff / g2;
   // The exp the safety term's batches use (vector_math.hpp), so that one sample gives the same
   // response alone as in a batch.
-  const double x = -s2 * inv_two_sigma2_;
-  double response = 0.0;
-  expBatch(1, &x, &response);
-  return response;
+  return expOne(-s2 * inv_two_sigma2_);
 }
 
 double ArcFitness::safetyTerm(double omega, double kappa, double speed) const {
