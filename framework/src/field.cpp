@@ -108,49 +108,50 @@ double fieldSum(const std::vector<FieldSource>& sources, const std::vector<Const
   return phi;
 }
 
-/// fieldSum<false> at n points, the sources' loop outside and the points' inside, each branch a
-/// select: per point the same operations in the same order as fieldSum (the centre moved by
-/// velocity * t, r^2 = dx^2 + dy^2, the offset taken off, then the plateau or k / r^2 added; the
-/// deepest forbidden depth kept as std::max keeps it), so that every value and depth is the same to
-/// the bit. Inlined into one function per vector path, each compiled for its instruction set.
+/// One source's share of fieldSum<false> at n points, each branch a select: per point the same
+/// operations in the same order as fieldSum (the centre moved by velocity * t, r^2 = dx^2 + dy^2,
+/// the offset taken off, then the plateau or k / r^2 added; with kForbidden the deeper depth kept
+/// as std::max keeps it), so that every value and depth is the same to the bit.
+template <bool kForbidden, class Lane>
+inline __attribute__((always_inline)) void sourceBatch(const Lane s, int n,
+                                                       const double* __restrict__ xs,
+                                                       const double* __restrict__ ys,
+                                                       const double* __restrict__ ts,
+                                                       double* __restrict__ phi,
+                                                       double* __restrict__ depth) {
+  // s by value: its numbers stay in registers (a reference could alias the outputs).
+  for (int i = 0; i < n; ++i) {
+    const double dx = xs[i] - (s.cx + s.vx * ts[i]);
+    const double dy = ys[i] - (s.cy + s.vy * ts[i]);
+    const double r2 = dx * dx + dy * dy;
+    const bool in = !(r2 > s.outer2);
+    const bool plate = r2 <= s.inner2;
+    const double term = s.strength * (1.0 / r2);  // made for every point, kept where used
+    const double added = (phi[i] - s.offset) + (plate ? s.plateau : term);
+    phi[i] = in ? added : phi[i];
+    if constexpr (kForbidden) {
+      const double deeper = 1.0 - std::sqrt(r2) / s.inner;
+      depth[i] = (in & plate & (depth[i] < deeper)) ? deeper : depth[i];
+    }
+  }
+}
+
+/// fieldSum<false> at n points: the sources' loop outside, the points' inside (sourceBatch).
+/// Inlined into one function per vector path, each compiled for its instruction set.
 template <class Lane>
 inline __attribute__((always_inline)) void fieldBatch(const Lane* lanes, std::size_t count, int n,
-                                                      const double* __restrict__ xs,
-                                                      const double* __restrict__ ys,
-                                                      const double* __restrict__ ts,
-                                                      double* __restrict__ phi,
-                                                      double* __restrict__ depth) {
+                                                      const double* xs, const double* ys,
+                                                      const double* ts, double* phi,
+                                                      double* depth) {
   for (int i = 0; i < n; ++i) {
     phi[i] = 0.0;
     depth[i] = 0.0;
   }
   for (std::size_t j = 0; j < count; ++j) {
-    const Lane s = lanes[j];
-    if (s.forbidden) {
-      for (int i = 0; i < n; ++i) {
-        const double dx = xs[i] - (s.cx + s.vx * ts[i]);
-        const double dy = ys[i] - (s.cy + s.vy * ts[i]);
-        const double r2 = dx * dx + dy * dy;
-        const bool in = !(r2 > s.outer2);
-        const bool plate = r2 <= s.inner2;
-        const double term = s.strength * (1.0 / r2);  // made for every point, kept where used
-        const double added = (phi[i] - s.offset) + (plate ? s.plateau : term);
-        phi[i] = in ? added : phi[i];
-        const double deeper = 1.0 - std::sqrt(r2) / s.inner;
-        depth[i] = (in & plate & (depth[i] < deeper)) ? deeper : depth[i];
-      }
-    } else {
-      for (int i = 0; i < n; ++i) {
-        const double dx = xs[i] - (s.cx + s.vx * ts[i]);
-        const double dy = ys[i] - (s.cy + s.vy * ts[i]);
-        const double r2 = dx * dx + dy * dy;
-        const bool in = !(r2 > s.outer2);
-        const bool plate = r2 <= s.inner2;
-        const double term = s.strength * (1.0 / r2);  // made for every point, kept where used
-        const double added = (phi[i] - s.offset) + (plate ? s.plateau : term);
-        phi[i] = in ? added : phi[i];
-      }
-    }
+    if (lanes[j].forbidden)
+      sourceBatch<true>(lanes[j], n, xs, ys, ts, phi, depth);
+    else
+      sourceBatch<false>(lanes[j], n, xs, ys, ts, phi, depth);
   }
 }
 
