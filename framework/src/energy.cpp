@@ -217,13 +217,15 @@ namespace {
 /// Four Newton solves of inducedVelocityOfFlow side by side: each lane does what the scalar loop
 /// does (the same operations in the same order, the same safeguards and stopping tests), a lane
 /// that has stopped keeps its value, and the loop ends when every lane has stopped. Branch-free
-/// inside so that it vectorises; inlined into one function per vector path.
+/// inside; inlined into one function per vector path. GCC 12 does not vectorise the loop (its trip
+/// count is the slowest lane's): it interleaves the lanes' scalar code, which hides the sqrt and
+/// division latencies of the three solves a new speed needs.
 constexpr int kThrustLanes = 4;
 
 inline __attribute__((always_inline)) void newtonLanes(double k, const double* thrusts, double vc,
                                                        double vs, double* out) {
-  // Lane masks as 64-bit integers (all ones: still stepping), the width of the doubles beside them,
-  // so that the lanes map onto vector registers.
+  // Lane masks as 64-bit integers (all ones: still stepping), the width of the doubles beside them
+  // (the set-up loop vectorises with them; bools did not).
   double x[kThrustLanes];
   std::int64_t active[kThrustLanes];
   for (int l = 0; l < kThrustLanes; ++l) {

@@ -83,8 +83,8 @@ class EnergyModel {
   };
   SpeedPowers speedPowers(double speed) const;
   /// speedPowers(speed) and, in `arc_power`, power(speed, curvature): the three thrust solves side
-  /// by side as lanes of one vector (on the vector path in use, vector_path.hpp), each the same to
-  /// the bit as solved alone.
+  /// by side as lanes (compiled for the vector path in use, vector_path.hpp), each the same to the
+  /// bit as solved alone.
   SpeedPowers speedPowers(double speed, double curvature, double& arc_power) const;
   /// stepFlight with the powers at its speed given (from speedPowers(speed)); the same value to the
   /// bit, one thrust solve instead of three for a caller that flies many arcs at one speed.
@@ -107,8 +107,8 @@ class EnergyModel {
   double power(double curvature, const SpeedPowers& at_speed) const;
   /// inducedVelocity with the flow components given (v cos(alpha), v sin(alpha)).
   double inducedVelocityOfFlow(double thrust_n, double parallel, double through) const;
-  /// inducedVelocityOfFlow for up to four thrusts at one flow, as lanes of one vector: each lane
-  /// takes the same Newton steps as alone and stops where it would (the lanes left over are idle).
+  /// inducedVelocityOfFlow for up to four thrusts at one flow, as lanes: each lane takes the same
+  /// Newton steps as alone and stops where it would (the lanes left over are idle).
   void inducedVelocitiesOfFlow(int count, const double* thrusts, double parallel, double through,
                                double* velocities) const;
 
