@@ -58,6 +58,35 @@ TEST(E2CoopFitness, EdgeResponseIsOneOnTheContourAndZeroInTheForbiddenArea) {
   EXPECT_LT(f.edgeResponse({1, 0}, 0), f.edgeResponse({2, 0}, 0));
 }
 
+TEST(E2CoopFitness, TheBatchedSafetyTermIsTheMeanOfTheEdgeResponsesAlongTheArc) {
+  // The field-unit edge evaluates its samples in batches of 32 (EnvironmentField::valuesAndDepths
+  // and one exp call per batch): 8 x 5 = 40 samples cross a batch's end. Each sample is where and
+  // when the member reaches it (the sources move), and inside D_s it counts the depth.
+  EnvironmentField field;
+  field.addSource({{0, 0}, {1.5, 0.5}, 10.0, 20.0, 50.0, true});
+  field.addSource({{-60, 40}, {10, 0}, 10.0, 8.0, 120.0, false});
+  FitnessOptions o;
+  o.edge_width = 0.7;
+  o.edge_gradient = 0.02;
+  o.samples = 8;
+  o.horizon = 5;
+  const double dt = 0.2;
+  const Vec2 start(24, -3);
+  const ArcFitness f(field, start, 1.4, field.value(start) + 0.001, 2.0, dt, o);
+  Rng rng(5);
+  for (int k = 0; k < 200; ++k) {
+    const double omega = rng.uniform(-M_PI, M_PI), kappa = rng.uniform(-0.2, 0.2);
+    const double speed = rng.uniform(2.0, 14.0);
+    const Arc arc{start, omega, kappa, speed * dt * o.horizon};
+    const int count = o.samples * o.horizon;
+    double sum = 0.0;
+    for (int j = 1; j <= count; ++j)
+      sum += f.edgeResponse(arcPoint(arc, arc.length * j / count), dt * o.horizon * j / count);
+    EXPECT_NEAR(f.safetyTerm(omega, kappa, speed), -sum / count, 1e-9)
+        << omega << " " << kappa << " " << speed;
+  }
+}
+
 TEST(E2CoopFitness, TheArcAlongTheOwnContourScoresBestInSafety) {
   const auto field = singleObstacle();
   FitnessOptions o;
