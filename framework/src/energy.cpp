@@ -255,10 +255,6 @@ inline __attribute__((always_inline)) void newtonLanes(double k, const double* t
   for (int l = 0; l < kThrustLanes; ++l) out[l] = x[l];
 }
 
-void newtonLanesBaseline(double k, const double* thrusts, double vc, double vs, double* out) {
-  newtonLanes(k, thrusts, vc, vs, out);
-}
-
 #if defined(__x86_64__) && defined(__GNUC__)
 __attribute__((target("avx2"))) void newtonLanesAvx2(double k, const double* thrusts, double vc,
                                                      double vs, double* out) {
@@ -281,7 +277,7 @@ void EnergyModel::inducedVelocitiesOfFlow(int count, const double* thrusts, doub
     newtonLanesAvx2(k, lanes, vc, vs, out);
   else
 #endif
-    newtonLanesBaseline(k, lanes, vc, vs, out);
+    newtonLanes(k, lanes, vc, vs, out);
   for (int l = 0; l < count; ++l) velocities[l] = out[l];
 }
 

@@ -54,22 +54,16 @@ void EnvironmentField::addSource(const FieldSource& source) { add(source); }
 
 void EnvironmentField::add(const FieldSource& source) {
   sources_.push_back(source);
-  Constants c;
-  c.outer2 = source.outer * source.outer;
-  c.inner2 = source.inner * source.inner;
-  c.offset = source.strength / (source.outer * source.outer);
-  c.plateau = source.strength / (source.inner * source.inner);
-  constants_.push_back(c);
   Lane lane;
   lane.cx = source.center.x();
   lane.cy = source.center.y();
   lane.vx = source.velocity.x();
   lane.vy = source.velocity.y();
-  lane.outer2 = c.outer2;
-  lane.inner2 = c.inner2;
+  lane.outer2 = source.outer * source.outer;
+  lane.inner2 = source.inner * source.inner;
   // phi - 0.0 is phi to the bit (also -0.0), so a source that is not continuous takes off 0.
-  lane.offset = source.continuous ? c.offset : 0.0;
-  lane.plateau = c.plateau;
+  lane.offset = source.continuous ? source.strength / (source.outer * source.outer) : 0.0;
+  lane.plateau = source.strength / (source.inner * source.inner);
   lane.strength = source.strength;
   lane.inner = source.inner;
   lane.forbidden = source.forbidden;
@@ -80,15 +74,15 @@ namespace {
 
 /// The field's value at q and time t, the forbidden depth, and with kGradient its gradient: one
 /// sum for valueAndGradient and valueAndDepth, so that both give the same value to the bit.
-template <bool kGradient, class Constants>
-double fieldSum(const std::vector<FieldSource>& sources, const std::vector<Constants>& constants,
+template <bool kGradient, class Lane>
+double fieldSum(const std::vector<FieldSource>& sources, const std::vector<Lane>& lanes,
                 const Vec2& q, double t, Vec2* gradient, double* forbidden_depth) {
   double phi = 0.0;
   if constexpr (kGradient) gradient->setZero();
   double depth = 0.0;
   for (std::size_t i = 0; i < sources.size(); ++i) {
     const FieldSource& s = sources[i];
-    const Constants& c = constants[i];
+    const Lane& c = lanes[i];
     const Vec2 d = q - (s.center + s.velocity * t);
     const double r2 = d.squaredNorm();
     if (r2 > c.outer2) continue;
@@ -155,12 +149,6 @@ inline __attribute__((always_inline)) void fieldBatch(const Lane* lanes, std::si
   }
 }
 
-template <class Lane>
-void fieldBatchBaseline(const Lane* lanes, std::size_t count, int n, const double* xs,
-                        const double* ys, const double* ts, double* phi, double* depth) {
-  fieldBatch(lanes, count, n, xs, ys, ts, phi, depth);
-}
-
 #if defined(__x86_64__) && defined(__GNUC__)
 template <class Lane>
 __attribute__((target("avx2"))) void fieldBatchAvx2(const Lane* lanes, std::size_t count, int n,
@@ -180,16 +168,16 @@ void EnvironmentField::valuesAndDepths(int n, const double* xs, const double* ys
     return;
   }
 #endif
-  fieldBatchBaseline(lanes_.data(), lanes_.size(), n, xs, ys, ts, values, depths);
+  fieldBatch(lanes_.data(), lanes_.size(), n, xs, ys, ts, values, depths);
 }
 
 double EnvironmentField::valueAndGradient(const Vec2& q, Vec2& gradient, double t,
                                           double* forbidden_depth) const {
-  return fieldSum<true>(sources_, constants_, q, t, &gradient, forbidden_depth);
+  return fieldSum<true>(sources_, lanes_, q, t, &gradient, forbidden_depth);
 }
 
 double EnvironmentField::valueAndDepth(const Vec2& q, double t, double* forbidden_depth) const {
-  return fieldSum<false>(sources_, constants_, q, t, nullptr, forbidden_depth);
+  return fieldSum<false>(sources_, lanes_, q, t, nullptr, forbidden_depth);
 }
 
 double EnvironmentField::value(const Vec2& q, double t) const {

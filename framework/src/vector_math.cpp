@@ -47,8 +47,6 @@ inline __attribute__((always_inline)) void expLanes(int n, const double* x, doub
   for (int i = 0; i < n; ++i) out[i] = expLane(x[i]);
 }
 
-void expBaseline(int n, const double* x, double* out) { expLanes(n, x, out); }
-
 #if defined(__x86_64__) && defined(__GNUC__)
 __attribute__((target("avx2"))) void expAvx2(int n, const double* x, double* out) {
   expLanes(n, x, out);
@@ -66,7 +64,7 @@ void expBatch(int n, const double* x, double* out) {
     return;
   }
 #endif
-  expBaseline(n, x, out);
+  expLanes(n, x, out);
 }
 
 }  // namespace e2coop

@@ -94,21 +94,14 @@ class EnvironmentField {
 
  private:
   std::vector<FieldSource> sources_;
-  /// Per source, what every sample uses, made once when the source is added (the same values
-  /// as made at each sample).
-  struct Constants {
-    double outer2 = 0.0, inner2 = 0.0;  ///< m^2
-    double offset = 0.0;   ///< strength / outer^2, taken off a continuous source (else 0, unused)
-    double plateau = 0.0;  ///< strength / inner^2, the value within the inner radius
-  };
-  std::vector<Constants> constants_;
-  /// Per source, everything valuesAndDepths reads, as plain numbers (the vector kernels see no
-  /// Eigen types).
+  /// Per source, what every sample uses, made once when the source is added (the same values as
+  /// made at each sample), as plain numbers so that the vector kernels see no Eigen types.
   struct Lane {
     double cx = 0.0, cy = 0.0, vx = 0.0, vy = 0.0;  ///< centre (m) and velocity (m/s)
     double outer2 = 0.0, inner2 = 0.0;              ///< m^2
-    double offset = 0.0;   ///< Constants::offset for a continuous source, 0 otherwise
-    double plateau = 0.0, strength = 0.0, inner = 0.0;
+    double offset = 0.0;   ///< strength / outer^2 for a continuous source (taken off), else 0
+    double plateau = 0.0;  ///< strength / inner^2, the value within the inner radius
+    double strength = 0.0, inner = 0.0;
     bool forbidden = false;
   };
   std::vector<Lane> lanes_;
