@@ -3,6 +3,8 @@
 #include <cmath>
 
 #include "e2coop/arc.hpp"
+#include "e2coop/box.hpp"
+#include "e2coop/closest_approach.hpp"
 #include "e2coop/rng.hpp"
 
 namespace e2coop {
@@ -96,6 +98,49 @@ TEST(Arc, WrapAngleIsTheRemainderToTheBit) {
     if (r <= -M_PI) r += 2.0 * M_PI;
     EXPECT_EQ(wrapAngle(a), r) << a;
   }
+}
+
+TEST(Box, DriftingBoxesApartMeanThePathsNeverComeThatClose) {
+  // Pairs of paths wandering about a common motion: whenever their drifting boxes (in the frame
+  // moving with the common motion, or with a wrong one) are apart by a distance, the two moving
+  // linearly between their samples never come that close at the same moment; and of pairs flying
+  // side by side, whose boxes of place overlap, the drifting boxes keep most apart.
+  Rng rng(41);
+  const Vec2 motion(2.0, 0.5);  // per step
+  int apart = 0, apart_in_place = 0;
+  for (int trial = 0; trial < 2000; ++trial) {
+    const int n = 1 + int(rng.uniform(0, 15));
+    const Vec2 a0(rng.uniform(-8, 8), rng.uniform(-8, 8)), b0(rng.uniform(-8, 8), rng.uniform(-8, 8));
+    std::vector<Vec2> a, b;
+    Vec2 pa = a0, pb = b0;
+    for (int k = 0; k < n; ++k) {
+      pa += motion + Vec2(rng.uniform(-0.4, 0.4), rng.uniform(-0.4, 0.4));
+      pb += motion + Vec2(rng.uniform(-0.4, 0.4), rng.uniform(-0.4, 0.4));
+      a.push_back(pa);
+      b.push_back(pb);
+    }
+    double closest = (a0 - b0).norm();
+    Vec2 r0 = a0 - b0;
+    for (int k = 0; k < n; ++k) {
+      const Vec2 r1 = a[std::size_t(k)] - b[std::size_t(k)];
+      closest = std::min(closest, closestOffset(r0, r1 - r0).norm());
+      r0 = r1;
+    }
+    const double clear = 2.0;
+    for (const Vec2& drift : {motion, Vec2(Vec2::Zero()), Vec2(-1.0, 3.0)}) {
+      if (Box::drifting(a0, a, n, drift).apartFrom(Box::drifting(b0, b, n, drift), clear)) {
+        EXPECT_GT(closest, clear) << "trial " << trial;
+        apart += drift == motion;
+      }
+    }
+    apart_in_place += Box::of(a0, a, n).apartFrom(Box::of(b0, b, n), clear);
+    // With no motion the drifting box is the box of place.
+    const Box zero = Box::drifting(a0, a, n, Vec2::Zero()), place = Box::of(a0, a, n);
+    EXPECT_EQ(zero.lo, place.lo);
+    EXPECT_EQ(zero.hi, place.hi);
+  }
+  EXPECT_GT(apart, 2 * apart_in_place);
+  EXPECT_GT(apart, 500);
 }
 
 TEST(Rng, SameSeedSameStreamDifferentSeedDifferentStream) {

@@ -519,16 +519,21 @@ TEST(Guidance, TheSearchsShortcutsChooseTheCheapestCandidate) {
   const double separation = 3.5;
   std::vector<Arc> expected = crossingSwarm(40, 15.0, s.time_step);
   const std::vector<Arc> desired = expected;
-  GuidancePredictions kept;
+  GuidancePredictions kept, moving;
+  moving.setDrift(Vec2(2.0, 0.3));  // about the swarm's motion per step
   const double max_turn = s.guidance.max_turn_rate_deg * M_PI / 180.0 * s.time_step;
   int searched = 0;
   for (int pass = 0; pass < 2; ++pass) {
     for (std::size_t i = 0; i < expected.size(); ++i) {
       const Arc chosen = separatedArc(i, desired[i], expected, separation, s, {}, kept);
-      // Kept predictions or fresh ones: the same arc.
+      // Kept predictions or fresh ones, culled in a frame moving with the swarm or not: the same
+      // arc.
       const Arc fresh = separatedArc(i, desired[i], expected, separation, s);
       EXPECT_EQ(chosen.curvature, fresh.curvature);
       EXPECT_EQ(chosen.length, fresh.length);
+      const Arc drifting = separatedArc(i, desired[i], expected, separation, s, {}, moving);
+      EXPECT_EQ(drifting.curvature, chosen.curvature);
+      EXPECT_EQ(drifting.length, chosen.length);
       // The desired arc when it is clear, else the cheapest of the candidates (it is not one).
       const bool clear = guidanceCost(desired[i], desired[i], i, expected, separation, s) == 0.0;
       double best = std::numeric_limits<double>::infinity();

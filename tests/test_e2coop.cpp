@@ -1036,5 +1036,57 @@ TEST(E2CoopFitness, SkippingTheBodiesWhoseBoxesAreApartChangesNoValue) {
   EXPECT_GT(touched, 100);
 }
 
+TEST(E2CoopFitness, BoxesOfTheMomentSkipTheFormationAndChangeNoValue) {
+  // The member among others flying in formation (the swarm's motion plus a little each): with the
+  // clearance term's drift set to that motion, every candidate scores the same to the bit as with
+  // every body evaluated, and far fewer bodies are left to compare than by the boxes of place
+  // alone, which their shared travel stretches over each other.
+  const auto field = singleObstacle();
+  Rng rng(17);
+  FitnessOptions o;
+  o.horizon = 10;
+  o.clearance_weight = 8.0;
+  o.cruise_speed = 10.0;
+  const Vec2 motion(2.0, 0.0);  // per 0.2 s step
+  Clearances c;
+  std::vector<std::vector<Vec2>> paths(40), turning(40);
+  for (std::size_t j = 0; j < paths.size(); ++j) {
+    Clearances::Body b;
+    b.start = Vec2(30, 0) + Vec2(rng.uniform(-25, 25), rng.uniform(-25, 25));
+    const Vec2 v = motion + Vec2(rng.uniform(-0.3, 0.3), rng.uniform(-0.3, 0.3));
+    for (int h = 1; h <= 10; ++h) paths[j].push_back(b.start + v * h);
+    b.path = &paths[j];
+    b.separation = 3.1;
+    b.straight_on = j % 2 == 0;
+    if (j % 3 == 1) {
+      for (int h = 1; h <= 10; ++h) turning[j].push_back(b.start + v * h + Vec2(0, 0.04 * h * h));
+      b.turning_path = &turning[j];
+    }
+    if (j % 7 == 3) b.urgency = 1.0;
+    c.bodies.push_back(b);
+  }
+  Clearances moving = c;
+  moving.drift = motion;
+  FitnessOptions every = o;
+  every.skip_apart_bodies = false;
+  const Vec2 start(30, 0);
+  const ArcFitness reference(field, start, 0.0, field.value(start), 2.0, 0.2, every, &c);
+  const ArcFitness in_place(field, start, 0.0, field.value(start), 2.0, 0.2, o, &c);
+  const ArcFitness drifting(field, start, 0.0, field.value(start), 2.0, 0.2, o, &moving);
+  int touched = 0;
+  for (int k = 0; k < 2000; ++k) {
+    const double omega = rng.uniform(-0.6, 0.6), kappa = rng.uniform(-0.2, 0.2);
+    const double speed = rng.uniform(8.0, 12.0);
+    const double expected = reference.clearanceTerm(omega, kappa, speed);
+    EXPECT_EQ(in_place.clearanceTerm(omega, kappa, speed), expected) << k;
+    EXPECT_EQ(drifting.clearanceTerm(omega, kappa, speed), expected) << k;
+    touched += expected > 0.0;
+  }
+  EXPECT_GT(touched, 100);
+  // Of the bodies compared step by step, the boxes of the moment leave fewer than half.
+  const std::size_t compared = 2000 * c.bodies.size();
+  EXPECT_LT(compared - drifting.bodiesSkippedApart(), (compared - in_place.bodiesSkippedApart()) / 2);
+}
+
 }  // namespace
 }  // namespace e2coop

@@ -128,6 +128,7 @@ constexpr double kCrowdingWeight = 20.0;
 /// that touches none wins over one that does.
 constexpr double kTouch = 100.0;
 
+
 /// The passes over the members whose guidance arcs touch another's after the two passes.
 constexpr int kRepairs = 3;
 
@@ -157,6 +158,9 @@ Pieces piecesOf(const Arc& arc) {
   return at;
 }
 
+/// A hair beyond the separation, so that rounding never flips a test of it.
+double clearOf(double separation) { return separation * (1.0 + 1e-9) + 1e-9; }
+
 /// Another member as the guidance predicts it.
 struct Predicted {
   Vec2 start = Vec2::Zero();  ///< where the other member is now
@@ -164,7 +168,9 @@ struct Predicted {
   Pieces pieces;  ///< of `arc`
   std::vector<Vec2> path;  ///< at t = (k + 1) dt
   Box box;  ///< of start and path (and so of the path between samples)
+  Box drifting;  ///< Box::drifting of start and path (GuidancePredictions::setDrift)
 };
+
 
 /// Whether two members flying arcs `a` and `b` (`pa`, `pb`: their pieces) over the same step come
 /// closer than sqrt(`c2`) (centre to centre), given that their chords do not come closer than
@@ -203,7 +209,7 @@ double crowding(const Arc& candidate, const Pieces& pieces,
                 const std::vector<Vec2>& path, const Enough& enough) {
   const double s2 = separation * separation;
   const double c2 = contact * contact;
-  const double far = separation * (1.0 + 1e-9) + 1e-9;  // a hair beyond: rounding never flips it
+  const double far = clearOf(separation);
   double cost = 0.0;
   for (const auto* building = buildings.data(); building != buildings.data() + buildings.size(); ++building) {
     double worst = 0.0;
@@ -262,44 +268,67 @@ bool touchesAnother(const std::vector<Arc>& arcs, std::size_t i, double contact)
   return false;
 }
 
-/// The members of `others` that come within `separation` of none of `paths` (all continued from
-/// `me` over `samples` steps) at any moment add nothing to those paths' crowding: the rest, in
-/// their order. At each sample every path lies within `spread` of the centre of their bounding
-/// box, so a path between two samples lies within the larger spread of the segment between the
-/// centres.
-std::vector<const Predicted*> nearAny(const std::vector<const std::vector<Vec2>*>& paths,
-                                      const Vec2& me, const std::vector<const Predicted*>& others,
-                                      double separation, std::size_t samples) {
-  std::vector<Vec2> centre(samples);
-  std::vector<double> spread(samples, 0.0);
+/// Some of a member's own paths (continued from its position over the same samples), as nearAny
+/// tests the others against them: at each sample every path lies within `spread` of `centre`
+/// (the centre of their bounding box there), and all of them within `box` (of place) and
+/// `drifting` (Box::drifting).
+struct PathGroup {
+  std::vector<Vec2> centre;
+  std::vector<double> spread;
+  Box box, drifting;
+};
+
+PathGroup groupOf(const std::vector<const std::vector<Vec2>*>& paths, const Vec2& me,
+                  std::size_t samples, const Vec2& drift) {
+  PathGroup g;
+  g.centre.resize(samples);
+  g.spread.assign(samples, 0.0);
   for (std::size_t k = 0; k < samples; ++k) {
     Vec2 lo = (*paths[0])[k], hi = (*paths[0])[k];
     for (const auto* p : paths) {
       lo = lo.cwiseMin((*p)[k]);
       hi = hi.cwiseMax((*p)[k]);
     }
-    centre[k] = 0.5 * (lo + hi);
-    for (const auto* p : paths) spread[k] = std::max(spread[k], ((*p)[k] - centre[k]).norm());
+    g.centre[k] = 0.5 * (lo + hi);
+    for (const auto* p : paths) g.spread[k] = std::max(g.spread[k], ((*p)[k] - g.centre[k]).norm());
   }
-  Box box;
-  for (const auto* p : paths) box.add(Box::of(me, *p, int(samples)));
+  for (const auto* p : paths) {
+    g.box.add(Box::of(me, *p, int(samples)));
+    g.drifting.add(Box::drifting(me, *p, int(samples), drift));
+  }
+  return g;
+}
+
+/// Whether `other` is apart from every path in the boxes (of place or of the moment, `clear`
+/// beyond their separation): then it comes within the separation of none of them.
+bool boxedApart(const Box& box, const Box& drifting, const Predicted& other, double clear) {
+  return box.apartFrom(other.box, clear) || drifting.apartFrom(other.drifting, clear);
+}
+
+/// The members of `others` that come within `separation` of none of the group's paths at any
+/// moment add nothing to those paths' crowding: the rest, in their order. A path between two
+/// samples lies within the larger spread of the segment between the centres.
+std::vector<const Predicted*> nearAny(const PathGroup& group, const Vec2& me,
+                                      const std::vector<const Predicted*>& others,
+                                      double separation) {
+  const std::size_t samples = group.centre.size();
   std::vector<const Predicted*> near;
   near.reserve(others.size());
-  const double clear = separation * (1.0 + 1e-9) + 1e-9;  // a hair beyond: rounding never flips it
+  const double clear = clearOf(separation);
   for (const Predicted* other : others) {
-    if (box.apartFrom(other->box, clear)) continue;  // the cheap test first
+    if (boxedApart(group.box, group.drifting, *other, clear)) continue;  // the cheap tests first
     bool close = false;
     Vec2 a = me, b = other->start;
     double grown = 0.0;
     for (std::size_t k = 0; k < samples && !close; ++k) {
       const Vec2 r0 = a - b;
-      const double within = std::max(grown, spread[k]) + clear;
-      const Vec2 r1 = centre[k] - other->path[k];
+      const double within = std::max(grown, group.spread[k]) + clear;
+      const Vec2 r1 = group.centre[k] - other->path[k];
       close = !apartOnOneSide(r0, r1, within) &&
               closestApproach(r0, r1 - r0).r.squaredNorm() < within * within;
-      a = centre[k];
+      a = group.centre[k];
       b = other->path[k];
-      grown = spread[k];
+      grown = group.spread[k];
     }
     if (close) near.push_back(other);
   }
@@ -318,10 +347,13 @@ struct OwnCandidates {
   double dt = 0.0, speed = 0.0, speed_ratio = 0.0, turn_rate = 0.0;
   std::vector<Vec2> desired_path;
   Pieces desired_pieces;
+  PathGroup desired_group;  ///< of the desired path alone
   std::vector<Arc> arcs;
   std::vector<double> deviation;  ///< each candidate's squared deviation from the desired arc
   std::vector<std::vector<Vec2>> paths;
   std::vector<Pieces> pieces;
+  std::vector<PathGroup> groups;  ///< per turn: of its kSpeeds paths
+  Box box, drifting;  ///< of every candidate's path
   std::vector<std::size_t> order;  ///< by deviation, the first of equals first
 
   bool madeFor(const Arc& d, double step, double vs, double ratio, double rate) const {
@@ -333,6 +365,7 @@ struct OwnCandidates {
 
 struct GuidancePredictions::Impl {
   std::size_t samples = 0;
+  Vec2 drift = Vec2::Zero();  ///< per step, of the predictions' drifting boxes
   std::vector<Arc> from;  ///< the expected arc each prediction was made from
   std::vector<char> made;
   std::vector<Predicted> paths;
@@ -341,6 +374,12 @@ struct GuidancePredictions::Impl {
 
 GuidancePredictions::GuidancePredictions() : impl_(std::make_unique<Impl>()) {}
 GuidancePredictions::~GuidancePredictions() = default;
+
+void GuidancePredictions::setDrift(const Vec2& per_step) {
+  if (per_step == impl_->drift) return;
+  impl_->drift = per_step;
+  impl_->samples = 0;  // every prediction is made again
+}
 
 Arc separatedArc(std::size_t i, const Arc& desired, const std::vector<Arc>& expected,
                  double separation, const Scenario& scenario,
@@ -385,6 +424,7 @@ Arc separatedArc(std::size_t i, const Arc& desired, const std::vector<Arc>& expe
       p.pieces = piecesOf(o);
       continued(o, 1, std::size_t(samples), p.path);
       p.box = Box::of(p.start, p.path, samples);
+      p.drifting = Box::drifting(p.start, p.path, samples, cache.drift);
       cache.from[j] = o;
       cache.made[j] = 1;
     }
@@ -404,12 +444,13 @@ Arc separatedArc(std::size_t i, const Arc& desired, const std::vector<Arc>& expe
     own.turn_rate = g.max_turn_rate_deg;
     continued(desired, kTurnSteps, n_samples, own.desired_path);
     own.desired_pieces = piecesOf(desired);
+    own.desired_group = groupOf({&own.desired_path}, me, n_samples, cache.drift);
   }
   // The desired arc first, against every member within reach: most steps it is clear.
   const std::vector<Vec2>& desired_path = own.desired_path;
   // Clear when every term of the members near it is 0: the first positive one settles it.
   const double contact = 2.0 * scenario.swarm.uav_radius;
-  if (crowding(desired, own.desired_pieces, nearAny({&desired_path}, me, all, separation, n_samples),
+  if (crowding(desired, own.desired_pieces, nearAny(own.desired_group, me, all, separation),
                separation, contact, n_samples, buildings, desired_path,
                [](double cost) { return cost > 0.0; }) == 0.0)
     return desired;
@@ -443,21 +484,30 @@ Arc separatedArc(std::size_t i, const Arc& desired, const std::vector<Arc>& expe
     std::stable_sort(own.order.begin(), own.order.end(), [&](std::size_t x, std::size_t y) {
       return own.deviation[x] < own.deviation[y];
     });
+    std::vector<const std::vector<Vec2>*> every;
+    for (const auto& p : own.paths) every.push_back(&p);
+    for (int a = 0; a < kTurns; ++a) {
+      own.groups.push_back(groupOf({every.begin() + a * kSpeeds, every.begin() + (a + 1) * kSpeeds},
+                                   me, n_samples, cache.drift));
+      own.box.add(own.groups.back().box);
+      own.drifting.add(own.groups.back().drifting);
+    }
   }
   const std::vector<Arc>& arcs = own.arcs;
   const std::vector<double>& deviation = own.deviation;
   const std::vector<std::vector<Vec2>>& paths = own.paths;
   // The members near each turn's candidates (its kSpeeds paths): a member that stays clear of
-  // them all adds exactly 0 to their crowding and is left out. (A first pass over all the
-  // candidates together, to shorten the list, did not pay: measured, 2026-12-21.)
-  std::vector<const std::vector<Vec2>*> every;
-  for (const auto& p : paths) every.push_back(&p);
+  // them all adds exactly 0 to their crowding and is left out. Those boxed apart from every
+  // candidate are left out first, in one pass (a first pass of nearAny's own test over all the
+  // candidates together did not pay: measured, 2026-12-21).
+  std::vector<const Predicted*> local;
+  local.reserve(all.size());
+  const double clear = clearOf(separation);
+  for (const Predicted* other : all)
+    if (!boxedApart(own.box, own.drifting, *other, clear)) local.push_back(other);
   std::vector<std::vector<const Predicted*>> near(kTurns);
-  for (int a = 0; a < kTurns; ++a) {
-    const auto group = std::vector<const std::vector<Vec2>*>(
-        every.begin() + a * kSpeeds, every.begin() + (a + 1) * kSpeeds);
-    near[std::size_t(a)] = nearAny(group, me, all, separation, n_samples);
-  }
+  for (int a = 0; a < kTurns; ++a)
+    near[std::size_t(a)] = nearAny(own.groups[std::size_t(a)], me, local, separation);
   // The cheapest candidate, the first of equals in the candidates' order; searched from the
   // smallest deviation up, and a candidate's crowding is summed only while it can still win.
   const std::vector<std::size_t>& order = own.order;
@@ -995,6 +1045,7 @@ bool Simulator::step() {
     }
     // Member by member (each sees the choices made before it), twice.
     GuidancePredictions predictions;
+    predictions.setDrift(travel * (scenario_.swarm.speed * dt));
     for (int pass = 0; pass < 2; ++pass)
       for (std::size_t i = 0; i < n; ++i)
         if (modes_[i] == Mode::Nominal)

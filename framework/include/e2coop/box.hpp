@@ -29,6 +29,25 @@ struct Box {
     for (int k = 0; k < n; ++k) b.add(points[static_cast<std::size_t>(k)]);
     return b;
   }
+  /// The box of `from` and each points[k] - (k + 1) `drift`, k < n: where a path that starts at
+  /// `from` (points[k] at the end of step k + 1) is, seen from a frame that moves by `drift` per
+  /// step. Two such boxes of two paths over the same steps bound the offset between the paths at
+  /// every moment (two points moving linearly between the samples have an offset moving linearly,
+  /// and the frame's motion cancels in it): when they are apart by a distance along x or y, the
+  /// paths never come that close at the same moment. Of two bodies flying side by side, Box::of's
+  /// boxes of place, stretched along their travel, overlap; their drifting boxes, with drift their
+  /// motion, stay small.
+  template <class Points>
+  static Box drifting(const Vec2& from, const Points& points, int n, const Vec2& drift) {
+    Box b;
+    b.add(from);
+    Vec2 moved = Vec2::Zero();
+    for (int k = 0; k < n; ++k) {
+      moved += drift;
+      b.add(points[static_cast<std::size_t>(k)] - moved);
+    }
+    return b;
+  }
   /// True when the two boxes are farther apart than `clear` along x or y: nothing in one comes
   /// within `clear` of anything in the other.
   bool apartFrom(const Box& other, double clear) const {

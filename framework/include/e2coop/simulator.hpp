@@ -90,6 +90,10 @@ class GuidancePredictions {
   ~GuidancePredictions();
   GuidancePredictions(const GuidancePredictions&) = delete;
   GuidancePredictions& operator=(const GuidancePredictions&) = delete;
+  /// The motion, per time step, of the frame whose boxes cull the members that cannot come near
+  /// (the swarm's: its travel at v_s). Only the speed of the search depends on it, never its
+  /// result. Zero at first; changing it makes every prediction again.
+  void setDrift(const Vec2& per_step);
   struct Impl;
 
  private:

@@ -755,6 +755,15 @@ void E2Coop::plan(const SwarmView& view, std::vector<Arc>& arcs) {
     }
   };
   std::vector<Clearances> clearances(n);
+  if (clearing && n > 0) {
+    // The swarm's mean motion per step: the frame in which members flying in formation keep small
+    // boxes, for the clearance term's culling (Clearances::drift; its value does not depend on it).
+    Vec2 drift = Vec2::Zero();
+    for (const UavState& m : view.members)
+      drift += m.speed * Vec2(std::cos(m.heading), std::sin(m.heading));
+    drift *= context_.time_step / double(n);
+    for (auto& c : clearances) c.drift = drift;
+  }
   if (clearing) {
     for (std::size_t j = 0; j < n; ++j) {
       const UavState& m = view.members[j];

@@ -54,11 +54,15 @@ ArcFitness::ArcFitness(const EnvironmentField& field, const Vec2& start, double 
       const Clearances::Body& body = clearances_->bodies[j];
       if (body.path == nullptr) continue;
       BodyBox& box = boxes_[j];
-      box.path = Box::of(body.start, *body.path,
-                         std::min(int(body.path->size()), body.straight_on ? kMaxSteps : horizon));
-      if (body.turning_path != nullptr)
-        box.turning = Box::of(body.start, *body.turning_path,
-                              std::min(int(body.turning_path->size()), horizon));
+      const Vec2& drift = clearances_->drift;
+      const int n = std::min(int(body.path->size()), body.straight_on ? kMaxSteps : horizon);
+      box.path = Box::of(body.start, *body.path, n);
+      box.path_drifting = Box::drifting(body.start, *body.path, n, drift);
+      if (body.turning_path != nullptr) {
+        const int m = std::min(int(body.turning_path->size()), horizon);
+        box.turning = Box::of(body.start, *body.turning_path, m);
+        box.turning_drifting = Box::drifting(body.start, *body.turning_path, m, drift);
+      }
       // A body adds to the term only when the candidate comes within its separation; a lingering
       // one may add at any distance (clearanceTerm).
       box.skippable = !(body.linger_speed > 0.0 && body.linger_weight > 0.0);
@@ -256,13 +260,20 @@ double ArcFitness::clearanceTerm(double omega, double kappa, double speed) const
   const Arc arc{start_, omega, kappa, length * horizon};
   Vec2 curved[kMaxSteps], straight[kMaxSteps], trended[kMaxSteps];
   bool curved_done = false, straight_done = false, trended_done = false;
-  // Each path's bounding box (with the start), made with it when bodies may be skipped by boxes.
-  Box curved_box, straight_box, trended_box;
+  // Each path's bounding boxes (with the start) of place and in the drifting frame
+  // (Clearances::drift), made with it when bodies may be skipped by boxes.
+  struct Boxes {
+    Box place, drifting;
+  };
+  Boxes curved_box, straight_box, trended_box;
   const bool boxes = options_.skip_apart_bodies;
+  auto boxesOf = [&](const Vec2* path, int n) {
+    return Boxes{Box::of(start_, path, n), Box::drifting(start_, path, n, clearances_->drift)};
+  };
   auto curvedPath = [&]() -> const Vec2* {  // made when a body or a wall first asks for it
     if (!curved_done) {
       arcWalk(arc, length, horizon, curved);
-      if (boxes) curved_box = Box::of(start_, curved, horizon);
+      if (boxes) curved_box = boxesOf(curved, horizon);
     }
     curved_done = true;
     return curved;
@@ -327,19 +338,19 @@ double ArcFitness::clearanceTerm(double omega, double kappa, double speed) const
     if (trend && can_trend) {
       if (!trended_done) {
         manoeuvre(true, trended, straight_count_);
-        if (boxes) trended_box = Box::of(start_, trended, straight_count_);
+        if (boxes) trended_box = boxesOf(trended, straight_count_);
       }
       trended_done = true;
       return trended;
     }
     if (!straight_done) {
       manoeuvre(false, straight, straight_count_);
-      if (boxes) straight_box = Box::of(start_, straight, straight_count_);
+      if (boxes) straight_box = boxesOf(straight, straight_count_);
     }
     straight_done = true;
     return straight;
   };
-  auto boxOf = [&](const Vec2* own) -> const Box& {
+  auto boxOf = [&](const Vec2* own) -> const Boxes& {
     return own == curved ? curved_box : own == straight ? straight_box : trended_box;
   };
   double sum = 0.0;
@@ -359,13 +370,17 @@ double ArcFitness::clearanceTerm(double omega, double kappa, double speed) const
     const std::vector<Vec2>& path = *body.path;
     const int n = std::min(int(path.size()), body.straight_on ? kMaxSteps : horizon);
     const Vec2* own = body.straight_on ? straightPath(body.speed_trend) : curvedPath();
-    // A body whose boxes are farther than its separation from the candidate's adds exactly
-    // nothing.
+    // A body whose boxes, of place or of the moment, are farther than its separation from the
+    // candidate's adds exactly nothing.
     if (boxes && boxes_[j].skippable) {
       const double clear = body.separation * (1.0 + 1e-9) + 1e-9;  // rounding never flips it
-      bool skip = boxOf(own).apartFrom(boxes_[j].path, clear);
+      const BodyBox& b = boxes_[j];
+      auto apart = [clear](const Boxes& mine, const Box& place, const Box& drifting) {
+        return mine.place.apartFrom(place, clear) || mine.drifting.apartFrom(drifting, clear);
+      };
+      bool skip = apart(boxOf(own), b.path, b.path_drifting);
       if (skip && body.turning_path != nullptr)
-        skip = boxOf(curvedPath()).apartFrom(boxes_[j].turning, clear);
+        skip = apart(boxOf(curvedPath()), b.turning, b.turning_drifting);
       if (skip) {
         ++skipped_apart_;
         continue;

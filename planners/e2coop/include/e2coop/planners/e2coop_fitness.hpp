@@ -150,6 +150,12 @@ struct Clearances {
     Vec2 normal{1, 0};  ///< unit, pointing away from the building
   };
   std::vector<Wall> walls;
+  /// m per step: the motion of the frame in which the clearance term also boxes the candidate's
+  /// and each body's paths (with skip_apart_bodies): seen from a frame that moves with them,
+  /// bodies flying in formation with the member keep small boxes, and a body whose box of the
+  /// moment stays farther than its separation from the candidate's is skipped. Only the term's
+  /// speed depends on it, never its value (the swarm's mean velocity times dt serves best).
+  Vec2 drift{0, 0};
 };
 
 class ArcFitness {
@@ -218,6 +224,8 @@ class ArcFitness {
   /// constructor).
   struct BodyBox {
     Box path, turning;
+    /// The same in the drifting frame (Clearances::drift; Box::drifting).
+    Box path_drifting, turning_drifting;
     bool skippable = false;
   };
   std::vector<BodyBox> boxes_;
