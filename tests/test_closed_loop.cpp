@@ -458,7 +458,7 @@ std::vector<Arc> crossingSwarm(int n, double radius, double dt) {
 /// every other member, no shortcut.
 double guidanceCost(const Arc& candidate, const Arc& desired, std::size_t i,
                     const std::vector<Arc>& expected, double separation, const Scenario& s,
-                    double touch = 100.0) {
+                    double touch = 100.0, double touch_now = 1e6) {
   const GuidanceSpec& g = s.guidance;
   const double dt = s.time_step, vs = s.swarm.speed;
   const int samples = int(std::floor(g.separation_horizon / dt + 1e-9));
@@ -482,8 +482,13 @@ double guidanceCost(const Arc& candidate, const Arc& desired, std::size_t i,
   for (std::size_t j = 0; j < expected.size(); ++j) {
     if (j == i) continue;
     double worst = 0.0, mean = 0.0;
-    bool touches = false;
+    bool touches = false, touches_now = false;
     Vec2 a = candidate.start, b = expected[j].start;
+    // Within this step: the chords of four pieces each, within the contact plus twice both pieces'
+    // sagittas (a sixteenth of each arc's, curvature length^2 / 8).
+    const double sagittas = (std::abs(candidate.curvature) * candidate.length * candidate.length +
+                             std::abs(expected[j].curvature) * expected[j].length *
+                                 expected[j].length) / 8.0 / 16.0;
     for (int k = 1; k <= samples; ++k) {
       const Vec2 a1 = path(candidate, 5, k), b1 = path(expected[j], 1, k);
       // The closest approach over the step, both moving linearly.
@@ -497,14 +502,14 @@ double guidanceCost(const Arc& candidate, const Arc& desired, std::size_t i,
                         arcPoint(expected[j], expected[j].length * (m - 1) / 4.0);
         const Vec2 r1 = arcPoint(candidate, candidate.length * m / 4.0) -
                         arcPoint(expected[j], expected[j].length * m / 4.0);
-        touches = touches || approach(r0, r1) < contact;
+        touches_now = touches_now || approach(r0, r1) < contact + 2.0 * sagittas;
       }
       const double d = (a1 - b1).norm();
       if (d < separation) mean += (1.0 - d / separation) * (1.0 - d / separation);
       a = a1;
       b = b1;
     }
-    crowd += worst * worst + mean / samples + (touches ? touch : 0.0);
+    crowd += worst * worst + mean / samples + (touches_now ? touch_now : touches ? touch : 0.0);
   }
   return dev_turn * dev_turn + dev_speed * dev_speed + 20.0 * g.separation_gain * crowd;
 }
@@ -591,7 +596,8 @@ TEST(Guidance, ACandidateThatTouchesAnotherMemberLosesToOneThatDoesNot) {
       const double turn = max_turn * (2.0 * a / 10 - 1.0);
       const double length = 10.0 * (1.0 + 0.2 * (2.0 * b / 4 - 1.0)) * s.time_step;
       const Arc c{desired.start, desired.heading, turn / length, length};
-      const double cost = guidanceCost(c, desired, 0, expected, separation, s, /*touch=*/0.0);
+      const double cost = guidanceCost(c, desired, 0, expected, separation, s, /*touch=*/0.0,
+                                     /*touch_now=*/0.0);
       if (cost < best) {
         best = cost;
         by_shortfall = c;
@@ -611,6 +617,16 @@ TEST(Guidance, APackedRingOpensWithoutContact) {
   // separation: the guidance opens the ring, and no two touch (before the touch's cost and the
   // second choices, 3 collisions in the first second, whatever the seed).
   const Flight f = fly("obstacle_in_front", {"swarm.count=20", "swarm.radius=2", "max_time=6"});
+  EXPECT_EQ(f.metrics.collisions, 0);
+  EXPECT_GT(f.metrics.min_uav_distance, 0.0);
+}
+
+TEST(Guidance, TwoHundredMembersPackedOnTheCircleStartWithoutContact) {
+  // The 20 m circle with 200 members: 3 cm between neighbouring bodies. A touch within the step
+  // being planned outweighs any number of touches predicted later, and a touch is judged along
+  // the arcs, not only their chords: no two members touch while the ring opens (before, with one
+  // cost for every touch and the chords alone, 9 pairs collided in its first 0.6 s).
+  const Flight f = fly("obstacle_in_front", {"swarm.count=200", "max_time=1.2"});
   EXPECT_EQ(f.metrics.collisions, 0);
   EXPECT_GT(f.metrics.min_uav_distance, 0.0);
 }

@@ -128,6 +128,11 @@ constexpr double kCrowdingWeight = 20.0;
 /// that touches none wins over one that does.
 constexpr double kTouch = 100.0;
 
+/// What a touch within the step being planned adds instead (the two would collide now, where a
+/// later touch is a prediction that either may still undo): more than the later touches and the
+/// shortfalls of thousands of near members can sum to (each at most kTouch + 2), so that a
+/// candidate that flies into another this step loses to every one that does not.
+constexpr double kTouchNow = 1e6;
 
 /// The passes over the members whose guidance arcs touch another's after the two passes.
 constexpr int kRepairs = 3;
@@ -182,10 +187,15 @@ bool arcsTouch(const Arc& a, const Pieces& pa, const Arc& b, const Pieces& pb, d
                         std::abs(b.curvature) * b.length * b.length) / 8.0;
   const double reach = std::sqrt(c2) + bulge;
   if (chord2 >= reach * reach) return false;
+  // Each piece lies within its own sagitta (a sixteenth of its arc's) of its chord, and a point
+  // at a fraction of the piece's length within about that of the chord's point at the same
+  // fraction: chords that come within the contact plus twice both sagittas may touch.
+  const double near = std::sqrt(c2) + 2.0 * bulge / double(kPieces * kPieces);
+  const double n2 = near * near;
   Vec2 r0 = a.start - b.start;
   for (std::size_t m = 0; m < pa.size(); ++m) {
     const Vec2 r1 = pa[m] - pb[m];
-    if (closestApproach(r0, r1 - r0).r.squaredNorm() < c2) return true;
+    if (closestApproach(r0, r1 - r0).r.squaredNorm() < n2) return true;
     r0 = r1;
   }
   return false;
@@ -198,9 +208,10 @@ bool arcsTouch(const Arc& a, const Pieces& pa, const Arc& b, const Pieces& pb, d
 /// the cost so far is returned (every term is >= 0, so the whole cost is at least that: a search
 /// stops summing a candidate that can no longer win). A candidate whose closest approach to
 /// another's path is below `contact` (centre to centre: the two bodies touch; over this step along
-/// both arcs, `pieces` the candidate's) costs kTouch more for it: in a swarm packed tighter than
-/// the separation every candidate falls short of it, and the shortfall alone tells a touch from a
-/// gap of a few centimetres by almost nothing.
+/// both arcs, `pieces` the candidate's) costs kTouchNow more for it, and one whose predicted paths
+/// touch only later kTouch: in a swarm packed tighter than the separation every candidate falls
+/// short of it, and the shortfall alone tells a touch from a gap of a few centimetres by almost
+/// nothing.
 template <class Enough>
 double crowding(const Arc& candidate, const Pieces& pieces,
                 const std::vector<const Predicted*>& others, double separation, double contact,
@@ -225,7 +236,7 @@ double crowding(const Arc& candidate, const Pieces& pieces,
     // that a fast crossing is not missed) plus the mean squared shortfall at the samples (so that
     // of two candidates that start equally close, the one that opens up sooner is better).
     double worst = 0.0, mean = 0.0;
-    bool touches = false;
+    bool touches = false, touches_now = false;
     Vec2 a = candidate.start, b = other.start;
     for (std::size_t k = 0; k < samples; ++k) {
       const Vec2 r0 = a - b;
@@ -238,16 +249,18 @@ double crowding(const Arc& candidate, const Pieces& pieces,
       if (closest2 < s2) worst = std::max(worst, 1.0 - std::sqrt(closest2) / separation);
       // Over the step being planned the arcs themselves, not their chords: at a few centimetres
       // a chord's sagitta matters.
-      touches = touches || (k == 0 ? arcsTouch(candidate, pieces, other.arc, other.pieces, c2,
-                                               closest2)
-                                   : closest2 < c2);
+      if (k == 0)
+        touches_now = arcsTouch(candidate, pieces, other.arc, other.pieces, c2, closest2);
+      else
+        touches = touches || closest2 < c2;
       const double d2 = r1.squaredNorm();
       if (d2 < s2) {
         const double x = 1.0 - std::sqrt(d2) / separation;
         mean += x * x;
       }
     }
-    cost += worst * worst + mean / double(samples) + (touches ? kTouch : 0.0);
+    cost += worst * worst + mean / double(samples) +
+            (touches_now ? kTouchNow : touches ? kTouch : 0.0);
     if (enough(cost)) return cost;
   }
   return cost;
@@ -505,9 +518,16 @@ Arc separatedArc(std::size_t i, const Arc& desired, const std::vector<Arc>& expe
   const double clear = clearOf(separation);
   for (const Predicted* other : all)
     if (!boxedApart(own.box, own.drifting, *other, clear)) local.push_back(other);
+  // Each turn's list is made when the search first reaches one of its candidates (about half of
+  // the turns are never reached: their deviations alone lose).
   std::vector<std::vector<const Predicted*>> near(kTurns);
-  for (int a = 0; a < kTurns; ++a)
-    near[std::size_t(a)] = nearAny(own.groups[std::size_t(a)], me, local, separation);
+  std::array<bool, kTurns> listed{};
+  auto nearOf = [&](std::size_t c) -> const std::vector<const Predicted*>& {
+    const std::size_t a = c / kSpeeds;
+    if (!listed[a]) near[a] = nearAny(own.groups[a], me, local, separation);
+    listed[a] = true;
+    return near[a];
+  };
   // The cheapest candidate, the first of equals in the candidates' order; searched from the
   // smallest deviation up, and a candidate's crowding is summed only while it can still win.
   const std::vector<std::size_t>& order = own.order;
@@ -520,7 +540,7 @@ Arc separatedArc(std::size_t i, const Arc& desired, const std::vector<Arc>& expe
   for (const std::size_t c : order) {
     if (loses(deviation[c], c)) continue;  // its crowding only adds
     const double crowd =
-        crowding(arcs[c], own.pieces[c], near[c / kSpeeds], separation, contact, n_samples,
+        crowding(arcs[c], own.pieces[c], nearOf(c), separation, contact, n_samples,
                  buildings, paths[c],
                  [&](double partial) { return loses(deviation[c] + weight * partial, c); });
     const double cost = deviation[c] + weight * crowd;

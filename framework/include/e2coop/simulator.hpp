@@ -73,9 +73,10 @@ Arc nominalArc(const UavState& member, const Vec2& slot_target, double along_tra
 /// flying `expected[j]` (the arc it is expected to fly this step) and then straight on, plus, per
 /// building near (its nearest surface as a half-plane, World::nearbySurfaces), the same weight
 /// times max(0, max over the samples of 1 - c(t) / separation)^2, c(t) the candidate's clearance
-/// from it, plus 20 separation_gain x 100 per other member the candidate touches (centres closer
-/// than 2 uav_radius: over this step along both arcs, in four chords each, later between the
-/// samples). `desired` itself when it keeps
+/// from it, plus 20 separation_gain x 10^6 per other member the candidate touches within this step
+/// (centres closer than 2 uav_radius along both arcs: in four chords each, within twice the
+/// pieces' sagittas) and x 100 per other it touches only later (between the samples): a
+/// collision now loses to any number of predicted ones. `desired` itself when it keeps
 /// `separation` from everyone and everything (so open formations fly exactly the plain guidance).
 /// Exposed for tests.
 Arc separatedArc(std::size_t i, const Arc& desired, const std::vector<Arc>& expected,
