@@ -163,8 +163,12 @@ BENCHMARK_CAPTURE(BM_FitnessKernelDefaults, in_use, false)->Name("BM_FitnessKern
 BENCHMARK_CAPTURE(BM_FitnessKernelDefaults, baseline, true)
     ->Name("BM_FitnessKernel/planner_defaults/baseline");
 
+/// The guidance's two passes over a swarm on the 20 m circle; drift:1 culls in the frame moving with
+/// the swarm, as the simulator does (GuidancePredictions::setDrift), drift:0 by the boxes of place
+/// alone (the same arcs).
 void BM_Guidance(benchmark::State& state) {
   const int n = int(state.range(0));
+  const bool drifting = state.range(1) != 0;
   const Scenario scenario =
       loadScenario(E2COOP_SOURCE_DIR "/benchmarks/scenarios/obstacle_in_front.yaml",
                    {"swarm.count=" + std::to_string(n)});
@@ -182,6 +186,7 @@ void BM_Guidance(benchmark::State& state) {
   for (auto _ : state) {
     std::vector<Arc> expected = nominal;
     GuidancePredictions predictions;
+    if (drifting) predictions.setDrift(Vec2(speed * dt, 0.0));  // the swarm's travel, along x
     for (int pass = 0; pass < 2; ++pass)
       for (std::size_t i = 0; i < expected.size(); ++i)
         expected[i] = separatedArc(i, nominal[i], expected, separation, scenario, {}, predictions);
@@ -189,7 +194,10 @@ void BM_Guidance(benchmark::State& state) {
   }
   state.SetItemsProcessed(state.iterations() * n);
 }
-BENCHMARK(BM_Guidance)->Arg(5)->Arg(20)->Arg(100)->Arg(200)->ArgName("N")->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_Guidance)
+    ->ArgsProduct({{5, 20, 100, 200}, {0, 1}})
+    ->ArgNames({"N", "drift"})
+    ->Unit(benchmark::kMicrosecond);
 
 void BM_BenchFlight(benchmark::State& state, bool isolated) {
   ompl::msg::setLogLevel(ompl::msg::LOG_WARN);

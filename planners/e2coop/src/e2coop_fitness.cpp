@@ -58,11 +58,16 @@ ArcFitness::ArcFitness(const EnvironmentField& field, const Vec2& start, double 
       const int n = std::min(int(body.path->size()), body.straight_on ? kMaxSteps : horizon);
       box.path = Box::of(body.start, *body.path, n);
       box.path_drifting = Box::drifting(body.start, *body.path, n, drift);
+      auto extent = [](const Box& b) { return (b.hi - b.lo).sum(); };
+      double in_place = extent(box.path), drifting = extent(box.path_drifting);
       if (body.turning_path != nullptr) {
         const int m = std::min(int(body.turning_path->size()), horizon);
         box.turning = Box::of(body.start, *body.turning_path, m);
         box.turning_drifting = Box::drifting(body.start, *body.turning_path, m, drift);
+        in_place += extent(box.turning);
+        drifting += extent(box.turning_drifting);
       }
+      box.drifts = drifting < in_place;
       // A body adds to the term only when the candidate comes within its separation; a lingering
       // one may add at any distance (clearanceTerm).
       box.skippable = !(body.linger_speed > 0.0 && body.linger_weight > 0.0);
@@ -262,13 +267,26 @@ double ArcFitness::clearanceTerm(double omega, double kappa, double speed) const
   bool curved_done = false, straight_done = false, trended_done = false;
   // Each path's bounding boxes (with the start) of place and in the drifting frame
   // (Clearances::drift), made with it when bodies may be skipped by boxes.
+  // The box in the drifting frame is made when a body that keeps a smaller box there than in
+  // place (BodyBox::drifts: one flying with the swarm) first asks, over the steps it compares.
   struct Boxes {
-    Box place, drifting;
+    Box place;
+    mutable Box drifting;
+    mutable int drifting_steps = -1;
   };
   Boxes curved_box, straight_box, trended_box;
   const bool boxes = options_.skip_apart_bodies;
   auto boxesOf = [&](const Vec2* path, int n) {
-    return Boxes{Box::of(start_, path, n), Box::drifting(start_, path, n, clearances_->drift)};
+    Boxes b;
+    b.place = Box::of(start_, path, n);
+    return b;
+  };
+  auto driftingOf = [&](const Boxes& mine, const Vec2* path, int n) -> const Box& {
+    if (mine.drifting_steps != n) {
+      mine.drifting = Box::drifting(start_, path, n, clearances_->drift);
+      mine.drifting_steps = n;
+    }
+    return mine.drifting;
   };
   auto curvedPath = [&]() -> const Vec2* {  // made when a body or a wall first asks for it
     if (!curved_done) {
@@ -375,12 +393,14 @@ double ArcFitness::clearanceTerm(double omega, double kappa, double speed) const
     if (boxes && boxes_[j].skippable) {
       const double clear = body.separation * (1.0 + 1e-9) + 1e-9;  // rounding never flips it
       const BodyBox& b = boxes_[j];
-      auto apart = [clear](const Boxes& mine, const Box& place, const Box& drifting) {
-        return mine.place.apartFrom(place, clear) || mine.drifting.apartFrom(drifting, clear);
+      auto apart = [&](const Vec2* mine, int steps, const Box& place, const Box& drifting) {
+        const Boxes& at = boxOf(mine);
+        return at.place.apartFrom(place, clear) ||
+               (b.drifts && driftingOf(at, mine, steps).apartFrom(drifting, clear));
       };
-      bool skip = apart(boxOf(own), b.path, b.path_drifting);
+      bool skip = apart(own, n, b.path, b.path_drifting);
       if (skip && body.turning_path != nullptr)
-        skip = apart(boxOf(curvedPath()), b.turning, b.turning_drifting);
+        skip = apart(curvedPath(), horizon, b.turning, b.turning_drifting);
       if (skip) {
         ++skipped_apart_;
         continue;

@@ -224,8 +224,10 @@ class ArcFitness {
   /// constructor).
   struct BodyBox {
     Box path, turning;
-    /// The same in the drifting frame (Clearances::drift; Box::drifting).
+    /// The same in the drifting frame (Clearances::drift; Box::drifting), and whether they are
+    /// the smaller (a body flying with the swarm; an obstacle crossing it is not tested there).
     Box path_drifting, turning_drifting;
+    bool drifts = false;
     bool skippable = false;
   };
   std::vector<BodyBox> boxes_;
