@@ -976,6 +976,15 @@ TEST(E2CoopFitness, SkippingTheBodiesBeyondReachChangesNoValue) {
   EXPECT_GT(touched, 100);  // the near bodies do count
 }
 
+/// The clearance term's tests' options: weight 8, cruise at 10 m/s, over `horizon` steps.
+FitnessOptions clearanceOptions(int horizon) {
+  FitnessOptions o;
+  o.horizon = horizon;
+  o.clearance_weight = 8.0;
+  o.cruise_speed = 10.0;
+  return o;
+}
+
 TEST(E2CoopFitness, SkippingTheBodiesWhoseBoxesAreApartChangesNoValue) {
   // Members near and far, straight on or curving with a turning prediction, some sharing a path,
   // some weighing their steps by urgency, a lingering one (never skipped): every candidate scores
@@ -983,10 +992,7 @@ TEST(E2CoopFitness, SkippingTheBodiesWhoseBoxesAreApartChangesNoValue) {
   // steps whose offsets stay beyond the separation on one side), and the shortcuts are taken.
   const auto field = singleObstacle();
   Rng rng(9);
-  FitnessOptions o;
-  o.horizon = 8;
-  o.clearance_weight = 8.0;
-  o.cruise_speed = 10.0;
+  const FitnessOptions o = clearanceOptions(8);
   Clearances c;
   std::vector<std::vector<Vec2>> paths(30), turning(30);
   for (std::size_t j = 0; j < paths.size(); ++j) {
@@ -1043,10 +1049,7 @@ TEST(E2CoopFitness, BoxesOfTheMomentSkipTheFormationAndChangeNoValue) {
   // alone, which their shared travel stretches over each other.
   const auto field = singleObstacle();
   Rng rng(17);
-  FitnessOptions o;
-  o.horizon = 10;
-  o.clearance_weight = 8.0;
-  o.cruise_speed = 10.0;
+  const FitnessOptions o = clearanceOptions(10);
   const Vec2 motion(2.0, 0.0);  // per 0.2 s step
   Clearances c;
   std::vector<std::vector<Vec2>> paths(40), turning(40);
