@@ -6,9 +6,12 @@
 // - BM_FitnessKernel: E2Coop's fitness kernel, in field samples per second (the edge in metres
 //   and the curvature proxy); BM_FitnessKernel/planner_defaults: configured as E2Coop's defaults,
 //   on the vector path in use (its label; vector_path.hpp), and .../baseline on the baseline path.
-// - BM_Guidance/N: the guidance's separation (separatedArc, two passes over the swarm as a
+// - BM_Guidance/N/drift: the guidance's separation (separatedArc, two passes over the swarm as a
 //   simulator step makes them) of N members on a 20 m circle flying +x at 10 m/s, each turning
-//   back to its slot; items are members.
+//   back to its slot; items are members. drift:1 culls in the frame moving with the swarm, as the
+//   simulator does; drift:0 with the boxes of place alone (the same arcs).
+// - BM_GuidanceLattice/N: the same over N members 4 m apart on a square lattice: a density that
+//   does not grow with N.
 // - BM_BenchFlight/<mode>: one solve() of an OMPL SwarmPlanner flying the front scenario with FFPSO
 //   (obstacle at 5 m/s), wall-clock time: in_process, or isolated in its worker process as
 //   `e2coop bench` flies (worker). worker - in_process is the process overhead per bench flight.
@@ -197,6 +200,41 @@ void BM_Guidance(benchmark::State& state) {
 BENCHMARK(BM_Guidance)
     ->ArgsProduct({{5, 20, 100, 200}, {0, 1}})
     ->ArgNames({"N", "drift"})
+    ->Unit(benchmark::kMicrosecond);
+
+/// The guidance's two passes over a swarm of fixed density: N members on a square lattice 4 m
+/// apart (closer than the 3.1 m separation plus a step's travel, so every member searches), each
+/// heading a little off the course (the scenario's circle only sets N; its radius grows with N so
+/// that it is valid). Per member the work should not grow with N.
+void BM_GuidanceLattice(benchmark::State& state) {
+  const int n = int(state.range(0));
+  const Scenario scenario =
+      loadScenario(E2COOP_SOURCE_DIR "/benchmarks/scenarios/obstacle_in_front.yaml",
+                   {"swarm.count=" + std::to_string(n), "swarm.radius=" + std::to_string(n)});
+  const double dt = scenario.time_step, speed = scenario.swarm.speed;
+  const double separation = scenario.safety.d_v2v + 2.0 * scenario.swarm.uav_radius +
+                            scenario.guidance.separation_margin;
+  const int side = int(std::ceil(std::sqrt(double(n))));
+  std::vector<Arc> nominal(std::size_t(n), Arc{});
+  for (int i = 0; i < n; ++i) {
+    const double heading = 0.2 * std::sin(1.7 * i);
+    nominal[std::size_t(i)] = {4.0 * Vec2(i % side, i / side), heading,
+                               -heading / (speed * dt * 5), speed * dt};
+  }
+  for (auto _ : state) {
+    std::vector<Arc> expected = nominal;
+    GuidancePredictions predictions;
+    predictions.setDrift(Vec2(speed * dt, 0.0));
+    for (int pass = 0; pass < 2; ++pass)
+      for (std::size_t i = 0; i < expected.size(); ++i)
+        expected[i] = separatedArc(i, nominal[i], expected, separation, scenario, {}, predictions);
+    benchmark::DoNotOptimize(expected.data());
+  }
+  state.SetItemsProcessed(state.iterations() * n);
+}
+BENCHMARK(BM_GuidanceLattice)
+    ->Arg(100)->Arg(400)->Arg(1000)
+    ->ArgName("N")
     ->Unit(benchmark::kMicrosecond);
 
 void BM_BenchFlight(benchmark::State& state, bool isolated) {
