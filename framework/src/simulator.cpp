@@ -176,7 +176,6 @@ struct Predicted {
   Box drifting;  ///< Box::drifting of start and path (GuidancePredictions::setDrift)
 };
 
-
 /// Whether two members flying arcs `a` and `b` (`pa`, `pb`: their pieces) over the same step come
 /// closer than sqrt(`c2`) (centre to centre), given that their chords do not come closer than
 /// sqrt(`chord2`): the arcs are followed piece by piece where they could (each arc lies within its

@@ -34,9 +34,9 @@ struct Box {
   /// step. Two such boxes of two paths over the same steps bound the offset between the paths at
   /// every moment (two points moving linearly between the samples have an offset moving linearly,
   /// and the frame's motion cancels in it): when they are apart by a distance along x or y, the
-  /// paths never come that close at the same moment. Of two bodies flying side by side, Box::of's
-  /// boxes of place, stretched along their travel, overlap; their drifting boxes, with drift their
-  /// motion, stay small.
+  /// paths never come that close at the same moment. Of two bodies flying one behind the other,
+  /// Box::of's boxes of place, stretched along their travel, overlap; their drifting boxes, with
+  /// drift their motion, stay small and apart.
   template <class Points>
   static Box drifting(const Vec2& from, const Points& points, int n, const Vec2& drift) {
     Box b;

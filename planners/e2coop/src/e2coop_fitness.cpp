@@ -265,10 +265,10 @@ double ArcFitness::clearanceTerm(double omega, double kappa, double speed) const
   const Arc arc{start_, omega, kappa, length * horizon};
   Vec2 curved[kMaxSteps], straight[kMaxSteps], trended[kMaxSteps];
   bool curved_done = false, straight_done = false, trended_done = false;
-  // Each path's bounding boxes (with the start) of place and in the drifting frame
-  // (Clearances::drift), made with it when bodies may be skipped by boxes.
-  // The box in the drifting frame is made when a body that keeps a smaller box there than in
-  // place (BodyBox::drifts: one flying with the swarm) first asks, over the steps it compares.
+  // Each path's box of place (with the start), made with it when bodies may be skipped by boxes;
+  // its box in the drifting frame (Clearances::drift) when a body that keeps a smaller box there
+  // than in place (BodyBox::drifts: one flying with the swarm) first asks, over the steps that
+  // body compares.
   struct Boxes {
     Box place;
     mutable Box drifting;

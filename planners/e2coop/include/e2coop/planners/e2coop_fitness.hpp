@@ -151,10 +151,11 @@ struct Clearances {
   };
   std::vector<Wall> walls;
   /// m per step: the motion of the frame in which the clearance term also boxes the candidate's
-  /// and each body's paths (with skip_apart_bodies): seen from a frame that moves with them,
-  /// bodies flying in formation with the member keep small boxes, and a body whose box of the
-  /// moment stays farther than its separation from the candidate's is skipped. Only the term's
-  /// speed depends on it, never its value (the swarm's mean velocity times dt serves best).
+  /// and each body's paths (with skip_apart_bodies; for the bodies whose box there is the
+  /// smaller): seen from a frame that moves with them, bodies flying in formation with the member
+  /// keep small boxes, and a body whose box of the moment stays farther than its separation from
+  /// the candidate's is skipped. Only the term's speed depends on it, never its value (the
+  /// swarm's mean velocity times dt serves best).
   Vec2 drift{0, 0};
 };
 
