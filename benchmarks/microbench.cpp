@@ -166,6 +166,25 @@ BENCHMARK_CAPTURE(BM_FitnessKernelDefaults, in_use, false)->Name("BM_FitnessKern
 BENCHMARK_CAPTURE(BM_FitnessKernelDefaults, baseline, true)
     ->Name("BM_FitnessKernel/planner_defaults/baseline");
 
+/// Times the guidance's two passes over the swarm flying `nominal`, member by member as a
+/// simulator step makes them; with `drifting` culling in the frame moving with the swarm's travel
+/// (+x at v_s), as the simulator does. Items are members.
+void timeGuidancePasses(benchmark::State& state, const Scenario& scenario,
+                        const std::vector<Arc>& nominal, bool drifting) {
+  const double separation = scenario.safety.d_v2v + 2.0 * scenario.swarm.uav_radius +
+                            scenario.guidance.separation_margin;
+  for (auto _ : state) {
+    std::vector<Arc> expected = nominal;
+    GuidancePredictions predictions;
+    if (drifting) predictions.setDrift(Vec2(scenario.swarm.speed * scenario.time_step, 0.0));
+    for (int pass = 0; pass < 2; ++pass)
+      for (std::size_t i = 0; i < expected.size(); ++i)
+        expected[i] = separatedArc(i, nominal[i], expected, separation, scenario, {}, predictions);
+    benchmark::DoNotOptimize(expected.data());
+  }
+  state.SetItemsProcessed(state.iterations() * std::int64_t(nominal.size()));
+}
+
 /// The guidance's two passes over a swarm on the 20 m circle; drift:1 culls in the frame moving with
 /// the swarm, as the simulator does (GuidancePredictions::setDrift), drift:0 by the boxes of place
 /// alone (the same arcs).
@@ -176,8 +195,6 @@ void BM_Guidance(benchmark::State& state) {
       loadScenario(E2COOP_SOURCE_DIR "/benchmarks/scenarios/obstacle_in_front.yaml",
                    {"swarm.count=" + std::to_string(n)});
   const double dt = scenario.time_step, speed = scenario.swarm.speed;
-  const double separation = scenario.safety.d_v2v + 2.0 * scenario.swarm.uav_radius +
-                            scenario.guidance.separation_margin;
   std::vector<Arc> nominal(std::size_t(n), Arc{});
   for (int i = 0; i < n; ++i) {
     const double a = 2 * M_PI * i / n;
@@ -186,16 +203,7 @@ void BM_Guidance(benchmark::State& state) {
     nominal[std::size_t(i)] = {20.0 * Vec2(std::cos(a), std::sin(a)), heading, -heading / (speed * dt * 5),
                                speed * dt};
   }
-  for (auto _ : state) {
-    std::vector<Arc> expected = nominal;
-    GuidancePredictions predictions;
-    if (drifting) predictions.setDrift(Vec2(speed * dt, 0.0));  // the swarm's travel, along x
-    for (int pass = 0; pass < 2; ++pass)
-      for (std::size_t i = 0; i < expected.size(); ++i)
-        expected[i] = separatedArc(i, nominal[i], expected, separation, scenario, {}, predictions);
-    benchmark::DoNotOptimize(expected.data());
-  }
-  state.SetItemsProcessed(state.iterations() * n);
+  timeGuidancePasses(state, scenario, nominal, drifting);
 }
 BENCHMARK(BM_Guidance)
     ->ArgsProduct({{5, 20, 100, 200}, {0, 1}})
@@ -212,8 +220,6 @@ void BM_GuidanceLattice(benchmark::State& state) {
       loadScenario(E2COOP_SOURCE_DIR "/benchmarks/scenarios/obstacle_in_front.yaml",
                    {"swarm.count=" + std::to_string(n), "swarm.radius=" + std::to_string(n)});
   const double dt = scenario.time_step, speed = scenario.swarm.speed;
-  const double separation = scenario.safety.d_v2v + 2.0 * scenario.swarm.uav_radius +
-                            scenario.guidance.separation_margin;
   const int side = int(std::ceil(std::sqrt(double(n))));
   std::vector<Arc> nominal(std::size_t(n), Arc{});
   for (int i = 0; i < n; ++i) {
@@ -221,16 +227,7 @@ void BM_GuidanceLattice(benchmark::State& state) {
     nominal[std::size_t(i)] = {4.0 * Vec2(i % side, i / side), heading,
                                -heading / (speed * dt * 5), speed * dt};
   }
-  for (auto _ : state) {
-    std::vector<Arc> expected = nominal;
-    GuidancePredictions predictions;
-    predictions.setDrift(Vec2(speed * dt, 0.0));
-    for (int pass = 0; pass < 2; ++pass)
-      for (std::size_t i = 0; i < expected.size(); ++i)
-        expected[i] = separatedArc(i, nominal[i], expected, separation, scenario, {}, predictions);
-    benchmark::DoNotOptimize(expected.data());
-  }
-  state.SetItemsProcessed(state.iterations() * n);
+  timeGuidancePasses(state, scenario, nominal, true);
 }
 BENCHMARK(BM_GuidanceLattice)
     ->Arg(100)->Arg(400)->Arg(1000)

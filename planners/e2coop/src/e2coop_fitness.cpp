@@ -271,8 +271,8 @@ double ArcFitness::clearanceTerm(double omega, double kappa, double speed) const
   // body compares.
   struct Boxes {
     Box place;
-    mutable Box drifting;
-    mutable int drifting_steps = -1;
+    Box drifting;
+    int drifting_steps = -1;  ///< the steps `drifting` was made over (-1: not yet)
   };
   Boxes curved_box, straight_box, trended_box;
   const bool boxes = options_.skip_apart_bodies;
@@ -281,7 +281,7 @@ double ArcFitness::clearanceTerm(double omega, double kappa, double speed) const
     b.place = Box::of(start_, path, n);
     return b;
   };
-  auto driftingOf = [&](const Boxes& mine, const Vec2* path, int n) -> const Box& {
+  auto driftingOf = [&](Boxes& mine, const Vec2* path, int n) -> const Box& {
     if (mine.drifting_steps != n) {
       mine.drifting = Box::drifting(start_, path, n, clearances_->drift);
       mine.drifting_steps = n;
@@ -368,7 +368,7 @@ double ArcFitness::clearanceTerm(double omega, double kappa, double speed) const
     straight_done = true;
     return straight;
   };
-  auto boxOf = [&](const Vec2* own) -> const Boxes& {
+  auto boxOf = [&](const Vec2* own) -> Boxes& {
     return own == curved ? curved_box : own == straight ? straight_box : trended_box;
   };
   double sum = 0.0;
@@ -394,7 +394,7 @@ double ArcFitness::clearanceTerm(double omega, double kappa, double speed) const
       const double clear = body.separation * (1.0 + 1e-9) + 1e-9;  // rounding never flips it
       const BodyBox& b = boxes_[j];
       auto apart = [&](const Vec2* mine, int steps, const Box& place, const Box& drifting) {
-        const Boxes& at = boxOf(mine);
+        Boxes& at = boxOf(mine);
         return at.place.apartFrom(place, clear) ||
                (b.drifts && driftingOf(at, mine, steps).apartFrom(drifting, clear));
       };
