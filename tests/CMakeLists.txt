@@ -29,6 +29,7 @@ e2coop_test(test_cli)
 e2coop_test(test_conformance)
 e2coop_test(test_ompl_citizen)
 e2coop_test(test_continuous)
+e2coop_test(test_three_d)
 
 # Tests of the baseline and replanning cores (their folders' CMakeLists.txt define the libraries).
 foreach(t test_baselines test_replanning)

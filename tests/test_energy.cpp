@@ -4,10 +4,12 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <random>
 #include <stdexcept>
 #include <string>
+#include <vector>
 
 #include "e2coop/energy.hpp"
 #include "e2coop/vector_path.hpp"
@@ -362,6 +364,321 @@ TEST(EnergyModelTest, TheThreeLaneThrustSolveIsTheScalarsToTheBitOnEveryPath) {
     }
   }
   e2coop::setVectorPath(saved);
+}
+
+// ---- climb and descent -------------------------------------------------------------------------
+
+// Independent solution of the climbing flight (energy.cpp's "Model"), built from vectors: x along
+// the horizontal motion, y towards the turn's centre, z up. The thrust balances weight, drag
+// (opposing the airspeed (v, 0, w)) and the centripetal force; the flow through the disk is the
+// airspeed's component along the thrust's part in the x-z plane (the level model's alpha), the
+// parallel flow the rest of the airspeed. v_i is the largest root of the momentum equation, found
+// by scanning down from above the root and bisecting. Returns the power before any floor.
+double climbPowerByVectors(const VehicleParams& p, double v, double kappa, double w) {
+  const double air[3] = {v, 0.0, w};
+  const double V = std::sqrt(air[0] * air[0] + air[2] * air[2]);
+  const double drag = 0.5 * p.air_density * V * V * p.drag_coefficient * p.frontal_area;
+  double t[3];
+  for (int i = 0; i < 3; ++i) t[i] = (V > 0.0 ? drag * air[i] / V : 0.0);  // minus the drag
+  t[1] += p.mass * v * v * std::fabs(kappa);                               // centripetal
+  t[2] += p.mass * kG;                                                     // minus the weight
+  const double thrust = std::sqrt(t[0] * t[0] + t[1] * t[1] + t[2] * t[2]);
+  const double tl = std::sqrt(t[0] * t[0] + t[2] * t[2]);
+  const double n[3] = {t[0] / tl, 0.0, t[2] / tl};
+  const double through = air[0] * n[0] + air[2] * n[2];
+  const double px = air[0] - through * n[0], pz = air[2] - through * n[2];
+  const double parallel = std::sqrt(px * px + pz * pz);
+  const double k = 2.0 * p.air_density * p.rotor_disk_area;
+  const auto f = [&](double x) {
+    return k * x * std::sqrt(parallel * parallel + (through + x) * (through + x)) - thrust;
+  };
+  double hi = std::fabs(through) + std::sqrt(thrust / k) + 1.0;  // f(hi) > 0
+  const double step = 1e-3;
+  double lo = hi - step;
+  while (lo > 0.0 && f(lo) > 0.0) {
+    hi = lo;
+    lo -= step;
+  }
+  if (lo < 0.0) lo = 0.0;
+  for (int i = 0; i < 200; ++i) {
+    const double mid = 0.5 * (lo + hi);
+    (f(mid) > 0.0 ? hi : lo) = mid;
+  }
+  const double vi = 0.5 * (lo + hi);
+  return thrust * (through + vi) / p.efficiency;
+}
+
+TEST(EnergyClimbTest, LevelFlightIsTheLevelModelToTheBit) {
+  const EnergyModel model(testVehicle());
+  for (double v : {0.0, 0.5, 3.0, 7.5, 10.0, 14.0, 25.0})
+    for (double kappa : {0.0, 0.01, -0.05, 0.3, 50.0}) {
+      EXPECT_EQ(model.power(v, kappa, 0.0), model.power(v, kappa)) << v << " " << kappa;
+      EXPECT_EQ(model.power(v, kappa, -0.0), model.power(v, kappa)) << v << " " << kappa;
+      for (double jump : {0.0, 0.1, -0.7, 2.5}) {
+        const double length = v * 0.2;
+        const StepEnergy level = model.step(v, kappa, length, jump);
+        const StepEnergy climb0 = model.step(v, kappa, length, jump, 0.0);
+        EXPECT_EQ(climb0.flight, level.flight) << v << " " << kappa << " " << jump;
+        EXPECT_EQ(climb0.turning, level.turning) << v << " " << kappa << " " << jump;
+        const double straight = model.power(v, 0.0);
+        EXPECT_EQ(model.stepFlight(v, kappa, length, jump, straight, 0.0),
+                  model.stepFlight(v, kappa, length, jump, straight))
+            << v << " " << kappa << " " << jump;
+      }
+    }
+}
+
+TEST(EnergyClimbTest, ClimbRateToZeroIsContinuousWithLevelFlightInTurnsToo) {
+  // The 3-D formulas (not the level branch) at a tiny climb rate land on the level model; with the
+  // bank's sideways disk tilt in the flow they would miss it by far (the flow through the disk
+  // would shrink by T_l / T: to a third at 10 m/s on kappa 0.3).
+  const EnergyModel model(testVehicle());
+  for (double v : {0.0, 1.0, 5.0, 10.0, 20.0})
+    for (double kappa : {0.0, 0.05, 0.3})
+      for (double w : {1e-9, -1e-9}) {
+        const double level = model.power(v, kappa);
+        EXPECT_NEAR(model.power(v, kappa, w), level, 1e-7 * level) << v << " " << kappa << " " << w;
+        const StepEnergy a = model.step(std::max(v, 0.5), kappa, 10.0, 0.4, w);
+        const StepEnergy b = model.step(std::max(v, 0.5), kappa, 10.0, 0.4);
+        EXPECT_NEAR(a.flight, b.flight, 1e-7 * b.flight) << v << " " << kappa << " " << w;
+        EXPECT_NEAR(a.turning, b.turning, 1e-7 * b.turning) << v << " " << kappa << " " << w;
+      }
+}
+
+TEST(EnergyClimbTest, AxialClimbMatchesTheClosedForm) {
+  for (const VehicleParams& p : {testVehicle(), e2coop::vehiclePreset("quad_consumer"),
+                                 e2coop::vehiclePreset("quad_industrial")}) {
+    const EnergyModel model(p);
+    for (double fraction : {0.05, 0.2, 0.5, 1.0}) {
+      const double vc = fraction * p.max_climb_rate;
+      // T = m g + D(v_c), drag opposing the climb; v_i = -v_c/2 + sqrt((v_c/2)^2 + T / (2 rho A)).
+      const double drag = 0.5 * p.air_density * vc * vc * p.drag_coefficient * p.frontal_area;
+      const double thrust = p.mass * kG + drag;
+      const double vi = -0.5 * vc + std::sqrt(0.25 * vc * vc +
+                                              thrust / (2.0 * p.air_density * p.rotor_disk_area));
+      const double expected = thrust * (vc + vi) / p.efficiency;
+      EXPECT_NEAR(model.power(0.0, 0.0, vc), expected, 1e-9 * expected) << p.name << " " << vc;
+      EXPECT_NEAR(model.power(0.0, 0.7, vc), expected, 1e-9 * expected) << p.name << " " << vc;
+    }
+  }
+  // By hand for the test vehicle at 2 m/s: D = 0.5 * 1.2 * 4 * 0.04 = 0.096 N, T = 19.716 N,
+  // v_i = -1 + sqrt(1 + 19.716 / 1.2) = -1 + sqrt(17.43) = 3.1749251 m/s,
+  // P = 19.716 * 5.1749251 / 0.8 = 127.53603 W (above the 99.167164 W of hover).
+  EXPECT_NEAR(EnergyModel(testVehicle()).power(0.0, 0.0, 2.0), 127.53603, 1e-4);
+}
+
+TEST(EnergyClimbTest, AxialDescentIsTheBranchContinuousWithHover) {
+  // Descending at v_d: T = m g - D(v_d), through flow -v_d; the root on hover's branch is
+  // v_i = v_d/2 + sqrt((v_d/2)^2 + T / (2 rho A)) (the normal working state carried on into the
+  // vortex-ring state, where momentum theory is known to underestimate the power).
+  const VehicleParams p = testVehicle();
+  const EnergyModel model(p);
+  for (double vd : {0.3, 1.0, 2.0, 3.0, 4.5}) {
+    const double drag = 0.5 * p.air_density * vd * vd * p.drag_coefficient * p.frontal_area;
+    const double thrust = p.mass * kG - drag;
+    const double vi =
+        0.5 * vd + std::sqrt(0.25 * vd * vd + thrust / (2.0 * p.air_density * p.rotor_disk_area));
+    const double expected = thrust * (vi - vd) / p.efficiency;
+    EXPECT_NEAR(model.power(0.0, 0.0, -vd), expected, 1e-9 * expected) << vd;
+  }
+}
+
+TEST(EnergyClimbTest, ForwardClimbAndDescentMatchAnIndependentSolution) {
+  const VehicleParams p = testVehicle();
+  const EnergyModel model(p);
+  struct Case {
+    double v, kappa, w;
+  };
+  for (const Case c :
+       {Case{10.0, 0.0, 3.0}, Case{10.0, 0.0, 1.0}, Case{5.0, 0.0, 2.0}, Case{1.0, 0.0, 0.5},
+        Case{10.0, 0.05, 1.0}, Case{7.0, 0.2, -0.8}, Case{10.0, 0.0, -1.5}, Case{5.0, 0.0, -2.0},
+        Case{3.0, 0.0, -2.0}, Case{1.0, 0.0, -1.0}, Case{0.5, 0.0, -3.0}, Case{15.0, 0.0, -1.0}}) {
+    const double expected = climbPowerByVectors(p, c.v, c.kappa, c.w);
+    ASSERT_GT(expected, 0.3 * model.power(0.0, 0.0)) << "a case above the descent floor";
+    EXPECT_NEAR(model.power(c.v, c.kappa, c.w), expected, 1e-9 * expected)
+        << c.v << " " << c.kappa << " " << c.w;
+    EXPECT_NEAR(model.power(c.v, -c.kappa, c.w), expected, 1e-9 * expected)
+        << c.v << " " << c.kappa << " " << c.w;
+  }
+  // The vector construction is the level model at w = 0 (and so checks the test's own geometry).
+  for (double v : {0.0, 5.0, 10.0})
+    EXPECT_NEAR(climbPowerByVectors(p, v, 0.0, 0.0), model.power(v, 0.0),
+                1e-9 * model.power(v, 0.0));
+}
+
+TEST(EnergyClimbTest, ClimbingCostsWhatTheModelSays) {
+  // Climbing dz at 10 m/s costs m g dz / eta of potential energy, scaled by how v_i and the drag
+  // respond to the climb: between 0.5 (the hover limit, where a climb at w lowers v_i by about w/2,
+  // so only half of m g w is added) and 1.2 (at speed v_i hardly changes, and the vertical drag
+  // and the extra thrust add a few percent) times m g dz / eta.
+  const VehicleParams p = testVehicle();
+  const EnergyModel model(p);
+  const double v = 10.0;
+  for (double w : {0.5, 1.0, 3.0, p.max_climb_rate})
+    for (double dz : {5.0, 20.0}) {
+      const double duration = dz / w;
+      const double length = v * duration;
+      const double climbing = model.step(v, 0.0, length, 0.0, w).flight;
+      const double level = model.step(v, 0.0, length, 0.0).flight;
+      const double potential = p.mass * kG * dz / p.efficiency;
+      EXPECT_GT(climbing - level, 0.5 * potential) << w << " " << dz;
+      EXPECT_LT(climbing - level, 1.2 * potential) << w << " " << dz;
+      const double by_power = (model.power(v, 0.0, w) - model.power(v, 0.0, 0.0)) * duration;
+      EXPECT_NEAR(climbing - level, by_power, 1e-9 * by_power) << w << " " << dz;
+    }
+  // Near hover the lower bound is nearly reached: at 0.5 m/s climbing from 0.2 m/s forward speed.
+  const double slow =
+      (model.power(0.2, 0.0, 0.5) - model.power(0.2, 0.0)) / (p.mass * kG * 0.5 / p.efficiency);
+  EXPECT_GT(slow, 0.5);
+  EXPECT_LT(slow, 0.6);
+}
+
+TEST(EnergyClimbTest, DescentPowerIsFinitePositiveAndFallsWithTheDescentRate) {
+  std::vector<VehicleParams> vehicles = e2coop::vehiclePresets();
+  vehicles.push_back(testVehicle());
+  for (const VehicleParams& p : vehicles) {
+    const EnergyModel model(p);
+    const double hover = model.power(0.0, 0.0);
+    for (double v : {0.0, 1.0, 5.0, 10.0}) {
+      for (double fraction : {0.1, 0.5, 1.0, 1.5, 3.0, 6.0}) {
+        const double w = -fraction * p.max_descent_rate;
+        for (double kappa : {0.0, 0.1}) {
+          const double pw = model.power(v, kappa, w);
+          EXPECT_TRUE(std::isfinite(pw)) << p.name << " " << v << " " << w;
+          EXPECT_GE(pw, 0.2 * hover * (1.0 - 1e-12)) << p.name << " " << v << " " << w;
+        }
+        const StepEnergy e = model.step(std::max(v, 1.0), 0.1, 10.0, 0.5, w);
+        EXPECT_GT(e.flight, 0.0) << p.name << " " << v << " " << w;
+        EXPECT_GT(e.turning, 0.0) << p.name << " " << v << " " << w;
+      }
+    }
+    // At 10 m/s from the maximum climb down to the maximum descent: never rising, and strictly
+    // falling until the floor (0.2 hover) takes over; down to 1 m/s of descent it is not reached.
+    double previous = model.power(10.0, 0.0, p.max_climb_rate);
+    const double top = p.max_climb_rate, bottom = -p.max_descent_rate;
+    for (int i = 1; i <= 100; ++i) {
+      const double w = top + (bottom - top) * i / 100.0;
+      const double pw = model.power(10.0, 0.0, w);
+      EXPECT_LE(pw, previous) << p.name << " " << w;
+      if (w >= -1.0 || pw > 0.2 * hover * (1.0 + 1e-9)) {
+        EXPECT_LT(pw, previous) << p.name << " " << w;
+      }
+      previous = pw;
+    }
+    // Descent is cheaper than level flight and than hover.
+    EXPECT_LT(model.power(10.0, 0.0, -1.0), model.power(10.0, 0.0));
+    EXPECT_LT(model.power(0.0, 0.0, -1.0), hover);
+  }
+}
+
+TEST(EnergyClimbTest, PowerIsFiniteAndPositiveEverywhereIncludingVortexRingAndWindmillStates) {
+  // A sweep through steep slow descent (vortex ring, windmill brake: the momentum equation has up
+  // to three roots there) and beyond the drag's terminal speed; the power stays continuous too.
+  const VehicleParams p = testVehicle();
+  const EnergyModel model(p);
+  const double hover = model.power(0.0, 0.0);
+  for (double v : {0.0, 0.05, 0.3, 1.0, 2.0, 4.0, 8.0, 20.0}) {
+    double previous = model.power(v, 0.0, 8.0);
+    for (int i = 1; i <= 4000; ++i) {
+      const double w = 8.0 - 48.0 * i / 4000.0;  // 8 m/s up to 40 m/s down
+      const double pw = model.power(v, 0.0, w);
+      ASSERT_TRUE(std::isfinite(pw)) << v << " " << w;
+      ASSERT_GE(pw, 0.2 * hover * (1.0 - 1e-12)) << v << " " << w;
+      EXPECT_LT(std::fabs(pw - previous), 0.05 * hover) << "a jump at " << v << " " << w;
+      previous = pw;
+    }
+  }
+}
+
+TEST(EnergyClimbTest, StepEnergyInAClimb) {
+  const VehicleParams p = testVehicle();
+  const EnergyModel model(p);
+  const double v = 8.0, kappa = 0.05, length = 30.0, jump = 0.6;
+  for (double w : {2.0, -1.0}) {
+    const StepEnergy e = model.step(v, kappa, length, jump, w);
+    // Flight: the arc's power over length / v, and the jump's turn at the maximum bank's
+    // curvature at the same climb rate, its excess over straight flight at that climb rate.
+    const double kappa_b = kG * std::tan(30.0 * kPi / 180.0) / (v * v);
+    const double t_jump = jump / (kappa_b * v);
+    const double expected_flight = model.power(v, kappa, w) * length / v +
+                                   (model.power(v, kappa_b, w) - model.power(v, 0.0, w)) * t_jump;
+    EXPECT_NEAR(e.flight, expected_flight, 1e-12 * expected_flight) << w;
+    EXPECT_EQ(model.stepFlight(v, kappa, length, jump, model.power(v, 0.0, w), w), e.flight) << w;
+    // Turning: e_v = m v^2 (u_t + v_i) sin(beta) with the climbing flow, u_t + v_i = P eta / T.
+    ASSERT_GT(climbPowerByVectors(p, v, kappa, w), 0.2 * model.power(0.0, 0.0));  // no floor here
+    const auto flow = [&](double curvature) {
+      // T from the force balance, the flow from the power: u_t + v_i = P eta / T.
+      const double V = std::sqrt(v * v + w * w);
+      const double drag = 0.5 * p.air_density * V * V * p.drag_coefficient * p.frontal_area;
+      const double tx = drag * v / V, tz = p.mass * kG + drag * w / V;
+      const double c = p.mass * v * v * std::fabs(curvature);
+      return model.power(v, curvature, w) * p.efficiency / std::sqrt(tx * tx + tz * tz + c * c);
+    };
+    const double ev_arc = p.mass * v * v * flow(kappa) * std::sin(model.bank(v, kappa));
+    const double ev_jump = p.mass * v * v * flow(0.0);
+    const double expected_turning = ev_arc * kappa * length / v + ev_jump * jump / v;
+    EXPECT_NEAR(e.turning, expected_turning, 1e-12 * expected_turning) << w;
+  }
+  // Climbing makes both figures larger, descending both smaller.
+  const StepEnergy level = model.step(v, kappa, length, jump);
+  EXPECT_GT(model.step(v, kappa, length, jump, 2.0).flight, level.flight);
+  EXPECT_GT(model.step(v, kappa, length, jump, 2.0).turning, level.turning);
+  EXPECT_LT(model.step(v, kappa, length, jump, -1.0).flight, level.flight);
+  EXPECT_LT(model.step(v, kappa, length, jump, -1.0).turning, level.turning);
+}
+
+TEST(EnergyClimbTest, VerticalFlightInPlaceIsAPowerNotAStep) {
+  const EnergyModel model(testVehicle());
+  EXPECT_GT(model.power(0.0, 0.0, 2.0), model.power(0.0, 0.0));
+  try {
+    model.step(0.0, 0.0, 0.0, 0.0, 2.0);
+    FAIL() << "expected std::invalid_argument";
+  } catch (const std::invalid_argument& error) {
+    EXPECT_NE(std::string(error.what()).find("speed > 0"), std::string::npos) << error.what();
+  }
+  EXPECT_THROW(model.step(0.0, 0.0, 1.0, 0.0, -1.0), std::invalid_argument);
+  EXPECT_THROW(model.stepFlight(0.0, 0.0, 0.0, 0.0, 0.0, 1.0), std::invalid_argument);
+  EXPECT_THROW(model.step(5.0, 0.0, 1.0, 0.0, std::nan("")), std::invalid_argument);
+  EXPECT_THROW(model.step(5.0, 0.0, -1.0, 0.0, 1.0), std::invalid_argument);
+  EXPECT_THROW(model.power(5.0, 0.0, std::nan("")), std::invalid_argument);
+  EXPECT_THROW(model.power(5.0, 0.0, HUGE_VAL), std::invalid_argument);
+  EXPECT_THROW(model.power(-1.0, 0.0, 1.0), std::invalid_argument);
+  // A hovering step stays free (climb rate 0 is the level model).
+  EXPECT_EQ(model.step(0.0, 0.0, 0.0, 1.0, 0.0).flight, 0.0);
+}
+
+TEST(EnergyPresetTest, VerticalLimitsArePositiveAndValidated) {
+  for (const VehicleParams& p : e2coop::vehiclePresets()) {
+    EXPECT_GT(p.max_climb_rate, 0.0) << p.name;
+    EXPECT_GT(p.max_descent_rate, 0.0) << p.name;
+    EXPECT_GT(p.max_vertical_accel, 0.0) << p.name;
+    EXPECT_LE(p.max_climb_rate, 10.0) << p.name;
+    EXPECT_LE(p.max_descent_rate, 10.0) << p.name;
+    EXPECT_LE(p.max_vertical_accel, kG) << p.name;
+  }
+  EXPECT_EQ(e2coop::vehiclePreset("quad_consumer").max_climb_rate, 5.0);
+  EXPECT_EQ(e2coop::vehiclePreset("quad_consumer").max_descent_rate, 3.0);
+  EXPECT_EQ(e2coop::vehiclePreset("quad_industrial").max_climb_rate, 5.0);
+  EXPECT_EQ(e2coop::vehiclePreset("quad_industrial").max_descent_rate, 3.0);
+  const auto expectRejected = [](VehicleParams p, const std::string& field) {
+    try {
+      const EnergyModel model(p);
+      ADD_FAILURE() << "expected std::invalid_argument for " << field;
+    } catch (const std::invalid_argument& error) {
+      EXPECT_NE(std::string(error.what()).find(field), std::string::npos) << error.what();
+    }
+  };
+  for (double bad : {0.0, -1.0, std::nan(""), HUGE_VAL}) {
+    VehicleParams p = testVehicle();
+    p.max_climb_rate = bad;
+    expectRejected(p, "max_climb_rate");
+    p = testVehicle();
+    p.max_descent_rate = bad;
+    expectRejected(p, "max_descent_rate");
+    p = testVehicle();
+    p.max_vertical_accel = bad;
+    expectRejected(p, "max_vertical_accel");
+  }
 }
 
 }  // namespace

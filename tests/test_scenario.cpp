@@ -282,8 +282,9 @@ TEST(ScenarioLoad, HugeUnknownKeyIsFastAndItsMessageShort) {
   // An explicit key: yaml-cpp refuses an implicit one over 1024 characters.
   const std::string msg = parseError("? " + key + "\n: 1\n");
   EXPECT_EQ(msg, "test.yaml: " + std::string(80, 'k') + "... (" + std::to_string(key.size()) +
-                     " bytes): unknown key (valid keys: name, time_step, max_time, swarm, "
-                     "obstacles, static_obstacles, sensing, safety, guidance, communication)");
+                     " bytes): unknown key (valid keys: name, time_step, max_time, dimensions, swarm, "
+                     "altitude, obstacles, static_obstacles, sensing, safety, guidance, "
+                     "communication)");
   const std::string value(300, 'v');
   EXPECT_EQ(parseError("swarm: {formation: \"" + value + "\"}"),
             "test.yaml: swarm.formation: expected one of circle, members, got '" +
@@ -379,7 +380,7 @@ TEST(ScenarioValidation, EachInvalidInputNamesFileAndKey) {
       {"swarm: {radius: 0}", "swarm.radius"},
       {"swarm: {count: 5, radius: 0.4, uav_radius: 0.3}", "swarm.radius"},  // members overlap
       {"swarm: {center: [1]}", "swarm.center"},
-      {"swarm: {center: [1, 2, 3]}", "swarm.center"},
+      {"swarm: {center: [1, 2, 3, 4]}", "swarm.center"},
       {"swarm: {center: 5}", "swarm.center"},
       {"swarm: {center: [1, x]}", "swarm.center[1]"},
       {"swarm: {destination: [0, .nan]}", "swarm.destination[1]"},
@@ -401,7 +402,7 @@ TEST(ScenarioValidation, EachInvalidInputNamesFileAndKey) {
       {"obstacles: [{heading_deg: 30}]", "obstacles[0].speed"},
       {"obstacles: [{speed: 2}]", "obstacles[0].heading_deg"},
       {"obstacles: [{speed: -1, heading_deg: 0}]", "obstacles[0].speed"},
-      {"obstacles: [{velocity: [1, 0]}, {velocity: [1, 0, 0]}]", "obstacles[1].velocity"},
+      {"obstacles: [{velocity: [1, 0]}, {velocity: [1, 0, 0, 0]}]", "obstacles[1].velocity"},
       {"obstacles: [{velocity: [1, 0], radius: 0}]", "obstacles[0].radius"},
       {"obstacles: [{velocity: [1, 0], position: [.inf, 0]}]", "obstacles[0].position[0]"},
       {"static_obstacles: [{center: [0, 0]}]", "static_obstacles[0].type"},
@@ -436,8 +437,8 @@ TEST(ScenarioValidation, MessagesSayWhatWasExpected) {
             "test.yaml: swarm.count: expected an integer in [1, 1000], got 'abc'");
   EXPECT_EQ(parseError("swarm: {speed: .nan}"),
             "test.yaml: swarm.speed: expected a finite number > 0, got '.nan'");
-  EXPECT_EQ(parseError("swarm: {center: [1, 2, 3]}"),
-            "test.yaml: swarm.center: expected [x, y] (2 numbers), got a list of 3");
+  EXPECT_EQ(parseError("swarm: {center: [1, 2, 3, 4]}"),
+            "test.yaml: swarm.center: expected [x, y] or [x, y, z], got a list of 4");
   // The presets are the schema's choices (the energy model's vehiclePresets()).
   EXPECT_EQ(parseError("swarm: {vehicle: quad}"),
             "test.yaml: swarm.vehicle: expected one of quad_consumer, quad_industrial, got 'quad'");
@@ -451,7 +452,7 @@ TEST(ScenarioValidation, UnknownKeySuggestsNearest) {
   EXPECT_EQ(parseError("sensing: {detection_rnge: 3}"),
             "test.yaml: sensing.detection_rnge: unknown key (did you mean 'detection_range'?)");
   EXPECT_EQ(parseError("safety: {zzz: 3}"),
-            "test.yaml: safety.zzz: unknown key (valid keys: d_obs, d_v2v)");
+            "test.yaml: safety.zzz: unknown key (valid keys: d_obs, d_v2v, d_obs_vertical)");
   EXPECT_EQ(parseError("swarmm: {}"), "test.yaml: swarmm: unknown key (did you mean 'swarm'?)");
 }
 
@@ -538,7 +539,7 @@ TEST(ScenarioOverride, Errors) {
   EXPECT_EQ(parseError(kExample, {"obstacles[0].speed=-1"}),
             "--set: obstacles[0].speed: expected a finite number >= 0, got '-1'");
   EXPECT_EQ(parseError(kExample, {"swarm.center=[1]"}),
-            "--set: swarm.center: expected [x, y] (2 numbers), got a list of 1");
+            "--set: swarm.center: expected [x, y] or [x, y, z], got a list of 1");
 }
 
 TEST(InputErrorFormat, OneLineFileKeyExpected) {

@@ -7,6 +7,7 @@
 #include <cmath>
 #include <cstdlib>
 #include <fstream>
+#include <iomanip>
 #include <map>
 #include <set>
 #include <sstream>
@@ -276,6 +277,19 @@ const std::map<std::string, std::vector<std::string>>& samples() {
       {"guidance.separation_gain", {"guidance.separation_gain=0.5"}},
       {"communication.loss", {"communication.loss=0.1"}},
       {"communication.latency", {"communication.latency=0.4"}},
+      // 3-D (each makes the scenario 3-D)
+      {"dimensions", {"dimensions=3"}},
+      {"swarm.altitude", {"swarm.altitude=50"}},
+      {"swarm.destination_altitude", {"swarm.destination_altitude=20"}},
+      {"altitude.floor", {"altitude.floor=-5"}},
+      {"altitude.ceiling", {"altitude.ceiling=100"}},
+      {"obstacles[i].altitude", {"obstacles[0].altitude=10"}},
+      {"obstacles[i].climb_rate", {"obstacles[0].climb_rate=1"}},
+      {"obstacles[i].shape", {"obstacles[0].shape=cylinder", "obstacles[0].height=5"}},
+      {"obstacles[i].height", {"obstacles[0].shape=cylinder", "obstacles[0].height=5"}},
+      {"static_obstacles[i].altitude", {"static_obstacles[0].altitude=2"}},
+      {"safety.d_obs_vertical", {"safety.d_obs_vertical=5"}},
+      {"guidance.altitude_gain", {"guidance.altitude_gain=1"}},
   };
   return s;
 }
@@ -332,7 +346,7 @@ TEST(ScenarioSchema, DeclaredRangesAreEnforced) {
     const bool integer = k.type == ScenarioKeyType::Integer;
     auto number = [](double v) {
       std::ostringstream out;
-      out << v;
+      out << std::setprecision(17) << v;  // 1e7 + 1 must not print as 1e+07
       return out.str();
     };
     if (k.type == ScenarioKeyType::Choice) outside.push_back("not_a_" + k.name());

@@ -36,8 +36,11 @@ namespace {
 
 constexpr const char* kTrajectoryHeader = "t,uav,x,y,heading,speed,mode\n";
 constexpr const char* kObstaclesHeader = "t,obstacle,x,y\n";
+// 3-D flights: the same columns, then the altitudes (and the members' climb rates).
+constexpr const char* kTrajectoryHeader3 = "t,uav,x,y,heading,speed,mode,z,climb_rate\n";
+constexpr const char* kObstaclesHeader3 = "t,obstacle,x,y,z\n";
 
-void appendRow(std::string& out, const TrajectorySample& s) {
+void appendRow(std::string& out, const TrajectorySample& s, bool three_d) {
   out += real(s.t);
   out += ',';
   out += std::to_string(s.uav);
@@ -47,10 +50,16 @@ void appendRow(std::string& out, const TrajectorySample& s) {
   }
   out += ',';
   out += toString(s.mode);
+  if (three_d) {
+    out += ',';
+    out += real(s.state.altitude);
+    out += ',';
+    out += real(s.state.climb_rate);
+  }
   out += '\n';
 }
 
-void appendRow(std::string& out, const ObstacleSample& s) {
+void appendRow(std::string& out, const ObstacleSample& s, bool three_d) {
   out += real(s.t);
   out += ',';
   out += std::to_string(s.obstacle);
@@ -58,42 +67,47 @@ void appendRow(std::string& out, const ObstacleSample& s) {
   out += real(s.position.x());
   out += ',';
   out += real(s.position.y());
+  if (three_d) {
+    out += ',';
+    out += real(s.altitude);
+  }
   out += '\n';
 }
 
 }  // namespace
 
-std::string trajectoryCsv(const Flight& flight) {
-  std::string csv = kTrajectoryHeader;
-  for (const auto& s : flight.trajectory) appendRow(csv, s);
+std::string trajectoryCsv(const Flight& flight, bool three_d) {
+  std::string csv = three_d ? kTrajectoryHeader3 : kTrajectoryHeader;
+  for (const auto& s : flight.trajectory) appendRow(csv, s, three_d);
   return csv;
 }
 
-std::string obstaclesCsv(const Flight& flight) {
-  std::string csv = kObstaclesHeader;
-  for (const auto& s : flight.obstacles) appendRow(csv, s);
+std::string obstaclesCsv(const Flight& flight, bool three_d) {
+  std::string csv = three_d ? kObstaclesHeader3 : kObstaclesHeader;
+  for (const auto& s : flight.obstacles) appendRow(csv, s, three_d);
   return csv;
 }
 
-FlightFiles::FlightFiles(const std::string& dir)
+FlightFiles::FlightFiles(const std::string& dir, bool three_d)
     : dir_(dir),
+      three_d_(three_d),
       trajectory_(std::make_unique<StagedFile>(dir + "/trajectory.csv")),
       obstacles_(std::make_unique<StagedFile>(dir + "/obstacles.csv")) {
-  trajectory_->append(kTrajectoryHeader);
-  obstacles_->append(kObstaclesHeader);
+  trajectory_->append(three_d ? kTrajectoryHeader3 : kTrajectoryHeader);
+  obstacles_->append(three_d ? kObstaclesHeader3 : kObstaclesHeader);
 }
 
 FlightFiles::~FlightFiles() = default;
 
 void FlightFiles::trajectory(const TrajectorySample& sample) {
   row_.clear();
-  appendRow(row_, sample);
+  appendRow(row_, sample, three_d_);
   trajectory_->append(row_);
 }
 
 void FlightFiles::obstacle(const ObstacleSample& sample) {
   row_.clear();
-  appendRow(row_, sample);
+  appendRow(row_, sample, three_d_);
   obstacles_->append(row_);
 }
 
@@ -120,11 +134,11 @@ void FlightFiles::commit(const Flight& flight, const std::vector<FieldSnapshot>&
 }
 
 void writeFlight(const std::string& dir, const Flight& flight,
-                 const std::vector<FieldSnapshot>& snapshots) {
+                 const std::vector<FieldSnapshot>& snapshots, bool three_d) {
   std::error_code ec;
   std::filesystem::create_directories(dir, ec);
   if (ec) throw OutputError("cannot create directory " + dir + ": " + ec.message());
-  FlightFiles files(dir);
+  FlightFiles files(dir, three_d);
   files.commit(flight, snapshots);
 }
 
@@ -214,7 +228,11 @@ std::string summary(const Flight& flight, const Scenario& scenario) {
      << " obstacle violations (longest " << m.longestEpisode(EpisodeKind::ObstacleViolation) << " steps), "
      << m.uav_violations << " member violations\n";
   os << "  distance: closest to an obstacle " << fixed(m.min_obstacle_distance, 2)
-     << " m (d_obs " << fixed(scenario.safety.d_obs, 1) << "), between members "
+     << " m (d_obs " << fixed(scenario.safety.d_obs, 1)
+     << (scenario.threeD() && scenario.safety.d_obs_vertical != scenario.safety.d_obs
+             ? ", vertically " + fixed(scenario.safety.d_obs_vertical, 1)
+             : std::string())
+     << "), between members "
      << fixed(m.min_uav_distance, 2) << " m (d_v2v " << fixed(scenario.safety.d_v2v, 1) << ")\n";
   os << "  energy:   turning " << fixed(m.turning_energy, 1) << " J, flight "
      << fixed(m.flight_energy / 1000.0, 2) << " kJ; total turning " << fixed(m.total_turning, 3)

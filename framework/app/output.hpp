@@ -15,8 +15,9 @@ namespace e2coop::cli {
 
 using e2coop::writeFileAtomically;
 
-std::string trajectoryCsv(const Flight& flight);
-std::string obstaclesCsv(const Flight& flight);
+/// trajectory.csv and obstacles.csv; a 3-D flight's (`three_d`) add z (and climb_rate) columns.
+std::string trajectoryCsv(const Flight& flight, bool three_d = false);
+std::string obstaclesCsv(const Flight& flight, bool three_d = false);
 /// The environment field around the swarm at one moment of a flight, for figures.
 struct FieldSnapshot {
   double t = 0.0;
@@ -46,7 +47,8 @@ std::vector<std::pair<std::string, std::string>> fieldSnapshotFiles(const std::s
 /// (commitTogether). Destroyed uncommitted, it leaves nothing behind. Errors throw OutputError.
 class FlightFiles : public SampleSink {
  public:
-  explicit FlightFiles(const std::string& dir);
+  /// `three_d`: a 3-D flight's files (trajectoryCsv).
+  explicit FlightFiles(const std::string& dir, bool three_d = false);
   ~FlightFiles() override;
   void trajectory(const TrajectorySample& sample) override;
   void obstacle(const ObstacleSample& sample) override;
@@ -57,13 +59,14 @@ class FlightFiles : public SampleSink {
 
  private:
   std::string dir_, row_;
+  bool three_d_ = false;
   std::unique_ptr<StagedFile> trajectory_, obstacles_;
 };
 
 /// DIR/metrics.json, DIR/trajectory.csv, DIR/obstacles.csv and the field files of `snapshots`
 /// (DIR is created if missing), all together or none: FlightFiles of a flight kept in memory.
 void writeFlight(const std::string& dir, const Flight& flight,
-                 const std::vector<FieldSnapshot>& snapshots = {});
+                 const std::vector<FieldSnapshot>& snapshots = {}, bool three_d = false);
 
 /// The short human summary printed by `e2coop run`.
 std::string summary(const Flight& flight, const Scenario& scenario);

@@ -120,7 +120,7 @@ int run(const std::vector<std::string>& args) {
     std::unique_ptr<FlightFiles> files;
     std::unique_ptr<ViewerRecorder> viewer;  // flight.html's data, bounded in size
     if (!o.out.empty()) {
-      files = std::make_unique<FlightFiles>(o.out);
+      files = std::make_unique<FlightFiles>(o.out, scenario.threeD());
       simulator.streamSamplesTo(files.get());
       viewer = std::make_unique<ViewerRecorder>(scenario, o.planner, entry.type, *planner);
     }

@@ -16,6 +16,35 @@
 //  - flight energy:    P * duration; a heading jump is flown as a turn at the maximum bank
 //                      angle and adds only the power above straight flight over its duration
 //
+// Climb and descent (horizontal speed v, climb rate w, positive up; w = 0 runs the level code):
+//  - airspeed:         (v, w) in the vertical plane of the motion, V = sqrt(v^2 + w^2); drag
+//                      D = 0.5 rho V^2 C_D A opposes it
+//  - thrust:           in that plane T_l = (D v / V, m g + D w / V) balances weight and drag; the
+//                      centripetal force m v^2 |kappa| is horizontal and perpendicular to it, so
+//                      T = sqrt(|T_l|^2 + (m v^2 |kappa|)^2)
+//  - flows:            through the disk, the airspeed's component along T_l,
+//                      u_t = (D V + m g w) / |T_l| (positive: air from above); in the disk plane
+//                      u_p = v m g / |T_l|. At w = 0 these are v sin(alpha) and v cos(alpha); the
+//                      bank's sideways tilt of the disk is left out, as the level model leaves
+//                      it out (it would make w -> 0 differ from the level model in turns)
+//  - induced velocity: T = 2 rho A_rotor v_i sqrt(u_p^2 + (u_t + v_i)^2), the largest root (the
+//                      branch that hover and level flight are on, continuous as w falls from 0;
+//                      where it ends, at a fold in steep fast descent, u_t + v_i < 0 and the
+//                      floor below already holds on both sides, so P stays continuous)
+//  - power:            P = max(T (u_t + v_i) / eta, kDescentPowerFloor * P_hover)
+//  - turning energy:   e_v = m v^2 (u_t + v_i) sin(beta), beta as in level flight; (u_t + v_i) is
+//                      P eta / T where the floor holds, so E_n stays > 0
+//  - flight energy:    P * length / v; a heading jump is a turn at the maximum bank angle's
+//                      curvature at the same climb rate (the step climbs throughout), adding
+//                      P(v, kappa_b, w) - P(v, 0, w) over its duration
+// Momentum theory fails in the vortex-ring state (descent at about 0.25-2 hover induced velocities
+// with little forward speed: the rotor re-ingests its own wake, and measured power stays near hover
+// power and fluctuates). The largest root extends the normal working state into it, which gives a
+// smooth power that falls below hover power there (about 0.6 P_hover at w = -v_h) and so
+// underestimates it; the presets' descent limits stay below v_h (about 5.6 m/s for both). In fast
+// descent at speed the ideal power drops to zero and below (the rotor would windmill); the floor
+// holds it there.
+//
 // Only the standard library and energy.hpp are used, so the model can be tested in isolation.
 
 #include "e2coop/energy.hpp"
@@ -33,6 +62,13 @@ namespace e2coop {
 namespace {
 
 constexpr double kPi = 3.14159265358979323846;
+
+// Lower bound of the power in descent, as a fraction of hover power: 0.2. ESTIMATE. Momentum theory
+// leaves out the blades' profile drag and the drive's no-load losses, which do not vanish when the
+// ideal power does (the propellers keep turning near hover speed); profile power alone is commonly
+// a third or more of hover power for small rotors, so 0.2 is a low bound. It holds only in
+// descent: level flight needs 0.64-0.75 P_hover even at its minimum-power speed (presets, tests).
+constexpr double kDescentPowerFloor = 0.2;
 
 /// Total disk area (m^2) of `rotors` rotors of diameter `diameter_m`: n * pi * r^2.
 double diskArea(int rotors, double diameter_m) {
@@ -70,12 +106,21 @@ std::vector<VehicleParams> makePresets() {
     p.efficiency = 0.7;
     // 35 deg: DJI Phantom 4 Pro spec sheet, max tilt angle in A-mode (P-mode 25, S-mode 42 deg).
     p.max_bank_deg = 35.0;
+    // 5 m/s: DJI Phantom 4 Pro spec sheet, max ascent speed in P-mode, the normal mode (S-mode 6).
+    p.max_climb_rate = 5.0;
+    // 3 m/s: DJI Phantom 4 Pro spec sheet, max descent speed in P-mode (S-mode 4).
+    p.max_descent_rate = 3.0;
+    // 2.5 m/s^2: ESTIMATE. DJI gives no vertical acceleration; 2.5 m/s^2 is ArduCopter's default
+    // PILOT_ACCEL_Z (250 cm/s^2), a common flight-controller limit for smooth altitude changes (the
+    // thrust margin of a camera quad would allow more); it reaches 5 m/s in 2 s.
+    p.max_vertical_accel = 2.5;
     // 1.225 kg/m^3: ICAO standard atmosphere at sea level, 15 degC.
     p.air_density = 1.225;
     p.source =
-        "mass 1.388 kg, 4 x 9.4 in rotors, 35 deg max tilt: DJI Phantom 4 Pro spec sheet; "
-        "C_D 1.0, frontal area 0.03 m^2, efficiency 0.7: estimates from typical multirotor "
-        "literature values (e.g. Stolaroff et al. 2018); air density: ISA sea level";
+        "mass 1.388 kg, 4 x 9.4 in rotors, 35 deg max tilt, 5 m/s ascent, 3 m/s descent (P-mode): "
+        "DJI Phantom 4 Pro spec sheet; C_D 1.0, frontal area 0.03 m^2, efficiency 0.7: estimates "
+        "from typical multirotor literature values (e.g. Stolaroff et al. 2018); vertical "
+        "acceleration 2.5 m/s^2: estimate (ArduCopter's default); air density: ISA sea level";
     presets.push_back(std::move(p));
   }
 
@@ -101,12 +146,20 @@ std::vector<VehicleParams> makePresets() {
     p.efficiency = 0.7;
     // 30 deg: DJI Matrice 300 RTK spec sheet, max tilt angle in P-mode (25 deg with vision on).
     p.max_bank_deg = 30.0;
+    // 5 m/s: DJI Matrice 300 RTK spec sheet, max ascent speed in P-mode, the normal mode (S: 6).
+    p.max_climb_rate = 5.0;
+    // 3 m/s: DJI Matrice 300 RTK spec sheet, max vertical descent speed in P-mode (S-mode 5).
+    p.max_descent_rate = 3.0;
+    // 2 m/s^2: ESTIMATE, below the consumer preset's 2.5: DJI gives no figure, and a 7 kg vehicle
+    // on 21 in propellers changes its rotor speed (hence thrust) more slowly; 5 m/s in 2.5 s.
+    p.max_vertical_accel = 2.0;
     // 1.225 kg/m^3: ICAO standard atmosphere at sea level, 15 degC.
     p.air_density = 1.225;
     p.source =
-        "mass 6.3 kg take-off (9 kg max) + ~0.83 kg payload, 4 x 21 in rotors, 30 deg max tilt: "
-        "DJI Matrice 300 RTK spec sheet; C_D 1.0, frontal area 0.1 m^2, efficiency 0.7: estimates "
-        "from typical multirotor literature values (e.g. Stolaroff et al. 2018); air density: ISA "
+        "mass 6.3 kg take-off (9 kg max) + ~0.83 kg payload, 4 x 21 in rotors, 30 deg max tilt, "
+        "5 m/s ascent, 3 m/s vertical descent (P-mode): DJI Matrice 300 RTK spec sheet; C_D 1.0, "
+        "frontal area 0.1 m^2, efficiency 0.7: estimates from typical multirotor literature values "
+        "(e.g. Stolaroff et al. 2018); vertical acceleration 2 m/s^2: estimate; air density: ISA "
         "sea level";
     presets.push_back(std::move(p));
   }
@@ -156,6 +209,12 @@ EnergyModel::EnergyModel(VehicleParams vehicle) : vehicle_(std::move(vehicle)) {
           "in (0, 90) degrees");
   require(v.air_density > 0.0 && std::isfinite(v.air_density), v.name, "air_density",
           "> 0 (kg/m^3)");
+  require(v.max_climb_rate > 0.0 && std::isfinite(v.max_climb_rate), v.name, "max_climb_rate",
+          "> 0 (m/s)");
+  require(v.max_descent_rate > 0.0 && std::isfinite(v.max_descent_rate), v.name, "max_descent_rate",
+          "> 0 (m/s, a positive number)");
+  require(v.max_vertical_accel > 0.0 && std::isfinite(v.max_vertical_accel), v.name,
+          "max_vertical_accel", "> 0 (m/s^2)");
 }
 
 namespace {
@@ -423,6 +482,180 @@ StepEnergy EnergyModel::step(double speed, double curvature, double length,
 
   e.flight = stepFlight(speed, curvature, length, heading_jump,
                         abs_jump > 0.0 ? power(speed, 0.0) : 0.0);
+  return e;
+}
+
+namespace {
+
+/// The largest root v_i of T = k v_i sqrt(parallel^2 + (through + v_i)^2), k = 2 rho A_rotor, for
+/// any sign of `through` (inducedVelocityOfFlow assumes through >= 0). With g(x) =
+/// x sqrt(parallel^2 + (through + x)^2), g(x)^2 is a quartic whose derivative has the factor
+/// parallel^2 + (d - x)(d - 2x), d = -through: for d^2 > 8 parallel^2 (steep descent, little
+/// forward speed) g has a local maximum and minimum at (3d -+ sqrt(d^2 - 8 parallel^2)) / 4 and is
+/// monotone elsewhere; otherwise g increases on x >= 0. So the largest root sits in a bracket
+/// [lo, hi] on which g increases: beyond the local minimum if g there is below T / k, else below
+/// the local maximum. Newton's method from hi, kept inside the bracket by bisection, converges
+/// onto it.
+double largestInducedVelocity(double k, double thrust_n, double parallel, double through) {
+  if (!(thrust_n > 0.0)) return 0.0;  // no thrust, no induced flow
+  const double c = thrust_n / k;
+  const double s = std::sqrt(c);  // hover induced velocity at this thrust
+  const auto g = [parallel, through](double x) {
+    const double u = through + x;
+    return x * std::sqrt(parallel * parallel + u * u);
+  };
+  double lo = 0.0;
+  double hi = s;  // through >= 0: g(s) >= s * s = c
+  if (through < 0.0) {
+    const double d = -through;
+    hi = d + s;  // g(d + s) >= (d + s) s >= c
+    const double disc = d * d - 8.0 * parallel * parallel;
+    if (disc > 0.0) {
+      const double r = std::sqrt(disc);
+      const double x_max = 0.25 * (3.0 * d - r);
+      const double x_min = 0.25 * (3.0 * d + r);
+      if (g(x_min) < c)
+        lo = x_min;
+      else
+        hi = x_max;
+    }
+  }
+  double x = hi;
+  constexpr int kMaxIterations = 100;
+  for (int i = 0; i < kMaxIterations; ++i) {
+    const double u = through + x;
+    const double root = std::sqrt(parallel * parallel + u * u);
+    const double f = k * x * root - thrust_n;
+    if (f > 0.0)
+      hi = x;
+    else if (f < 0.0)
+      lo = x;
+    else
+      break;
+    const double df = k * (root + (root > 0.0 ? x * u / root : 0.0));
+    double next = x - f / df;
+    if (!(next > lo && next < hi)) next = 0.5 * (lo + hi);  // also df <= 0 or NaN
+    const double change = std::fabs(next - x);
+    x = next;
+    if (change <= 1e-14 * x) break;  // converged to near machine precision
+  }
+  return x;
+}
+
+/// Steady flight at horizontal speed `speed`, curvature `curvature`, climb rate `climb_rate`.
+struct ClimbFlight {
+  double thrust = 0.0;  ///< N
+  double flow = 0.0;    ///< m/s, through + v_i; P eta / T where the floor holds
+  double power = 0.0;   ///< W
+};
+
+ClimbFlight climbFlight(const VehicleParams& p, double speed, double curvature, double climb_rate) {
+  const double weight = p.mass * EnergyModel::kGravity;
+  const double k = 2.0 * p.air_density * p.rotor_disk_area;
+  const double floor = kDescentPowerFloor * weight * std::sqrt(weight / k) / p.efficiency;
+  // Drag D = kd V^2 along -(v, w): the thrust's part in the plane of motion is
+  // D (v, w) / V + (0, m g).
+  const double kd = 0.5 * p.air_density * p.drag_coefficient * p.frontal_area;
+  const double airspeed = std::sqrt(speed * speed + climb_rate * climb_rate);
+  const double tx = kd * airspeed * speed;
+  const double tz = weight + kd * airspeed * climb_rate;
+  const double centripetal = p.mass * speed * speed * std::fabs(curvature);
+  const double longitudinal2 = tx * tx + tz * tz;
+  ClimbFlight f;
+  f.thrust = std::sqrt(longitudinal2 + centripetal * centripetal);
+  const double longitudinal = std::sqrt(longitudinal2);
+  if (!(longitudinal > 0.0)) {
+    // Axial descent at the speed where drag alone carries the weight: no thrust, the floor.
+    // (Beyond that descent rate the thrust points below the horizon; the formulas carry on, finite
+    // and continuous, though no vehicle flies there: 27-34 m/s down for the presets.)
+    f.power = floor;
+    f.flow = f.thrust > 0.0 ? floor * p.efficiency / f.thrust : 0.0;
+    return f;
+  }
+  // (v, w) . T_l / |T_l| and the rest of the airspeed, in the disk plane.
+  const double through = (kd * airspeed * airspeed * airspeed + weight * climb_rate) / longitudinal;
+  const double parallel = speed * weight / longitudinal;
+  f.flow = through + largestInducedVelocity(k, f.thrust, parallel, through);
+  f.power = f.thrust * f.flow / p.efficiency;
+  if (!(f.power >= floor)) {
+    f.power = floor;
+    f.flow = floor * p.efficiency / f.thrust;
+  }
+  return f;
+}
+
+/// The climb-specific arguments: a finite climb rate, a finite curvature and a finite speed >= 0.
+void checkClimb(const char* who, double speed, double curvature, double climb_rate) {
+  if (!std::isfinite(climb_rate)) {
+    throw std::invalid_argument(std::string(who) + ": climb_rate must be finite (m/s)");
+  }
+  if (!(speed >= 0.0) || !std::isfinite(speed)) {
+    throw std::invalid_argument(std::string(who) + ": speed must be finite and >= 0 (m/s)");
+  }
+  if (!std::isfinite(curvature)) {
+    throw std::invalid_argument(std::string(who) + ": curvature must be finite");
+  }
+}
+
+/// A climbing step's arguments (climb_rate != 0): those of a level step, and speed > 0.
+void checkClimbStep(double speed, double curvature, double length, double heading_jump,
+                    double climb_rate) {
+  checkClimb("EnergyModel::step", speed, curvature, climb_rate);
+  if (speed == 0.0) {
+    throw std::invalid_argument(
+        "EnergyModel::step: a climbing step needs speed > 0 (vertical flight in place has no "
+        "duration here; its energy is power(0, 0, climb_rate) times the time)");
+  }
+  checkStep(speed, curvature, length, heading_jump);
+}
+
+/// Flight energy of a climbing step from its arc's and straight flight's powers at the climb rate
+/// (speed > 0): as stepFlight's level code, the jump's turn flown at the same climb rate.
+double climbStepFlight(const VehicleParams& p, double speed, double length, double heading_jump,
+                       double climb_rate, double arc_power, double straight_power) {
+  const double abs_jump = std::fabs(heading_jump);
+  double flight = arc_power * (length / speed);
+  if (abs_jump > 0.0) {
+    const double kappa_b =
+        EnergyModel::kGravity * std::tan(degToRad(p.max_bank_deg)) / (speed * speed);
+    const double t_jump = abs_jump / (kappa_b * speed);
+    flight += (climbFlight(p, speed, kappa_b, climb_rate).power - straight_power) * t_jump;
+  }
+  return flight;
+}
+
+}  // namespace
+
+double EnergyModel::power(double speed, double curvature, double climb_rate) const {
+  if (climb_rate == 0.0) return power(speed, curvature);  // the level code, to the bit
+  checkClimb("EnergyModel::power", speed, curvature, climb_rate);
+  return climbFlight(vehicle_, speed, curvature, climb_rate).power;
+}
+
+double EnergyModel::stepFlight(double speed, double curvature, double length, double heading_jump,
+                               double straight_power, double climb_rate) const {
+  if (climb_rate == 0.0) return stepFlight(speed, curvature, length, heading_jump, straight_power);
+  checkClimbStep(speed, curvature, length, heading_jump, climb_rate);
+  return climbStepFlight(vehicle_, speed, length, heading_jump, climb_rate,
+                         climbFlight(vehicle_, speed, curvature, climb_rate).power, straight_power);
+}
+
+StepEnergy EnergyModel::step(double speed, double curvature, double length, double heading_jump,
+                             double climb_rate) const {
+  if (climb_rate == 0.0) return step(speed, curvature, length, heading_jump);
+  checkClimbStep(speed, curvature, length, heading_jump, climb_rate);
+  const ClimbFlight arc = climbFlight(vehicle_, speed, curvature, climb_rate);
+  const ClimbFlight straight = climbFlight(vehicle_, speed, 0.0, climb_rate);
+  StepEnergy e;
+  // E_n as in level flight with the climbing flight's flow through the disk: the arc at its own
+  // thrust and bank (beta of the horizontal turn), the jump with sin(beta) = 1 at straight thrust.
+  const double m = vehicle_.mass;
+  const double ev_arc = m * speed * speed * arc.flow * std::sin(bank(speed, curvature));
+  const double ev_jump = m * speed * speed * straight.flow;
+  e.turning =
+      ev_arc * std::fabs(curvature) * length / speed + ev_jump * std::fabs(heading_jump) / speed;
+  e.flight =
+      climbStepFlight(vehicle_, speed, length, heading_jump, climb_rate, arc.power, straight.power);
   return e;
 }
 

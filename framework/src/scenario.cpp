@@ -257,6 +257,10 @@ class MapReader {
         return;
       }
       case ScenarioKeyType::Point:
+        if (!k.zKey.empty()) {
+          readPointWithZ(k, node, sc, index);
+          return;
+        }
         *std::get<Vec2*>(field) = toVector<2>(node, path(key), file_, "[x, y]", lowerBound(k));
         return;
       case ScenarioKeyType::Vector3:
@@ -268,6 +272,27 @@ class MapReader {
       case ScenarioKeyType::List:
         return;
     }
+  }
+
+  /// A point of `k` given [x, y], or [x, y, z] with its z into the sibling key k.zKey (which the
+  /// file must not give as well).
+  void readPointWithZ(const ScenarioKeySpec& k, const YAML::Node& node, Scenario& sc,
+                      std::size_t index) const {
+    const std::string key = k.name();
+    if (!node.IsSequence() || (node.size() != 2 && node.size() != 3))
+      fail(key, "expected [x, y] or [x, y, z], got " + detail::describe(node));
+    Vec2 xy;
+    for (int i = 0; i < 2; ++i)
+      xy[i] = toNumber(node[i], childPath(path(key), std::size_t(i)), file_, lowerBound(k));
+    if (k.field) *std::get<Vec2*>(k.field(sc, index)) = xy;
+    if (node.size() == 2) return;
+    if (has(k.zKey)) {
+      fail(key, "expected [x, y] with " + k.zKey + " given (the z once: as " + k.zKey +
+                    " or as [x, y, z]), got " + detail::describe(node));
+    }
+    const ScenarioKeySpec& z = declared(childPath(k.parent(), k.zKey));
+    *std::get<double*>(z.field(sc, index)) =
+        toNumber(node[2], childPath(path(key), std::size_t(2)), file_, lowerBound(z));
   }
 
   /// Every declared key of level `level` in declaration order, except those in `skip`; `after`
@@ -331,9 +356,36 @@ void readObstacle(const YAML::Node& node, const std::string& path, const std::st
     r.fail("",
            "expected velocity: [vx, vy] or speed: with heading_deg: (the motion of the obstacle)");
   }
+  // 3-D: the body's shape (a cylinder needs its height) and the vertical motion.
+  if (r.has("shape")) {
+    const YAML::Node shape = r.at("shape");
+    const std::vector<std::string>& shapes = declared("obstacles[i].shape").choices;
+    if (!shape.IsScalar() || std::find(shapes.begin(), shapes.end(), shape.Scalar()) == shapes.end())
+      r.fail("shape", notOneOf(shape, shapes));
+    o.shape = shape.Scalar() == "cylinder" ? ObstacleSpec::Shape::Cylinder
+                                           : ObstacleSpec::Shape::Sphere;
+  }
+  if (o.shape == ObstacleSpec::Shape::Cylinder && !r.has("height"))
+    r.fail("height", "missing: a cylinder needs its height (m, > 0)");
+  if (o.shape != ObstacleSpec::Shape::Cylinder && r.has("height"))
+    r.fail("height", "expected shape: cylinder for a height (shape is sphere)");
+  r.read(declared("obstacles[i].height"), sc, i);
+  r.read(declared("obstacles[i].altitude"), sc, i);
+  r.read(declared("obstacles[i].climb_rate"), sc, i);
   if (velocityForm) {
-    const Vec2 v = toVector<2>(r.at("velocity"), r.path("velocity"), file, "[x, y]",
-                               lowerBound(declared("obstacles[i].velocity")));
+    const ScenarioKeySpec& velocity = declared("obstacles[i].velocity");
+    const YAML::Node given = r.at("velocity");
+    const bool withZ = given.IsSequence() && given.size() == 3;
+    if (withZ && r.has("climb_rate")) {
+      r.fail("velocity", "expected [vx, vy] with climb_rate given (the vertical speed once), got " +
+                             detail::describe(given));
+    }
+    const Vec2 v = withZ ? Vec2(toVector<3>(given, r.path("velocity"), file, "[vx, vy, vz]",
+                                            lowerBound(velocity))
+                                    .head<2>())
+                         : toVector<2>(given, r.path("velocity"), file, "[x, y]",
+                                       lowerBound(velocity));
+    if (withZ) o.climb_rate = given[2].as<double>();
     o.speed = v.norm();
     o.heading = o.speed > 0.0 ? std::atan2(v.y(), v.x()) : 0.0;
     return;
@@ -396,9 +448,20 @@ void readSwarm(const MapReader& r, Scenario& sc) {
     // The positions' range (declared without a range: the schema's range is one number's).
     const Bound bound{-kMaxScenarioPosition, false, kMaxScenarioPosition, false};
     s.members.clear();
+    s.member_altitudes.clear();
+    // All [x, y], or all [x, y, z] (3-D: each member's altitude).
+    const bool withZ = members[0].IsSequence() && members[0].size() == 3;
+    if (withZ && r.has("altitude"))
+      r.fail("altitude", "expected no swarm.altitude with members given as [x, y, z]");
     for (std::size_t i = 0; i < members.size(); ++i) {
-      s.members.push_back(
-          toVector<2>(members[i], childPath(r.path("members"), i), r.file(), "[x, y]", bound));
+      const std::string path = childPath(r.path("members"), i);
+      if (withZ) {
+        const Eigen::Vector3d p = toVector<3>(members[i], path, r.file(), "[x, y, z] (as member 0)", bound);
+        s.members.push_back(p.head<2>());
+        s.member_altitudes.push_back(p.z());
+      } else {
+        s.members.push_back(toVector<2>(members[i], path, r.file(), "[x, y]", bound));
+      }
     }
     if (r.has("count") && static_cast<std::size_t>(s.count) != s.members.size()) {
       r.fail("count", "expected the number of swarm.members (" + std::to_string(s.members.size()) +
@@ -409,6 +472,11 @@ void readSwarm(const MapReader& r, Scenario& sc) {
     s.center = Vec2::Zero();
     for (const Vec2& m : s.members) s.center += m;
     s.center /= static_cast<double>(s.members.size());
+    if (!s.member_altitudes.empty()) {
+      double sum = 0.0;
+      for (double z : s.member_altitudes) sum += z;
+      s.altitude = sum / static_cast<double>(s.member_altitudes.size());
+    }
     for (std::size_t j = 1; j < s.members.size(); ++j) {
       for (std::size_t i = 0; i < j; ++i) {
         const double gap = (s.members[j] - s.members[i]).norm();
@@ -464,6 +532,99 @@ void placeInterceptors(Scenario& sc, const std::string& file) {
     }
     o.position = centre + closing.normalized() * o.intercept_distance;
   }
+}
+
+// The first key of the file, in the schema's order, that only a 3-D scenario has (a 3-D key, or a
+// point given with its z), as a path with list indices ("obstacles[1].altitude"); "" when none.
+// Read after the file's structure was checked (every section a map, every list a list of maps).
+std::string firstThreeDKey(const YAML::Node& root) {
+  if (!root.IsMap()) return "";
+  auto givesZ = [](const ScenarioKeySpec& k, const YAML::Node& n) {
+    if (!n.IsDefined() || n.IsNull()) return false;
+    if (k.threeD) return true;
+    if (k.zKey.empty() || !n.IsSequence() || n.size() == 0) return false;
+    if (k.type == ScenarioKeyType::PointList) return n[0].IsSequence() && n[0].size() == 3;
+    return n.size() == 3;
+  };
+  for (const ScenarioKeySpec& k : scenarioSchema()) {
+    if (!k.threeD && k.zKey.empty()) continue;
+    const std::string parent = k.parent(), name = k.name();
+    const auto bracket = parent.find("[i]");
+    if (bracket != std::string::npos) {
+      const std::string list = parent.substr(0, bracket);
+      const YAML::Node entries = root[list];
+      if (!entries.IsDefined() || !entries.IsSequence()) continue;
+      for (std::size_t j = 0; j < entries.size(); ++j) {
+        const YAML::Node entry = entries[j];
+        if (entry.IsMap() && givesZ(k, entry[name]))
+          return childPath(childPath(list, j), name);
+      }
+      continue;
+    }
+    if (parent.empty()) {
+      if (givesZ(k, root[name])) return name;
+      continue;
+    }
+    const YAML::Node section = root[parent];
+    if (section.IsDefined() && section.IsMap() && givesZ(k, section[name])) return k.path;
+  }
+  return "";
+}
+
+// The dimensions (given, or 3 when a 3-D key is), the 3-D defaults that depend on other keys,
+// and the altitude band's rules.
+void finishAltitudes(const YAML::Node& root, Scenario& sc, const std::string& file) {
+  const std::string threeDKey = firstThreeDKey(root);
+  const bool given = root.IsMap() && root["dimensions"].IsDefined();
+  if (given && sc.dimensions == 2 && !threeDKey.empty())
+    throw InputError(file, threeDKey, "only in a 3-D scenario: expected dimensions: 3 (it is 2)");
+  if (!given) sc.dimensions = threeDKey.empty() ? 2 : 3;
+  SwarmSpec& s = sc.swarm;
+  if (!sc.threeD()) {
+    // The plane z = 0 (nothing reads these in 2-D; they say where the bodies are).
+    s.destination_altitude = 0.0;
+    for (ObstacleSpec& o : sc.obstacles) o.altitude = 0.0;
+    sc.safety.d_obs_vertical = sc.safety.d_obs;
+    return;
+  }
+  // The tracks are in the plane: 3-D flights take perfect, shared sensing for now.
+  if (!sc.perfectSensing()) {
+    const std::pair<const char*, bool> imperfect[] = {
+        {"sensing.range_noise", sc.sensing.range_noise != 0.0},
+        {"sensing.bearing_noise_deg", sc.sensing.bearing_noise != 0.0},
+        {"sensing.dropout", sc.sensing.dropout != 0.0},
+        {"communication.loss", sc.communication.loss != 0.0},
+        {"communication.latency", sc.communication.latency != 0.0}};
+    for (const auto& [key, set] : imperfect)
+      if (set)
+        throw InputError(file, key,
+                         "expected 0 in a 3-D scenario (its sensing is perfect and shared for "
+                         "now: the tracks are in the plane)");
+  }
+  if (std::isnan(s.destination_altitude)) s.destination_altitude = s.altitude;
+  for (ObstacleSpec& o : sc.obstacles)
+    if (std::isnan(o.altitude)) o.altitude = s.altitude;
+  if (std::isnan(sc.safety.d_obs_vertical)) sc.safety.d_obs_vertical = sc.safety.d_obs;
+  const AltitudeSpec& band = sc.altitude;
+  if (!(band.ceiling > band.floor)) {
+    throw InputError(file, "altitude.ceiling",
+                     "expected a ceiling above altitude.floor (" + formatNumber(band.floor) +
+                         " m), got " + formatNumber(band.ceiling));
+  }
+  auto inBand = [&](double z, const std::string& key, const char* what) {
+    if (z >= band.floor && z <= band.ceiling) return;
+    throw InputError(file, key,
+                     std::string("expected ") + what + " within the altitude band [" +
+                         formatNumber(band.floor) + ", " + formatNumber(band.ceiling) +
+                         "] m, got " + formatNumber(z));
+  };
+  if (s.member_altitudes.empty()) {
+    inBand(s.altitude, "swarm.altitude", "the swarm's altitude");
+  } else {
+    for (std::size_t i = 0; i < s.member_altitudes.size(); ++i)
+      inBand(s.member_altitudes[i], childPath("swarm.members", i), "every member's altitude");
+  }
+  inBand(s.destination_altitude, "swarm.destination_altitude", "the destination's altitude");
 }
 
 // The sections in the order they are read (guidance before swarm: the swarm's destination is
@@ -524,6 +685,8 @@ Scenario buildScenario(const YAML::Node& root, const std::string& file) {
   }
 
   MapReader(top.at("safety"), "safety", file, levelKeys("safety")).readAll("safety", sc, 0);
+  MapReader(top.at("altitude"), "altitude", file, levelKeys("altitude")).readAll("altitude", sc, 0);
+  finishAltitudes(root, sc, file);
   placeInterceptors(sc, file);
   return sc;
 }
@@ -579,6 +742,14 @@ std::vector<Vec2> Scenario::initialPositions() const {
     positions.push_back(swarm.center + swarm.radius * Vec2(std::cos(angle), std::sin(angle)));
   }
   return positions;
+}
+
+std::vector<double> Scenario::initialAltitudes() const {
+  const std::size_t n = swarm.formation == "members" ? swarm.members.size()
+                                                     : std::size_t(std::max(swarm.count, 1));
+  if (!threeD()) return std::vector<double>(n, 0.0);
+  if (!swarm.member_altitudes.empty()) return swarm.member_altitudes;
+  return std::vector<double>(n, swarm.altitude);
 }
 
 bool Scenario::perfectSensing() const {

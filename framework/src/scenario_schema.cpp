@@ -114,6 +114,15 @@ ScenarioKeySpec onlyWith(ScenarioKeySpec k, std::string sibling, std::vector<std
   k.onlyValues = std::move(values);
   return k;
 }
+// A point that may carry its z (`sibling`, a 3-D key) as a third element.
+ScenarioKeySpec withZ(ScenarioKeySpec k, std::string sibling) {
+  k.zKey = std::move(sibling);
+  return k;
+}
+ScenarioKeySpec threeD(ScenarioKeySpec k) {
+  k.threeD = true;
+  return k;
+}
 
 std::vector<std::string> vehicleNames() {
   std::vector<std::string> names;
@@ -134,6 +143,7 @@ std::vector<ScenarioKeySpec> declare() {
   using C = CommunicationSpec;
   using F = SafetySpec;
   using G = GuidanceSpec;
+  using A = AltitudeSpec;
   const std::vector<std::string> box{"box"}, round{"cylinder", "sphere"}, cylinder{"cylinder"};
   return {
       withDefaultText(key("name", Type::Text, top<&S::name>, {}, kAny, "",
@@ -144,6 +154,10 @@ std::vector<ScenarioKeySpec> declare() {
       withRule(key("max_time", Type::Number, top<&S::max_time>, 120.0, kDuration, "s",
                    "the flight ends here if the goal was not reached"),
                "> time_step, at most 10^7 time steps"),
+      withDefaultText(
+          key("dimensions", Type::Integer, top<&S::dimensions>, {}, Range{2, false, 3, false}, "",
+              "2: the plane z = 0, as the paper flies; 3: altitudes too (the keys marked 3-D)"),
+          "2; 3 when any 3-D key or a z component is given"),
 
       section("swarm", Type::Section, "the swarm and its initial formation"),
       withRule(key("swarm.count", Type::Integer, in<&S::swarm, &W::count>, 5,
@@ -155,34 +169,66 @@ std::vector<ScenarioKeySpec> declare() {
                             kNonNegative, "m", "tau, the circle's radius"),
                         "formation", {"circle"}),
                "neighbours at least 2 uav_radius apart; at most 1e+07 (the positions' range)"),
-      onlyWith(key("swarm.center", Type::Point, in<&S::swarm, &W::center>, Vec2(0, 0), kPosition, "m",
-                   "the initial swarm centre (with formation: members, the members' centroid)"),
-               "formation", {"circle"}),
+      withZ(onlyWith(key("swarm.center", Type::Point, in<&S::swarm, &W::center>, Vec2(0, 0),
+                         kPosition, "m",
+                         "the initial swarm centre (with formation: members, the members' "
+                         "centroid)"),
+                     "formation", {"circle"}),
+            "altitude"),
+      withRule(threeD(key("swarm.altitude", Type::Number, in<&S::swarm, &W::altitude>, 0.0,
+                          kPosition, "m",
+                          "3-D: every member's initial altitude (with members given [x, y, z]: "
+                          "their mean)")),
+               "within the altitude band; or as swarm.center's z; not with members given "
+               "[x, y, z]"),
       key("swarm.heading_deg", Type::Angle, in<&S::swarm, &W::heading>, 0.0, kAny, "deg",
           "every member's initial heading"),
       key("swarm.speed", Type::Number, in<&S::swarm, &W::speed>, 10.0, kSpeed, "m/s",
           "v_s, the cruise speed"),
-      withRule(key("swarm.destination", Type::Point, in<&S::swarm, &W::destination>, Vec2(400, 0),
-                   kPosition, "m", "the destination of the swarm centre"),
-               "farther than guidance.goal_tolerance from the swarm centre"),
+      withZ(withRule(key("swarm.destination", Type::Point, in<&S::swarm, &W::destination>,
+                         Vec2(400, 0), kPosition, "m", "the destination of the swarm centre"),
+                     "farther than guidance.goal_tolerance from the swarm centre (horizontally)"),
+            "destination_altitude"),
+      withDefaultText(
+          withRule(threeD(key("swarm.destination_altitude", Type::Number,
+                              in<&S::swarm, &W::destination_altitude>, {}, kPosition, "m",
+                              "3-D: the destination's altitude")),
+                   "within the altitude band; or as swarm.destination's z"),
+          "swarm.altitude (the centroid's with members)"),
       key("swarm.uav_radius", Type::Number, in<&S::swarm, &W::uav_radius>, 0.3, kSize, "m",
           "a member's body radius (collision checking)"),
       choice("swarm.vehicle", in<&S::swarm, &W::vehicle>, std::string("quad_industrial"),
              vehicleNames(), "the energy model's preset"),
-      withRule(onlyWith(key("swarm.members", Type::PointList, in<&S::swarm, &W::members>,
-                            std::vector<Vec2>{}, kAny, "m", "explicit initial positions"),
-                        "formation", {"members"}),
-               "1..1000 members, at least 2 uav_radius apart, each coordinate in [-1e+07, 1e+07]"),
+      withZ(withRule(onlyWith(key("swarm.members", Type::PointList, in<&S::swarm, &W::members>,
+                                  std::vector<Vec2>{}, kAny, "m", "explicit initial positions"),
+                              "formation", {"members"}),
+                     "1..1000 members, at least 2 uav_radius apart, each coordinate in "
+                     "[-1e+07, 1e+07]; all [x, y] or all [x, y, z] (3-D, within the altitude "
+                     "band)"),
+            "altitude"),
+
+      threeD(section("altitude", Type::Section,
+                     "3-D: the band of altitudes the members' centres must keep to")),
+      threeD(key("altitude.floor", Type::Number, in<&S::altitude, &A::floor>, 0.0, kPosition, "m",
+                 "the lowest altitude (the ground: 0)")),
+      withDefaultText(withRule(threeD(key("altitude.ceiling", Type::Number,
+                                          in<&S::altitude, &A::ceiling>, {}, kPosition, "m",
+                                          "the highest altitude")),
+                               "> altitude.floor"),
+                      "none"),
 
       withRule(section("obstacles", Type::List, "dynamic obstacles, point-like with a body radius"),
                "at most 10000 entries"),
-      withRule(key("obstacles[i].position", Type::Point, entry<&S::obstacles, &O::position>,
-                   Vec2(0, 0), kPosition, "m", "the start"),
-               "not with intercept_distance"),
-      withDefaultText(withRule(key("obstacles[i].velocity", Type::Point, nullptr, {}, kVelocity, "m/s",
-                                   "[vx, vy], instead of `speed` and `heading_deg`"),
-                               "either velocity or speed with heading_deg"),
-                      "none"),
+      withZ(withRule(key("obstacles[i].position", Type::Point, entry<&S::obstacles, &O::position>,
+                         Vec2(0, 0), kPosition, "m", "the start"),
+                     "not with intercept_distance"),
+            "altitude"),
+      withZ(withDefaultText(withRule(key("obstacles[i].velocity", Type::Point, nullptr, {},
+                                         kVelocity, "m/s",
+                                         "[vx, vy], instead of `speed` and `heading_deg`"),
+                                     "either velocity or speed with heading_deg"),
+                            "none"),
+            "climb_rate"),
       withDefaultText(
           withRule(key("obstacles[i].speed", Type::Number, entry<&S::obstacles, &O::speed>, {},
                        kSpeedOrZero, "m/s", "the speed along `heading_deg`"),
@@ -203,14 +249,37 @@ std::vector<ScenarioKeySpec> declare() {
                        "straight path when the centre gets there"),
                    "not with position"),
           "none (position)"),
+      withDefaultText(withRule(threeD(key("obstacles[i].altitude", Type::Number,
+                                          entry<&S::obstacles, &O::altitude>, {}, kPosition, "m",
+                                          "3-D: the body centre's altitude at the start")),
+                               "or as position's z"),
+                      "the swarm's altitude"),
+      withRule(threeD(key("obstacles[i].climb_rate", Type::Number,
+                          entry<&S::obstacles, &O::climb_rate>, 0.0, kVelocity, "m/s",
+                          "3-D: the vertical speed (positive up)")),
+               "or as velocity's z"),
+      threeD(choice("obstacles[i].shape", nullptr, std::string("sphere"), {"sphere", "cylinder"},
+                    "3-D: the body, a sphere of `radius` or a vertical cylinder of it")),
+      withDefaultText(
+          onlyWith(threeD(key("obstacles[i].height", Type::Number,
+                              entry<&S::obstacles, &O::height>, {}, kSize, "m",
+                              "3-D: the cylinder's height, centred on its altitude")),
+                   "shape", cylinder),
+          "required"),
 
       withRule(section("static_obstacles", Type::List, "buildings in the FCL world"),
                "at most 10000 entries"),
       withDefaultText(choice("static_obstacles[i].type", nullptr, {}, {"box", "cylinder", "sphere"},
                              "the shape"),
                       "required"),
-      key("static_obstacles[i].center", Type::Point, entry<&S::static_obstacles, &B::center>,
-          Vec2(0, 0), kPosition, "m", "the footprint's centre"),
+      withZ(key("static_obstacles[i].center", Type::Point, entry<&S::static_obstacles, &B::center>,
+                Vec2(0, 0), kPosition, "m", "the footprint's centre"),
+            "altitude"),
+      withRule(threeD(key("static_obstacles[i].altitude", Type::Number,
+                          entry<&S::static_obstacles, &B::altitude>, 0.0, kPosition, "m",
+                          "3-D: the altitude of a box's or a cylinder's base, of a sphere's "
+                          "centre (2-D scenarios centre every building on z = 0)")),
+               "or as center's z"),
       onlyWith(key("static_obstacles[i].size", Type::Vector3, entry<&S::static_obstacles, &B::size>,
                    Eigen::Vector3d(1, 1, 1), kSize, "m", "a box's edge lengths (x, y, z)"),
                "type", box),
@@ -266,6 +335,11 @@ std::vector<ScenarioKeySpec> declare() {
           "D_obs, to obstacles, surface to surface"),
       key("safety.d_v2v", Type::Number, in<&S::safety, &F::d_v2v>, 0.5, kDistanceOrZero, "m",
           "D_v2v, between members, surface to surface"),
+      withDefaultText(threeD(key("safety.d_obs_vertical", Type::Number,
+                                 in<&S::safety, &F::d_obs_vertical>, {}, kDistance, "m",
+                                 "3-D: the safeguard's vertical extent around an obstacle (a "
+                                 "vertical offset counts d_obs / this times its metres)")),
+                      "safety.d_obs"),
 
       section("guidance", Type::Section, "the shared NOMINAL guidance (docs/e2coop.md)"),
       key("guidance.lookahead", Type::Number, in<&S::guidance, &G::lookahead>, 20.0, kDistance, "m",
@@ -286,6 +360,10 @@ std::vector<ScenarioKeySpec> declare() {
           3.0, kDurationOrZero, "s", "how far ahead the guidance looks for crowding"),
       key("guidance.separation_gain", Type::Number, in<&S::guidance, &G::separation_gain>, 1.0,
           kGain, "", "weight of the crowding cost; 0 turns the separation off"),
+      threeD(key("guidance.altitude_gain", Type::Number, in<&S::guidance, &G::altitude_gain>, 0.5,
+                 kGain, "1/s",
+                 "3-D: a member's altitude error to its slot, turned into a climb rate (within "
+                 "the vehicle's limits)")),
 
       section("communication", Type::Section, "the members' broadcasts of state and measurements"),
       key("communication.loss", Type::Probability, in<&S::communication, &C::loss>, 0.0,
@@ -365,11 +443,11 @@ std::string scenarioKeyTypeText(const ScenarioKeySpec& k) {
     case Type::Probability:
       return "probability";
     case Type::Point:
-      return "[x, y]";
+      return k.zKey.empty() ? "[x, y]" : "[x, y] or [x, y, z]";
     case Type::Vector3:
       return "[x, y, z]";
     case Type::PointList:
-      return "list of [x, y]";
+      return k.zKey.empty() ? "list of [x, y]" : "list of [x, y] or [x, y, z]";
     case Type::Section:
       return "map";
     case Type::List:
@@ -402,6 +480,8 @@ std::string scenarioKeyValidText(const ScenarioKeySpec& k) {
   if (!k.rule.empty()) parts.push_back(k.rule);
   if (!k.onlyKey.empty())
     parts.push_back("only with " + k.onlyKey + ": " + joinList(k.onlyValues, ", "));
+  if (!k.zKey.empty()) parts.push_back("z: " + k.zKey + " (3-D)");
+  if (k.threeD) parts.push_back("3-D");
   return joinList(parts, "; ");
 }
 

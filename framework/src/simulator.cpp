@@ -42,6 +42,33 @@ bool feasible(const Arc& arc, const UavState& member, const Scenario& s) {
          arc.length >= 0.0 && arc.length <= max_length * (1.0 + 1e-9);
 }
 
+/// Centre to centre, in 3-D (in 2-D every altitude is 0, and this is the plane's distance to the
+/// bit: the norm is the square root of the squared norm, and adding 0 changes nothing).
+double distance3(const Vec2& a, double za, const Vec2& b, double zb) {
+  const double dz = za - zb;
+  return std::sqrt((a - b).squaredNorm() + dz * dz);
+}
+
+/// 3-D: `rate` (m/s, positive up) as the vehicle can fly it this step: within its climb and
+/// descent rates, within its vertical acceleration of the rate `member` holds, and never beyond
+/// the altitude band at the step's end (the band wins over the acceleration).
+double limitClimbRate(double rate, const UavState& member, const Scenario& s,
+                      const VehicleParams& v) {
+  const double dt = s.time_step;
+  rate = std::clamp(rate, -v.max_descent_rate, v.max_climb_rate);
+  const double change = v.max_vertical_accel * dt;
+  rate = std::clamp(rate, member.climb_rate - change, member.climb_rate + change);
+  const double down = (s.altitude.floor - member.altitude) / dt;
+  const double up = (s.altitude.ceiling - member.altitude) / dt;
+  return std::clamp(rate, std::min(down, 0.0), std::max(up, 0.0));
+}
+
+/// 3-D: `arc` climbing at `rate` m/s over the step (no climb on an arc of no length).
+Arc withClimbRate(Arc arc, double rate, double dt) {
+  arc.climb = arc.length > 0.0 ? rate * dt / arc.length : 0.0;
+  return arc;
+}
+
 /// The closest approach of r(s) = r0 + s dr over s in [0, 1]: where (s) and r there.
 struct Approach {
   double s;
@@ -79,6 +106,86 @@ Pass sweptPair(const std::vector<Vec2>& a, const std::vector<Vec2>& b, double ra
       out.violation = (double(m) + entry(r0, dr, radii + safeguard, c.s)) / pieces;
     if (out.contact == kInfinity && d < radii)
       out.contact = (double(m) + entry(r0, dr, radii, c.s)) / pieces;
+  }
+  return out;
+}
+
+/// 3-D: sweptPair for a member (a sphere of radius r_member about the centres a) and an obstacle
+/// about the centres b: a sphere of radius r_body (half_height 0), or a vertical cylinder of it,
+/// half_height above and below its centre. Vertical offsets count `z_scale` times (the
+/// safeguard's shape, d_obs / d_obs_vertical; 1 for true distances). For a sphere this is
+/// sweptPair's closed form in 3-D. For a cylinder, the distance from a point moving linearly to
+/// the (scaled) cylinder is a convex function of time (a convex body), so on each chord its least
+/// value is found by golden-section search, and the first moment below a threshold, on the
+/// decreasing side before it, by bisection (both to about 1e-9 of the chord).
+Pass sweptPair3(const std::vector<Vec3>& a, const std::vector<Vec3>& b, double half_height,
+                double r_body, double r_member, double safeguard, double z_scale) {
+  Pass out;
+  const double pieces = double(a.size() - 1);
+  const Vec3 scale(1.0, 1.0, z_scale);
+  if (half_height <= 0.0) {
+    const double radii = r_body + r_member;
+    for (std::size_t m = 0; m + 1 < a.size(); ++m) {
+      const Vec3 r0 = (a[m] - b[m]).cwiseProduct(scale);
+      const Vec3 dr = (a[m + 1] - b[m + 1]).cwiseProduct(scale) - r0;
+      const double dd = dr.squaredNorm();
+      const double s = dd > 0.0 ? std::clamp(-r0.dot(dr) / dd, 0.0, 1.0) : 0.0;
+      const double d = (r0 + s * dr).norm();
+      auto enter = [&](double threshold) {
+        const double c = r0.squaredNorm() - threshold * threshold;
+        if (c < 0.0) return 0.0;
+        const double q = r0.dot(dr);
+        return std::clamp((-q - std::sqrt(std::max(q * q - dd * c, 0.0))) / dd, 0.0, s);
+      };
+      out.surface = std::min(out.surface, d - radii);
+      if (out.violation == kInfinity && d < radii + safeguard)
+        out.violation = (double(m) + enter(radii + safeguard)) / pieces;
+      if (out.contact == kInfinity && d < radii)
+        out.contact = (double(m) + enter(radii)) / pieces;
+    }
+    return out;
+  }
+  // The member's centre against the cylinder grown by nothing: its surface distance.
+  auto surface = [&](const Vec3& r) {
+    const double h = std::max(0.0, std::hypot(r.x(), r.y()) - r_body);
+    const double v = std::max(0.0, std::abs(r.z()) - half_height) * z_scale;
+    return std::sqrt(h * h + v * v) - r_member;
+  };
+  constexpr int kIterations = 45;  // golden section: 0.618^45, about 4e-10 of the chord
+  const double golden = 0.5 * (std::sqrt(5.0) - 1.0);
+  for (std::size_t m = 0; m + 1 < a.size(); ++m) {
+    const Vec3 r0 = a[m] - b[m], dr = (a[m + 1] - b[m + 1]) - r0;
+    auto at = [&](double f) { return surface(r0 + f * dr); };
+    double lo = 0.0, hi = 1.0;
+    double x1 = hi - golden * (hi - lo), x2 = lo + golden * (hi - lo);
+    double f1 = at(x1), f2 = at(x2);
+    for (int k = 0; k < kIterations; ++k) {
+      if (f1 <= f2) {
+        hi = x2, x2 = x1, f2 = f1;
+        x1 = hi - golden * (hi - lo), f1 = at(x1);
+      } else {
+        lo = x1, x1 = x2, f1 = f2;
+        x2 = lo + golden * (hi - lo), f2 = at(x2);
+      }
+    }
+    // The least of the search's last point and the chord's ends (a minimum at an end).
+    double s_min = 0.5 * (lo + hi), d_min = at(s_min);
+    for (double f : {0.0, 1.0})
+      if (const double d = at(f); d < d_min) s_min = f, d_min = d;
+    auto enter = [&](double threshold) {
+      // The first f in [0, s_min] with at(f) < threshold (at(s_min) is): decreasing there.
+      if (at(0.0) < threshold) return 0.0;
+      double l = 0.0, h = s_min;
+      for (int k = 0; k < kIterations; ++k) {
+        const double mid = 0.5 * (l + h);
+        (at(mid) < threshold ? h : l) = mid;
+      }
+      return h;
+    };
+    out.surface = std::min(out.surface, d_min);
+    if (out.violation == kInfinity && d_min < safeguard)
+      out.violation = (double(m) + enter(safeguard)) / pieces;
+    if (out.contact == kInfinity && d_min < 0.0) out.contact = (double(m) + enter(0.0)) / pieces;
   }
   return out;
 }
@@ -572,7 +679,7 @@ class Simulator::Recorder {
       }
     }
     for (std::size_t j = 0; j < obstacles.size(); ++j) {
-      const ObstacleSample sample{t, int(j), obstacles[j].position};
+      const ObstacleSample sample{t, int(j), obstacles[j].position, obstacles[j].altitude};
       if (sink_) {
         sink_->obstacle(sample);
       } else {
@@ -623,8 +730,12 @@ class Simulator::Recorder {
   /// `feasible[i][j]`: whether member i could hold d_obs from obstacle j when their encounter
   /// started (1), could not (0), or the encounter has not started (-1: counted as not feasible);
   /// `joint[i][j]` the same by the joint criterion.
-  void sweep(double t0, const std::vector<Arc>& arcs, const std::vector<ObstacleState>& obstacles,
-             const World& world, const std::vector<std::vector<signed char>>& feasible,
+  /// 3-D: `altitudes` are the members' at t0 (each climbs its arc's climb per metre); distances
+  /// are in 3-D, a cylinder obstacle's from its surface, and the obstacles' safeguard counts
+  /// vertical offsets d_obs / d_obs_vertical times (sweptPair3).
+  void sweep(double t0, const std::vector<Arc>& arcs, const std::vector<double>& altitudes,
+             const std::vector<ObstacleState>& obstacles, const World& world,
+             const std::vector<std::vector<signed char>>& feasible,
              const std::vector<std::vector<signed char>>& joint) {
     const double dt = scenario_.time_step, r_uav = scenario_.swarm.uav_radius;
     const double d_obs = scenario_.safety.d_obs, d_v2v = scenario_.safety.d_v2v;
@@ -645,12 +756,41 @@ class Simulator::Recorder {
                              : Vec2(obstacles[b - n].position + obstacles[b - n].velocity * (f * dt));
       }
     }
+    const bool three_d = scenario_.threeD();
+    if (three_d) {
+      paths3_.resize(paths_.size());
+      for (std::size_t b = 0; b < paths_.size(); ++b) {
+        paths3_[b].resize(k_chords + 1);
+        for (std::size_t m = 0; m <= k_chords; ++m) {
+          const double f = double(m) / double(k_chords);
+          const double z = b < n ? altitudes[b] + arcs[b].climb * arcs[b].length * f
+                                 : obstacles[b - n].altitude + obstacles[b - n].climb_rate * (f * dt);
+          paths3_[b][m] = Vec3(paths_[b][m].x(), paths_[b][m].y(), z);
+        }
+      }
+    }
+    const double d_obs_v = scenario_.safety.d_obs_vertical;
+    const double z_scale = three_d && d_obs > 0.0 && d_obs_v > 0.0 ? d_obs / d_obs_v : 1.0;
+    auto obstaclePass = [&](std::size_t i, std::size_t j) {
+      const double r_obs = obstacles[j].radius;
+      if (!three_d) return sweptPair(paths_[i], paths_[n + j], r_uav + r_obs, d_obs);
+      const double half = 0.5 * obstacles[j].height;
+      Pass p = sweptPair3(paths3_[i], paths3_[n + j], half, r_obs, r_uav, d_obs, 1.0);
+      if (z_scale != 1.0)
+        p.violation =
+            sweptPair3(paths3_[i], paths3_[n + j], half, r_obs, r_uav, d_obs, z_scale).violation;
+      return p;
+    };
+    auto memberPass = [&](std::size_t i, std::size_t k) {
+      if (!three_d) return sweptPair(paths_[i], paths_[k], 2.0 * r_uav, d_v2v);
+      return sweptPair3(paths3_[i], paths3_[k], 0.0, r_uav, r_uav, d_v2v, 1.0);
+    };
     std::vector<bool> obs_violation(n, false), uav_violation(n, false), collided(n, false);
     std::vector<bool> feasible_violation(n, false), joint_violation(n, false);
     for (std::size_t i = 0; i < n; ++i) {
       UavMetrics& u = uavs_[i];
       for (std::size_t j = 0; j < obstacles.size(); ++j) {
-        const Pass p = sweptPair(paths_[i], paths_[n + j], r_uav + obstacles[j].radius, d_obs);
+        const Pass p = obstaclePass(i, j);
         u.min_obstacle_distance = std::min(u.min_obstacle_distance, p.surface);
         if (feasible[i][j] == 0) closest_[i][j] = std::min(closest_[i][j], p.surface);
         if (p.violation < kInfinity) {
@@ -673,7 +813,7 @@ class Simulator::Recorder {
         }
       }
       for (std::size_t k = i + 1; k < n; ++k) {
-        const Pass p = sweptPair(paths_[i], paths_[k], 2.0 * r_uav, d_v2v);
+        const Pass p = memberPass(i, k);
         u.min_uav_distance = std::min(u.min_uav_distance, p.surface);
         uavs_[k].min_uav_distance = std::min(uavs_[k].min_uav_distance, p.surface);
         if (p.violation < kInfinity) {
@@ -688,7 +828,8 @@ class Simulator::Recorder {
         }
       }
       if (world.hasStaticObstacles()) {
-        const World::SweptClearance swept = world.sweptClearance(arcs[i], r_uav, u.min_static_distance);
+        const World::SweptClearance swept =
+            world.sweptClearance(arcs[i], r_uav, u.min_static_distance, three_d ? altitudes[i] : 0.0);
         u.min_static_distance = std::min(u.min_static_distance, swept.surface);
         for (const auto& c : swept.contacts) {
           collided[i] = true;
@@ -771,6 +912,7 @@ class Simulator::Recorder {
   std::map<Key, SafetyEpisode> open_;
   std::vector<Key> touched_;
   std::vector<std::vector<Vec2>> paths_;  ///< sweep(): every body at the step's sample times
+  std::vector<std::vector<Vec3>> paths3_;  ///< the same with their altitudes (3-D)
   /// Per member and obstacle whose encounter could not hold d_obs: the closest approach since it
   /// started, surface to surface (kInfinity until swept).
   std::vector<std::vector<double>> closest_;
@@ -793,12 +935,17 @@ Simulator::Simulator(const Scenario& scenario, LocalPlanner& planner, std::uint6
       energy_(vehiclePreset(scenario.swarm.vehicle)),
       world_(scenario) {
   const auto positions = scenario.initialPositions();
+  const auto altitudes = scenario.initialAltitudes();
   const std::size_t n = positions.size();
   const double dt = scenario.time_step;
   for (std::size_t i = 0; i < n; ++i) {
     UavState m;
     m.id = int(i);
     m.position = positions[i];
+    m.altitude = altitudes[i];
+    // 3-D: the altitude the guidance holds it at, relative to the destination's.
+    altitude_targets_.push_back(scenario.swarm.destination_altitude +
+                                (altitudes[i] - scenario.swarm.altitude));
     m.heading = scenario.swarm.heading;
     m.speed = scenario.swarm.speed;
     members_.push_back(m);
@@ -808,7 +955,13 @@ Simulator::Simulator(const Scenario& scenario, LocalPlanner& planner, std::uint6
   }
   for (std::size_t j = 0; j < scenario.obstacles.size(); ++j) {
     const auto& o = scenario.obstacles[j];
-    obstacles_.push_back({int(j), o.position, o.velocity(), o.radius});
+    ObstacleState state{int(j), o.position, o.velocity(), o.radius};
+    if (scenario.threeD()) {
+      state.altitude = o.altitude;
+      state.climb_rate = o.climb_rate;
+      state.height = o.shape == ObstacleSpec::Shape::Cylinder ? o.height : 0.0;
+    }
+    obstacles_.push_back(state);
   }
   detected_.assign(obstacles_.size(), false);
   perceived_ = obstacles_;
@@ -855,7 +1008,8 @@ void Simulator::sense() {
     for (std::size_t j = 0; j < obstacles_.size(); ++j) {
       double nearest = kInfinity;
       for (const auto& m : members_)
-        nearest = std::min(nearest, (m.position - obstacles_[j].position).norm());
+        nearest = std::min(nearest, distance3(m.position, m.altitude, obstacles_[j].position,
+                                              obstacles_[j].altitude));
       detected_[j] = nearest <= rd;
     }
     return;
@@ -928,7 +1082,9 @@ void Simulator::updateThreats() {
     std::vector<bool> passed(members_.size());
     for (std::size_t i = 0; i < members_.size(); ++i) {
       const Vec2 rel = perceived_[j].position - members_[i].position;
-      const double d = rel.norm();
+      // (3-D: the distance in 3-D; the passing and closing below stay in the plane)
+      const double d = distance3(perceived_[j].position, perceived_[j].altitude,
+                                 members_[i].position, members_[i].altitude);
       triggered = triggered || d < da;
       const Vec2 closing = perceived_[j].velocity -
                            members_[i].speed * Vec2(std::cos(members_[i].heading),
@@ -1047,6 +1203,13 @@ bool Simulator::step() {
     const Vec2 target = slot + travel * ahead;
     view_.nominal[i] = nominalArc(members_[i], target, along, scenario_);
   }
+  // 3-D: the guidance climbs (or descends) each member toward its altitude, within the vehicle's
+  // limits; the separation below works in the plane.
+  std::vector<double> guided_climb(scenario_.threeD() ? n : 0, 0.0);
+  for (std::size_t i = 0; i < guided_climb.size(); ++i)
+    guided_climb[i] = limitClimbRate(
+        g.altitude_gain * (altitude_targets_[i] - members_[i].altitude), members_[i], scenario_,
+        energy_.vehicle());
   // Members returning to their slots may cross each other's way, or a building's: the guidance
   // steers them apart. Each expects the others to fly their plain guidance arc (avoiding members
   // their previous curvature) or the arc already chosen for them this step.
@@ -1106,6 +1269,9 @@ bool Simulator::step() {
   }
 
   // Phase 2: everyone moves.
+  std::vector<double> start_altitudes;
+  if (scenario_.threeD())
+    for (const UavState& m : members_) start_altitudes.push_back(m.altitude);
   for (std::size_t i = 0; i < n; ++i) {
     UavState& m = members_[i];
     const bool is_avoiding = modes_[i] == Mode::Avoiding;
@@ -1118,18 +1284,39 @@ bool Simulator::step() {
     }
     const double jump = wrapAngle(arc.heading - m.heading);
     const double speed = arc.length / dt;
+    // 3-D: the guidance's climb for a nominal member; the planner's for an avoiding one, as
+    // closely as the vehicle's vertical limits and the altitude band let it follow.
+    double climb_rate = 0.0;
+    if (scenario_.threeD()) {
+      climb_rate = is_avoiding ? limitClimbRate(rejected ? m.climb_rate : arc.climb * speed, m,
+                                                scenario_, energy_.vehicle())
+                               : guided_climb[i];
+      arc = withClimbRate(arc, climb_rate, dt);
+      if (arc.length == 0.0) climb_rate = 0.0;
+    }
     // Speeding up costs its kinetic energy on top of the steady power (braking recovers nothing).
-    StepEnergy energy = energy_.step(speed, arc.curvature, arc.length, jump);
+    StepEnergy energy = climb_rate == 0.0
+                            ? energy_.step(speed, arc.curvature, arc.length, jump)
+                            : energy_.step(speed, arc.curvature, arc.length, jump, climb_rate);
     energy.flight += energy_.speedChange(m.speed, speed);
     recorder_->motion(i, arc, jump, energy, is_avoiding, rejected);
     m.position = arcEnd(arc);
     m.heading = arcEndHeading(arc);
     m.speed = speed;
+    if (scenario_.threeD()) {
+      m.altitude += climb_rate * dt;
+      m.climb_rate = climb_rate;
+    }
     previous_arcs_[i] = arc;
   }
   // Safety over the step, from the state at its start: previous_arcs_ are the arcs just flown.
-  if (reference_energy_) recorder_->sweep(time_, previous_arcs_, obstacles_, world_, encounters_, joint_);
-  for (auto& o : obstacles_) o.position += o.velocity * dt;
+  if (reference_energy_)
+    recorder_->sweep(time_, previous_arcs_, start_altitudes, obstacles_, world_, encounters_,
+                     joint_);
+  for (auto& o : obstacles_) {
+    o.position += o.velocity * dt;
+    if (scenario_.threeD()) o.altitude += o.climb_rate * dt;
+  }
   time_ = double(++steps_) * dt;
 
   sense();
@@ -1137,8 +1324,7 @@ bool Simulator::step() {
   updateThreats();
   record();
 
-  const bool at_goal = (centroidOf(members_) - scenario_.swarm.destination).norm() <=
-                       scenario_.guidance.goal_tolerance;
+  const bool at_goal = distanceToGoal() <= scenario_.guidance.goal_tolerance;
   reached_goal_ = at_goal;
   finished_ = at_goal || time_ >= scenario_.max_time - 1e-9;
   return !finished_;
@@ -1183,7 +1369,12 @@ Flight Simulator::finish(const std::string& planner_name, const std::string& pla
 }
 
 double Simulator::distanceToGoal() const {
-  return (centroidOf(members_) - scenario_.swarm.destination).norm();
+  if (!scenario_.threeD()) return (centroidOf(members_) - scenario_.swarm.destination).norm();
+  double altitude = 0.0;
+  for (const UavState& m : members_) altitude += m.altitude;
+  altitude /= double(members_.size());
+  return distance3(centroidOf(members_), altitude, scenario_.swarm.destination,
+                   scenario_.swarm.destination_altitude);
 }
 
 double Simulator::turningEnergy() const { return recorder_->turningEnergy(); }

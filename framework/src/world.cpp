@@ -25,9 +25,9 @@ struct BodyTag {
   int index;
 };
 
-fcl::Transform3d placement(const Vec2& p, double yaw = 0.0) {
+fcl::Transform3d placement(const Vec2& p, double yaw = 0.0, double z = 0.0) {
   fcl::Transform3d tf = fcl::Transform3d::Identity();
-  tf.translation() = fcl::Vector3d(p.x(), p.y(), 0.0);
+  tf.translation() = fcl::Vector3d(p.x(), p.y(), z);
   tf.linear() = fcl::AngleAxisd(yaw, fcl::Vector3d::UnitZ()).toRotationMatrix();
   return tf;
 }
@@ -42,6 +42,44 @@ std::shared_ptr<fcl::CollisionGeometryd> staticGeometry(const StaticObstacleSpec
       return std::make_shared<fcl::Sphered>(s.radius);
   }
   throw std::logic_error("World: unsupported static obstacle shape");
+}
+
+/// 3-D: the height of the column a building's footprint stands for in the planners' queries
+/// (centred on z = 0, so that every altitude a flight reaches is inside it), m.
+constexpr double kFootprintHeight = 2e4;
+
+/// 3-D: the building as its footprint, a column through every altitude (a sphere's is a
+/// cylinder of its radius), for the queries of planners that plan in the plane.
+std::shared_ptr<fcl::CollisionGeometryd> footprintGeometry(const StaticObstacleSpec& s) {
+  switch (s.shape) {
+    case StaticObstacleSpec::Shape::Box:
+      return std::make_shared<fcl::Boxd>(s.size.x(), s.size.y(), kFootprintHeight);
+    case StaticObstacleSpec::Shape::Cylinder:
+    case StaticObstacleSpec::Shape::Sphere:
+      return std::make_shared<fcl::Cylinderd>(s.radius, kFootprintHeight);
+  }
+  throw std::logic_error("World: unsupported static obstacle shape");
+}
+
+/// The altitude of a building's centre: 3-D, from its base (a sphere: its centre); 2-D, the
+/// plane z = 0 through the middle of every building.
+double centreAltitude(const StaticObstacleSpec& s, bool three_d) {
+  if (!three_d) return 0.0;
+  switch (s.shape) {
+    case StaticObstacleSpec::Shape::Box:
+      return s.altitude + 0.5 * s.size.z();
+    case StaticObstacleSpec::Shape::Cylinder:
+      return s.altitude + 0.5 * s.height;
+    case StaticObstacleSpec::Shape::Sphere:
+      return s.altitude;
+  }
+  return s.altitude;
+}
+
+/// A dynamic obstacle's body: a sphere, or (3-D) a vertical cylinder of its height.
+std::shared_ptr<fcl::CollisionGeometryd> obstacleGeometry(double radius, double height) {
+  if (height > 0.0) return std::make_shared<fcl::Cylinderd>(radius, height);
+  return std::make_shared<fcl::Sphered>(radius);
 }
 
 struct ContactCollector {
@@ -92,6 +130,14 @@ std::unique_ptr<Object> probeAt(const Vec2& point, double radius) {
 
 struct World::Impl {
   std::vector<std::unique_ptr<Object>> members, obstacles, statics;
+  /// 3-D: the buildings' footprints (footprintGeometry) for staticClearance and nearbySurfaces;
+  /// empty in 2-D, where those queries take the buildings themselves.
+  std::vector<std::unique_ptr<Object>> footprints;
+  Manager footprint_manager;
+  const std::vector<std::unique_ptr<Object>>& queried() const {
+    return footprints.empty() ? statics : footprints;
+  }
+  Manager& queriedManager() { return footprints.empty() ? static_manager : footprint_manager; }
   std::vector<std::unique_ptr<BodyTag>> tags;
   Manager dynamic_manager, static_manager;
 
@@ -108,25 +154,35 @@ struct World::Impl {
 
 World::World(const Scenario& scenario) : impl_(std::make_unique<Impl>()) {
   const auto positions = scenario.initialPositions();
+  const auto altitudes = scenario.initialAltitudes();
+  const bool three_d = scenario.threeD();
   for (std::size_t i = 0; i < positions.size(); ++i) {
     auto* o = impl_->make(impl_->members, std::make_shared<fcl::Sphered>(scenario.swarm.uav_radius),
-                          Contact::Kind::Member, int(i), placement(positions[i]));
+                          Contact::Kind::Member, int(i), placement(positions[i], 0.0, altitudes[i]));
     impl_->dynamic_manager.registerObject(o);
   }
   for (std::size_t j = 0; j < scenario.obstacles.size(); ++j) {
     const auto& spec = scenario.obstacles[j];
-    auto* o = impl_->make(impl_->obstacles, std::make_shared<fcl::Sphered>(spec.radius),
-                          Contact::Kind::Obstacle, int(j), placement(spec.position));
+    const double height = spec.shape == ObstacleSpec::Shape::Cylinder ? spec.height : 0.0;
+    auto* o = impl_->make(impl_->obstacles, obstacleGeometry(spec.radius, height),
+                          Contact::Kind::Obstacle, int(j),
+                          placement(spec.position, 0.0, three_d ? spec.altitude : 0.0));
     impl_->dynamic_manager.registerObject(o);
   }
   for (std::size_t k = 0; k < scenario.static_obstacles.size(); ++k) {
     const auto& s = scenario.static_obstacles[k];
     auto* o = impl_->make(impl_->statics, staticGeometry(s), Contact::Kind::Static, int(k),
-                          placement(s.center, s.yaw));
+                          placement(s.center, s.yaw, centreAltitude(s, three_d)));
     impl_->static_manager.registerObject(o);
+    if (three_d) {
+      auto* f = impl_->make(impl_->footprints, footprintGeometry(s), Contact::Kind::Static, int(k),
+                            placement(s.center, s.yaw));
+      impl_->footprint_manager.registerObject(f);
+    }
   }
   impl_->dynamic_manager.setup();
   impl_->static_manager.setup();
+  impl_->footprint_manager.setup();
 }
 
 World::~World() = default;
@@ -139,11 +195,11 @@ void World::update(const std::vector<UavState>& members,
     throw std::invalid_argument("World::update: body count differs from the scenario's");
   }
   for (std::size_t i = 0; i < members.size(); ++i) {
-    impl_->members[i]->setTransform(placement(members[i].position));
+    impl_->members[i]->setTransform(placement(members[i].position, 0.0, members[i].altitude));
     impl_->members[i]->computeAABB();
   }
   for (std::size_t j = 0; j < obstacles.size(); ++j) {
-    impl_->obstacles[j]->setTransform(placement(obstacles[j].position));
+    impl_->obstacles[j]->setTransform(placement(obstacles[j].position, 0.0, obstacles[j].altitude));
     impl_->obstacles[j]->computeAABB();
   }
   impl_->dynamic_manager.update();
@@ -164,7 +220,7 @@ double World::staticClearance(const Vec2& point, double radius) const {
   const double probe_radius = std::max(radius, kPointRadius);
   const auto probe = probeAt(point, radius);
   DistanceSearch search;
-  impl_->static_manager.distance(probe.get(), &search, nearestDistance);
+  impl_->queriedManager().distance(probe.get(), &search, nearestDistance);
   const double clearance = search.best + (probe_radius - radius);
   return std::max(clearance, 0.0);
 }
@@ -174,7 +230,7 @@ std::vector<World::SurfaceHalfPlane> World::nearbySurfaces(const Vec2& point,
   std::vector<SurfaceHalfPlane> out;
   if (impl_->statics.empty()) return out;
   const auto probe = probeAt(point, 0.0);
-  for (const auto& building : impl_->statics) {
+  for (const auto& building : impl_->queried()) {
     fcl::DistanceRequestd request;
     request.enable_nearest_points = true;
     fcl::DistanceResultd result;
@@ -189,9 +245,13 @@ std::vector<World::SurfaceHalfPlane> World::nearbySurfaces(const Vec2& point,
   return out;
 }
 
-World::SweptClearance World::sweptClearance(const Arc& arc, double radius, double known) const {
+World::SweptClearance World::sweptClearance(const Arc& arc, double radius, double known,
+                                            double altitude) const {
   SweptClearance out;
   if (impl_->statics.empty()) return out;
+  // 3-D: the body climbs arc.climb per metre of the arc, so it flies this far per metre (1 in
+  // the plane, exactly).
+  const double flown = arc.climb == 0.0 ? 1.0 : std::sqrt(1.0 + arc.climb * arc.climb);
   constexpr double kNone = std::numeric_limits<double>::infinity();
   constexpr double kShortestPiece = 1e-3;  // m
   constexpr int kMaxSamples = 4096;        // per building and arc: a bound on the work
@@ -200,7 +260,7 @@ World::SweptClearance World::sweptClearance(const Arc& arc, double radius, doubl
     const Object* building = impl_->statics[k].get();
     auto clearance = [&](double s) {
       const Vec2 p = arcPoint(arc, s);
-      probe->setTransform(placement(p));
+      probe->setTransform(placement(p, 0.0, altitude + arc.climb * s));
       probe->computeAABB();
       fcl::DistanceRequestd request;
       fcl::DistanceResultd result;
@@ -221,7 +281,7 @@ World::SweptClearance World::sweptClearance(const Arc& arc, double radius, doubl
       least = std::min(least, std::min(p.c0, p.c1) - radius);
       out.surface = std::min(out.surface, least);
       const double best = std::min(known, out.surface);
-      const double length = p.s1 - p.s0;
+      const double length = (p.s1 - p.s0) * flown;
       const double lower = 0.5 * (p.c0 + p.c1 - length) - radius;  // m, surface
       const bool touched = std::min(p.c0, p.c1) < radius;
       const bool may_touch = lower < 0.0 && !touched;
@@ -249,7 +309,7 @@ World::SweptClearance World::sweptClearance(const Arc& arc, double radius, doubl
           first_contact = s;
           break;
         }
-        s += std::max(c - radius, kShortestPiece);
+        s += std::max((c - radius) / flown, kShortestPiece);
       }
     }
     if (first_contact < kNone) out.contacts.push_back({int(k), first_contact, least});

@@ -12,6 +12,16 @@
 //    vehicle's maximum bank angle (so kinks are never free). A step that flies faster than the one
 //    before adds the kinetic energy gained, divided by eta (speedChange); slowing down recovers
 //    nothing (a multirotor brakes by tilting back, not by charging its battery).
+//
+// In 3-D a step is a horizontal arc flown at horizontal speed v while climbing at a constant
+// climb_rate w (m/s, negative: descending): the overloads with a climb_rate argument. The airspeed
+// is (v, w), the drag opposes it, and v sin(alpha) becomes the airspeed's component along the
+// thrust axis (energy.cpp's "Model" states the formulas). climb_rate 0 is the level model itself,
+// to the bit. Climbing costs about m g w / eta more power (between half that near hover, where the
+// climb lowers v_i, and a little more at speed, where drag grows); descending saves it, down to a
+// floor (energy.cpp's kDescentPowerFloor), since no multirotor flies on nothing. There is no
+// vertical speedChange: the kinetic energy of a climb rate, m w^2 / 2, is the potential energy of
+// w^2 / (2 g) of height (1.3 m at 5 m/s), and goes back into height when the climb stops.
 
 #include <string>
 #include <vector>
@@ -26,6 +36,12 @@ struct VehicleParams {
   double frontal_area = 0.03;     ///< m^2, projected area perpendicular to the velocity (A)
   double efficiency = 0.7;        ///< eta, electrical-to-aerodynamic power efficiency, (0, 1]
   double max_bank_deg = 35.0;     ///< deg, maximum bank angle (used to fly heading jumps)
+  /// m/s, maximum climb rate; a bound for the planner (the energy model does not clamp to it)
+  double max_climb_rate = 5.0;
+  /// m/s, positive, maximum descent rate; a bound for the planner (the model does not clamp to it)
+  double max_descent_rate = 3.0;
+  /// m/s^2, maximum change of the climb rate per second; a bound for the planner
+  double max_vertical_accel = 2.5;
   double air_density = 1.225;     ///< rho, kg/m^3
   std::string source;             ///< where the numbers come from
 };
@@ -58,14 +74,31 @@ class EnergyModel {
   double thrust(double speed, double curvature) const;
   /// Electrical power (W) for steady flight at `speed` on curvature `curvature`.
   double power(double speed, double curvature) const;
+  /// Electrical power (W) for steady flight at horizontal speed `speed` on horizontal curvature
+  /// `curvature` while climbing at `climb_rate` m/s (negative: descending); speed 0 is axial climb or
+  /// descent. climb_rate 0 is power(speed, curvature), to the bit. Always finite and > 0. Throws
+  /// std::invalid_argument for a non-finite climb_rate or curvature, or a negative or non-finite
+  /// speed (climb_rate 0 aside).
+  double power(double speed, double curvature, double climb_rate) const;
 
   /// Energy of one planning step: an arc of `length` m at `curvature` flown at `speed`, entered with
   /// a heading jump of `heading_jump` rad at its start.
   StepEnergy step(double speed, double curvature, double length, double heading_jump) const;
+  /// The same step climbing at `climb_rate` m/s throughout: `length` is the horizontal arc length,
+  /// so the step lasts length / speed and climbs climb_rate * length / speed m. climb_rate 0 is
+  /// step(speed, curvature, length, heading_jump), to the bit. A climb needs speed > 0: vertical
+  /// flight in place has no duration here (std::invalid_argument; power(0, 0, climb_rate) times
+  /// the time is its energy).
+  StepEnergy step(double speed, double curvature, double length, double heading_jump,
+                  double climb_rate) const;
   /// step(...).flight alone (the turning energy's two thrust solves skipped), given
   /// straight_power = power(speed, 0), which the caller already has; the same value to the bit.
   double stepFlight(double speed, double curvature, double length, double heading_jump,
                     double straight_power) const;
+  /// step(..., climb_rate).flight alone, given straight_power = power(speed, 0, climb_rate); the
+  /// same value to the bit (climb_rate 0: the stepFlight above).
+  double stepFlight(double speed, double curvature, double length, double heading_jump,
+                    double straight_power, double climb_rate) const;
 
   /// What stepFlight needs at one speed whatever the curvature and the jump: straight flight's
   /// power and the power of the jump's turn at the maximum bank angle (speed > 0).

@@ -9,6 +9,7 @@
 // that they agree).
 
 #include <Eigen/Core>
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -25,6 +26,14 @@ struct ObstacleSpec {
   double radius = 0.5;   ///< m
   /// m; 0 when the start is `position`, else the start was derived from it (placeInterceptors).
   double intercept_distance = 0.0;
+  // 3-D scenarios only (docs/scenario.md, "3-D"); a 2-D scenario leaves them as they are here.
+  enum class Shape { Sphere, Cylinder };
+  /// m, the body centre's altitude at t = 0; NaN until loaded (then the swarm's altitude when the
+  /// file gives none).
+  double altitude = std::numeric_limits<double>::quiet_NaN();
+  double climb_rate = 0.0;       ///< m/s, vertical speed (positive up)
+  Shape shape = Shape::Sphere;   ///< a sphere of `radius`, or a vertical cylinder of it
+  double height = 0.0;           ///< m, a cylinder's height (centred on `altitude`)
   Vec2 velocity() const;
 };
 
@@ -37,6 +46,9 @@ struct StaticObstacleSpec {
   double yaw = 0.0;                  ///< rad (the file's yaw_deg), boxes only
   double radius = 1.0;               ///< m, cylinders and spheres
   double height = 10.0;              ///< m, cylinders
+  /// m, 3-D scenarios: the altitude of a box's or a cylinder's base, of a sphere's centre. A 2-D
+  /// scenario centres every building on the plane z = 0 instead.
+  double altitude = 0.0;
 };
 
 struct SwarmSpec {
@@ -50,6 +62,18 @@ struct SwarmSpec {
   double uav_radius = 0.3;             ///< m
   std::string vehicle = "quad_industrial";  ///< energy-model preset name
   std::vector<Vec2> members;           ///< m (formation: members)
+  // 3-D scenarios only.
+  double altitude = 0.0;  ///< m, the initial swarm centre's (circle: every member's)
+  /// m, the destination's; NaN until loaded (then `altitude` when the file gives none).
+  double destination_altitude = std::numeric_limits<double>::quiet_NaN();
+  /// m, formation: members given as [x, y, z]: each member's (empty: every member at `altitude`).
+  std::vector<double> member_altitudes;
+};
+
+/// 3-D scenarios: the band of altitudes a member's centre must keep to.
+struct AltitudeSpec {
+  double floor = 0.0;                                        ///< m
+  double ceiling = std::numeric_limits<double>::infinity();  ///< m
 };
 
 /// What each member's Lidar measures and how the measurements are tracked (docs/e2coop.md,
@@ -85,6 +109,9 @@ struct CommunicationSpec {
 struct SafetySpec {
   double d_obs = 16.0;  ///< D_obs, m: safeguard distance to obstacles (violation threshold)
   double d_v2v = 0.5;   ///< D_v2v, m: safeguard distance between members (violation threshold)
+  /// m, 3-D: the safeguard's vertical half-extent around an obstacle; NaN until loaded (then
+  /// d_obs: the safeguard a sphere). Vertical offsets count d_obs / d_obs_vertical times.
+  double d_obs_vertical = std::numeric_limits<double>::quiet_NaN();
 };
 
 /// The shared NOMINAL guidance every planner uses outside avoidance.
@@ -100,6 +127,9 @@ struct GuidanceSpec {
   double separation_margin = 2.0;   ///< m
   double separation_horizon = 3.0;  ///< s
   double separation_gain = 1.0;     ///< weight of the crowding cost; 0 turns it off
+  /// 1/s, 3-D: the altitude error to the member's slot turned into a climb rate (within the
+  /// vehicle's climb and descent limits).
+  double altitude_gain = 0.5;
 };
 
 struct Scenario {
@@ -107,7 +137,10 @@ struct Scenario {
   std::string file;          ///< where it was loaded from ("<string>" when parsed from text)
   double time_step = 0.2;    ///< s
   double max_time = 120.0;   ///< s
+  /// 2: the plane z = 0 (every altitude key absent); 3: altitude too (docs/scenario.md, "3-D").
+  int dimensions = 2;
   SwarmSpec swarm;
+  AltitudeSpec altitude;
   std::vector<ObstacleSpec> obstacles;
   std::vector<StaticObstacleSpec> static_obstacles;
   SensingSpec sensing;
@@ -117,6 +150,9 @@ struct Scenario {
 
   /// Initial member positions (circle formation or explicit members).
   std::vector<Vec2> initialPositions() const;
+  /// Initial member altitudes, m (every one 0 in a 2-D scenario).
+  std::vector<double> initialAltitudes() const;
+  bool threeD() const { return dimensions == 3; }
   /// True when sensing is perfect and shared (no noise, dropout, loss or latency): the simulator
   /// then gives the planners the ground truth within R_d and draws no random numbers for it.
   bool perfectSensing() const;

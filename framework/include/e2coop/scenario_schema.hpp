@@ -65,6 +65,11 @@ struct ScenarioKeySpec {
   /// with formation: circle, static_obstacles[i].size only with type: box).
   std::string onlyKey;
   std::vector<std::string> onlyValues;
+  /// A Point (or PointList) that may also be given [x, y, z]: the sibling key the z fills
+  /// ("altitude" for swarm.center); empty: [x, y] only.
+  std::string zKey;
+  /// Valid only in a 3-D scenario: giving it makes the scenario 3-D (`dimensions`).
+  bool threeD = false;
   /// The field the loader fills (empty for sections and for keys the loader converts itself:
   /// obstacles[i].velocity, static_obstacles[i].type).
   std::function<ScenarioField(Scenario&, std::size_t index)> field;

@@ -32,6 +32,7 @@ struct ObstacleSample {
   double t;
   int obstacle;
   Vec2 position;
+  double altitude = 0.0;  ///< m (3-D; 0 in 2-D)
 };
 
 struct Flight {
@@ -191,6 +192,9 @@ class Simulator {
   /// manoeuvre of the criterion's family keeps (bestSafeguardDistance); NaN otherwise.
   std::vector<std::vector<double>> predicted_best_;
   std::vector<Mode> modes_;
+  /// 3-D: the altitude the guidance flies each member to (the destination's, plus the member's
+  /// offset from the swarm's altitude at the start).
+  std::vector<double> altitude_targets_;
   SwarmView view_;
   double time_ = 0.0;
   int steps_ = 0;

@@ -22,8 +22,8 @@ struct Contact {
 
 class World final : public StaticWorldQuery {
  public:
-  /// Builds the static geometry of the scenario and one body per member and obstacle. All bodies are
-  /// given a vertical extent so that 2-D positions place them in one plane (z = 0).
+  /// Builds the static geometry of the scenario and one body per member and obstacle. In 2-D every
+  /// body is centred on the plane z = 0; in 3-D each is at its altitude (a building on its base).
   World(const Scenario& scenario);
   ~World() override;
   World(World&&) noexcept;
@@ -35,7 +35,9 @@ class World final : public StaticWorldQuery {
   /// Every pair of bodies that intersect (member-member, member-obstacle, member-static).
   std::vector<Contact> contacts() const;
 
-  /// StaticWorldQuery, through the static broadphase and FCL's nearest points.
+  /// StaticWorldQuery, through the static broadphase and FCL's nearest points. In a 3-D scenario
+  /// these see every building as its footprint, a column through every altitude (the planners
+  /// plan in the plane: a conservative view); contacts() and sweptClearance() are 3-D.
   double staticClearance(const Vec2& point, double radius = 0.0) const override;
   bool hasStaticObstacles() const override;
   std::vector<SurfaceHalfPlane> nearbySurfaces(const Vec2& point,
@@ -59,7 +61,9 @@ class World final : public StaticWorldQuery {
     double surface = std::numeric_limits<double>::infinity();  ///< least c - radius found, m
     std::vector<SweptContact> contacts;  ///< every building the body touched, by index
   };
-  SweptClearance sweptClearance(const Arc& arc, double radius, double known) const;
+  /// `altitude` (3-D) is the body's at the arc's start; it climbs arc.climb per metre of the arc.
+  SweptClearance sweptClearance(const Arc& arc, double radius, double known,
+                                double altitude = 0.0) const;
 
   std::size_t memberCount() const;
   std::size_t obstacleCount() const;
