@@ -124,8 +124,11 @@ void ViewerRecorder::record(const Simulator& sim) {
   };
   for (std::size_t i = 0; i < members.size(); ++i) {
     for (std::size_t j = 0; j < obstacles.size(); ++j) {
-      const double d =
-          (members[i].position - obstacles[j].position).norm() - obstacles[j].radius - r_uav;
+      // (3-D: centre to centre in 3-D; in 2-D every altitude is 0)
+      const double dz = members[i].altitude - obstacles[j].altitude;
+      const double d = std::sqrt((members[i].position - obstacles[j].position).squaredNorm() +
+                                 dz * dz) -
+                       obstacles[j].radius - r_uav;
       closest_obstacle = std::min(closest_obstacle, d);
       const std::size_t k = i * obstacles.size() + j;
       if (k >= inside_obstacle_.size()) continue;
@@ -136,7 +139,10 @@ void ViewerRecorder::record(const Simulator& sim) {
       inside_obstacle_[k] = state;
     }
     for (std::size_t j = i + 1; j < members.size(); ++j) {
-      const double d = (members[i].position - members[j].position).norm() - 2.0 * r_uav;
+      const double dz = members[i].altitude - members[j].altitude;
+      const double d =
+          std::sqrt((members[i].position - members[j].position).squaredNorm() + dz * dz) -
+          2.0 * r_uav;
       closest_member = std::min(closest_member, d);
       const std::size_t k = i * members.size() + j;
       if (k >= inside_member_.size()) continue;
@@ -166,6 +172,10 @@ void ViewerRecorder::record(const Simulator& sim) {
     f.flight.push_back(flight);
   }
   for (const auto& o : obstacles) f.obstacles.insert(f.obstacles.end(), {o.position.x(), o.position.y()});
+  if (scenario_.threeD()) {
+    for (const auto& m : members) f.altitudes.push_back(m.altitude);
+    for (const auto& o : obstacles) f.obstacle_altitudes.push_back(o.altitude);
+  }
   f.closest_obstacle = closest_obstacle;
   f.closest_member = closest_member;
   last_ = f;
@@ -237,8 +247,13 @@ std::string ViewerRecorder::json() const {
      << ",\"max_time\":" << num(s.max_time) << ",\"destination\":[" << num(s.swarm.destination.x())
      << ',' << num(s.swarm.destination.y()) << "],\"uav_radius\":" << num(s.swarm.uav_radius)
      << ",\"d_obs\":" << num(s.safety.d_obs) << ",\"d_v2v\":" << num(s.safety.d_v2v)
-     << ",\"members\":" << s.swarm.count << ",\"cruise_speed\":" << num(s.swarm.speed)
-     << ",\"obstacles\":";
+     << ",\"members\":" << s.swarm.count << ",\"cruise_speed\":" << num(s.swarm.speed);
+  if (s.threeD()) {
+    os << ",\"three_d\":true,\"floor\":" << num(s.altitude.floor) << ",\"ceiling\":"
+       << (std::isfinite(s.altitude.ceiling) ? num(s.altitude.ceiling) : std::string("null"))
+       << ",\"destination_altitude\":" << num(s.swarm.destination_altitude);
+  }
+  os << ",\"obstacles\":";
   list(os, s.obstacles, [&](const ObstacleSpec& o) { os << "{\"radius\":" << num(o.radius) << '}'; });
   os << ",\"static\":";
   list(os, s.static_obstacles, [&](const StaticObstacleSpec& b) {
@@ -270,6 +285,11 @@ std::string ViewerRecorder::json() const {
   series("obstacles", [](const Frame& f) -> const std::vector<double>& { return f.obstacles; }, 2);
   series("turning", [](const Frame& f) -> const std::vector<double>& { return f.turning; }, 1);
   series("flight", [](const Frame& f) -> const std::vector<double>& { return f.flight; }, 0);
+  if (s.threeD()) {
+    series("altitudes", [](const Frame& f) -> const std::vector<double>& { return f.altitudes; }, 2);
+    series("obstacle_altitudes",
+           [](const Frame& f) -> const std::vector<double>& { return f.obstacle_altitudes; }, 2);
+  }
   os << ",\"closest_obstacle\":";
   list(os, frames, [&](const Frame* f) { os << num(f->closest_obstacle, 2); });
   os << ",\"closest_member\":";

@@ -7,7 +7,9 @@
 // viewer.json: {"format": 1, "scene": {...}, "t": [...], "members": [[x, y, heading, speed, mode]
 // per member per frame], "obstacles": [[x, y] ...], "leader": [[x, y] or null per frame],
 // "turning": [[J per member] per frame], "flight": [...], "closest_obstacle": [m per frame],
-// "closest_member": [...], "events": [{"t", "x", "y", "kind", "who"}], "contours": [{"t", "levels":
+// "closest_member": [...], "events": [{"t", "x", "y", "kind", "who"}], a 3-D flight's "altitudes"
+// and "obstacle_altitudes" ([m per member or obstacle] per frame; the scene then says "three_d",
+// "floor" and "ceiling", null for none), "contours": [{"t", "levels":
 // [{"level", "segments": [x0, y0, x1, y1, ...]}]}]}. Frames are every k-th step, k doubling as the
 // flight goes on so that at most 2 x kMaxFrames are kept; contours are the planner's own field
 // (LocalPlanner::fieldAt) on a grid round the swarm every contour period, for planners that plan
@@ -45,6 +47,8 @@ class ViewerRecorder {
     std::vector<double> obstacles;  ///< x, y per obstacle
     std::vector<double> turning, flight;
     double closest_obstacle = 0.0, closest_member = 0.0;
+    /// 3-D scenarios: each member's and each obstacle's altitude (empty in 2-D).
+    std::vector<double> altitudes, obstacle_altitudes;
   };
   struct Event {
     double t;

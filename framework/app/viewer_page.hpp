@@ -55,6 +55,7 @@ inline const char* const kViewerPage = R"VIEWERPAGE(<!DOCTYPE html>
     <canvas id="energy" class="chart" width="460" height="200"></canvas>
     <canvas id="flight_energy" class="chart" width="460" height="200"></canvas>
     <canvas id="distance" class="chart" width="460" height="200"></canvas>
+    <canvas id="altitude" class="chart" width="460" height="200" style="display:none"></canvas>
   </div>
 </div>
 <div id="tip"></div>
@@ -259,6 +260,23 @@ window.onerror = function (message, source, line) {
     { values: D.closest_member, color: COLORS.nominal, width: 2, label: "between members" }],
     [{ value: S.d_obs, color: COLORS.obstacle, label: "D_obs" }, { value: S.d_v2v, color: COLORS.nominal, label: "D_v2v" }]);
 
+  // 3-D: the altitude profile (members, obstacles, the band) under the top view's charts.
+  let drawAltitude = null;
+  if (S.three_d && D.altitudes) {
+    const altitudeLines = [];
+    for (let i = 0; i < N && N <= 40; ++i)
+      altitudeLines.push({ values: D.altitudes.map(function (row) { return row[i]; }), color: "rgba(44,160,44,0.6)", width: 1.2 });
+    for (let j = 0; j < S.obstacles.length && j < 40; ++j)
+      altitudeLines.push({ values: D.obstacle_altitudes.map(function (row) { return row[j]; }), color: COLORS.obstacle, width: 2,
+                           label: j === 0 ? "obstacle 0" : undefined });
+    const mean = D.altitudes.map(function (row) { return row.reduce(function (a, b) { return a + b; }, 0) / Math.max(row.length, 1); });
+    altitudeLines.push({ values: mean, color: "#2ca02c", width: 2.5, label: "members, mean" });
+    const marks = [{ value: S.floor, color: "#888", label: "floor" }];
+    if (S.ceiling !== null) marks.push({ value: S.ceiling, color: "#888", label: "ceiling" });
+    document.getElementById("altitude").style.display = "";
+    drawAltitude = chart("altitude", "Altitude: members (green), obstacles (red)", "m", altitudeLines, marks);
+  }
+
   // Tables.
   function rows(id, entries) {
     const table = document.getElementById(id);
@@ -285,6 +303,7 @@ window.onerror = function (message, source, line) {
     slider.value = String(frame);
     clock.textContent = "t = " + T[frame].toFixed(1) + " s";
     drawScene(frame); drawEnergy(frame); drawFlight(frame); drawDistance(frame);
+    if (drawAltitude) drawAltitude(frame);
   }
   function frameAt(t) { let f = 0; while (f + 1 < F && T[f + 1] <= t + 1e-9) ++f; return f; }
   slider.addEventListener("input", function () { show(Number(slider.value)); });

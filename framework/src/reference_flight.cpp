@@ -91,6 +91,15 @@ std::string canonicalScenarioText(const Scenario& scenario) {
   }
   // Converted by the loader, outside the schema's fields.
   for (const auto& b : s.static_obstacles) os << "building shape=" << int(b.shape) << '\n';
+  for (const auto& o : s.obstacles) os << "obstacle shape=" << int(o.shape) << '\n';
+  if (!s.swarm.member_altitudes.empty()) {
+    os << "swarm.member_altitudes=";
+    for (double z : s.swarm.member_altitudes) {
+      put(os, z);
+      os << ';';
+    }
+    os << '\n';
+  }
   return os.str();
 }
 

@@ -718,6 +718,44 @@ void prepareObstacleOverride(YAML::Node& root, const detail::Assignment& a,
   }
 }
 
+// A z given once: `--set` of a z key (swarm.altitude) drops the file's z of the point it belongs
+// to (swarm.center: [0, 0, 50] -> [0, 0]), and `--set` of a point with its z drops the file's z
+// key, so that an override replaces the file's z instead of contradicting it.
+void prepareZOverride(YAML::Node& root, const detail::Assignment& a) {
+  const auto& p = a.path;
+  if (p.empty() || p.back().isIndex()) return;
+  // The override's level in the tree (a map), and its schema path ("obstacles[i]").
+  YAML::Node level = root;
+  std::string parent;
+  for (std::size_t k = 0; k + 1 < p.size(); ++k) {
+    const YAML::Node& constLevel = level;
+    const YAML::Node next = p[k].isIndex() ? constLevel[p[k].index] : constLevel[p[k].key];
+    if (!next.IsDefined()) return;
+    level.reset(next);
+    parent = p[k].isIndex() ? parent + "[i]" : (parent.empty() ? p[k].key : parent + "." + p[k].key);
+  }
+  if (!level.IsMap()) return;
+  const std::string& name = p.back().key;
+  const YAML::Node& constLevel = level;
+  for (const ScenarioKeySpec* k : scenarioSectionKeys(parent)) {
+    if (k->zKey.empty()) continue;
+    if (k->zKey == name) {
+      // The point whose z this key is: keep its x and y.
+      const YAML::Node point = constLevel[k->name()];
+      if (point.IsDefined() && point.IsSequence() && point.size() == 3 &&
+          k->type == ScenarioKeyType::Point) {
+        YAML::Node xy(YAML::NodeType::Sequence);
+        xy.push_back(point[0]);
+        xy.push_back(point[1]);
+        level[k->name()] = xy;
+      }
+    } else if (k->name() == name && a.value.IsSequence() && a.value.size() == 3 &&
+               constLevel[k->zKey].IsDefined()) {
+      level.remove(k->zKey);
+    }
+  }
+}
+
 // The part of an InputError's message after "FILE: KEY: ", to re-issue it under another file.
 std::string expectedPart(const InputError& e) {
   const std::string prefix = e.file() + ": " + e.key() + ": ";
@@ -782,6 +820,7 @@ Scenario parseScenario(const std::string& yaml, const std::string& file,
   for (const std::string& text : overrides) {
     const detail::Assignment a = detail::parseAssignment(text, kSetFile);
     prepareObstacleOverride(root, a, file);
+    prepareZOverride(root, a);
     detail::applyOverride(root, a, kSetFile, &overrideSchema());
     overridden.push_back(a.key);
   }

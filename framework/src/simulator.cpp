@@ -983,6 +983,8 @@ Simulator::Simulator(const Scenario& scenario, LocalPlanner& planner, std::uint6
   context_.avoid_distance = scenario.sensing.avoid_distance;
   context_.d_obs = scenario.safety.d_obs;
   context_.d_v2v = scenario.safety.d_v2v;
+  context_.three_d = scenario.threeD();
+  context_.d_obs_vertical = scenario.safety.d_obs_vertical;
   context_.uav_radius = scenario.swarm.uav_radius;
   context_.max_turn_rate = scenario.guidance.max_turn_rate_deg * M_PI / 180.0;
   context_.max_speed = scenario.swarm.speed * (1.0 + scenario.guidance.max_speed_ratio);
@@ -1071,6 +1073,8 @@ void Simulator::updateThreats() {
     guided[i] = (dt > 0.0 ? arc.length / dt : members_[i].speed) * Vec2(std::cos(end), std::sin(end));
   }
   std::fill(modes_.begin(), modes_.end(), Mode::Nominal);
+  const double d_obs = scenario_.safety.d_obs, d_obs_v = scenario_.safety.d_obs_vertical;
+  const double vertical = scenario_.threeD() && d_obs > 0.0 && d_obs_v > 0.0 ? d_obs / d_obs_v : 1.0;
   // Everything here is decided from the perceived obstacles (the tracked view under imperfect
   // sensing).
   for (std::size_t j = 0; j < obstacles_.size(); ++j) {
@@ -1082,9 +1086,10 @@ void Simulator::updateThreats() {
     std::vector<bool> passed(members_.size());
     for (std::size_t i = 0; i < members_.size(); ++i) {
       const Vec2 rel = perceived_[j].position - members_[i].position;
-      // (3-D: the distance in 3-D; the passing and closing below stay in the plane)
-      const double d = distance3(perceived_[j].position, perceived_[j].altitude,
-                                 members_[i].position, members_[i].altitude);
+      // (3-D: the distance in 3-D with vertical offsets counted as the safeguard counts them,
+      // d_obs / d_obs_vertical times; the passing and closing below stay in the plane)
+      const double d = distance3(perceived_[j].position, perceived_[j].altitude * vertical,
+                                 members_[i].position, members_[i].altitude * vertical);
       triggered = triggered || d < da;
       const Vec2 closing = perceived_[j].velocity -
                            members_[i].speed * Vec2(std::cos(members_[i].heading),
@@ -1249,6 +1254,9 @@ bool Simulator::step() {
     for (std::size_t i = 0; i < n; ++i)
       if (modes_[i] == Mode::Nominal) view_.nominal[i] = expected[i];
   }
+  // 3-D: the planners see the guidance's climb on its arcs.
+  for (std::size_t i = 0; i < guided_climb.size(); ++i)
+    view_.nominal[i] = withClimbRate(view_.nominal[i], guided_climb[i], dt);
   // The planner may take over members the guidance would fly where it judges them unsafe: they
   // avoid for this step. Its time counts as planning time where plan() runs (at a step where no
   // member avoids, the claim's test is not timed).

@@ -33,6 +33,11 @@ struct PlanningContext {
   /// The world's static obstacles for planners that check against them (the simulator passes its
   /// FCL World); may be null.
   const StaticWorldQuery* world = nullptr;
+  /// 3-D scenarios: true, with the obstacles' vertical safeguard (the scenario's d_obs_vertical,
+  /// m); the altitudes and climb rates are in the view's states, and `nominal` arcs carry the
+  /// guidance's climb. false: the plane z = 0 (every altitude 0).
+  bool three_d = false;
+  double d_obs_vertical = 16;
 };
 
 /// One step's snapshot. Every member plans from the same snapshot (two-phase step).

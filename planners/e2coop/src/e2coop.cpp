@@ -662,6 +662,27 @@ const std::vector<ObstacleState>& E2Coop::guardedObstacles(
   return params_.shield_all_seen != 0 || threats.empty() ? view.obstacles : threats;
 }
 
+namespace {
+
+/// 3-D: whether obstacle `o` stays vertically beyond the safeguard (d_obs_vertical, from the two
+/// bodies' surfaces) of member `m` until their horizontal closest approach, both holding their
+/// climb rates (the member its guidance's, `climb_rate`): then the member, planning in the plane,
+/// has nothing to guard against it. The vertical gap is linear in time, so its ends bound it.
+bool verticallyClear(const UavState& m, double climb_rate, const ObstacleState& o,
+                     const PlanningContext& c) {
+  const Vec2 r = o.position - m.position;
+  const Vec2 v = o.velocity - m.speed * Vec2(std::cos(m.heading), std::sin(m.heading));
+  const double vv = v.squaredNorm();
+  const double t = vv > 0.0 ? std::max(0.0, -r.dot(v) / vv) : 0.0;
+  auto gap = [&](double s) {
+    return std::abs((o.altitude + o.climb_rate * s) - (m.altitude + climb_rate * s)) -
+           0.5 * o.height - o.radius - c.uav_radius;
+  };
+  return std::min(gap(0.0), gap(t)) > c.d_obs_vertical;
+}
+
+}  // namespace
+
 void E2Coop::claim(const SwarmView& view, std::vector<bool>& claimed) const {
   const std::size_t n = view.members.size();
   if (params_.safeguard_shield == 0 || params_.shield_nominal == 0 || view.obstacles.empty() ||
@@ -677,6 +698,11 @@ void E2Coop::claim(const SwarmView& view, std::vector<bool>& claimed) const {
     if (view.modes[i] != Mode::Nominal) continue;
     safeguard::Scene scene;
     for (const auto& o : guarded) {
+      // 3-D: an obstacle that passes above or below is no reason to take the member over.
+      if (context_.three_d &&
+          verticallyClear(view.members[i], view.nominal[i].climb * view.members[i].speed, o,
+                          context_))
+        continue;
       HoldJudgement judgement;
       bool holdable = guardsForD_obs(view.members[i].id, o.id);
       if (judgeHold(view.members[i], o, judgement)) holdable = judgement.holdable;
