@@ -14,6 +14,7 @@ add_library(e2coop_core_e2coop_objects OBJECT
   e2coop/src/e2coop_planner.cpp
   e2coop/src/e2coop_safeguard.cpp
   e2coop/src/e2coop_single.cpp
+  e2coop/src/e2coop_vertical.cpp
 )
 target_include_directories(e2coop_core_e2coop_objects PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/e2coop/include> $<INSTALL_INTERFACE:include>)

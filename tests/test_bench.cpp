@@ -355,18 +355,22 @@ TEST(BenchSpec, MatrixIsTheCartesianProductInFileOrder) {
 }
 
 TEST(BenchSpec, EveryShippedBenchmarkFileLoadsAndEveryPointIsAValidScenario) {
-  // benchmarks/paper/ is what reproduce.sh runs, benchmarks/generalization/ what its run.sh runs:
+  // benchmarks/paper/ is what reproduce.sh runs, benchmarks/generalization/ what its run.sh runs,
+  // benchmarks/three_d/ the 3-D studies:
   // a file that no longer matches the loaders (a key renamed, a range tightened) fails here rather
   // than in a long sweep.
   int files = 0, generalization = 0;
   std::vector<std::filesystem::path> paths;
-  for (const char* dir : {"/benchmarks/paper", "/benchmarks/generalization"})
+  int three_d = 0;
+  for (const char* dir : {"/benchmarks/paper", "/benchmarks/generalization", "/benchmarks/three_d"})
     for (const auto& entry : std::filesystem::directory_iterator(kSource + dir))
-      if (entry.path().extension() == ".yaml") paths.push_back(entry.path());
+      if (entry.path().extension() == ".yaml" && entry.path().filename() != "planners.yaml")
+        paths.push_back(entry.path());
   for (const auto& path : paths) {
     const std::filesystem::directory_entry entry(path);
     ++files;
     generalization += path.parent_path().filename() == "generalization";
+    three_d += path.parent_path().filename() == "three_d";
     SCOPED_TRACE(entry.path().string());
     const BenchSpec spec = loadBenchSpec(entry.path().string());
     const auto config = loadPlannerConfig(spec.config);
@@ -379,6 +383,7 @@ TEST(BenchSpec, EveryShippedBenchmarkFileLoadsAndEveryPointIsAValidScenario) {
   }
   EXPECT_GE(files, 11 + 8);
   EXPECT_GE(generalization, 8);  // at least eight encounter families
+  EXPECT_GE(three_d, 2);
 }
 
 TEST(BenchSpec, BadInputNamesTheFileAndKey) {

@@ -8,9 +8,11 @@
 #include <string>
 #include <vector>
 
+#include "e2coop/campaign.hpp"
 #include "e2coop/energy.hpp"
 #include "e2coop/errors.hpp"
 #include "e2coop/planner_config.hpp"
+#include "e2coop/planners/e2coop_vertical.hpp"
 #include "e2coop/plugin_loader.hpp"
 #include "e2coop/scenario.hpp"
 #include "e2coop/simulator.hpp"
@@ -75,8 +77,9 @@ TEST(ThreeDScenario, ATwoDFileStaysTwoD) {
 TEST(ThreeDScenario, BadAltitudesNameTheFileAndTheKey) {
   EXPECT_EQ(loadError("dimensions: 2\nswarm: {altitude: 10}\n"),
             "t.yaml: swarm.altitude: only in a 3-D scenario: expected dimensions: 3 (it is 2)");
-  EXPECT_EQ(loadError("dimensions: 2\nobstacles: [{position: [1, 2, 3], speed: 0, heading_deg: 0}]\n"),
-            "t.yaml: obstacles[0].position: only in a 3-D scenario: expected dimensions: 3 (it is 2)");
+  EXPECT_EQ(
+      loadError("dimensions: 2\nobstacles: [{position: [1, 2, 3], speed: 0, heading_deg: 0}]\n"),
+      "t.yaml: obstacles[0].position: only in a 3-D scenario: expected dimensions: 3 (it is 2)");
   EXPECT_EQ(loadError("swarm: {center: [0, 0, 5], altitude: 5}\n"),
             "t.yaml: swarm.center: expected [x, y] with altitude given (the z once: as altitude "
             "or as [x, y, z]), got a list of 3");
@@ -84,12 +87,13 @@ TEST(ThreeDScenario, BadAltitudesNameTheFileAndTheKey) {
             "t.yaml: swarm.altitude: expected the swarm's altitude within the altitude band "
             "[0, 40] m, got 50");
   EXPECT_EQ(loadError("swarm: {altitude: 10, destination_altitude: -1}\n"),
-            "t.yaml: swarm.destination_altitude: expected the destination's altitude within the "
-            "altitude band [0, inf] m, got -1");
+            "t.yaml: swarm.destination_altitude: expected the destination's altitude at or above "
+            "altitude.floor (0 m), got -1");
   EXPECT_EQ(loadError("altitude: {floor: 10, ceiling: 10}\nswarm: {altitude: 10}\n"),
             "t.yaml: altitude.ceiling: expected a ceiling above altitude.floor (10 m), got 10");
-  EXPECT_EQ(loadError("obstacles: [{position: [1, 2], speed: 0, heading_deg: 0, shape: cylinder}]\n"),
-            "t.yaml: obstacles[0].height: missing: a cylinder needs its height (m, > 0)");
+  EXPECT_EQ(
+      loadError("obstacles: [{position: [1, 2], speed: 0, heading_deg: 0, shape: cylinder}]\n"),
+      "t.yaml: obstacles[0].height: missing: a cylinder needs its height (m, > 0)");
   EXPECT_EQ(loadError("obstacles: [{position: [1, 2], speed: 0, heading_deg: 0, height: 3}]\n"),
             "t.yaml: obstacles[0].height: expected shape: cylinder for a height (shape is sphere)");
   EXPECT_EQ(loadError("obstacles: [{position: [1, 2], velocity: [1, 0, 2], climb_rate: 1}]\n"),
@@ -102,8 +106,8 @@ TEST(ThreeDScenario, BadAltitudesNameTheFileAndTheKey) {
             "t.yaml: swarm.members[1]: expected [x, y, z] (as member 0) (3 numbers), got a list "
             "of 2");
   EXPECT_EQ(loadError("", {"swarm.altitude=-3"}),
-            "--set: swarm.altitude: expected the swarm's altitude within the altitude band [0, "
-            "inf] m, got -3");
+            "--set: swarm.altitude: expected the swarm's altitude at or above altitude.floor "
+            "(0 m), got -3");
 }
 
 // ----- The closed loop -------------------------------------------------------------------------
@@ -271,25 +275,35 @@ TEST(ThreeDFlight, ClimbingCostsWhatTheModelSays) {
   EXPECT_LT(extra, 1.1 * potential);
 }
 
-/// The paper's front scenario flown by E2Coop with `overrides`.
-Flight flyE2Coop(const std::vector<std::string>& overrides) {
+/// A scenario of benchmarks/scenarios (the paper's front one by default) flown by `name` of
+/// benchmarks/planners.yaml with `overrides`, its parameters `params` set.
+Flight flyPlanner(const std::string& name, const std::vector<std::string>& overrides,
+                  const std::vector<std::pair<std::string, double>>& params = {},
+                  const std::string& file = "obstacle_in_front.yaml") {
   static PlannerRegistry registry;
   static PluginLoader loader;
   loader.load("e2coop_planners", registry);
   const Scenario s = loadScenario(
-      std::string(E2COOP_SOURCE_DIR) + "/benchmarks/scenarios/obstacle_in_front.yaml", overrides);
+      std::string(E2COOP_SOURCE_DIR) + "/benchmarks/scenarios/" + file, overrides);
   const auto config =
       loadPlannerConfig(std::string(E2COOP_SOURCE_DIR) + "/benchmarks/planners.yaml");
-  auto planner = instantiate(config, "E2Coop", registry);
+  auto planner = instantiate(config, name, registry);
+  for (const auto& [key, value] : params) planner->setParam(key, value);
   Simulator sim(s, *planner, 1);
-  return sim.run("E2Coop", "e2coop/E2Coop");
+  return sim.run(name, "");
+}
+
+Flight flyE2Coop(const std::vector<std::string>& overrides,
+                 const std::vector<std::pair<std::string, double>>& params = {}) {
+  return flyPlanner("E2Coop", overrides, params);
 }
 
 // A 3-D scenario in the plane z = 0 flies the 2-D flight to the bit (the 3-D checks and the
 // energy at climb rate 0 reduce to the plane's), with E2Coop avoiding a head-on obstacle.
 TEST(ThreeDFlight, AThreeDScenarioInThePlaneFliesTheTwoDFlight) {
   const auto fly = flyE2Coop;
-  const Flight plane = fly({}), three = fly({"dimensions=3"});
+  // (vertical_avoidance 0: the named parameter that keeps E2Coop in the horizontal plane)
+  const Flight plane = fly({}, {}), three = fly({"dimensions=3"}, {{"vertical_avoidance", 0}});
   ASSERT_EQ(plane.trajectory.size(), three.trajectory.size());
   for (std::size_t k = 0; k < plane.trajectory.size(); ++k) {
     const UavState &a = plane.trajectory[k].state, &b = three.trajectory[k].state;
@@ -311,8 +325,8 @@ TEST(ThreeDFlight, AThreeDScenarioInThePlaneFliesTheTwoDFlight) {
 // R_d it would be: the planners plan in the plane for now and may steer round it.)
 TEST(ThreeDFlight, AnObstacleFarAboveIsNotAvoided) {
   const auto fly = flyE2Coop;
-  const Flight same = fly({"swarm.altitude=50"}), above = fly({"swarm.altitude=50",
-                                                               "obstacles[0].altitude=110"});
+  const Flight same = fly({"swarm.altitude=50"}, {}),
+               above = fly({"swarm.altitude=50", "obstacles[0].altitude=110"}, {});
   int avoiding = 0;
   for (const UavMetrics& u : above.metrics.uavs) avoiding += u.avoiding_steps;
   EXPECT_EQ(avoiding, 0);
@@ -322,6 +336,173 @@ TEST(ThreeDFlight, AnObstacleFarAboveIsNotAvoided) {
   for (const UavMetrics& u : same.metrics.uavs) avoided += u.avoiding_steps;
   EXPECT_GT(avoided, 0);
   EXPECT_EQ(same.metrics.collisions, 0);
+}
+
+// ----- E2Coop's vertical choice ----------------------------------------------------------------
+
+VerticalLimits industrialLimits() {
+  const VehicleParams& v = vehiclePreset("quad_industrial");
+  VerticalLimits l;
+  l.time_step = 0.2;
+  l.d_obs = 16;
+  l.d_obs_vertical = 8;
+  l.uav_radius = 0.3;
+  l.floor = 5;
+  l.ceiling = 120;
+  l.margin = 1.0;
+  l.max_climb_rate = v.max_climb_rate;
+  l.max_descent_rate = v.max_descent_rate;
+  l.max_vertical_accel = v.max_vertical_accel;
+  return l;
+}
+
+TEST(VerticalChoice, ReachTimeFollowsTheLimits) {
+  VerticalLimits l;
+  l.time_step = 0.2;
+  l.max_climb_rate = 5;
+  l.max_descent_rate = 3;
+  l.max_vertical_accel = 2;
+  // 0.4 m/s more each step up to 5 m/s: 6.24 m after 12 steps, then 1 m a step: 10 m at step 16.
+  EXPECT_NEAR(verticalReachTime(10.0, 0.0, l), 3.2, 1e-9);
+  // Down at up to 3 m/s, the same steps counted here.
+  double z = 0.0, w = 0.0, t = 0.0;
+  while (z < 10.0) {
+    w = std::min(3.0, w + 0.4);
+    z += w * 0.2;
+    t += 0.2;
+  }
+  EXPECT_NEAR(verticalReachTime(-10.0, 0.0, l), t, 1e-9);
+  // Already climbing at 5 m/s, descending starts by braking.
+  EXPECT_GT(verticalReachTime(-10.0, 5.0, l), verticalReachTime(-10.0, 0.0, l) + 2.0);
+  EXPECT_EQ(verticalReachTime(0.0, 1.0, l), 0.0);
+}
+
+TEST(VerticalChoice, OverOrUnderWhenThereIsTimeRoundWhenNot) {
+  const EnergyModel model(vehiclePreset("quad_industrial"));
+  const VerticalLimits l = industrialLimits();
+  UavState m;
+  m.position = Vec2(0, 0);
+  m.heading = 0;
+  m.speed = 10;
+  m.altitude = 50;
+  ObstacleState o;
+  o.velocity = Vec2(-5, 0);
+  o.radius = 0.5;
+  o.altitude = 50;
+  // 90 m ahead, closing at 15 m/s: the window opens after (90 - 16.8) / 15 = 4.9 s, time enough
+  // to gain 9.8 m (3.4 s at the limits).
+  o.position = Vec2(90, 0);
+  const VerticalChoice far = chooseVertical(m, {o}, l, model);
+  ASSERT_TRUE(far.conflict);
+  EXPECT_NEAR(far.deadline, (90 - 16.8) / 15, 1e-9);
+  EXPECT_TRUE(far.vertical);
+  EXPECT_NEAR(std::abs(far.target - 50), 8 + 0.8 + 1.0, 1e-9);
+  EXPECT_LT(far.vertical_energy, far.round_energy);
+  EXPECT_GT(far.round_energy, 0.0);
+  // 35 m ahead: 1.2 s, too soon to climb or descend that far: round.
+  o.position = Vec2(35, 0);
+  const VerticalChoice near = chooseVertical(m, {o}, l, model);
+  EXPECT_TRUE(near.conflict);
+  EXPECT_FALSE(near.vertical);
+  // A band too narrow for either: round.
+  VerticalLimits narrow = l;
+  narrow.floor = 45;
+  narrow.ceiling = 55;
+  o.position = Vec2(90, 0);
+  EXPECT_FALSE(chooseVertical(m, {o}, narrow, model).vertical);
+  // Passing 30 m to the side: no conflict.
+  o.position = Vec2(90, 30);
+  EXPECT_FALSE(chooseVertical(m, {o}, l, model).conflict);
+  // 12 m above already: nothing to climb, the vertical option costs nothing.
+  o.position = Vec2(90, 0);
+  o.altitude = 62;
+  const VerticalChoice clear = chooseVertical(m, {o}, l, model);
+  EXPECT_TRUE(clear.vertical);
+  EXPECT_EQ(clear.target, 50.0);
+  EXPECT_EQ(clear.vertical_energy, 0.0);
+}
+
+TEST(VerticalChoice, GoingRoundCostsMoreTheWiderAndTheSooner) {
+  const EnergyModel model(vehiclePreset("quad_industrial"));
+  EXPECT_EQ(roundEnergy(0.0, 10, 3, 0.2, model), 0.0);
+  EXPECT_LT(roundEnergy(5.0, 10, 3, 0.2, model), roundEnergy(10.0, 10, 3, 0.2, model));
+  EXPECT_LT(roundEnergy(10.0, 10, 4, 0.2, model), roundEnergy(10.0, 10, 2, 0.2, model));
+  EXPECT_EQ(roundEnergy(60.0, 10, 1, 0.2, model), std::numeric_limits<double>::infinity());
+}
+
+// The head-on encounter 5 m above the swarm's plane, avoided from 60 m: E2Coop passes under (or
+// over) it, keeping the safeguard, for a fraction of the energy of going round (vertical_avoidance
+// 0 keeps it in the plane).
+TEST(VerticalChoice, E2CoopPassesAHeadOnObstacleVertically) {
+  const std::vector<std::string> encounter = {"obstacles[0].altitude=55",
+                                              "sensing.detection_range=80",
+                                              "sensing.avoid_distance=60"};
+  const Flight vertical = flyPlanner("E2Coop", encounter, {}, "obstacle_in_front_3d.yaml");
+  const Flight planar =
+      flyPlanner("E2Coop", encounter, {{"vertical_avoidance", 0}}, "obstacle_in_front_3d.yaml");
+  for (const Flight* f : {&vertical, &planar}) {
+    EXPECT_TRUE(f->metrics.reached_goal);
+    EXPECT_EQ(f->metrics.collisions, 0);
+    EXPECT_EQ(f->metrics.obstacle_violations, 0);
+    EXPECT_EQ(f->metrics.uav_violations, 0);
+  }
+  double lowest = 1e9, highest = -1e9, widest = 0.0, widest_planar = 0.0;
+  for (const auto& t : vertical.trajectory) {
+    lowest = std::min(lowest, t.state.altitude);
+    highest = std::max(highest, t.state.altitude);
+    widest = std::max(widest, std::abs(t.state.position.y()));
+  }
+  for (const auto& t : planar.trajectory)
+    widest_planar = std::max(widest_planar, std::abs(t.state.position.y()));
+  EXPECT_TRUE(lowest < 46.0 || highest > 64.0) << lowest << " " << highest;
+  EXPECT_LT(widest, widest_planar);
+  EXPECT_LT(vertical.metrics.avoidance_energy, 0.5 * planar.metrics.avoidance_energy);
+}
+
+// ----- The 3-D campaign --------------------------------------------------------------------------
+
+TEST(ThreeDCampaign, ACaseIsTheTwoDCaseWithAltitudes) {
+  for (std::uint64_t seed : {1u, 7u, 135u, 70501u}) {
+    SCOPED_TRACE(seed);
+    const Scenario flat = randomScenario(seed, false), high = randomScenario(seed, false, true);
+    EXPECT_FALSE(flat.threeD());
+    ASSERT_TRUE(high.threeD());
+    EXPECT_EQ(flat.initialPositions(), high.initialPositions());
+    EXPECT_EQ(flat.swarm.destination, high.swarm.destination);
+    ASSERT_EQ(flat.obstacles.size(), high.obstacles.size());
+    for (std::size_t j = 0; j < flat.obstacles.size(); ++j) {
+      EXPECT_EQ(flat.obstacles[j].position, high.obstacles[j].position);
+      EXPECT_EQ(flat.obstacles[j].velocity(), high.obstacles[j].velocity());
+      EXPECT_LE(std::abs(high.obstacles[j].altitude - high.swarm.altitude), 15.0 + 1e-3);
+      // Never into the ground within the flight's time (to the file's four decimals).
+      EXPECT_GE(high.obstacles[j].altitude + high.obstacles[j].climb_rate * high.max_time,
+                5.0 - 0.01);
+    }
+    EXPECT_GE(high.swarm.altitude, 40.0);
+    EXPECT_LE(high.swarm.altitude, 80.0);
+    EXPECT_LE(high.safety.d_obs_vertical, high.safety.d_obs + 1e-9);
+  }
+  EXPECT_EQ(randomScenarioYaml(5, false), randomScenarioYaml(5, false, false));
+  EXPECT_NE(randomScenarioYaml(5, false, true).find("dimensions: 3"), std::string::npos);
+}
+
+// 3-D campaign case 135: a member passing one obstacle vertically flew its guidance arc into
+// another the swarm perceived but did not yet avoid (9 steps inside D_obs where it was holdable)
+// until the vertical choice and its check took every perceived obstacle.
+TEST(ThreeDCampaign, TheVerticalChoiceChecksEveryPerceivedObstacle) {
+  static PlannerRegistry registry;
+  static PluginLoader loader;
+  loader.load("e2coop_planners", registry);
+  const auto config =
+      loadPlannerConfig(std::string(E2COOP_SOURCE_DIR) + "/benchmarks/planners.yaml");
+  const Scenario s = randomScenario(135, false, true);
+  auto planner = instantiate(config, "E2Coop", registry);
+  Simulator sim(s, *planner, 135);
+  const Flight f = sim.run("E2Coop", "e2coop/E2Coop");
+  EXPECT_EQ(f.metrics.collisions, 0);
+  EXPECT_EQ(f.metrics.feasible_obstacle_violations, 0);
+  EXPECT_EQ(f.metrics.obstacle_violations, 0);
+  EXPECT_TRUE(f.metrics.reached_goal);
 }
 
 }  // namespace

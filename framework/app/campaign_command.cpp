@@ -36,7 +36,7 @@ struct CampaignOptions {
   std::uint64_t seed = 1;
   std::vector<std::string> planners;  ///< empty: every configured planner
   std::string config, out, planner;
-  bool degraded = false, strict = false;
+  bool degraded = false, strict = false, three_d = false;
   int jobs = 0;
   int shard_k = 1, shard_n = 1;  ///< --shard K/N
   bool no_merge = false, merge = false;  ///< --no-merge (a Slurm task), --merge
@@ -76,6 +76,8 @@ CampaignOptions parseCampaign(const std::vector<std::string>& args) {
       o.config = value(i);
     } else if (a == "--degraded") {
       o.degraded = true;
+    } else if (a == "--three-d") {
+      o.three_d = true;
     } else if (a == "--strict") {
       o.strict = true;
     } else if (a == "--jobs") {
@@ -102,7 +104,7 @@ CampaignOptions parseCampaign(const std::vector<std::string>& args) {
       o.replay_seed = unsignedValue("--write-scenario", value(i));
       o.write_file = value(i);
     } else {
-      badOption(a, "one of --count --seed --planners --config --degraded --strict --jobs "
+      badOption(a, "one of --count --seed --planners --config --degraded --three-d --strict --jobs "
                    "--replay --planner --out --write-scenario --shard --no-merge --merge --slurm "
                    "--tasks --slurm-opt --slurm-setup --slurm-script-only");
     }
@@ -114,6 +116,8 @@ CampaignOptions parseCampaign(const std::vector<std::string>& args) {
                             std::to_string(o.seed));
   }
   if (o.replay && o.write) badOption("--replay", "either --replay or --write-scenario, not both");
+  if (o.three_d && o.degraded)
+    badOption("--three-d", "no --degraded with it (3-D sensing is perfect for now)");
   if (o.replay && o.planner.empty()) badOption("--planner", "a planner name with --replay");
   if (!o.replay && !o.planner.empty()) badOption("--planner", "--replay SEED with it");
   if ((o.replay || o.write) && (o.shard_n > 1 || o.merge || o.no_merge))
@@ -134,8 +138,8 @@ PlannerConfig loadConfigAndPlugins(const std::string& path) {
 }
 
 int replay(const CampaignOptions& o) {
-  const std::string yaml = randomScenarioYaml(o.replay_seed, o.degraded);
-  const Scenario scenario = randomScenario(o.replay_seed, o.degraded);
+  const std::string yaml = randomScenarioYaml(o.replay_seed, o.degraded, o.three_d);
+  const Scenario scenario = randomScenario(o.replay_seed, o.degraded, o.three_d);
   const PlannerConfig config = loadConfigAndPlugins(o.config);
   const Flight flight = flyCase(scenario, config, o.planner, o.replay_seed, PlannerRegistry::global());
   const Avoidability a = assessAvoidability(scenario);
@@ -143,10 +147,11 @@ int replay(const CampaignOptions& o) {
   if (!o.out.empty()) {
     fs::create_directories(o.out);
     writeFileAtomically((fs::path(o.out) / "scenario.yaml").string(), yaml);
-    writeFlight(o.out, flight);
+    writeFlight(o.out, flight, {}, scenario.threeD());
   }
   std::cout << summary(flight, scenario);
-  std::cout << "  campaign: seed " << o.replay_seed << (o.degraded ? " degraded" : "") << ", "
+  std::cout << "  campaign: seed " << o.replay_seed << (o.degraded ? " degraded" : "")
+            << (o.three_d ? " 3-D" : "") << ", "
             << (a.avoidable ? "avoidable" : "not avoidable (" + a.reason + ")") << "; "
             << (c.collided ? "COLLISION" : "no collision")
             << (c.obstacle_violation ? ", D_obs violated" : "")
@@ -176,7 +181,7 @@ int campaign(const std::vector<std::string>& all_args) {
   if (o.write) {
     const fs::path parent = fs::path(o.write_file).parent_path();
     if (!parent.empty()) fs::create_directories(parent);
-    writeFileAtomically(o.write_file, randomScenarioYaml(o.replay_seed, o.degraded));
+    writeFileAtomically(o.write_file, randomScenarioYaml(o.replay_seed, o.degraded, o.three_d));
     return 0;
   }
   if (o.replay) return replay(o);
@@ -187,6 +192,7 @@ int campaign(const std::vector<std::string>& all_args) {
   run.seed = o.seed;
   run.planners = o.planners;
   run.degraded = o.degraded;
+  run.three_d = o.three_d;
   run.jobs = o.jobs;
   run.out = o.out;
   run.shard_k = o.shard_k;
@@ -214,7 +220,7 @@ int campaign(const std::vector<std::string>& all_args) {
                                         std::to_string(o.count) + ")"
                                   : "")
                 << " x " << total / std::max<std::size_t>(1, cases)
-                << " planners" << (o.degraded ? " (degraded)" : "") << ", " << o.jobs << " jobs"
+                << " planners" << (o.degraded ? " (degraded)" : "") << (o.three_d ? " (3-D)" : "") << ", " << o.jobs << " jobs"
                 << (done > 0 ? ", resuming: " + std::to_string(done) + " flights done" : "") << "\n";
       progress = std::make_unique<Progress>(total, done, "flights");
     } else {

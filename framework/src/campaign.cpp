@@ -50,8 +50,9 @@ double firstWithin(const Vec2& p, const Vec2& v, double r) {
 
 }  // namespace
 
-std::string randomScenarioYaml(std::uint64_t seed, bool degraded) {
+std::string randomScenarioYaml(std::uint64_t seed, bool degraded, bool three_d) {
   Rng rng(Rng::derive(seed, 0xCA3Bu));
+  Rng rng3(Rng::derive(seed, 0x3D3Du));  // the 3-D draws, apart from the case's own
   std::ostringstream y;
   const int n = uniformInt(rng, 2, 20);
   const double speed = rng.uniform(4.0, 10.0);
@@ -63,8 +64,14 @@ std::string randomScenarioYaml(std::uint64_t seed, bool degraded) {
   const double uav_radius = 0.3;
   const Vec2 destination = length * unit(heading);
 
-  y << "# e2coop campaign case " << seed << (degraded ? " (degraded)" : "") << "\n";
-  y << "name: campaign-" << seed << (degraded ? "-degraded" : "") << "\n";
+  y << "# e2coop campaign case " << seed << (degraded ? " (degraded)" : "")
+    << (three_d ? " (3-D)" : "") << "\n";
+  y << "name: campaign-" << seed << (degraded ? "-degraded" : "") << (three_d ? "-3d" : "")
+    << "\n";
+  const double altitude = rng3.uniform(40.0, 80.0);
+  if (three_d) {
+    y << "dimensions: 3\naltitude:\n  floor: 5\n  ceiling: " << num(altitude + 60.0) << "\n";
+  }
   y << "time_step: 0.2\n";
   y << "max_time: " << num(std::ceil(2.0 * length / speed + 30.0)) << "\n";
   y << "swarm:\n  count: " << n << "\n";
@@ -90,6 +97,7 @@ std::string randomScenarioYaml(std::uint64_t seed, bool degraded) {
       swarm_radius = std::max(swarm_radius, p.norm());
     }
   }
+  if (three_d) y << "  altitude: " << num(altitude) << "\n";
   y << "  heading_deg: " << num(heading * 180.0 / kPiC) << "\n  speed: " << num(speed)
     << "\n  destination: " << vec(destination) << "\n  uav_radius: " << uav_radius
     << "\n  vehicle: quad_industrial\n";
@@ -121,6 +129,17 @@ std::string randomScenarioYaml(std::uint64_t seed, bool degraded) {
     }
     y << "    speed: " << num(v) << "\n    heading_deg: " << num(motion * 180.0 / kPiC)
       << "\n    radius: " << num(radius) << "\n";
+    const double offset = rng3.uniform(-15.0, 15.0);
+    const bool column = rng3.uniform() < 0.2;
+    const double height = rng3.uniform(10.0, 60.0);
+    double climb = rng3.uniform() < 0.5 ? 0.0 : rng3.uniform(-1.5, 1.5);
+    // Never into the ground or above the band's ceiling within the flight's time.
+    const double span = std::ceil(2.0 * length / speed + 30.0);
+    climb = std::clamp(climb, (5.0 - (altitude + offset)) / span, (60.0 - offset) / span);
+    if (three_d) {
+      y << "    altitude: " << num(altitude + offset) << "\n    climb_rate: " << num(climb) << "\n";
+      if (column) y << "    shape: cylinder\n    height: " << num(height) << "\n";
+    }
   }
 
   // 0..2 buildings beside the straight path.
@@ -152,12 +171,15 @@ std::string randomScenarioYaml(std::uint64_t seed, bool degraded) {
   if (degraded) y << "  range_noise: " << kCampaignRangeNoise << "\n";
   if (degraded) y << "communication:\n  loss: " << kCampaignLoss << "\n";
   y << "safety:\n  d_obs: " << num(d_obs) << "\n  d_v2v: " << num(d_v2v) << "\n";
+  const double vertical = rng3.uniform(0.5, 1.0);
+  if (three_d) y << "  d_obs_vertical: " << num(vertical * d_obs) << "\n";
   return y.str();
 }
 
-Scenario randomScenario(std::uint64_t seed, bool degraded) {
-  return parseScenario(randomScenarioYaml(seed, degraded),
-                       "campaign-" + std::to_string(seed) + (degraded ? "-degraded" : ""));
+Scenario randomScenario(std::uint64_t seed, bool degraded, bool three_d) {
+  return parseScenario(randomScenarioYaml(seed, degraded, three_d),
+                       "campaign-" + std::to_string(seed) + (degraded ? "-degraded" : "") +
+                           (three_d ? "-3d" : ""));
 }
 
 double lateralEscapeTime(double width, double speed, double turn_rate) {

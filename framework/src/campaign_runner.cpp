@@ -49,7 +49,8 @@ ExperimentIdentity campaignIdentity(const CampaignRunOptions& o,
                                     const PlannerConfig& config, const PlannerRegistry& registry) {
   std::string description = "e2coop " + std::string(frameworkVersion()) + "\ncampaign seeds " +
                             std::to_string(o.seed) + " count " + std::to_string(o.count) +
-                            (o.degraded ? " degraded" : "") + " case_time_limit " +
+                            (o.degraded ? " degraded" : "") + (o.three_d ? " 3-D" : "") +
+                            " case_time_limit " +
                             real(o.case_time_limit_s) + "\n";
   for (const auto& name : planners)
     description += "planner " + plannerIdentity(config, name, registry) + "\n";
@@ -213,7 +214,7 @@ CampaignResult runCampaign(const CampaignRunOptions& o, const PlannerConfig& con
                          ", so N is at most " + std::to_string(o.count));
   std::vector<Avoidability> avoidability;
   for (const std::size_t i : indices)
-    avoidability.push_back(assessAvoidability(randomScenario(o.seed + i, o.degraded)));
+    avoidability.push_back(assessAvoidability(randomScenario(o.seed + i, o.degraded, o.three_d)));
 
   if (o.merge_only) {
     std::size_t missing = 0;
@@ -261,10 +262,10 @@ CampaignResult runCampaign(const CampaignRunOptions& o, const PlannerConfig& con
       r.avoidable = avoidability[i].avoidable;
       exec::Task task;
       task.time_limit_s = o.case_time_limit_s;
-      task.work = [&config, &registry, name, seed = r.seed, degraded = o.degraded](
-                      exec::Channel& channel) {
+      task.work = [&config, &registry, name, seed = r.seed, degraded = o.degraded,
+                   three_d = o.three_d](exec::Channel& channel) {
         const Flight flight =
-            flyCase(randomScenario(seed, degraded), config, name, seed, registry);
+            flyCase(randomScenario(seed, degraded, three_d), config, name, seed, registry);
         channel.metrics(encodeMetrics(flight.metrics));
         channel.end(judgeFlight(flight).non_finite ? "non_finite" : "finite");
         return 0;
@@ -302,10 +303,11 @@ CampaignResult runCampaign(const CampaignRunOptions& o, const PlannerConfig& con
   return result;
 }
 
-std::string replayCommand(const CaseRecord& r, bool degraded) {
+std::string replayCommand(const CaseRecord& r, bool degraded, bool three_d) {
   return "e2coop campaign --replay " + std::to_string(r.seed) + " --planner " + r.planner +
-         (degraded ? " --degraded" : "") + " --out replay-" + r.planner + "-" +
-         std::to_string(r.seed) + (degraded ? "-degraded" : "");
+         (degraded ? " --degraded" : "") + (three_d ? " --three-d" : "") + " --out replay-" +
+         r.planner + "-" + std::to_string(r.seed) + (degraded ? "-degraded" : "") +
+         (three_d ? "-3d" : "");
 }
 
 std::string campaignReport(const CampaignRunOptions& o, const CampaignResult& result) {
@@ -314,6 +316,7 @@ std::string campaignReport(const CampaignRunOptions& o, const CampaignResult& re
      << (o.degraded ? ", degraded (range_noise " + shortReal(kCampaignRangeNoise) + " m, loss " +
                           shortReal(kCampaignLoss) + ")"
                     : ", perfect sensing")
+     << (o.three_d ? ", in 3-D" : "")
      << (o.shard_n > 1 && !result.merged ? ", shard " + std::to_string(o.shard_k) + "/" +
                                                std::to_string(o.shard_n) + " of them"
                                          : "");
@@ -380,7 +383,7 @@ std::string campaignReport(const CampaignRunOptions& o, const CampaignResult& re
                                        " collision steps (episodes: " + hits + ")"
                                  : "") +
                                 (r.non_finite ? " NaN/inf" : ""))
-         << "  `" << replayCommand(r, o.degraded) << "`\n";
+         << "  `" << replayCommand(r, o.degraded, o.three_d) << "`\n";
     }
   }
   if (!any) os << "- none\n";

@@ -613,10 +613,13 @@ void finishAltitudes(const YAML::Node& root, Scenario& sc, const std::string& fi
   }
   auto inBand = [&](double z, const std::string& key, const char* what) {
     if (z >= band.floor && z <= band.ceiling) return;
+    const std::string where =
+        std::isfinite(band.ceiling)
+            ? "within the altitude band [" + formatNumber(band.floor) + ", " +
+                  formatNumber(band.ceiling) + "] m"
+            : "at or above altitude.floor (" + formatNumber(band.floor) + " m)";
     throw InputError(file, key,
-                     std::string("expected ") + what + " within the altitude band [" +
-                         formatNumber(band.floor) + ", " + formatNumber(band.ceiling) +
-                         "] m, got " + formatNumber(z));
+                     std::string("expected ") + what + " " + where + ", got " + formatNumber(z));
   };
   if (s.member_altitudes.empty()) {
     inBand(s.altitude, "swarm.altitude", "the swarm's altitude");

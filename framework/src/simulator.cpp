@@ -763,8 +763,9 @@ class Simulator::Recorder {
         paths3_[b].resize(k_chords + 1);
         for (std::size_t m = 0; m <= k_chords; ++m) {
           const double f = double(m) / double(k_chords);
+          const ObstacleState* o = b < n ? nullptr : &obstacles[b - n];
           const double z = b < n ? altitudes[b] + arcs[b].climb * arcs[b].length * f
-                                 : obstacles[b - n].altitude + obstacles[b - n].climb_rate * (f * dt);
+                                 : o->altitude + o->climb_rate * (f * dt);
           paths3_[b][m] = Vec3(paths_[b][m].x(), paths_[b][m].y(), z);
         }
       }
@@ -828,8 +829,8 @@ class Simulator::Recorder {
         }
       }
       if (world.hasStaticObstacles()) {
-        const World::SweptClearance swept =
-            world.sweptClearance(arcs[i], r_uav, u.min_static_distance, three_d ? altitudes[i] : 0.0);
+        const World::SweptClearance swept = world.sweptClearance(
+            arcs[i], r_uav, u.min_static_distance, three_d ? altitudes[i] : 0.0);
         u.min_static_distance = std::min(u.min_static_distance, swept.surface);
         for (const auto& c : swept.contacts) {
           collided[i] = true;
@@ -985,6 +986,8 @@ Simulator::Simulator(const Scenario& scenario, LocalPlanner& planner, std::uint6
   context_.d_v2v = scenario.safety.d_v2v;
   context_.three_d = scenario.threeD();
   context_.d_obs_vertical = scenario.safety.d_obs_vertical;
+  context_.altitude_floor = scenario.altitude.floor;
+  context_.altitude_ceiling = std::min(scenario.altitude.ceiling, 1e300);
   context_.uav_radius = scenario.swarm.uav_radius;
   context_.max_turn_rate = scenario.guidance.max_turn_rate_deg * M_PI / 180.0;
   context_.max_speed = scenario.swarm.speed * (1.0 + scenario.guidance.max_speed_ratio);
@@ -1074,7 +1077,8 @@ void Simulator::updateThreats() {
   }
   std::fill(modes_.begin(), modes_.end(), Mode::Nominal);
   const double d_obs = scenario_.safety.d_obs, d_obs_v = scenario_.safety.d_obs_vertical;
-  const double vertical = scenario_.threeD() && d_obs > 0.0 && d_obs_v > 0.0 ? d_obs / d_obs_v : 1.0;
+  const double vertical =
+      scenario_.threeD() && d_obs > 0.0 && d_obs_v > 0.0 ? d_obs / d_obs_v : 1.0;
   // Everything here is decided from the perceived obstacles (the tracked view under imperfect
   // sensing).
   for (std::size_t j = 0; j < obstacles_.size(); ++j) {

@@ -18,9 +18,14 @@ constexpr double kCampaignLoss = 0.2;        ///< probability that one message i
 /// The scenario file of case `seed` (YAML text, parsed by parseScenario). `degraded` adds
 /// sensing.range_noise and communication.loss and changes nothing else, so a seed's perfect and
 /// degraded cases fly the same geometry.
-std::string randomScenarioYaml(std::uint64_t seed, bool degraded);
-/// The same, parsed (file name "campaign-<seed>").
-Scenario randomScenario(std::uint64_t seed, bool degraded);
+/// `three_d` (`campaign --three-d`) flies the same case in 3-D: the swarm at 40-80 m, each
+/// obstacle within 15 m above or below it (a fifth of them vertical cylinders 10-60 m tall, some
+/// climbing or descending at up to 1.5 m/s), a vertical safeguard of 0.5-1 times D_obs, the
+/// buildings on the ground; its draws come from a generator of their own, so the 2-D geometry
+/// is the same. Not with `degraded` (3-D sensing is perfect for now).
+std::string randomScenarioYaml(std::uint64_t seed, bool degraded, bool three_d = false);
+/// The same, parsed (file name "campaign-<seed>", "-degraded" or "-3d" added).
+Scenario randomScenario(std::uint64_t seed, bool degraded, bool three_d = false);
 
 /// Whether a case can be flown without a collision at all (docs/safety.md, "Avoidability"), and
 /// if not, why (the first reason found).

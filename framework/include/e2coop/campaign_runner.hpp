@@ -23,6 +23,7 @@ struct CampaignRunOptions {
   std::uint64_t seed = 1;  ///< the cases are seeds seed .. seed + count - 1
   std::vector<std::string> planners;  ///< configured planner names; empty: every configured one
   bool degraded = false;
+  bool three_d = false;  ///< the cases in 3-D (randomScenarioYaml)
   int jobs = 1;
   std::string out;  ///< "" : nothing written, no resume
   /// Fly every n-th case only, starting at case k - 1 (1-based), as `bench --shard` does with
@@ -88,6 +89,6 @@ std::string campaignReport(const CampaignRunOptions& options, const CampaignResu
 /// cases.csv: one row per flight.
 std::string campaignCasesCsv(const CampaignResult& result);
 /// The command that replays a case.
-std::string replayCommand(const CaseRecord& record, bool degraded);
+std::string replayCommand(const CaseRecord& record, bool degraded, bool three_d = false);
 
 }  // namespace e2coop

@@ -38,6 +38,8 @@ struct PlanningContext {
   /// guidance's climb. false: the plane z = 0 (every altitude 0).
   bool three_d = false;
   double d_obs_vertical = 16;
+  double altitude_floor = 0.0;      ///< m, 3-D: the band's floor
+  double altitude_ceiling = 1e300;  ///< m, 3-D: the band's ceiling (1e300: none)
 };
 
 /// One step's snapshot. Every member plans from the same snapshot (two-phase step).

@@ -10,6 +10,7 @@
 #include "e2coop/feasibility.hpp"
 #include "e2coop/planners/e2coop_adjustment.hpp"
 #include "e2coop/planners/e2coop_fitness.hpp"
+#include "e2coop/planners/e2coop_vertical.hpp"
 #include "e2coop/planners/pso.hpp"
 
 namespace e2coop {
@@ -120,6 +121,10 @@ const ParamTable<E2CoopParams>& E2Coop::parameters() {
                "until the framework ends the encounter (the paper)")
           .add("release_horizon", &P::release_horizon, 6.0, 0.2, 60.0,
                "s: how far ahead release_clear checks the guidance arc")
+          .add("vertical_avoidance", &P::vertical_avoidance, 1, 0, 1,
+               "3-D: 1 lets an avoiding member pass its threats over or under them on its guidance "
+               "arc when the power model prices that below going round and it keeps the "
+               "safeguard (e2coop_vertical.hpp); 0: the horizontal plane only. No effect in 2-D")
           .add("pass_behind", &P::pass_behind, 1, 0, 1,
                "1: the search is also seeded with arcs toward each threat's stern (passing behind "
                "it) and, with speed_choice, with slowing down; 0: the straight and previous arcs "
@@ -681,6 +686,56 @@ bool verticallyClear(const UavState& m, double climb_rate, const ObstacleState& 
   return std::min(gap(0.0), gap(t)) > c.d_obs_vertical;
 }
 
+/// 3-D: whether `member`, flying `arc` and then straight on while climbing at `rate` until it
+/// reaches `target` (then level), keeps every threat beyond `keep` (D_obs plus the d_obs margin,
+/// from the surfaces) in the safeguard's metric (vertical offsets d_obs / d_obs_vertical times)
+/// over `steps` steps: checked at four points a step, each short of `keep` by half the scaled
+/// relative motion between points (the distance moves no faster), so that no pass between them is
+/// missed.
+bool climbClearOf(const UavState& member, const Arc& arc, double rate, double target,
+                  const std::vector<ObstacleState>& threats, double keep_margin, int steps,
+                  const PlanningContext& c) {
+  const double dt = c.time_step;
+  const double k = c.d_obs > 0.0 && c.d_obs_vertical > 0.0 ? c.d_obs / c.d_obs_vertical : 1.0;
+  const double end = arc.heading + arc.curvature * arc.length;
+  const Vec2 step = arc.length * Vec2(std::cos(end), std::sin(end));
+  constexpr int kPoints = 4;
+  auto at = [&](double t) {  // the member at time t (s)
+    const double h = t / dt;
+    const Vec2 p = h <= 1.0 ? arcPoint(arc, arc.length * h) : Vec2(arcEnd(arc) + step * (h - 1.0));
+    double z = member.altitude + rate * t;
+    z = rate > 0.0 ? std::min(z, std::max(target, member.altitude))
+                   : std::max(z, std::min(target, member.altitude));
+    return std::make_pair(p, z);
+  };
+  for (const auto& o : threats) {
+    const double keep = c.d_obs + keep_margin;
+    auto surface = [&](const Vec2& p, double z, double t) {
+      const Vec2 q = o.position + o.velocity * t;
+      const double dz = z - (o.altitude + o.climb_rate * t);
+      if (o.height > 0.0) {
+        const double h = std::max(0.0, (p - q).norm() - o.radius);
+        const double v = std::max(0.0, std::abs(dz) - 0.5 * o.height) * k;
+        return std::sqrt(h * h + v * v) - c.uav_radius;
+      }
+      return std::sqrt((p - q).squaredNorm() + dz * dz * k * k) - o.radius - c.uav_radius;
+    };
+    auto [p0, z0] = at(0.0);
+    double d0 = surface(p0, z0, 0.0);
+    for (int m = 1; m <= steps * kPoints; ++m) {
+      const double t = dt * m / kPoints;
+      const auto [p1, z1] = at(t);
+      const double d1 = surface(p1, z1, t);
+      const Vec2 moved = (p1 - p0) - o.velocity * (dt / kPoints);
+      const double rose = (z1 - z0) - o.climb_rate * (dt / kPoints);
+      const double motion = std::sqrt(moved.squaredNorm() + rose * rose * k * k);
+      if (0.5 * (d0 + d1 - motion) < keep) return false;
+      p0 = p1, z0 = z1, d0 = d1;
+    }
+  }
+  return true;
+}
+
 }  // namespace
 
 void E2Coop::claim(const SwarmView& view, std::vector<bool>& claimed) const {
@@ -960,12 +1015,62 @@ void E2Coop::plan(const SwarmView& view, std::vector<Arc>& arcs) {
            : least >= contact_separation ? Conflict::Members
                                          : Conflict::Contact;
   };
+  std::vector<bool> released(n, false);
+  // 3-D, vertical_avoidance: an avoiding member the vertical choice sends over or under the
+  // obstacles (e2coop_vertical.hpp; every perceived one, not only the threats: its guidance arc
+  // passes them all) flies its guidance arc while climbing (or descending) to the chosen
+  // altitude, provided that keeps the safeguard from every perceived obstacle over the release
+  // horizon and runs into no other member's expected path; the others plan in the plane below.
+  if (context_.three_d && params_.vertical_avoidance != 0 && view.nominal.size() == n) {
+    const EnergyModel model(context_.vehicle);
+    VerticalLimits limits;
+    limits.time_step = context_.time_step;
+    limits.d_obs = context_.d_obs;
+    limits.d_obs_vertical = context_.d_obs_vertical;
+    limits.uav_radius = context_.uav_radius;
+    limits.floor = context_.altitude_floor;
+    limits.ceiling = context_.altitude_ceiling;
+    limits.margin = params_.d_obs_margin;
+    limits.max_climb_rate = context_.vehicle.max_climb_rate;
+    limits.max_descent_rate = context_.vehicle.max_descent_rate;
+    limits.max_vertical_accel = context_.vehicle.max_vertical_accel;
+    const double dt = context_.time_step;
+    const int release_steps = std::max(1, int(std::ceil(params_.release_horizon / dt - 1e-9)));
+    for (std::size_t i = 0; i < n; ++i) {
+      if (view.modes[i] != Mode::Avoiding) continue;
+      const UavState& m = view.members[i];
+      // Against every obstacle the swarm perceives: the guidance arc passes them all.
+      const VerticalChoice choice = chooseVertical(m, view.obstacles, limits, model);
+      if (!choice.vertical) continue;
+      // The rate that gets there a step before the first pass, within the vehicle's rates.
+      const double dz = choice.target - m.altitude;
+      const double time = std::max(choice.deadline - dt, dt);
+      const double rate =
+          std::clamp(dz / time, -limits.max_descent_rate, limits.max_climb_rate);
+      Arc arc = view.nominal[i];
+      arc.climb = arc.length > 0.0 ? rate * dt / arc.length : 0.0;
+      if (!climbClearOf(m, arc, rate, choice.target, view.obstacles, params_.d_obs_margin,
+                        release_steps, context_))
+        continue;
+      if (clearing) {
+        const std::vector<Vec2> before = predicted[i], bent_before = turning[i];
+        predict(i, arc);
+        if (crowded(i, false)) {
+          predicted[i] = before;
+          turning[i] = bent_before;
+          continue;
+        }
+      }
+      released[i] = true;
+      arcs[i] = arc;
+    }
+  }
   // release_clear: a member whose guidance arc passes every threat at a safe distance flies it
   // (while no other member's plan runs into it: see the rounds below).
-  std::vector<bool> released(n, false);
   if (params_.release_clear != 0 && view.nominal.size() == n) {
     for (std::size_t i = 0; i < n; ++i) {
-      if (view.modes[i] != Mode::Avoiding || !clearOf(view.members[i], view.nominal[i], avoided))
+      if (view.modes[i] != Mode::Avoiding || released[i] ||
+          !clearOf(view.members[i], view.nominal[i], avoided))
         continue;
       // (clearOf has kept the guidance arc off the buildings; its escapes are judged on the
       // threats, and with shield_exact_buildings on the buildings too.)

@@ -68,6 +68,7 @@ struct E2CoopParams {
   double obstacle_horizon;
   int release_clear;
   double release_horizon;
+  int vertical_avoidance;
   int pass_behind;
   double escape_turn_deg;
   double d_obs_ramp;
