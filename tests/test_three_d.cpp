@@ -302,7 +302,7 @@ Flight flyE2Coop(const std::vector<std::string>& overrides,
 // energy at climb rate 0 reduce to the plane's), with E2Coop avoiding a head-on obstacle.
 TEST(ThreeDFlight, AThreeDScenarioInThePlaneFliesTheTwoDFlight) {
   const auto fly = flyE2Coop;
-  // (vertical_avoidance 0: the named parameter that keeps E2Coop in the horizontal plane)
+  // (vertical_avoidance 0, the default: the named parameter that keeps E2Coop in the plane)
   const Flight plane = fly({}, {}), three = fly({"dimensions=3"}, {{"vertical_avoidance", 0}});
   ASSERT_EQ(plane.trajectory.size(), three.trajectory.size());
   for (std::size_t k = 0; k < plane.trajectory.size(); ++k) {
@@ -437,7 +437,8 @@ TEST(VerticalChoice, E2CoopPassesAHeadOnObstacleVertically) {
   const std::vector<std::string> encounter = {"obstacles[0].altitude=55",
                                               "sensing.detection_range=80",
                                               "sensing.avoid_distance=60"};
-  const Flight vertical = flyPlanner("E2Coop", encounter, {}, "obstacle_in_front_3d.yaml");
+  const Flight vertical =
+      flyPlanner("E2Coop", encounter, {{"vertical_avoidance", 1}}, "obstacle_in_front_3d.yaml");
   const Flight planar =
       flyPlanner("E2Coop", encounter, {{"vertical_avoidance", 0}}, "obstacle_in_front_3d.yaml");
   for (const Flight* f : {&vertical, &planar}) {
@@ -497,6 +498,7 @@ TEST(ThreeDCampaign, TheVerticalChoiceChecksEveryPerceivedObstacle) {
       loadPlannerConfig(std::string(E2COOP_SOURCE_DIR) + "/benchmarks/planners.yaml");
   const Scenario s = randomScenario(135, false, true);
   auto planner = instantiate(config, "E2Coop", registry);
+  planner->setParam("vertical_avoidance", 1);
   Simulator sim(s, *planner, 135);
   const Flight f = sim.run("E2Coop", "e2coop/E2Coop");
   EXPECT_EQ(f.metrics.collisions, 0);

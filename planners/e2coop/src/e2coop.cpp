@@ -121,10 +121,11 @@ const ParamTable<E2CoopParams>& E2Coop::parameters() {
                "until the framework ends the encounter (the paper)")
           .add("release_horizon", &P::release_horizon, 6.0, 0.2, 60.0,
                "s: how far ahead release_clear checks the guidance arc")
-          .add("vertical_avoidance", &P::vertical_avoidance, 1, 0, 1,
-               "3-D: 1 lets an avoiding member pass its threats over or under them on its guidance "
-               "arc when the power model prices that below going round and it keeps the "
-               "safeguard (e2coop_vertical.hpp); 0: the horizontal plane only. No effect in 2-D")
+          .add("vertical_avoidance", &P::vertical_avoidance, 0, 0, 1,
+               "3-D, experimental: 1 lets an avoiding member pass the obstacles over or under on "
+               "its guidance arc when the power model prices that below going round and it keeps "
+               "the safeguard (e2coop_vertical.hpp); 0: the horizontal plane only. No effect in "
+               "2-D")
           .add("pass_behind", &P::pass_behind, 1, 0, 1,
                "1: the search is also seeded with arcs toward each threat's stern (passing behind "
                "it) and, with speed_choice, with slowing down; 0: the straight and previous arcs "
@@ -240,6 +241,7 @@ void E2Coop::reset(const PlanningContext& context, std::uint64_t seed) {
   rngs_.clear();
   holdable_.clear();
   jitter_.clear();
+  vertical_targets_.clear();
   for (std::size_t i = 0; i < context.formation_offsets.size(); ++i)
     rngs_.emplace_back(Rng::derive(seed, i));
 }
@@ -1016,6 +1018,7 @@ void E2Coop::plan(const SwarmView& view, std::vector<Arc>& arcs) {
                                          : Conflict::Contact;
   };
   std::vector<bool> released(n, false);
+  std::vector<double> vertical_rate(n, std::numeric_limits<double>::quiet_NaN());
   // 3-D, vertical_avoidance: an avoiding member the vertical choice sends over or under the
   // obstacles (e2coop_vertical.hpp; every perceived one, not only the threats: its guidance arc
   // passes them all) flies its guidance arc while climbing (or descending) to the chosen
@@ -1036,20 +1039,40 @@ void E2Coop::plan(const SwarmView& view, std::vector<Arc>& arcs) {
     limits.max_vertical_accel = context_.vehicle.max_vertical_accel;
     const double dt = context_.time_step;
     const int release_steps = std::max(1, int(std::ceil(params_.release_horizon / dt - 1e-9)));
+    // A commitment ends when its member no longer avoids (the guidance returns it).
+    for (std::size_t i = 0; i < n; ++i)
+      if (view.modes[i] != Mode::Avoiding) vertical_targets_.erase(view.members[i].id);
     for (std::size_t i = 0; i < n; ++i) {
       if (view.modes[i] != Mode::Avoiding) continue;
       const UavState& m = view.members[i];
       // Against every obstacle the swarm perceives: the guidance arc passes them all.
-      const VerticalChoice choice = chooseVertical(m, view.obstacles, limits, model);
-      if (!choice.vertical) continue;
+      // (straight on, and on the heading its guidance arc turns it to)
+      const VerticalChoice choice =
+          chooseVertical(m, view.obstacles, limits, model, arcEndHeading(view.nominal[i]));
+      // A vertical choice commits the member to it. One begun is kept (to the end of its
+      // avoidance) even where going round is now the cheaper estimate or the conflicts have
+      // changed, and is only raised (over) or lowered (under) by a later choice the same way.
+      auto committed = vertical_targets_.find(m.id);
+      if (choice.vertical) {
+        if (committed == vertical_targets_.end())
+          committed = vertical_targets_.emplace(m.id, VerticalEscape{choice.target, choice.over}).first;
+        else if (committed->second.over == choice.over)
+          committed->second.target = choice.over ? std::max(committed->second.target, choice.target)
+                                                 : std::min(committed->second.target, choice.target);
+      }
+      if (committed == vertical_targets_.end()) continue;
+      const double target = committed->second.target;
       // The rate that gets there a step before the first pass, within the vehicle's rates.
-      const double dz = choice.target - m.altitude;
+      const double dz = target - m.altitude;
       const double time = std::max(choice.deadline - dt, dt);
       const double rate =
           std::clamp(dz / time, -limits.max_descent_rate, limits.max_climb_rate);
+      vertical_rate[i] = rate;
       Arc arc = view.nominal[i];
       arc.climb = arc.length > 0.0 ? rate * dt / arc.length : 0.0;
-      if (!climbClearOf(m, arc, rate, choice.target, view.obstacles, params_.d_obs_margin,
+      // Where the guidance arc would not keep the safeguard, the member plans in the plane below
+      // and keeps climbing to the committed altitude (the end of plan()).
+      if (!climbClearOf(m, arc, rate, target, view.obstacles, params_.d_obs_margin,
                         release_steps, context_))
         continue;
       if (clearing) {
@@ -1139,6 +1162,11 @@ void E2Coop::plan(const SwarmView& view, std::vector<Arc>& arcs) {
     }
     if (!any) break;
   }
+  // 3-D: a member committed to a vertical escape climbs (or descends) to it on whatever arc it
+  // flies.
+  for (std::size_t i = 0; i < n; ++i)
+    if (!std::isnan(vertical_rate[i]) && arcs[i].length > 0.0)
+      arcs[i].climb = vertical_rate[i] * context_.time_step / arcs[i].length;
 }
 
 double E2Coop::separationDistance() const {

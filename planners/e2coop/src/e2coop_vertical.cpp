@@ -65,35 +65,41 @@ double roundEnergy(double offset, double speed, double t_out, double time_step,
 }
 
 VerticalChoice chooseVertical(const UavState& member, const std::vector<ObstacleState>& threats,
-                              const VerticalLimits& limits, const EnergyModel& model) {
+                              const VerticalLimits& limits, const EnergyModel& model,
+                              double guided_heading) {
   VerticalChoice c;
   if (!(member.speed > 0.0)) return c;
-  const Vec2 velocity = member.speed * Vec2(std::cos(member.heading), std::sin(member.heading));
+  std::vector<Vec2> velocities{member.speed *
+                               Vec2(std::cos(member.heading), std::sin(member.heading))};
+  if (std::isfinite(guided_heading))
+    velocities.push_back(member.speed * Vec2(std::cos(guided_heading), std::sin(guided_heading)));
   double over = member.altitude, under = member.altitude;  // at least where it is
   bool vertical_possible = true;
   double deadline = kInf, lateral = 0.0, first_pass = kInf;
   for (const ObstacleState& o : threats) {
-    const Vec2 r = o.position - member.position, v = o.velocity - velocity;
-    const double keep = limits.d_obs + o.radius + limits.uav_radius;
-    const double vv = v.squaredNorm();
-    const double t_ca = vv > 0.0 ? std::max(0.0, -r.dot(v) / vv) : 0.0;
-    const double miss = (r + t_ca * v).norm();
-    if (miss >= keep) continue;  // its straight pass already keeps the safeguard
-    c.conflict = true;
-    lateral = std::max(lateral, keep - miss + limits.margin);
-    first_pass = std::min(first_pass, t_ca);
-    if (!(vv > 0.0)) {
-      vertical_possible = false;  // it flies with the member: a pass without end
-      continue;
+    for (const Vec2& velocity : velocities) {
+      const Vec2 r = o.position - member.position, v = o.velocity - velocity;
+      const double keep = limits.d_obs + o.radius + limits.uav_radius;
+      const double vv = v.squaredNorm();
+      const double t_ca = vv > 0.0 ? std::max(0.0, -r.dot(v) / vv) : 0.0;
+      const double miss = (r + t_ca * v).norm();
+      if (miss >= keep) continue;  // its straight pass already keeps the safeguard
+      c.conflict = true;
+      lateral = std::max(lateral, keep - miss + limits.margin);
+      first_pass = std::min(first_pass, t_ca);
+      if (!(vv > 0.0)) {
+        vertical_possible = false;  // it flies with the member: a pass without end
+        continue;
+      }
+      const double half = std::sqrt(keep * keep - miss * miss) / std::sqrt(vv);
+      const double t_in = std::max(0.0, t_ca - half), t_out = t_ca + half;
+      const double rise_in = o.climb_rate * t_in, rise_out = o.climb_rate * t_out;
+      const double gap = limits.d_obs_vertical + 0.5 * o.height + o.radius + limits.uav_radius +
+                         limits.margin;
+      over = std::max(over, o.altitude + std::max(rise_in, rise_out) + gap);
+      under = std::min(under, o.altitude + std::min(rise_in, rise_out) - gap);
+      deadline = std::min(deadline, t_in);
     }
-    const double half = std::sqrt(keep * keep - miss * miss) / std::sqrt(vv);
-    const double t_in = std::max(0.0, t_ca - half), t_out = t_ca + half;
-    const double rise_in = o.climb_rate * t_in, rise_out = o.climb_rate * t_out;
-    const double gap = limits.d_obs_vertical + 0.5 * o.height + o.radius + limits.uav_radius +
-                       limits.margin;
-    over = std::max(over, o.altitude + std::max(rise_in, rise_out) + gap);
-    under = std::min(under, o.altitude + std::min(rise_in, rise_out) - gap);
-    deadline = std::min(deadline, t_in);
   }
   if (!c.conflict) return c;
   c.deadline = deadline;

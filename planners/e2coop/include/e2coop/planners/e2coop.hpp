@@ -216,6 +216,14 @@ class E2Coop {
   };
   /// obstacle id -> its jitter.
   std::map<int, TrackJitter> jitter_;
+  /// 3-D, vertical_avoidance: the vertical escape each avoiding member is committed to, by member
+  /// id: its altitude and whether it is over (else under). Kept while the member avoids, so that
+  /// an escape once begun is neither left half-way nor turned round.
+  struct VerticalEscape {
+    double target = 0.0;
+    bool over = true;
+  };
+  std::map<int, VerticalEscape> vertical_targets_;
   /// Updates jitter_ with the view's obstacles.
   void updateJitter(const SwarmView& view);
   /// The shield's judgement of whether `member` can hold D_obs from `o`, where one is due: none

@@ -22,6 +22,7 @@
 // The estimate of going round is a model of the manoeuvre, not E2Coop's own plan (which the field
 // and the search decide step by step); the choice is the cheaper of the two.
 
+#include <limits>
 #include <vector>
 
 #include "e2coop/energy.hpp"
@@ -49,9 +50,13 @@ struct VerticalChoice {
   bool over = false;       ///< the vertical option is over (else under)
 };
 
-/// The choice for `member` (its altitude and climb rate included) against `threats`.
+/// The choice for `member` (its altitude and climb rate included) against `threats`. With
+/// `guided_heading` (rad; NaN: none) the member is also taken to fly straight on that heading (the
+/// way its guidance turns it): a threat either path passes within its safeguard is a conflict,
+/// over both windows.
 VerticalChoice chooseVertical(const UavState& member, const std::vector<ObstacleState>& threats,
-                              const VerticalLimits& limits, const EnergyModel& model);
+                              const VerticalLimits& limits, const EnergyModel& model,
+                              double guided_heading = std::numeric_limits<double>::quiet_NaN());
 
 /// The time (s) member at climb rate w0 needs to change its altitude by dz at its limits (the
 /// rate capped by the climb or descent rate, changed by at most the acceleration per second), in
