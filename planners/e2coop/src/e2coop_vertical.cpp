@@ -73,7 +73,8 @@ VerticalChoice chooseVertical(const UavState& member, const std::vector<Obstacle
                                Vec2(std::cos(member.heading), std::sin(member.heading))};
   if (std::isfinite(guided_heading))
     velocities.push_back(member.speed * Vec2(std::cos(guided_heading), std::sin(guided_heading)));
-  double over = member.altitude, under = member.altitude;  // at least where it is
+  double over = member.altitude;  // at least where it is
+  double under = over;
   bool vertical_possible = true;
   double deadline = kInf, lateral = 0.0, first_pass = kInf;
   for (const ObstacleState& o : threats) {
