@@ -12,23 +12,14 @@
 #include "e2coop/scenario.hpp"
 #include "e2coop/simulator.hpp"
 #include "e2coop/world.hpp"
+#include "blind_planner.hpp"
 
 namespace e2coop {
 namespace {
 
 /// Leaves every arc as the guidance planned it (the scenarios below sense so little that nobody
 /// avoids, but for an obstacle that starts on the member).
-class Blind : public LocalPlanner {
- public:
-  const std::vector<ParamSpec>& paramSpecs() const override { return specs_; }
-  void setParam(const std::string&, double) override {}
-  double getParam(const std::string&) const override { return 0; }
-  void reset(const PlanningContext&, std::uint64_t) override {}
-  void plan(const SwarmView&, std::vector<Arc>&) override {}
-
- private:
-  std::vector<ParamSpec> specs_;
-};
+using testing::Blind;
 
 /// One UAV (radius 0.3 m) at 10 m/s from (0, 0) toward (300, 0), sensing made tiny, the guidance
 /// not steering round buildings; `rest` adds obstacles or buildings.

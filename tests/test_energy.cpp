@@ -241,15 +241,17 @@ TEST(EnergyPresetTest, UnknownPresetThrowsListingValidNames) {
   }
 }
 
+/// The model refuses `p`, naming `field`.
+void expectRejected(const VehicleParams& p, const std::string& field) {
+  try {
+    const EnergyModel model(p);
+    ADD_FAILURE() << "expected std::invalid_argument for " << field;
+  } catch (const std::invalid_argument& error) {
+    EXPECT_NE(std::string(error.what()).find(field), std::string::npos) << error.what();
+  }
+}
+
 TEST(EnergyModelTest, ConstructorRejectsInvalidParametersNamingTheField) {
-  const auto expectRejected = [](VehicleParams p, const std::string& field) {
-    try {
-      const EnergyModel model(p);
-      ADD_FAILURE() << "expected std::invalid_argument for " << field;
-    } catch (const std::invalid_argument& error) {
-      EXPECT_NE(std::string(error.what()).find(field), std::string::npos) << error.what();
-    }
-  };
   VehicleParams p = testVehicle();
   p.mass = 0.0;
   expectRejected(p, "mass");
@@ -660,14 +662,6 @@ TEST(EnergyPresetTest, VerticalLimitsArePositiveAndValidated) {
   EXPECT_EQ(e2coop::vehiclePreset("quad_consumer").max_descent_rate, 3.0);
   EXPECT_EQ(e2coop::vehiclePreset("quad_industrial").max_climb_rate, 5.0);
   EXPECT_EQ(e2coop::vehiclePreset("quad_industrial").max_descent_rate, 3.0);
-  const auto expectRejected = [](VehicleParams p, const std::string& field) {
-    try {
-      const EnergyModel model(p);
-      ADD_FAILURE() << "expected std::invalid_argument for " << field;
-    } catch (const std::invalid_argument& error) {
-      EXPECT_NE(std::string(error.what()).find(field), std::string::npos) << error.what();
-    }
-  };
   for (double bad : {0.0, -1.0, std::nan(""), HUGE_VAL}) {
     VehicleParams p = testVehicle();
     p.max_climb_rate = bad;

@@ -16,6 +16,7 @@
 #include "e2coop/plugin_loader.hpp"
 #include "e2coop/scenario.hpp"
 #include "e2coop/simulator.hpp"
+#include "blind_planner.hpp"
 
 namespace e2coop {
 namespace {
@@ -113,17 +114,7 @@ TEST(ThreeDScenario, BadAltitudesNameTheFileAndTheKey) {
 // ----- The closed loop -------------------------------------------------------------------------
 
 /// Leaves every arc as the guidance planned it (nobody avoids here: sensing is made tiny).
-class Blind : public LocalPlanner {
- public:
-  const std::vector<ParamSpec>& paramSpecs() const override { return specs_; }
-  void setParam(const std::string&, double) override {}
-  double getParam(const std::string&) const override { return 0; }
-  void reset(const PlanningContext&, std::uint64_t) override {}
-  void plan(const SwarmView&, std::vector<Arc>&) override {}
-
- private:
-  std::vector<ParamSpec> specs_;
-};
+using testing::Blind;
 
 /// One UAV (radius 0.3 m) at 10 m/s from (0, 0, z) toward (300, 0, z), nobody avoiding; `rest`
 /// adds obstacles, buildings or keys.
