@@ -74,6 +74,36 @@ echo "Fig. 16 flight.html: $size bytes"
 [ "$size" -lt 2000000 ] || { echo "the Fig. 16 page is $size bytes (limit 2 MB)" >&2; exit 1; }
 echo "flight.html check: OK"
 
+# A 3-D flight's page (issue 19): no script error, the altitude profile shown (hidden for 2-D
+# flights) and drawn in the members' altitude green.
+"$e2coop" run "$here/benchmarks/scenarios/obstacle_in_front_3d.yaml" --planner E2Coop \
+  --set swarm.destination_altitude=80 --out "$work/three_d" >/dev/null
+page3="$work/three_d/flight.html"
+chrome "file://$page3#t=30" --dump-dom >"$work/dom_3d.html" 2>"$work/log_3d.txt"
+status="$(grep -o 'data-status="[^"]*"' "$work/dom_3d.html" || echo 'data-status="none"')"
+[ "$status" = 'data-status="ok"' ] || { echo "3-D: the page says $status" >&2; cat "$work/log_3d.txt" >&2; exit 1; }
+if grep -E "Uncaught|CONSOLE.*(rror|ERROR)" "$work/log_3d.txt"; then
+  echo "3-D: a script error on the console" >&2; exit 1
+fi
+altitude="$(grep -o '<canvas id="altitude"[^>]*>' "$work/dom_3d.html" || true)"
+case "$altitude" in
+  ""|*display:*none*) echo "3-D: no altitude profile shown: ${altitude:-no canvas}" >&2; exit 1 ;;
+esac
+if grep -o '<canvas id="altitude"[^>]*>' "$work/dom_35.html" | grep -qv 'display: *none'; then
+  echo "2-D: the altitude profile is shown" >&2; exit 1
+fi
+chrome "file://$page3#t=30" --screenshot="$work/shot_3d.png" >/dev/null 2>&1
+"$python" - "$work/shot_3d.png" <<'PYEOF'
+import sys
+from PIL import Image
+pixels = list(Image.open(sys.argv[1]).convert("RGB").getdata())
+green = sum(1 for p in pixels if abs(p[0] - 0x2c) + abs(p[1] - 0xa0) + abs(p[2] - 0x2c) <= 40)
+print("3-D page: pixels of the altitude green:", green)
+if green < 400:
+    sys.exit("the altitude profile is not drawn (%d green pixels)" % green)
+PYEOF
+echo "3-D flight.html check: OK"
+
 # The bench report of Fig. 16 (obstacle in front), two runs per point.
 "$e2coop" bench "$here/benchmarks/paper/fig16_front.yaml" --out "$work/bench_run" --runs 2 >/dev/null 2>&1
 cp -r "$work/bench_run" "$work/bench"  # opened from a copy, links and all
