@@ -731,6 +731,9 @@ void prepareZOverride(YAML::Node& root, const detail::Assignment& a) {
   YAML::Node level = root;
   std::string parent;
   for (std::size_t k = 0; k + 1 < p.size(); ++k) {
+    // (any path may come here: `--set` is checked against the schema after this)
+    if (p[k].isIndex() ? !level.IsSequence() || p[k].index >= level.size() : !level.IsMap())
+      return;
     const YAML::Node& constLevel = level;
     const YAML::Node next = p[k].isIndex() ? constLevel[p[k].index] : constLevel[p[k].key];
     if (!next.IsDefined()) return;
