@@ -145,11 +145,8 @@ Pass sweptPair3(const std::vector<Vec3>& a, const std::vector<Vec3>& b, double h
     }
     return out;
   }
-  // The member's centre against the cylinder grown by nothing: its surface distance.
   auto surface = [&](const Vec3& r) {
-    const double h = std::max(0.0, std::hypot(r.x(), r.y()) - r_body);
-    const double v = std::max(0.0, std::abs(r.z()) - half_height) * z_scale;
-    return std::sqrt(h * h + v * v) - r_member;
+    return surfaceDistance3(Vec2(r.x(), r.y()), r.z(), r_body, half_height, r_member, z_scale);
   };
   constexpr int kIterations = 45;  // golden section: 0.618^45, about 4e-10 of the chord
   const double golden = 0.5 * (std::sqrt(5.0) - 1.0);

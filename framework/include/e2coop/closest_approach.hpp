@@ -5,6 +5,7 @@
 // offset at fraction s of the interval is r0 + s dr.
 
 #include <algorithm>
+#include <cmath>
 
 #include "e2coop/types.hpp"
 
@@ -34,6 +35,21 @@ inline Vec2 closestOffset(const Vec2& a0, const Vec2& a1, const Vec2& b0, const 
 inline bool apartOnOneSide(const Vec2& r0, const Vec2& r1, double far) {
   return (r0.x() > far && r1.x() > far) || (r0.x() < -far && r1.x() < -far) ||
          (r0.y() > far && r1.y() > far) || (r0.y() < -far && r1.y() < -far);
+}
+
+/// 3-D: the surface distance from a member (a sphere of `member_radius` about its centre) to an
+/// obstacle whose centre is `horizontal` and `dz` away: a sphere of `radius` (half_height 0) or a
+/// vertical cylinder of it, half_height above and below its centre. Vertical offsets count
+/// `z_scale` times (the safeguard's metric, d_obs / d_obs_vertical; 1 for the true distance).
+inline double surfaceDistance3(const Vec2& horizontal, double dz, double radius, double half_height,
+                               double member_radius, double z_scale) {
+  if (half_height > 0.0) {
+    const double h = std::max(0.0, horizontal.norm() - radius);
+    const double v = std::max(0.0, std::abs(dz) - half_height) * z_scale;
+    return std::sqrt(h * h + v * v) - member_radius;
+  }
+  return std::sqrt(horizontal.squaredNorm() + dz * dz * z_scale * z_scale) - radius -
+         member_radius;
 }
 
 }  // namespace e2coop

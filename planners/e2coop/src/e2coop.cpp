@@ -713,14 +713,9 @@ bool climbClearOf(const UavState& member, const Arc& arc, double rate, double ta
   for (const auto& o : threats) {
     const double keep = c.d_obs + keep_margin;
     auto surface = [&](const Vec2& p, double z, double t) {
-      const Vec2 q = o.position + o.velocity * t;
-      const double dz = z - (o.altitude + o.climb_rate * t);
-      if (o.height > 0.0) {
-        const double h = std::max(0.0, (p - q).norm() - o.radius);
-        const double v = std::max(0.0, std::abs(dz) - 0.5 * o.height) * k;
-        return std::sqrt(h * h + v * v) - c.uav_radius;
-      }
-      return std::sqrt((p - q).squaredNorm() + dz * dz * k * k) - o.radius - c.uav_radius;
+      return surfaceDistance3(p - (o.position + o.velocity * t),
+                              z - (o.altitude + o.climb_rate * t), o.radius, 0.5 * o.height,
+                              c.uav_radius, k);
     };
     auto [p0, z0] = at(0.0);
     double d0 = surface(p0, z0, 0.0);
@@ -1025,7 +1020,6 @@ void E2Coop::plan(const SwarmView& view, std::vector<Arc>& arcs) {
   // altitude, provided that keeps the safeguard from every perceived obstacle over the release
   // horizon and runs into no other member's expected path; the others plan in the plane below.
   if (context_.three_d && params_.vertical_avoidance != 0 && view.nominal.size() == n) {
-    const EnergyModel model(context_.vehicle);
     VerticalLimits limits;
     limits.time_step = context_.time_step;
     limits.d_obs = context_.d_obs;
@@ -1048,7 +1042,7 @@ void E2Coop::plan(const SwarmView& view, std::vector<Arc>& arcs) {
       // Against every obstacle the swarm perceives: the guidance arc passes them all.
       // (straight on, and on the heading its guidance arc turns it to)
       const VerticalChoice choice =
-          chooseVertical(m, view.obstacles, limits, model, arcEndHeading(view.nominal[i]));
+          chooseVertical(m, view.obstacles, limits, vehicle_, arcEndHeading(view.nominal[i]));
       // A vertical choice commits the member to it. One begun is kept (to the end of its
       // avoidance) even where going round is now the cheaper estimate or the conflicts have
       // changed, and is only raised (over) or lowered (under) by a later choice the same way.
